@@ -1,0 +1,386 @@
+//! Reads every `modelDescription/<ModelIdentifier>.xml` and generates `$OUT_DIR/<ModelIdentifier>.rs`:
+//! the value references, the variable table, a `Variables` struct with the start values and typed
+//! access by value reference, the GUID (UUID v5 of the description text) and the description itself
+//! with the GUID filled in. The XML is the single source of truth: code and XML cannot drift.
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::{env, fs};
+
+use quick_xml::XmlVersion;
+use quick_xml::events::{BytesStart, Event};
+
+/// The log categories the runtime implements; every description must declare exactly these.
+const LOG_CATEGORIES: [&str; 6] = [
+    "logStatusWarning",
+    "logStatusDiscard",
+    "logStatusError",
+    "logStatusFatal",
+    "logFmiCalls",
+    "logAll",
+];
+
+/// Namespace of the GUIDs: UUID v5 of the DNS name below.
+const GUID_NAMESPACE_NAME: &str = "sfjrm.fmu.models";
+const GUID_PLACEHOLDER: &str = "guid=\"@GUID@\"";
+
+struct Var {
+    name: String,
+    vr: u32,
+    ty: &'static str,
+    causality: String,
+    variability: String,
+    initial: Option<String>,
+    start: Option<String>,
+    min: Option<String>,
+    max: Option<String>,
+    description: String,
+}
+
+struct Description {
+    model_identifier: String,
+    can_interpolate_inputs: bool,
+    max_output_derivative_order: i32,
+    categories: Vec<String>,
+    vars: Vec<Var>,
+}
+
+fn main() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
+    println!("cargo:rerun-if-changed={}", dir.display());
+    let out = env::var("OUT_DIR").expect("OUT_DIR");
+    let mut files: Vec<_> = fs::read_dir(&dir)
+        .expect("modelDescription/ exists")
+        .map(|e| e.expect("readable entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "xml"))
+        .collect();
+    files.sort();
+    for path in files {
+        println!("cargo:rerun-if-changed={}", path.display());
+        let text = fs::read_to_string(&path).expect("readable model description");
+        let desc = parse(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+        assert_eq!(
+            stem,
+            desc.model_identifier,
+            "{}: file name must be the modelIdentifier",
+            path.display()
+        );
+        let code = generate(&text, &desc).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        fs::write(Path::new(&out).join(format!("{stem}.rs")), code).expect("write generated code");
+    }
+}
+
+fn attr(e: &BytesStart, key: &str) -> Result<Option<String>, String> {
+    for a in e.attributes() {
+        let a = a.map_err(|err| err.to_string())?;
+        if a.key.as_ref() == key {
+            let v = a
+                .normalized_value(XmlVersion::Implicit1_0)
+                .map_err(|err| err.to_string())?;
+            return Ok(Some(v.into_owned()));
+        }
+    }
+    Ok(None)
+}
+
+fn parse(text: &str) -> Result<Description, String> {
+    let mut reader = quick_xml::Reader::from_str(text);
+    let mut desc = Description {
+        model_identifier: String::new(),
+        can_interpolate_inputs: false,
+        max_output_derivative_order: 0,
+        categories: Vec::new(),
+        vars: Vec::new(),
+    };
+    let mut current: Option<Var> = None;
+    loop {
+        let event = reader.read_event().map_err(|e| e.to_string())?;
+        let (e, closes) = match &event {
+            Event::Start(e) => (e, false),
+            Event::Empty(e) => (e, true),
+            Event::End(e) if e.name().as_ref() == "ScalarVariable" => {
+                desc.vars
+                    .push(current.take().ok_or("stray </ScalarVariable>")?);
+                continue;
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        match e.name().as_ref() {
+            "CoSimulation" => {
+                desc.model_identifier = attr(e, "modelIdentifier")?.ok_or("no modelIdentifier")?;
+                desc.can_interpolate_inputs =
+                    attr(e, "canInterpolateInputs")?.as_deref() == Some("true");
+                desc.max_output_derivative_order = attr(e, "maxOutputDerivativeOrder")?
+                    .map_or(Ok(0), |s| s.parse())
+                    .map_err(|err| format!("maxOutputDerivativeOrder: {err}"))?;
+            }
+            "ModelExchange" => return Err("only co-simulation is supported".into()),
+            "Category" => desc
+                .categories
+                .push(attr(e, "name")?.ok_or("Category without name")?),
+            "ScalarVariable" => {
+                let name = attr(e, "name")?.ok_or("ScalarVariable without name")?;
+                let vr = attr(e, "valueReference")?
+                    .ok_or_else(|| format!("{name}: no valueReference"))?
+                    .parse()
+                    .map_err(|err| format!("{name}: valueReference: {err}"))?;
+                current = Some(Var {
+                    vr,
+                    ty: "",
+                    causality: attr(e, "causality")?.unwrap_or_else(|| "local".into()),
+                    variability: attr(e, "variability")?.unwrap_or_else(|| "continuous".into()),
+                    initial: attr(e, "initial")?,
+                    start: None,
+                    min: None,
+                    max: None,
+                    description: attr(e, "description")?.unwrap_or_default(),
+                    name,
+                });
+                if closes {
+                    return Err("ScalarVariable without a type element".into());
+                }
+            }
+            tag @ ("Real" | "Integer" | "Boolean" | "String") => {
+                if let Some(v) = current.as_mut() {
+                    v.ty = match tag {
+                        "Real" => "Real",
+                        "Integer" => "Integer",
+                        "Boolean" => "Boolean",
+                        _ => "String",
+                    };
+                    v.start = attr(e, "start")?;
+                    v.min = attr(e, "min")?;
+                    v.max = attr(e, "max")?;
+                }
+            }
+            _ => {}
+        }
+    }
+    if desc.model_identifier.is_empty() {
+        return Err("no <CoSimulation> element".into());
+    }
+    if desc.categories != LOG_CATEGORIES {
+        return Err(format!(
+            "LogCategories must be exactly {LOG_CATEGORIES:?} (the runtime implements these)"
+        ));
+    }
+    let mut seen = BTreeSet::new();
+    for v in &desc.vars {
+        if !seen.insert(v.vr) {
+            return Err(format!("{}: valueReference {} used twice", v.name, v.vr));
+        }
+        if v.ty == "String" {
+            return Err(format!("{}: String variables are not supported", v.name));
+        }
+        let needs_start = matches!(v.causality.as_str(), "parameter" | "input");
+        if needs_start && v.start.is_none() {
+            return Err(format!(
+                "{}: parameters and inputs need a start value",
+                v.name
+            ));
+        }
+    }
+    Ok(desc)
+}
+
+/// The standard's default for `initial` (FMI 2.0, section 2.2.7).
+fn initial(v: &Var) -> &'static str {
+    match v.initial.as_deref() {
+        Some("exact") => "Exact",
+        Some("approx") => "Approx",
+        Some("calculated") => "Calculated",
+        _ => match (v.causality.as_str(), v.variability.as_str()) {
+            ("input", _) | ("independent", _) => "None",
+            ("parameter", _) | (_, "constant") => "Exact",
+            _ => "Calculated",
+        },
+    }
+}
+
+fn camel(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
+        .unwrap_or_default()
+        .replace("parameter", "Parameter")
+}
+
+fn rust_type(ty: &str) -> &'static str {
+    match ty {
+        "Real" => "f64",
+        "Integer" => "i32",
+        _ => "bool",
+    }
+}
+
+fn start_literal(v: &Var) -> Result<String, String> {
+    let s = v.start.as_deref();
+    Ok(match v.ty {
+        "Real" => {
+            let x: f64 = s
+                .unwrap_or("0")
+                .parse()
+                .map_err(|e| format!("{}: {e}", v.name))?;
+            format!("{x:?}")
+        }
+        "Integer" => {
+            let x: i32 = s
+                .unwrap_or("0")
+                .parse()
+                .map_err(|e| format!("{}: {e}", v.name))?;
+            x.to_string()
+        }
+        _ => match s.unwrap_or("false") {
+            "true" | "1" => "true".into(),
+            "false" | "0" => "false".into(),
+            other => return Err(format!("{}: bad Boolean start {other}", v.name)),
+        },
+    })
+}
+
+fn bound(v: &Option<String>, name: &str) -> Result<String, String> {
+    match v {
+        None => Ok("None".into()),
+        Some(s) => {
+            let x: f64 = s.parse().map_err(|e| format!("{name}: bound: {e}"))?;
+            Ok(format!("Some({x:?})"))
+        }
+    }
+}
+
+fn generate(text: &str, desc: &Description) -> Result<String, String> {
+    if text.matches(GUID_PLACEHOLDER).count() != 1 {
+        return Err(format!(
+            "the root element must carry {GUID_PLACEHOLDER} exactly once"
+        ));
+    }
+    let ns = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_DNS, GUID_NAMESPACE_NAME.as_bytes());
+    let guid = format!("{{{}}}", uuid::Uuid::new_v5(&ns, text.as_bytes()));
+    let xml = text.replace(GUID_PLACEHOLDER, &format!("guid=\"{guid}\""));
+
+    let mut o = String::new();
+    let w = &mut o;
+    let _ = writeln!(
+        w,
+        "// Generated by build.rs from modelDescription/{}.xml.",
+        desc.model_identifier
+    );
+    let _ = writeln!(w, "use crate::fmi::description::*;\n");
+    let _ = writeln!(
+        w,
+        "pub const MODEL_IDENTIFIER: &str = {:?};",
+        desc.model_identifier
+    );
+    let _ = writeln!(w, "pub const GUID: &str = {guid:?};");
+    let _ = writeln!(w, "pub const MODEL_DESCRIPTION: &str = {xml:?};\n");
+
+    let _ = writeln!(
+        w,
+        "/// Value references.\n#[allow(non_upper_case_globals, dead_code)]\npub mod vr {{"
+    );
+    for v in &desc.vars {
+        let _ = writeln!(
+            w,
+            "    /// {}\n    pub const {}: u32 = {};",
+            v.description, v.name, v.vr
+        );
+    }
+    let _ = writeln!(w, "}}\n");
+
+    let _ = writeln!(w, "pub static VARIABLES: &[Variable] = &[");
+    for v in &desc.vars {
+        let _ = writeln!(
+            w,
+            "    Variable {{ name: {:?}, vr: {}, ty: VarType::{}, causality: Causality::{}, \
+             variability: Variability::{}, initial: Initial::{}, min: {}, max: {}, description: {:?} }},",
+            v.name,
+            v.vr,
+            v.ty,
+            camel(&v.causality),
+            camel(&v.variability),
+            initial(v),
+            bound(&v.min, &v.name)?,
+            bound(&v.max, &v.name)?,
+            v.description
+        );
+    }
+    let _ = writeln!(w, "];\n");
+
+    let _ = writeln!(
+        w,
+        "fn lookup(vr: ValueRef) -> Option<usize> {{\n    match vr {{"
+    );
+    for (i, v) in desc.vars.iter().enumerate() {
+        let _ = writeln!(w, "        {} => Some({i}),", v.vr);
+    }
+    let _ = writeln!(w, "        _ => None,\n    }}\n}}\n");
+
+    let _ = writeln!(
+        w,
+        "pub static INFO: ModelInfo = ModelInfo {{ model_identifier: MODEL_IDENTIFIER, guid: GUID, \
+         model_description: MODEL_DESCRIPTION, variables: VARIABLES, can_interpolate_inputs: {}, \
+         max_output_derivative_order: {}, lookup }};\n",
+        desc.can_interpolate_inputs, desc.max_output_derivative_order
+    );
+
+    let _ = writeln!(
+        w,
+        "/// Every variable of the model, by name, holding its start value after `default()`.\n\
+         #[allow(non_snake_case)]\n#[derive(Clone, Debug, PartialEq)]\npub struct Variables {{"
+    );
+    for v in &desc.vars {
+        let _ = writeln!(
+            w,
+            "    /// {}\n    pub {}: {},",
+            v.description,
+            v.name,
+            rust_type(v.ty)
+        );
+    }
+    let _ = writeln!(
+        w,
+        "}}\n\nimpl Default for Variables {{\n    fn default() -> Self {{\n        Self {{"
+    );
+    for v in &desc.vars {
+        let _ = writeln!(w, "            {}: {},", v.name, start_literal(v)?);
+    }
+    let _ = writeln!(
+        w,
+        "        }}\n    }}\n}}\n\nimpl VariableStore for Variables {{"
+    );
+    for (ty, rust, getter) in [
+        ("Real", "f64", "real"),
+        ("Integer", "i32", "integer"),
+        ("Boolean", "bool", "boolean"),
+    ] {
+        let of_type: Vec<_> = desc.vars.iter().filter(|v| v.ty == ty).collect();
+        for (suffix, ret, access) in [
+            ("", rust.to_string(), ""),
+            ("_mut", format!("&mut {rust}"), "&mut "),
+        ] {
+            let self_ref = if suffix.is_empty() {
+                "&self"
+            } else {
+                "&mut self"
+            };
+            let _ = writeln!(
+                w,
+                "    fn {getter}{suffix}({self_ref}, vr: ValueRef) -> Option<{ret}> {{"
+            );
+            if of_type.is_empty() {
+                let _ = writeln!(w, "        let _ = vr;\n        None\n    }}");
+                continue;
+            }
+            let _ = writeln!(w, "        match vr {{");
+            for v in &of_type {
+                let _ = writeln!(w, "            {} => Some({access}self.{}),", v.vr, v.name);
+            }
+            let _ = writeln!(w, "            _ => None,\n        }}\n    }}");
+        }
+    }
+    let _ = writeln!(w, "}}");
+    Ok(o)
+}

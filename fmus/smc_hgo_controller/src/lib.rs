@@ -1,0 +1,3 @@
+//! The SmcHgoController FMU: the FMI 2.0 co-simulation C API for the controller model.
+
+sfjrm::export_fmu!(sfjrm::models::controller::SmcHgoController);

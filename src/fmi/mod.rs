@@ -1,0 +1,17 @@
+//! A reusable FMI 2.0 co-simulation runtime: the model trait, the generic instance with its
+//! state machine and checks, the log filter, and the C boundary.
+
+pub mod description;
+pub mod ffi;
+pub mod instance;
+pub mod logging;
+pub mod model;
+pub mod state;
+
+#[cfg(test)]
+mod tests;
+
+pub use description::{ModelInfo, ValueRef, Variable, VariableStore};
+pub use instance::Instance;
+pub use logging::Status;
+pub use model::{Model, Report, Value};

@@ -1,0 +1,238 @@
+//! Tests of the runtime through the plant model, with a sink that records the messages.
+
+use std::sync::{Arc, Mutex};
+
+use crate::fmi::instance::Instance;
+use crate::fmi::logging::{Sink, Status};
+use crate::fmi::model::Model;
+use crate::fmi::state::{Call, State};
+use crate::models::plant::{FlexibleJointPlant, GUID, vr};
+
+#[derive(Clone, Default)]
+struct Recorder(Arc<Mutex<Vec<(Status, String)>>>);
+
+impl Sink for Recorder {
+    fn log(&self, status: Status, _category: &str, message: &str) {
+        self.0.lock().unwrap().push((status, message.to_owned()));
+    }
+}
+
+impl Recorder {
+    fn last(&self) -> String {
+        self.0
+            .lock()
+            .unwrap()
+            .last()
+            .map(|m| m.1.clone())
+            .unwrap_or_default()
+    }
+}
+
+fn instance() -> (Instance<FlexibleJointPlant>, Recorder) {
+    let log = Recorder::default();
+    let inst = Instance::instantiate("plant", GUID, true, false, Box::new(log.clone()))
+        .unwrap_or_else(|(_, why)| panic!("{why}"));
+    (inst, log)
+}
+
+fn initialized() -> (Instance<FlexibleJointPlant>, Recorder) {
+    let (mut inst, log) = instance();
+    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    (inst, log)
+}
+
+fn get(inst: &mut Instance<FlexibleJointPlant>, v: u32) -> f64 {
+    let mut x = f64::NAN;
+    assert_eq!(inst.get_with(Call::GetReal, &[v], |_, y| x = y), Status::Ok);
+    x
+}
+
+#[test]
+fn wrong_guid_model_exchange_and_empty_name_are_refused() {
+    let sink = || Box::new(Recorder::default()) as Box<dyn Sink>;
+    let why = |r: Result<Instance<FlexibleJointPlant>, (Box<dyn Sink>, String)>| r.err().unwrap().1;
+    assert!(why(Instance::instantiate("p", "{0}", true, false, sink())).contains("GUID"));
+    assert!(why(Instance::instantiate("p", GUID, false, false, sink())).contains("model exchange"));
+    assert!(why(Instance::instantiate("", GUID, true, false, sink())).contains("name"));
+}
+
+#[test]
+fn calls_in_the_wrong_state_are_refused_and_change_nothing() {
+    let (mut inst, log) = instance();
+    assert_eq!(inst.do_step(0.0, 1e-3), Status::Error);
+    assert!(
+        log.last().contains("fmi2DoStep") && log.last().contains("instantiated"),
+        "{}",
+        log.last()
+    );
+    assert_eq!(inst.state(), State::Instantiated);
+    assert_eq!(inst.exit_initialization_mode(), Status::Error);
+    assert_eq!(inst.terminate(), Status::Error);
+}
+
+#[test]
+fn bad_values_are_refused_atomically() {
+    let (mut inst, log) = instance();
+    let status = inst.set_with(Call::SetReal, &[vr::K, vr::M], |i| [0.7, -1.0][i]);
+    assert_eq!(status, Status::Error);
+    assert!(
+        log.last().contains("\"M\"") && log.last().contains("> 0"),
+        "{}",
+        log.last()
+    );
+    assert_eq!(
+        inst.model().variables().K,
+        0.3,
+        "nothing of a refused call is stored"
+    );
+    assert_eq!(
+        inst.set_with(Call::SetReal, &[vr::tau], |_| f64::NAN),
+        Status::Error
+    );
+    assert!(log.last().contains("not finite"));
+    assert_eq!(inst.set_with(Call::SetReal, &[999], |_| 1.0), Status::Error);
+    assert!(log.last().contains("unknown value reference 999"));
+    assert_eq!(
+        inst.set_with(Call::SetReal, &[vr::theta1], |_| 1.0),
+        Status::Error
+    );
+    assert!(log.last().contains("\"theta1\" (output)"));
+    assert_eq!(
+        inst.set_with(Call::SetInteger, &[vr::K], |_| 1i32),
+        Status::Error
+    );
+    assert!(log.last().contains("is Real, not Integer"));
+}
+
+#[test]
+fn fixed_parameters_only_before_initialization_inputs_always() {
+    let (mut inst, log) = initialized();
+    assert_eq!(
+        inst.set_with(Call::SetReal, &[vr::K], |_| 0.4),
+        Status::Error
+    );
+    assert!(
+        log.last().contains("\"K\" (fixed parameter)"),
+        "{}",
+        log.last()
+    );
+    assert_eq!(
+        inst.set_with(Call::SetReal, &[vr::tau, vr::d_amplitude], |i| [0.1, 0.2]
+            [i]),
+        Status::Ok
+    );
+    assert_eq!(get(&mut inst, vr::d), 0.0, "sin(0) = 0, tau_d = 0");
+}
+
+#[test]
+fn outputs_are_consistent_at_initialization_and_after_steps() {
+    let (mut inst, _) = instance();
+    assert_eq!(
+        inst.set_with(Call::SetReal, &[vr::theta1_start, vr::tau_d], |i| [
+            0.2, 0.01
+        ][i]),
+        Status::Ok
+    );
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(get(&mut inst, vr::theta1), 0.2);
+    let p = inst.model().parameters();
+    let expected_xi3 = -p.gravity() * 0.2f64.sin() - p.K / p.I * 0.2;
+    assert!((get(&mut inst, vr::xi3) - expected_xi3).abs() < 1e-15);
+    assert_eq!(get(&mut inst, vr::d), 0.01);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    assert_eq!(inst.do_step(0.0, 0.1), Status::Ok);
+    let z = inst.model().state();
+    assert_eq!(get(&mut inst, vr::omega2), z[3]);
+}
+
+#[test]
+fn do_step_checks_communication_point_step_and_stop_time() {
+    let (mut inst, log) = instance();
+    assert_eq!(inst.setup_experiment(0.0, Some(1.0)), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    for h in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        assert_eq!(inst.do_step(0.0, h), Status::Error, "h = {h}");
+        assert!(log.last().contains("communicationStepSize"));
+    }
+    assert_eq!(inst.do_step(0.5, 0.1), Status::Error);
+    assert!(log.last().contains("does not continue"));
+    assert_eq!(inst.do_step(0.0, 2.0), Status::Error);
+    assert!(log.last().contains("stopTime"));
+    assert_eq!(
+        inst.state(),
+        State::StepComplete,
+        "refused steps change nothing"
+    );
+    assert_eq!(inst.do_step(0.0, 0.5), Status::Ok);
+    assert_eq!(inst.do_step(0.5, 0.5), Status::Ok);
+    assert_eq!(inst.status_real(Call::GetRealStatus, 2), Ok(1.0));
+}
+
+#[test]
+fn reset_brings_back_the_start_values() {
+    let (mut inst, _) = instance();
+    assert_eq!(
+        inst.set_with(Call::SetReal, &[vr::theta1_start], |_| 0.5),
+        Status::Ok
+    );
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    assert_eq!(inst.do_step(0.0, 0.3), Status::Ok);
+    assert_eq!(inst.reset(), Status::Ok);
+    assert_eq!(inst.state(), State::Instantiated);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(
+        get(&mut inst, vr::theta1),
+        0.1,
+        "the XML's start value, not 0.5"
+    );
+}
+
+#[test]
+fn unknown_log_category_is_an_error() {
+    let (mut inst, log) = instance();
+    assert_eq!(inst.set_debug_logging(true, &["logNothing"]), Status::Error);
+    assert!(log.last().contains("fmi2SetDebugLogging") && log.last().contains("logNothing"));
+    assert_eq!(inst.set_debug_logging(true, &["logFmiCalls"]), Status::Ok);
+}
+
+#[test]
+fn input_derivatives_are_used_over_one_step() {
+    // tau(t) = 0.3 t over one step of 0.2 s, against 2000 short steps holding the ramp's
+    // midpoint value (a second-order approximation of the same ramp).
+    let (mut ramp, _) = initialized();
+    assert_eq!(
+        ramp.set_real_input_derivatives(&[vr::tau], &[1], &[0.3]),
+        Status::Ok
+    );
+    assert_eq!(ramp.do_step(0.0, 0.2), Status::Ok);
+    let (mut held, _) = initialized();
+    let h = 1e-4;
+    for k in 0..2000 {
+        let t = k as f64 * h;
+        assert_eq!(
+            held.set_with(Call::SetReal, &[vr::tau], |_| 0.3 * (t + h / 2.0)),
+            Status::Ok
+        );
+        assert_eq!(held.do_step(t, h), Status::Ok);
+    }
+    let dz = ramp.model().state() - held.model().state();
+    assert!(dz.norm() < 1e-7, "{dz:?}");
+    let (mut hold, _) = initialized();
+    assert_eq!(hold.do_step(0.0, 0.2), Status::Ok);
+    assert!(
+        (ramp.model().state() - hold.model().state()).norm() > 0.1,
+        "the ramp made a difference"
+    );
+    assert_eq!(
+        ramp.set_real_input_derivatives(&[vr::theta1], &[1], &[0.3]),
+        Status::Error
+    );
+    assert_eq!(
+        ramp.set_real_input_derivatives(&[vr::tau], &[4], &[0.3]),
+        Status::Error
+    );
+}

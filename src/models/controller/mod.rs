@@ -1,0 +1,267 @@
+//! `SmcHgoController`: sliding-mode control (eqs 25-29) on the measured normal-form state (state
+//! feedback) or on the estimate of a high-gain observer driven by the measured link angle only
+//! (output feedback, eqs 35-39). u is computed at the communication point and held over the step.
+
+mod generated {
+    include!(concat!(env!("OUT_DIR"), "/SmcHgoController.rs"));
+}
+pub mod observer;
+pub mod reconstruction;
+pub mod smc;
+
+pub use generated::{GUID, INFO, MODEL_DESCRIPTION, Variables, vr};
+
+use nalgebra::Vector4;
+
+use crate::fmi::description::{ModelInfo, ValueRef};
+use crate::fmi::model::{Model, Report, Value};
+use crate::models::sfjrm::Parameters;
+use observer::{Gains, Observer};
+use reconstruction::{Samples, trusted_step};
+use smc::{Command, Design};
+
+/// A `doStep` needing more observer substeps than this is refused.
+pub const MAX_SUBSTEPS: f64 = 1e7;
+
+pub struct SmcHgoController {
+    v: Variables,
+    /// `None` until initialized.
+    observer: Option<Observer>,
+    samples: Samples,
+    /// Derivatives of y set by the master for the next step, and the highest order set.
+    y_derivatives: [f64; 3],
+    y_derivative_order: usize,
+    warned: bool,
+}
+
+/// s^3 + a s^2 + b s + c is Hurwitz.
+fn hurwitz3(a: f64, b: f64, c: f64) -> bool {
+    a > 0.0 && c > 0.0 && a * b > c
+}
+
+/// s^4 + a1 s^3 + a2 s^2 + a3 s + a4 is Hurwitz (Routh).
+fn hurwitz4([a1, a2, a3, a4]: [f64; 4]) -> bool {
+    a1 > 0.0 && a3 > 0.0 && a4 > 0.0 && a1 * a2 > a3 && a1 * a2 * a3 > a3 * a3 + a1 * a1 * a4
+}
+
+impl SmcHgoController {
+    /// The nominal model used by F and b.
+    pub fn parameters(&self) -> Parameters {
+        let v = &self.v;
+        Parameters {
+            M: v.M,
+            L: v.L,
+            g: v.g,
+            K: v.K,
+            I: v.I,
+            J: v.J,
+        }
+    }
+
+    pub fn design(&self) -> Design {
+        let v = &self.v;
+        Design {
+            c: [v.c1, v.c2, v.c3],
+            beta: v.disturbance_bound + v.reaching_gain,
+            boundary_layer: v.boundary_layer,
+            u_max: v.saturate.then_some(v.u_max),
+        }
+    }
+
+    fn gains(&self) -> Gains {
+        let v = &self.v;
+        Gains {
+            eps: v.eps,
+            alpha: [v.alpha1, v.alpha2, v.alpha3, v.alpha4],
+        }
+    }
+
+    /// The observer's state, or the one initialization will start it from.
+    pub fn xi_hat(&self) -> Vector4<f64> {
+        match &self.observer {
+            Some(o) => o.xi_hat(),
+            None => {
+                let v = &self.v;
+                let first = if v.observer_init_from_y {
+                    v.y
+                } else {
+                    v.xi_hat1_start
+                };
+                Vector4::new(first, v.xi_hat2_start, v.xi_hat3_start, v.xi_hat4_start)
+            }
+        }
+    }
+
+    /// The state the SMC uses: estimates (saturated where a limit is set) or measurements.
+    pub fn feedback_state(&self) -> Vector4<f64> {
+        let v = &self.v;
+        if !v.output_feedback {
+            return Vector4::new(v.xi1, v.xi2, v.xi3, v.xi4);
+        }
+        let limits = [
+            v.xi_hat_limit1,
+            v.xi_hat_limit2,
+            v.xi_hat_limit3,
+            v.xi_hat_limit4,
+        ];
+        let mut xi = self.xi_hat();
+        for (x, limit) in xi.iter_mut().zip(limits) {
+            if limit > 0.0 {
+                *x = x.clamp(-limit, limit);
+            }
+        }
+        xi
+    }
+
+    pub fn command(&self) -> Command {
+        self.design()
+            .command(&self.parameters(), &self.feedback_state())
+    }
+
+    /// y over the next step, and the order of the reconstruction used for it.
+    fn y_polynomial(&self) -> ([f64; 4], usize) {
+        if self.y_derivative_order > 0 {
+            let d = self.y_derivatives;
+            ([self.v.y, d[0], d[1], d[2]], self.y_derivative_order)
+        } else {
+            let order = self.v.y_extrapolation_order as usize;
+            (self.samples.extrapolation(order), order)
+        }
+    }
+}
+
+impl Model for SmcHgoController {
+    type Variables = Variables;
+    const INFO: &'static ModelInfo = &INFO;
+
+    fn new(v: Variables) -> Self {
+        SmcHgoController {
+            v,
+            observer: None,
+            samples: Samples::default(),
+            y_derivatives: [0.0; 3],
+            y_derivative_order: 0,
+            warned: false,
+        }
+    }
+
+    fn variables(&self) -> &Variables {
+        &self.v
+    }
+
+    fn variables_mut(&mut self) -> &mut Variables {
+        &mut self.v
+    }
+
+    fn check(&self, vr: ValueRef, value: Value) -> Result<(), String> {
+        let positive = matches!(vr, vr::M | vr::L | vr::g | vr::K | vr::I | vr::J | vr::eps);
+        let nonnegative = matches!(vr, vr::reaching_gain | vr::disturbance_bound | vr::u_max);
+        match value {
+            Value::Real(x) if positive && x <= 0.0 => Err(format!("must be > 0 (got {x})")),
+            Value::Real(x) if nonnegative && x < 0.0 => Err(format!("must be >= 0 (got {x})")),
+            _ => Ok(()),
+        }
+    }
+
+    fn value_set(&mut self, vr: ValueRef) {
+        if vr == vr::y {
+            self.y_derivative_order = 0;
+            self.y_derivatives = [0.0; 3];
+        }
+    }
+
+    fn update(&mut self, _time: f64) {
+        let p = self.parameters();
+        let design = self.design();
+        let xi_hat = self.xi_hat();
+        let cmd = self.command();
+        let v = &mut self.v;
+        v.b = p.b();
+        v.beta = design.beta;
+        (v.u, v.u_smc, v.s) = (cmd.u, cmd.u_smc, cmd.s);
+        (v.xi_hat1, v.xi_hat2, v.xi_hat3, v.xi_hat4) = (xi_hat[0], xi_hat[1], xi_hat[2], xi_hat[3]);
+    }
+
+    fn initialize(&mut self, start_time: f64, report: &mut dyn Report) -> Result<(), String> {
+        let v = &self.v;
+        if v.saturate && v.u_max <= 0.0 {
+            return Err(format!(
+                "u_max = {} must be > 0 when saturate = true",
+                v.u_max
+            ));
+        }
+        if !hurwitz3(v.c3, v.c2, v.c1) {
+            report.warning(&format!(
+                "s^3 + c3 s^2 + c2 s + c1 with c = ({}, {}, {}) is not Hurwitz: the sliding motion is unstable",
+                v.c1, v.c2, v.c3
+            ));
+        }
+        let alpha = [v.alpha1, v.alpha2, v.alpha3, v.alpha4];
+        if !hurwitz4(alpha) {
+            report.warning(&format!("the observer polynomial with alpha = {alpha:?} is not Hurwitz: the observer diverges"));
+        }
+        self.observer = Some(Observer::new(
+            self.gains(),
+            self.parameters(),
+            self.xi_hat(),
+        ));
+        self.samples.record(start_time, self.v.y);
+        Ok(())
+    }
+
+    fn check_step(&self, step: f64) -> Result<(), String> {
+        let dt = observer::max_substep(self.v.eps);
+        let n = crate::numerics::rk4::substeps(step, dt);
+        if n > MAX_SUBSTEPS {
+            return Err(format!(
+                "a step of {step} s needs {n:e} observer substeps of {dt} s; at most {MAX_SUBSTEPS:e} per step"
+            ));
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, report: &mut dyn Report) -> Result<(), String> {
+        self.samples.record(time, self.v.y);
+        let u = self.command().u;
+        let (y, order) = self.y_polynomial();
+        let configured = if self.y_derivative_order > 0 {
+            order
+        } else {
+            self.v.y_extrapolation_order as usize
+        };
+        let trusted = trusted_step(self.v.eps, configured);
+        if step > trusted && !self.warned {
+            self.warned = true;
+            let how = if self.y_derivative_order > 0 {
+                format!("y's Taylor polynomial of order {order} from the input derivatives")
+            } else if configured == 0 {
+                "y held over the step (y_extrapolation_order = 0)".to_string()
+            } else {
+                format!("y extrapolated with order {configured}")
+            };
+            report.warning(&format!(
+                "communication step {step} s is too large for eps = {} s with {how}: the observer's estimates \
+                 will be biased and the loop may run away; the largest step trusted is {trusted:.3e} s \
+                 (h <= 0.1 eps^(4/(p+2)); a higher reconstruction order or input derivatives of y allow larger steps)",
+                self.v.eps
+            ));
+        }
+        let observer = self.observer.as_mut().ok_or("not initialized")?;
+        observer.advance(u, y, step);
+        let xi_hat = observer.xi_hat();
+        if !xi_hat.iter().all(|x| x.is_finite()) {
+            return Err(format!("the observer state became non-finite: {xi_hat:?}"));
+        }
+        self.y_derivative_order = 0;
+        self.y_derivatives = [0.0; 3];
+        Ok(())
+    }
+
+    fn set_input_derivative(&mut self, vr: ValueRef, order: i32, value: f64) {
+        if vr == vr::y {
+            let k = (order - 1) as usize;
+            self.y_derivatives[k] = value;
+            self.y_derivative_order = self.y_derivative_order.max(k + 1);
+        }
+    }
+}

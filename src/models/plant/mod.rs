@@ -1,0 +1,156 @@
+//! `FlexibleJointPlant`: the nonlinear SFJRM (eqs 3-6) with a matched torque disturbance,
+//! integrated by RK4 in substeps no longer than `max_step`.
+
+mod generated {
+    include!(concat!(env!("OUT_DIR"), "/FlexibleJointPlant.rs"));
+}
+mod derivatives;
+mod torque;
+
+pub use generated::{GUID, INFO, MODEL_DESCRIPTION, Variables, vr};
+
+use nalgebra::Vector4;
+
+use crate::fmi::description::{ModelInfo, ValueRef};
+use crate::fmi::model::{Model, Report, Value};
+use crate::models::sfjrm::Parameters;
+use crate::numerics::rk4;
+use torque::Torque;
+
+/// A `doStep` needing more RK4 substeps than this is refused (no endless substepping).
+pub const MAX_SUBSTEPS: f64 = 1e7;
+
+pub struct FlexibleJointPlant {
+    v: Variables,
+    /// Physical state (theta1, omega1, theta2, omega2); `None` until initialized, when the
+    /// outputs follow the `*_start` parameters.
+    z: Option<Vector4<f64>>,
+    torque: Torque,
+    /// The time of the last `update`: the current communication point.
+    t: f64,
+}
+
+impl FlexibleJointPlant {
+    pub fn parameters(&self) -> Parameters {
+        let v = &self.v;
+        Parameters {
+            M: v.M,
+            L: v.L,
+            g: v.g,
+            K: v.K,
+            I: v.I,
+            J: v.J,
+        }
+    }
+
+    fn start_state(&self) -> Vector4<f64> {
+        let v = &self.v;
+        Vector4::new(
+            v.theta1_start,
+            v.omega1_start,
+            v.theta2_start,
+            v.omega2_start,
+        )
+    }
+
+    /// The physical state now.
+    pub fn state(&self) -> Vector4<f64> {
+        self.z.unwrap_or_else(|| self.start_state())
+    }
+}
+
+impl Model for FlexibleJointPlant {
+    type Variables = Variables;
+    const INFO: &'static ModelInfo = &INFO;
+
+    fn new(v: Variables) -> Self {
+        FlexibleJointPlant {
+            v,
+            z: None,
+            torque: Torque::default(),
+            t: 0.0,
+        }
+    }
+
+    fn variables(&self) -> &Variables {
+        &self.v
+    }
+
+    fn variables_mut(&mut self) -> &mut Variables {
+        &mut self.v
+    }
+
+    fn check(&self, vr: ValueRef, value: Value) -> Result<(), String> {
+        let positive = matches!(
+            vr,
+            vr::M | vr::L | vr::g | vr::K | vr::I | vr::J | vr::max_step
+        );
+        match value {
+            Value::Real(x) if positive && x <= 0.0 => Err(format!("must be > 0 (got {x})")),
+            _ => Ok(()),
+        }
+    }
+
+    fn value_set(&mut self, vr: ValueRef) {
+        self.torque.value_set(vr);
+    }
+
+    fn update(&mut self, time: f64) {
+        self.t = time;
+        let z = self.state();
+        let xi = self.parameters().normal_form(&z);
+        let v = &mut self.v;
+        (v.theta1, v.omega1, v.theta2, v.omega2) = (z[0], z[1], z[2], z[3]);
+        (v.xi1, v.xi2, v.xi3, v.xi4) = (xi[0], xi[1], xi[2], xi[3]);
+        v.d = self.torque.disturbance(v, time, 0.0);
+    }
+
+    fn initialize(&mut self, _start_time: f64, _report: &mut dyn Report) -> Result<(), String> {
+        self.z = Some(self.start_state());
+        Ok(())
+    }
+
+    fn check_step(&self, step: f64) -> Result<(), String> {
+        let n = rk4::substeps(step, self.v.max_step);
+        if n > MAX_SUBSTEPS {
+            return Err(format!(
+                "a step of {step} s needs {n:e} RK4 substeps of max_step = {} s; at most {MAX_SUBSTEPS:e} per step",
+                self.v.max_step
+            ));
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64, _report: &mut dyn Report) -> Result<(), String> {
+        let p = self.parameters();
+        let n = rk4::substeps(step, self.v.max_step);
+        let dt = step / n;
+        let (v, torque) = (&self.v, &self.torque);
+        let rhs = |s: f64, z: &Vector4<f64>| p.rhs(z, torque.total(v, time, s));
+        let mut z = self.state();
+        for k in 0..n as u64 {
+            z = rk4::step(rhs, k as f64 * dt, &z, dt);
+        }
+        if !z.iter().all(|x| x.is_finite()) {
+            return Err(format!("the state became non-finite: {z:?}"));
+        }
+        self.z = Some(z);
+        self.torque.step_done();
+        Ok(())
+    }
+
+    fn set_input_derivative(&mut self, vr: ValueRef, order: i32, value: f64) {
+        self.torque.set_derivative(vr, order, value);
+    }
+
+    fn output_derivative(&self, vr: ValueRef, order: i32) -> Option<f64> {
+        let torque = |k| self.torque.total_rate(&self.v, self.t, k);
+        let disturbance = |k| self.torque.disturbance_rate(&self.v, self.t, k);
+        let u = [torque(0), torque(1), torque(2)];
+        let d = [disturbance(1), disturbance(2), disturbance(3)];
+        derivatives::of_output(&self.parameters(), &self.state(), u, d, vr, order)
+    }
+}
+
+#[cfg(test)]
+mod tests;

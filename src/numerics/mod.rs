@@ -1,0 +1,3 @@
+//! Numerical building blocks shared by the models.
+
+pub mod rk4;

@@ -1,0 +1,1 @@
+"""Co-simulation jobs of the FlexibleJointPlant and SmcHgoController FMUs (fmpy based)."""

@@ -1,0 +1,99 @@
+//! Project tasks: `cargo xtask <command>`.
+//!
+//! - `dist [--out-dir DIR]`: build the FMU libraries in release mode and pack `DIR/<Model>.fmu`
+//!   (default `dist/`).
+//! - `run [ARGS]`: the main job: `dist`, the Python venv, then the co-simulation job
+//!   (`python -m cosim ARGS`, default `plant`), writing into `results/`.
+//! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
+//! - `venv`: create or refresh `.venv` from `tests/requirements.txt`.
+
+mod dist;
+mod doc;
+mod python;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+pub type Result<T = ()> = std::result::Result<T, String>;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask sits in the workspace")
+        .to_path_buf()
+}
+
+/// Run a command in the workspace root; fail with its name if it fails.
+pub fn run(cmd: &mut Command) -> Result {
+    cmd.current_dir(root());
+    let shown = format!("{cmd:?}");
+    eprintln!("xtask: {shown}");
+    let status = cmd.status().map_err(|e| format!("{shown}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{shown} failed: {status}"))
+    }
+}
+
+fn cargo() -> Command {
+    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
+fn test(pytest_args: &[String]) -> Result {
+    run(cargo().args(["fmt", "--all", "--", "--check"]))?;
+    run(cargo().args([
+        "clippy",
+        "--workspace",
+        "--all-targets",
+        "--",
+        "-D",
+        "warnings",
+    ]))?;
+    run(cargo().args(["test", "--workspace"]))?;
+    dist::dist(&root().join("dist"))?;
+    let python = python::venv()?;
+    let mut pytest = Command::new(python);
+    pytest.args(["-m", "pytest", "tests"]).args(pytest_args);
+    run(&mut pytest)
+}
+
+fn main_job(args: &[String]) -> Result {
+    dist::dist(&root().join("dist"))?;
+    let python = python::venv()?;
+    let mut job = Command::new(python);
+    job.args(["-m", "cosim"])
+        .env("PYTHONPATH", root().join("tests"));
+    if args.is_empty() {
+        job.arg("plant");
+    } else {
+        job.args(args);
+    }
+    run(&mut job)
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let rest = args.get(1..).unwrap_or_default();
+    let result = match args.first().map(String::as_str) {
+        Some("dist") => match rest {
+            [] => dist::dist(&root().join("dist")),
+            [flag, dir] if flag == "--out-dir" => dist::dist(Path::new(dir)),
+            _ => Err("usage: cargo xtask dist [--out-dir DIR]".into()),
+        },
+        Some("run") => main_job(rest),
+        Some("test") => test(rest),
+        Some("venv") => python::venv().map(|_| ()),
+        _ => Err(
+            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | test [PYTEST ARGS] | venv>"
+                .into(),
+        ),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
