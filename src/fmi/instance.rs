@@ -3,8 +3,9 @@
 //!
 //! Behaviour after an error, in one rule: a call that is refused (wrong state, bad argument,
 //! bad value) returns `Error`, logs why and changes nothing, so the instance stays in its state.
-//! A computation that fails (`fmi2ExitInitializationMode`, `fmi2DoStep`) puts the instance in the
-//! `error` state, where only the getters, `fmi2Reset` and `fmi2FreeInstance` are allowed.
+//! An `fmi2ExitInitializationMode` refused for inconsistent parameters stays in initialization
+//! mode. A step that fails (a non-finite state) puts the instance in the `error` state, where only
+//! the getters, `fmi2Reset` and `fmi2FreeInstance` are allowed.
 
 use std::fmt::Display;
 
@@ -330,10 +331,9 @@ impl<M: Model> Instance<M> {
                 self.state = State::StepComplete;
                 if warned { Status::Warning } else { Status::Ok }
             }
-            Err(why) => {
-                self.state = State::Error;
-                self.error(call, why)
-            }
+            // The model refuses inconsistent parameters before it changes anything: stay in
+            // initialization mode, so that the master can correct them and call again.
+            Err(why) => self.error(call, why),
         }
     }
 

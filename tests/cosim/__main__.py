@@ -1,23 +1,85 @@
-"""Command line of the co-simulation jobs: ``python -m cosim plant [--stop-time T] [--step H]``."""
+"""Command line of the co-simulation jobs.
+
+    python -m cosim closed-loop [--step H] [--stop-time T]     the main job (results/closed_loop.*)
+    python -m cosim run [--step H[,H2,...]] [--stop-time T] [--scenario ofc|sfc] [--derivatives]
+                        [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...] [--out FILE.csv]
+    python -m cosim plant [--step H] [--stop-time T]           the plant alone, open loop
+"""
 
 import argparse
 from pathlib import Path
 
-from cosim import plant_job
+from cosim import closed_loop_job, plant_job
+from cosim.master import DIST, Case, cosimulate, write_csv
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
+def value(text: str):
+    """A start value from the command line: true/false, an integer, or a real."""
+    low = text.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
+
+
+def assignments(pairs):
+    out = {}
+    for pair in pairs or []:
+        name, sep, text = pair.partition("=")
+        if not sep:
+            raise SystemExit(f"expected NAME=VALUE, got {pair!r}")
+        out[name.strip()] = value(text.strip())
+    return out
+
+
+def steps(text: str):
+    parts = [float(p) for p in text.split(",") if p.strip()]
+    return parts[0] if len(parts) == 1 else parts
+
+
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m cosim", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m cosim", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="job", required=True)
-    plant = sub.add_parser("plant", help="open-loop simulation of the plant FMU from the paper's x(0)")
-    plant.add_argument("--fmu", type=Path, default=ROOT / "dist" / "FlexibleJointPlant.fmu")
+
+    main_job = sub.add_parser("closed-loop", help="the paper's default case: SFC, OFC as published, OFC with remedies")
+    main_job.add_argument("--step", type=float, default=2e-5, help="communication step [s] (default 2e-5)")
+    main_job.add_argument("--stop-time", type=float, default=10.0)
+    main_job.add_argument("--out", type=Path, default=ROOT / "results")
+
+    run = sub.add_parser("run", help="one closed-loop co-simulation, written to a CSV")
+    run.add_argument("--step", type=steps, default=1e-4, help="a step [s], or a comma-separated list used in turn")
+    run.add_argument("--stop-time", type=float, default=10.0)
+    run.add_argument("--scenario", choices=["ofc", "sfc"], default="ofc", help="output or state feedback")
+    run.add_argument("--derivatives", action="store_true", help="pass the plant's derivatives of theta1 to the controller")
+    run.add_argument("--plant", action="append", metavar="NAME=VALUE", help="plant start value (repeatable)")
+    run.add_argument("--ctrl", action="append", metavar="NAME=VALUE", help="controller start value (repeatable)")
+    run.add_argument("--out", type=Path, default=ROOT / "results" / "run.csv")
+    run.add_argument("--dist", type=Path, default=DIST)
+
+    plant = sub.add_parser("plant", help="the plant alone in open loop from the paper's x(0)")
+    plant.add_argument("--fmu", type=Path, default=DIST / "FlexibleJointPlant.fmu")
     plant.add_argument("--out", type=Path, default=ROOT / "results")
     plant.add_argument("--stop-time", type=float, default=10.0)
-    plant.add_argument("--step", type=float, default=1e-3, help="communication step size [s]")
+    plant.add_argument("--step", type=float, default=1e-3, help="communication step [s]")
+
     args = parser.parse_args(argv)
-    if args.job == "plant":
+    if args.job == "closed-loop":
+        closed_loop_job.run(args.out, args.step, args.stop_time)
+    elif args.job == "run":
+        case = Case(step=args.step, stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
+                    derivatives=args.derivatives, plant=assignments(args.plant), ctrl=assignments(args.ctrl),
+                    plant_fmu=args.dist / "FlexibleJointPlant.fmu", controller_fmu=args.dist / "SmcHgoController.fmu")
+        result = cosimulate(case)
+        write_csv(args.out, result)
+        print(f"{args.scenario}: {len(result)} points to t = {result.time[-1]:g} s; "
+              f"theta1(end) = {result.theta1[-1]:.4e} rad, max |theta1| = {abs(result.theta1).max():.4f} rad, "
+              f"max |u| = {abs(result.u).max():.3f} N.m; wrote {args.out}")
+    else:
         plant_job.run(args.fmu, args.out, args.stop_time, args.step)
 
 

@@ -3,7 +3,7 @@
 //! - `dist [--out-dir DIR]`: build the FMU libraries in release mode and pack `DIR/<Model>.fmu`
 //!   (default `dist/`).
 //! - `run [ARGS]`: the main job: `dist`, the Python venv, then the co-simulation job
-//!   (`python -m cosim ARGS`, default `plant`), writing into `results/`.
+//!   (`python -m cosim ARGS`, default `closed-loop`), writing into `results/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
 //! - `venv`: create or refresh `.venv` from `tests/requirements.txt`.
 
@@ -65,7 +65,7 @@ fn main_job(args: &[String]) -> Result {
     job.args(["-m", "cosim"])
         .env("PYTHONPATH", root().join("tests"));
     if args.is_empty() {
-        job.arg("plant");
+        job.arg("closed-loop");
     } else {
         job.args(args);
     }

@@ -6,6 +6,8 @@ mod generated {
     include!(concat!(env!("OUT_DIR"), "/SmcHgoController.rs"));
 }
 pub mod observer;
+#[cfg(test)]
+mod observer_alone;
 pub mod reconstruction;
 pub mod smc;
 

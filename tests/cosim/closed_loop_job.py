@@ -1,0 +1,87 @@
+"""The main job: the paper's default closed loop (eps = 0.01, clamp +-10, 10 s) co-simulated through
+the two FMUs: state feedback, output feedback as the paper specifies it (observer started at 0), and
+output feedback with the standard remedies for peaking (observer started at the first measurement,
+estimates saturated to twice the state-feedback run's peaks). Writes results/closed_loop.csv (every
+variable of each run, prefixed by its name) and results/closed_loop.png, and prints one line each."""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from cosim.master import Case, cosimulate  # noqa: E402
+
+XI = ["xi1", "xi2", "xi3", "xi4"]
+UNITS = ["rad", "rad/s", "rad/s$^2$", "rad/s$^3$"]
+
+
+def settling_time(t, y, band):
+    """First time after which |y| stays within band."""
+    outside = np.nonzero(np.abs(y) > band)[0]
+    if len(outside) == 0:
+        return t[0]
+    return t[outside[-1] + 1] if outside[-1] + 1 < len(t) else np.inf
+
+
+def summary(name, r, sfc):
+    return (f"{name:13s} settles (|theta1| < 1e-3 rad) at {settling_time(r.time, r.theta1, 1e-3):6.3f} s; "
+            f"max |theta1| {np.abs(r.theta1).max():.4f} rad; max |u| {np.abs(r.u).max():6.3f} N.m; "
+            f"max |theta1 - theta1_SFC| {np.abs(r.theta1 - sfc.theta1).max():.4f} rad; "
+            f"theta1(end) {r.theta1[-1]: .3e} rad")
+
+
+def run(out: Path, step: float, stop_time: float):
+    out.mkdir(parents=True, exist_ok=True)
+    sfc = cosimulate(Case(step=step, stop_time=stop_time, output_feedback=False))
+    limits = {f"xi_hat_limit{i + 1}": 2.0 * float(np.abs(sfc[x]).max()) for i, x in enumerate(XI)}
+    runs = {
+        "sfc": sfc,
+        "ofc_paper": cosimulate(Case(step=step, stop_time=stop_time)),
+        "ofc_remedies": cosimulate(Case(step=step, stop_time=stop_time, ctrl={"observer_init_from_y": True, **limits})),
+    }
+
+    columns = ["time"] + [f"{name}_{c}" for name, r in runs.items() for c in r.dtype.names if c != "time"]
+    data = np.column_stack([sfc.time] + [r[c] for r in runs.values() for c in r.dtype.names if c != "time"])
+    csv = out / "closed_loop.csv"
+    np.savetxt(csv, data, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
+
+    labels = {"sfc": "state feedback", "ofc_paper": "output feedback, as published",
+              "ofc_remedies": "output feedback, init from y + estimate limits"}
+    styles = {"sfc": dict(color="k", lw=1.6), "ofc_paper": dict(color="tab:red", lw=1.0),
+              "ofc_remedies": dict(color="tab:blue", lw=1.0, ls="--")}
+    fig, axes = plt.subplots(3, 2, figsize=(12, 10))
+    for name, r in runs.items():
+        axes[0, 0].plot(r.time, r.theta1, label=labels[name], **styles[name])
+        axes[0, 1].plot(r.time, r.u, label=labels[name], **styles[name])
+    axes[0, 0].set_ylabel(r"$\theta_1$ [rad]")
+    axes[0, 1].set_ylabel("u [N.m]")
+    for i, (x, unit) in enumerate(zip(XI, UNITS)):
+        ax = axes.flat[2 + i]
+        for name in ("ofc_paper", "ofc_remedies"):
+            r = runs[name]
+            ax.plot(r.time, r[x] - r[f"xi_hat{i + 1}"], label=labels[name], **styles[name])
+        ax.set_yscale("symlog", linthresh=1e-3 * 10 ** i)
+        ax.set_xlim(0, 0.6)
+        ax.set_ylabel(rf"$e_{i + 1} = \xi_{i + 1} - \hat\xi_{i + 1}$ [{unit}]")
+        ax.set_title(f"estimation error e{i + 1}, first 0.6 s", fontsize=9)
+    for ax in axes.flat:
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    axes[0, 0].legend(loc="upper right", fontsize=8)
+    axes[1, 0].legend(loc="upper right", fontsize=8)
+    fig.suptitle(f"SFJRM closed loop, eps = 0.01, |u| <= 10 N.m, co-simulated at h = {step:g} s "
+                 f"(y extrapolated with order 3)")
+    fig.tight_layout()
+    png = out / "closed_loop.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+    for name, r in runs.items():
+        print(summary(name, r, sfc))
+    print("estimate limits (2x the state-feedback peaks): "
+          + ", ".join(f"{k} = {v:.3g}" for k, v in limits.items()))
+    print(f"wrote {csv} and {png}")

@@ -1,0 +1,179 @@
+"""The co-simulation master: FlexibleJointPlant and SmcHgoController connected as the spec says,
+stepped by fmpy's FMU2Slave at fixed or listed communication steps.
+
+At each communication point t: read the plant's outputs (and, optionally, the derivatives of theta1
+of orders 1..3), set the controller's y (and its input derivatives) and, in state feedback, xi1..xi4;
+read u and set the plant's tau; record; then doStep both over [t, t + h]. This is the Gauss-Seidel
+order plant -> controller -> plant that the spec describes; the plant has no direct feedthrough,
+so it is also what a Jacobi master computes with the same values.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+ROOT = Path(__file__).resolve().parents[2]
+DIST = ROOT / "dist"
+
+PLANT_OUTPUTS = ["theta1", "omega1", "theta2", "omega2", "xi1", "xi2", "xi3", "xi4", "d"]
+CONTROLLER_OUTPUTS = ["u", "u_smc", "s", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4"]
+XI = ["xi1", "xi2", "xi3", "xi4"]
+COLUMNS = ["time"] + PLANT_OUTPUTS + CONTROLLER_OUTPUTS
+
+
+@dataclass
+class Case:
+    """One closed-loop co-simulation.
+
+    ``step`` is a fixed communication step, or a sequence of steps used in turn, cyclically, until
+    ``stop_time`` (the last one is shortened to land on it). ``output_feedback`` False connects xi1..xi4 (state feedback).
+    ``derivatives`` passes the plant's exact derivatives of theta1 (orders 1..3) to the controller's
+    input derivatives of y. ``plant`` and ``ctrl`` are start values by variable name.
+    """
+
+    step: float | list[float] = 1e-4
+    stop_time: float = 10.0
+    output_feedback: bool = True
+    derivatives: bool = False
+    plant: dict[str, float] = field(default_factory=dict)
+    ctrl: dict[str, float | bool | int] = field(default_factory=dict)
+    plant_fmu: Path = DIST / "FlexibleJointPlant.fmu"
+    controller_fmu: Path = DIST / "SmcHgoController.fmu"
+
+    def steps(self):
+        """The communication steps in order."""
+        if np.ndim(self.step) == 0:
+            n = int(round(self.stop_time / float(self.step)))
+            return np.full(n, float(self.step))
+        pattern = np.asarray(self.step, dtype=float)
+        if np.any(pattern <= 0):
+            raise ValueError("communication steps must be > 0")
+        reps = int(np.ceil(self.stop_time / pattern.sum()))
+        steps = np.tile(pattern, reps)
+        ends = np.cumsum(steps)
+        n = int(np.searchsorted(ends, self.stop_time * (1 - 1e-12)) + 1)
+        steps = steps[:n]
+        steps[-1] -= ends[n - 1] - self.stop_time
+        return steps
+
+    def times(self):
+        """The communication points: k h for a fixed step (no accumulated rounding), else the sums."""
+        steps = self.steps()
+        if np.ndim(self.step) == 0:
+            return np.arange(len(steps) + 1) * float(self.step)
+        return np.concatenate([[0.0], np.cumsum(steps)])
+
+
+class Unit:
+    """One FMU, extracted and instantiated, with access by variable name."""
+
+    def __init__(self, fmu: Path, name: str, logger=None):
+        self.md = read_model_description(str(fmu))
+        self.dir = extract(str(fmu), tempfile.mkdtemp(prefix=f"{name}_"))
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.slave = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        self.slave.instantiate(**({"callbacks": logger} if logger else {}))
+
+    def vr(self, names):
+        return [self.vars[n].valueReference for n in names]
+
+    def set(self, values: dict):
+        for name, value in values.items():
+            var = self.vars[name]
+            if var.type == "Boolean":
+                self.slave.setBoolean([var.valueReference], [bool(value)])
+            elif var.type == "Integer":
+                self.slave.setInteger([var.valueReference], [int(value)])
+            else:
+                self.slave.setReal([var.valueReference], [float(value)])
+
+    def close(self):
+        try:
+            self.slave.terminate()
+        except Exception:  # noqa: BLE001 - terminate is refused after an error; free anyway
+            pass
+        self.slave.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def cosimulate(case: Case) -> np.ndarray:
+    """Run the closed loop; returns a structured array with one row per communication point."""
+    plant = Unit(case.plant_fmu, "plant")
+    ctrl = Unit(case.controller_fmu, "controller")
+    try:
+        return _run(case, plant, ctrl)
+    finally:
+        plant.close()
+        ctrl.close()
+
+
+def _run(case: Case, plant: Unit, ctrl: Unit) -> np.ndarray:
+    steps = case.steps()
+    stop = float(case.times()[-1])
+    ctrl_values = {"output_feedback": case.output_feedback, **case.ctrl}
+    for unit, values in ((plant, case.plant), (ctrl, ctrl_values)):
+        unit.slave.setupExperiment(startTime=0.0, stopTime=stop * (1 + 1e-12) + 1e-12)
+        unit.set(values)
+        unit.slave.enterInitializationMode()
+
+    vr_plant_out = plant.vr(PLANT_OUTPUTS)
+    vr_theta1 = plant.vr(["theta1"]) * 3
+    vr_ctrl_out = ctrl.vr(CONTROLLER_OUTPUTS)
+    vr_y = ctrl.vr(["y"])
+    vr_y3 = vr_y * 3
+    vr_xi_in = ctrl.vr(XI)
+    vr_tau = plant.vr(["tau"])
+    xi_index = [PLANT_OUTPUTS.index(n) for n in XI]
+    orders = [1, 2, 3]
+
+    rows = np.empty((len(steps) + 1, len(COLUMNS)))
+
+    def exchange(t, k):
+        """Plant outputs -> controller inputs -> u -> plant input; record row k."""
+        p = plant.slave.getReal(vr_plant_out)
+        ctrl.slave.setReal(vr_y, [p[0]])
+        if case.derivatives:
+            ctrl.slave.setRealInputDerivatives(vr_y3, orders, plant.slave.getRealOutputDerivatives(vr_theta1, orders))
+        if not case.output_feedback:
+            ctrl.slave.setReal(vr_xi_in, [p[i] for i in xi_index])
+        c = ctrl.slave.getReal(vr_ctrl_out)
+        plant.slave.setReal(vr_tau, [c[0]])
+        rows[k, 0] = t
+        rows[k, 1 : 1 + len(p)] = p
+        rows[k, 1 + len(p) :] = c
+
+    plant.slave.exitInitializationMode()
+    # The controller reads y (and xi) before it leaves initialization: observer_init_from_y uses it.
+    p0 = plant.slave.getReal(vr_plant_out)
+    ctrl.slave.setReal(vr_y, [p0[0]])
+    if not case.output_feedback:
+        ctrl.slave.setReal(vr_xi_in, [p0[i] for i in xi_index])
+    ctrl.slave.exitInitializationMode()
+
+    times = case.times()
+    for k, h in enumerate(steps):
+        exchange(times[k], k)
+        plant.slave.doStep(currentCommunicationPoint=times[k], communicationStepSize=h)
+        ctrl.slave.doStep(currentCommunicationPoint=times[k], communicationStepSize=h)
+    # The last row: outputs at the stop time (u as the controller computes it there).
+    exchange(times[-1], len(steps))
+    return np.rec.fromarrays(rows.T, names=COLUMNS)
+
+
+def write_csv(path: Path, result: np.ndarray):
+    """Every connected and monitored variable, one row per communication point."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    np.savetxt(path, np.column_stack([result[c] for c in result.dtype.names]), delimiter=",",
+               header=",".join(result.dtype.names), comments="", fmt="%.17g")

@@ -1,0 +1,309 @@
+"""The packed SmcHgoController.fmu: validity, layout, its variables against the interface spec
+(docs: shared spec interface.md, "Controller: SmcHgoController"), the declared ModelStructure of both
+FMUs, and the direct feedthrough those declarations claim, observed on live instances."""
+
+import math
+import re
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import pytest
+from fmpy.validation import validate_fmu
+
+from controller_io import XI, XI_HAT, controller, controller_dir, controller_fmu, controller_md, make_controller  # noqa: F401
+
+SO = "binaries/linux64/SmcHgoController.so"
+REQUIRED_ENTRIES = ("modelDescription.xml", SO, "documentation/index.html")
+
+# The spec's table, by hand: name -> (type, causality, variability, start, unit, min, max).
+# start None = no start value (calculated); unit None = dimensionless (no unit attribute).
+P, CP, IN, OUT = "parameter", "calculatedParameter", "input", "output"
+FIXED, CONT = "fixed", "continuous"
+XI_UNITS = ("rad", "rad/s", "rad/s2", "rad/s3")
+SPEC = {
+    "M": ("Real", P, FIXED, 1.0, "kg", None, None),
+    "L": ("Real", P, FIXED, 1.0, "m", None, None),
+    "g": ("Real", P, FIXED, 9.8, "m/s2", None, None),
+    "K": ("Real", P, FIXED, 0.3, "N.m/rad", None, None),
+    "I": ("Real", P, FIXED, 0.5, "kg.m2", None, None),
+    "J": ("Real", P, FIXED, 0.008, "kg.m2", None, None),
+    "c1": ("Real", P, FIXED, 6.0, None, None, None),
+    "c2": ("Real", P, FIXED, 11.0, None, None, None),
+    "c3": ("Real", P, FIXED, 6.0, None, None, None),
+    "reaching_gain": ("Real", P, FIXED, 10.0, "rad/s4", None, None),
+    "disturbance_bound": ("Real", P, FIXED, 5.0, "rad/s4", None, None),
+    "beta": ("Real", CP, FIXED, None, "rad/s4", None, None),
+    "b": ("Real", CP, FIXED, None, "rad/(s4.N.m)", None, None),
+    "boundary_layer": ("Real", P, FIXED, 0.05, "rad/s3", 0.0, None),
+    "saturate": ("Boolean", P, FIXED, True, None, None, None),
+    "u_max": ("Real", P, FIXED, 10.0, "N.m", None, None),
+    "output_feedback": ("Boolean", P, FIXED, True, None, None, None),
+    "eps": ("Real", P, FIXED, 0.01, "s", None, None),
+    "alpha1": ("Real", P, FIXED, 4.0, None, None, None),
+    "alpha2": ("Real", P, FIXED, 6.0, None, None, None),
+    "alpha3": ("Real", P, FIXED, 4.0, None, None, None),
+    "alpha4": ("Real", P, FIXED, 1.0, None, None, None),
+    **{f"xi_hat{k}_start": ("Real", P, FIXED, 0.0, XI_UNITS[k - 1], None, None) for k in range(1, 5)},
+    "observer_init_from_y": ("Boolean", P, FIXED, False, None, None, None),
+    **{f"xi_hat_limit{k}": ("Real", P, FIXED, 0.0, XI_UNITS[k - 1], 0.0, None) for k in range(1, 5)},
+    "y_extrapolation_order": ("Integer", P, FIXED, 3, None, 0, 3),
+    "y": ("Real", IN, CONT, 0.0, "rad", None, None),
+    **{f"xi{k}": ("Real", IN, CONT, 0.0, XI_UNITS[k - 1], None, None) for k in range(1, 5)},
+    "u": ("Real", OUT, CONT, None, "N.m", None, None),
+    "u_smc": ("Real", OUT, CONT, None, "N.m", None, None),
+    "s": ("Real", OUT, CONT, None, "rad/s3", None, None),
+    **{f"xi_hat{k}": ("Real", OUT, CONT, None, XI_UNITS[k - 1], None, None) for k in range(1, 5)},
+}
+
+# SI base-unit exponents of every unit the table uses, worked out by hand (N = kg m s-2).
+BASE_UNITS = {
+    "kg": {"kg": 1},
+    "m": {"m": 1},
+    "s": {"s": 1},
+    "m/s2": {"m": 1, "s": -2},
+    "kg.m2": {"kg": 1, "m": 2},
+    "N.m": {"kg": 1, "m": 2, "s": -2},
+    "N.m/rad": {"kg": 1, "m": 2, "s": -2, "rad": -1},
+    "rad": {"rad": 1},
+    "rad/s": {"rad": 1, "s": -1},
+    "rad/s2": {"rad": 1, "s": -2},
+    "rad/s3": {"rad": 1, "s": -3},
+    "rad/s4": {"rad": 1, "s": -4},
+    "rad/(s4.N.m)": {"rad": 1, "kg": -1, "m": -2, "s": -2},  # rad s-4 / (kg m2 s-2)
+}
+BASE_NAMES = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
+DEG = 180.0 / math.pi
+ANSI = re.compile(r"\x1b\[[0-9;]*m")
+
+
+def fmutool_check(fmu_path):
+    """Run `fmutool -input FMU -check` (fmu-manipulation-toolbox); return (exit code, plain output)."""
+    fmutool = Path(sys.executable).parent / "fmutool"
+    run = subprocess.run([str(fmutool), "-input", str(fmu_path), "-check"],
+                         capture_output=True, text=True, timeout=120)
+    return run.returncode, ANSI.sub("", run.stdout + run.stderr)
+
+
+@pytest.fixture(scope="module")
+def xml_root(controller_fmu):
+    with zipfile.ZipFile(controller_fmu) as z:
+        return ET.fromstring(z.read("modelDescription.xml"))
+
+
+def scalar_variables(root):
+    """name -> (ScalarVariable element, its type element), in document order."""
+    out = {}
+    for sv in root.find("ModelVariables"):
+        (typed,) = list(sv)
+        out[sv.get("name")] = (sv, typed)
+    return out
+
+
+def parse_start(kind, text):
+    if text is None:
+        return None
+    if kind == "Boolean":
+        assert text in ("true", "false", "1", "0"), text
+        return text in ("true", "1")
+    if kind == "Integer":
+        return int(text)
+    return float(text)
+
+
+def test_fmpy_validation_finds_no_problem(controller_fmu):
+    assert validate_fmu(str(controller_fmu)) == []
+
+
+def test_fmutool_check_passes(controller_fmu):
+    code, out = fmutool_check(controller_fmu)
+    assert code == 0, out
+    assert "This FMU seems to be compliant with FMI-2.0." in out, out
+    assert "No semantic error against the FMI-2 standard." in out, out
+    assert not [line for line in out.splitlines() if line.startswith(("ERROR", "CRITICAL"))], out
+
+
+def test_zip_layout(controller_fmu):
+    with zipfile.ZipFile(controller_fmu) as z:
+        infos = z.infolist()
+        names = [i.filename for i in infos]
+        for entry in REQUIRED_ENTRIES:
+            assert entry in names
+        assert names == sorted(names), "entries are not sorted"
+        assert len(set(names)) == len(names), "duplicate entries"
+        assert len({i.date_time for i in infos}) == 1, "entries do not share one fixed timestamp"
+        assert all(not n.startswith("/") and "\\" not in n and ".." not in n.split("/") for n in names)
+        so = z.read(SO)
+        assert so[:4] == b"\x7fELF" and so[4] == 2, "not a 64-bit ELF shared object"
+        assert b"<html" in z.read("documentation/index.html").lower()
+
+
+def test_co_simulation_capabilities(xml_root):
+    cs = xml_root.find("CoSimulation")
+    assert xml_root.get("fmiVersion") == "2.0"
+    assert cs.get("modelIdentifier") == "SmcHgoController"
+    assert cs.get("canInterpolateInputs") == "true"  # the spec's coupling section relies on it
+    assert cs.get("canHandleVariableCommunicationStepSize") == "true"
+
+
+def test_variable_names_are_exactly_the_spec_table(xml_root):
+    names = list(scalar_variables(xml_root))
+    assert len(names) == len(set(names)), "duplicate variable names"
+    assert set(names) - set(SPEC) == set(), "variables not in the spec's table"
+    assert set(SPEC) - set(names) == set(), "spec variables missing"
+
+
+@pytest.mark.parametrize("name", list(SPEC))
+def test_variable_matches_the_spec(xml_root, name):
+    found = scalar_variables(xml_root)
+    assert name in found, f"{name} missing"
+    sv, typed = found[name]
+    kind, causality, variability, start, unit, lo, hi = SPEC[name]
+    assert typed.tag == kind
+    assert sv.get("causality", "local") == causality
+    assert sv.get("variability", "continuous") == variability
+    got_start = parse_start(kind, typed.get("start"))
+    if start is None:
+        assert got_start is None, f"{name} has start={typed.get('start')!r}, the spec gives none"
+    else:
+        assert got_start == start, f"{name}: start {got_start!r}, spec {start!r}"
+    assert typed.get("unit") == unit
+    assert parse_start(kind, typed.get("min")) == lo
+    assert parse_start(kind, typed.get("max")) == hi
+
+
+def test_value_references_are_unique_per_type(xml_root):
+    seen = {}
+    for name, (sv, typed) in scalar_variables(xml_root).items():
+        key = (typed.tag, int(sv.get("valueReference")))
+        assert key not in seen, f"{name} and {seen[key]} share {key}"
+        seen[key] = name
+
+
+def test_units_are_declared_with_their_base_units(xml_root):
+    declared = {u.get("name"): u for u in xml_root.find("UnitDefinitions")}
+    used = {spec[4] for spec in SPEC.values() if spec[4] is not None}
+    assert used <= set(declared), f"units used but not declared: {used - set(declared)}"
+    for name in used:
+        (base,) = declared[name].findall("BaseUnit")
+        exponents = {k: int(base.get(k, "0")) for k in BASE_NAMES}
+        expected = {k: BASE_UNITS[name].get(k, 0) for k in BASE_NAMES}
+        assert exponents == expected, f"unit {name}: base {exponents}, expected {expected}"
+        assert float(base.get("factor", "1")) == 1.0 and float(base.get("offset", "0")) == 0.0
+
+
+def test_display_units_are_declared_degrees(xml_root):
+    units = {u.get("name"): u for u in xml_root.find("UnitDefinitions")}
+    with_display = 0
+    for name, (sv, typed) in scalar_variables(xml_root).items():
+        display = typed.get("displayUnit")
+        if display is None:
+            continue
+        with_display += 1
+        offered = {d.get("name"): d for d in units[typed.get("unit")].findall("DisplayUnit")}
+        assert display in offered, f"{name}: displayUnit {display} not declared for {typed.get('unit')}"
+        assert display == "deg"
+        assert float(offered[display].get("factor")) == pytest.approx(DEG, rel=1e-15)
+    assert with_display > 0, "no angle carries displayUnit deg"
+
+
+def dependencies(md):
+    return {u.variable.name: sorted(d.name for d in u.dependencies) for u in md.outputs}
+
+
+def test_controller_model_structure(controller_md):
+    deps = dependencies(controller_md)
+    assert sorted(deps) == sorted(("u", "u_smc", "s") + XI_HAT), "ModelStructure/Outputs are not the outputs"
+    for name in ("u", "u_smc", "s"):
+        assert deps[name] == sorted(XI), f"{name} depends on {deps[name]}"
+    for name in XI_HAT:
+        assert deps[name] == [], f"{name} depends on {deps[name]}"
+
+
+def test_plant_model_structure(plant_md):
+    deps = dependencies(plant_md)
+    states = ("theta1", "omega1", "theta2", "omega2") + XI
+    assert sorted(deps) == sorted(states + ("d",))
+    for name in states:
+        assert deps[name] == [], f"{name} depends on {deps[name]} (the plant has no direct feedthrough)"
+    assert deps["d"] == ["tau_d"]
+
+
+# --- the claims, observed ---------------------------------------------------------------------
+
+SFC_STATE = {"xi1": 0.08, "xi2": -0.05, "xi3": 0.3, "xi4": -1.72}  # s = 0.01: inside the boundary layer
+
+
+def nominal_u(xi, c=(6.0, 11.0, 6.0), beta=15.0, phi=0.05, u_max=10.0, M=1.0, L=1.0, g=9.8, K=0.3, I=0.5, J=0.008):
+    """Eq 28 with eq 21, sat(s/phi) and the clamp, written from the spec (defaults = the spec's starts)."""
+    x1, x2, x3, x4 = xi
+    a = M * g * L / I
+    F = -a * math.sin(x1) * (K / J - x2 ** 2) - (K / I + K / J + a * math.cos(x1)) * x3
+    b = K / (I * J)
+    s = c[0] * x1 + c[1] * x2 + c[2] * x3 + x4
+    sw = max(-1.0, min(1.0, s / phi))
+    u_smc = (-c[0] * x2 - c[1] * x3 - c[2] * x4 - F - beta * sw) / b
+    return max(-u_max, min(u_max, u_smc)), u_smc, s
+
+
+def test_state_feedback_u_follows_xi4_at_once(controller):
+    controller.initialize(output_feedback=False, y=SFC_STATE["xi1"], **SFC_STATE)
+    controller.step(0.0, 1e-3)
+    before = controller.get("u", "u_smc", "s")
+    xi = dict(SFC_STATE, xi4=SFC_STATE["xi4"] + 0.01)
+    controller.set(xi4=xi["xi4"])  # no doStep
+    after = controller.get("u", "u_smc", "s")
+    assert after[2] - before[2] == pytest.approx(0.01, rel=1e-9), "s did not change by the change of xi4"
+    assert after[0] != before[0], "u did not change with xi4 before a doStep"
+    expected = nominal_u([xi[n] for n in XI])
+    assert after == pytest.approx(expected, rel=1e-12, abs=1e-12)
+    assert abs(after[0]) < 10.0, "the case is meant to be unclamped"
+
+
+@pytest.mark.parametrize("output_feedback", [False, True], ids=["SFC", "OFC"])
+def test_y_does_not_change_u_before_a_step(make_controller, output_feedback):
+    c, twin = make_controller(), make_controller()
+    for x in (c, twin):
+        x.initialize(output_feedback=output_feedback, y=0.1, **SFC_STATE)
+        x.step(0.0, 1e-3)
+    before = c.get("u", "u_smc", "s", *XI_HAT)
+    c.set(y=0.5)
+    assert list(c.get("u", "u_smc", "s", *XI_HAT)) == list(before), "y fed through before a doStep"
+    # Control: y does reach u, through the observer, once a step is taken (OFC).
+    for x in (c, twin):
+        x.step(1e-3, 1e-3)
+    if output_feedback:
+        # (u_smc: u itself may sit at the clamp in both)
+        assert c.get("u_smc")[0] != twin.get("u_smc")[0], "y never affects u: the check above proves nothing"
+    assert c.get("xi_hat1")[0] != twin.get("xi_hat1")[0], "the observer ignores y"
+
+
+def test_output_feedback_ignores_the_xi_inputs(controller):
+    controller.initialize(output_feedback=True, y=0.1)
+    controller.step(0.0, 1e-3)
+    before = controller.get("u", "u_smc", "s", *XI_HAT)
+    controller.set(**SFC_STATE)
+    assert list(controller.get("u", "u_smc", "s", *XI_HAT)) == list(before)
+
+
+def test_state_feedback_xi_does_not_reach_the_estimates(controller):
+    controller.initialize(output_feedback=False, y=0.1, **SFC_STATE)
+    controller.step(0.0, 1e-3)
+    before = controller.get(*XI_HAT)
+    controller.set(xi1=0.2, xi2=0.1, xi3=-0.4, xi4=0.5, y=0.3)
+    assert list(controller.get(*XI_HAT)) == list(before)
+
+
+def test_plant_has_no_direct_feedthrough_but_d_follows_tau_d(plant):
+    plant.initialize(d_amplitude=0.02)
+    plant.step(0.0, 1e-3)
+    states = ("theta1", "omega1", "theta2", "omega2") + XI
+    before = plant.get(*states, "d")
+    plant.set(tau=0.7, tau_d=0.0)
+    assert list(plant.get(*states, "d")) == list(before), "tau = 0.7 (tau_d unchanged) changed an output"
+    plant.set(tau_d=0.25)
+    after = plant.get(*states, "d")
+    assert list(after[:-1]) == list(before[:-1]), "tau_d changed a state output before a doStep"
+    assert after[-1] - before[-1] == pytest.approx(0.25, rel=1e-12), "d does not follow tau_d at once"
