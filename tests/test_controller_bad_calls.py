@@ -34,7 +34,6 @@ def twins(make_controller, **start):
     pair = [make_controller(), make_controller()]
     for c in pair:
         c.initialize(**{"y": y_at(0.0), **start})
-        c.set(y=y_at(0.0))
         c.step(0.0, H)
     return pair
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from fmpy.validation import validate_fmu
 
-from controller_io import XI, XI_HAT, controller, controller_dir, controller_fmu, controller_md, make_controller  # noqa: F401
+from controller_io import XI, XI_HAT, controller, nominal_u, controller_dir, controller_fmu, controller_md, make_controller  # noqa: F401
 
 SO = "binaries/linux64/SmcHgoController.so"
 REQUIRED_ENTRIES = ("modelDescription.xml", SO, "documentation/index.html")
@@ -234,18 +234,6 @@ def test_plant_model_structure(plant_md):
 # --- the claims, observed ---------------------------------------------------------------------
 
 SFC_STATE = {"xi1": 0.08, "xi2": -0.05, "xi3": 0.3, "xi4": -1.72}  # s = 0.01: inside the boundary layer
-
-
-def nominal_u(xi, c=(6.0, 11.0, 6.0), beta=15.0, phi=0.05, u_max=10.0, M=1.0, L=1.0, g=9.8, K=0.3, I=0.5, J=0.008):
-    """Eq 28 with eq 21, sat(s/phi) and the clamp, written from the spec (defaults = the spec's starts)."""
-    x1, x2, x3, x4 = xi
-    a = M * g * L / I
-    F = -a * math.sin(x1) * (K / J - x2 ** 2) - (K / I + K / J + a * math.cos(x1)) * x3
-    b = K / (I * J)
-    s = c[0] * x1 + c[1] * x2 + c[2] * x3 + x4
-    sw = max(-1.0, min(1.0, s / phi))
-    u_smc = (-c[0] * x2 - c[1] * x3 - c[2] * x4 - F - beta * sw) / b
-    return max(-u_max, min(u_max, u_smc)), u_smc, s
 
 
 def test_state_feedback_u_follows_xi4_at_once(controller):
