@@ -3,6 +3,7 @@
     python -m cosim closed-loop [--step H] [--stop-time T]     the main job (results/closed_loop.*)
     python -m cosim run [--step H[,H2,...]] [--stop-time T] [--scenario ofc|sfc] [--derivatives]
                         [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...] [--out FILE.csv]
+    python -m cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
     python -m cosim plant [--step H] [--stop-time T]           the plant alone, open loop
 """
 
@@ -50,6 +51,7 @@ def main(argv=None):
     main_job.add_argument("--step", type=float, default=2e-5, help="communication step [s] (default 2e-5)")
     main_job.add_argument("--stop-time", type=float, default=10.0)
     main_job.add_argument("--out", type=Path, default=ROOT / "results")
+    main_job.add_argument("--output-interval", type=float, default=1e-3, help="CSV row spacing [s] (default 1e-3)")
 
     run = sub.add_parser("run", help="one closed-loop co-simulation, written to a CSV")
     run.add_argument("--step", type=steps, default=1e-4, help="a step [s], or a comma-separated list used in turn")
@@ -61,6 +63,12 @@ def main(argv=None):
     run.add_argument("--out", type=Path, default=ROOT / "results" / "run.csv")
     run.add_argument("--dist", type=Path, default=DIST)
 
+    table = sub.add_parser("step-table", help="error versus communication step for each eps and reconstruction")
+    table.add_argument("--tolerance", type=float, default=1e-2, help="max |theta1 error| [rad] (default 1e-2)")
+    table.add_argument("--eps", type=float, action="append", help="eps values (repeatable; default 0.1, 0.01, 0.001)")
+    table.add_argument("--stop-time", type=float, default=10.0)
+    table.add_argument("--out", type=Path, default=ROOT / "results")
+
     plant = sub.add_parser("plant", help="the plant alone in open loop from the paper's x(0)")
     plant.add_argument("--fmu", type=Path, default=DIST / "FlexibleJointPlant.fmu")
     plant.add_argument("--out", type=Path, default=ROOT / "results")
@@ -69,7 +77,11 @@ def main(argv=None):
 
     args = parser.parse_args(argv)
     if args.job == "closed-loop":
-        closed_loop_job.run(args.out, args.step, args.stop_time)
+        closed_loop_job.run(args.out, args.step, args.stop_time, args.output_interval)
+    elif args.job == "step-table":
+        from cosim import step_table_job  # needs scipy and the reference of tests/
+
+        step_table_job.run(args.out, args.tolerance, args.eps or [0.1, 0.01, 0.001], args.stop_time)
     elif args.job == "run":
         case = Case(step=args.step, stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
                     derivatives=args.derivatives, plant=assignments(args.plant), ctrl=assignments(args.ctrl),

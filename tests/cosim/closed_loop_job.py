@@ -2,7 +2,8 @@
 the two FMUs: state feedback, output feedback as the paper specifies it (observer started at 0), and
 output feedback with the standard remedies for peaking (observer started at the first measurement,
 estimates saturated to twice the state-feedback run's peaks). Writes results/closed_loop.csv (every
-variable of each run, prefixed by its name) and results/closed_loop.png, and prints one line each."""
+variable of each run, prefixed by its name, every output_interval) and results/closed_loop.png, and
+prints one line each."""
 
 from pathlib import Path
 
@@ -33,7 +34,7 @@ def summary(name, r, sfc):
             f"theta1(end) {r.theta1[-1]: .3e} rad")
 
 
-def run(out: Path, step: float, stop_time: float):
+def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3):
     out.mkdir(parents=True, exist_ok=True)
     sfc = cosimulate(Case(step=step, stop_time=stop_time, output_feedback=False))
     limits = {f"xi_hat_limit{i + 1}": 2.0 * float(np.abs(sfc[x]).max()) for i, x in enumerate(XI)}
@@ -45,6 +46,8 @@ def run(out: Path, step: float, stop_time: float):
 
     columns = ["time"] + [f"{name}_{c}" for name, r in runs.items() for c in r.dtype.names if c != "time"]
     data = np.column_stack([sfc.time] + [r[c] for r in runs.values() for c in r.dtype.names if c != "time"])
+    every = max(1, int(round(output_interval / step)))
+    data = data[::every]
     csv = out / "closed_loop.csv"
     np.savetxt(csv, data, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
 
