@@ -1,7 +1,8 @@
 //! Reads every `modelDescription/<ModelIdentifier>.xml` and generates `$OUT_DIR/<ModelIdentifier>.rs`:
 //! the value references, the variable table, a `Variables` struct with the start values and typed
 //! access by value reference, the GUID (UUID v5 of the description text) and the description itself
-//! with the GUID filled in. The XML is the single source of truth: code and XML cannot drift.
+//! with the GUID filled in, and the variables' part of a serialized FMU state. The XML is the single
+//! source of truth: code and XML cannot drift.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -381,6 +382,33 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
             let _ = writeln!(w, "            _ => None,\n        }}\n    }}");
         }
     }
-    let _ = writeln!(w, "}}");
+    let _ = writeln!(w, "}}\n");
+
+    // The variables' part of a serialized FMU state: every variable in XML order, by the
+    // `Writer`/`Reader` method named as its Rust type. Values are read as they are; the runtime
+    // checks parameters and inputs as it checks a set value.
+    let _ = writeln!(
+        w,
+        "impl crate::fmi::fmu_state::Persist for Variables {{\n    \
+         fn save(&self, w: &mut crate::fmi::fmu_state::Writer) {{"
+    );
+    for v in &desc.vars {
+        let _ = writeln!(w, "        w.{}(self.{});", rust_type(v.ty), v.name);
+    }
+    let _ = writeln!(
+        w,
+        "    }}\n\n    fn load(r: &mut crate::fmi::fmu_state::Reader) -> Result<Self, String> {{\n        \
+         Ok(Self {{"
+    );
+    for v in &desc.vars {
+        let _ = writeln!(
+            w,
+            "            {}: r.{}({:?})?,",
+            v.name,
+            rust_type(v.ty),
+            format!("variable \"{}\"", v.name)
+        );
+    }
+    let _ = writeln!(w, "        }})\n    }}\n}}");
     Ok(o)
 }

@@ -2,12 +2,15 @@
 //! once, in [`export_fmu!`](crate::export_fmu)) delegates to one generic function here, which
 //! checks every pointer, turns C arrays into slices, runs the safe [`Instance`] method inside
 //! `catch_unwind` (a panic never crosses the boundary: it is logged and the instance becomes
-//! fatal) and returns the status.
+//! fatal) and returns the status. An `fmi2FMUstate` is a boxed [`Snapshot`] behind a tag derived
+//! from the model's GUID, so that a freed state, an instance or another FMU's state passed as one
+//! is refused with a logged error.
 
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use crate::fmi::description::ValueRef;
+use crate::fmi::fmu_state::Snapshot;
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Sink, Status};
 use crate::fmi::model::Model;
@@ -529,17 +532,284 @@ pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64) -> c_int {
     }
 }
 
-/// The FMU-state and directional-derivative functions: declared false in the XML, refused.
+/// `fmi2GetDirectionalDerivative`: declared false in the XML, refused.
 ///
 /// # Safety
 /// As [`instance`].
 pub unsafe fn unsupported<M: Model>(c: Component, call: Call) -> c_int {
     let why = match call {
         Call::GetDirectionalDerivative => "not provided (providesDirectionalDerivative = false)",
-        _ => "FMU states are not supported (canGetAndSetFMUstate = false)",
+        _ => "not provided by this FMU",
     };
     // SAFETY: forwarded contract.
     unsafe { with::<M>(c, call, |inst| inst.unsupported(call, why)) }
+}
+
+/// What an `FmuState` points at: a snapshot behind a tag that tells a live state of this model
+/// from a freed one, an instance, or another FMU's state.
+#[repr(C)]
+struct StateBox<M: Model> {
+    magic: u64,
+    snapshot: Snapshot<M>,
+}
+
+/// The tag of a live FMU state of model `M`: derived from its GUID (FNV-1a), so that another
+/// model's state (another FMU in the same process) is refused. Even, so never the instances'
+/// `MAGIC` (odd), and never 0 (a freed state).
+fn state_magic<M: Model>() -> u64 {
+    let hash = M::INFO.guid.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    (hash << 1) | 2
+}
+
+/// The live state behind `s`, if `s` is one of this model.
+///
+/// # Safety
+/// `s` is NULL or a pointer the master got from `fmi2GetFMUstate` or `fmi2DeSerializeFMUstate`
+/// of this library, freed or not.
+unsafe fn state_box<'a, M: Model>(s: FmuState) -> Option<&'a mut StateBox<M>> {
+    let b = s.cast::<StateBox<M>>();
+    if b.is_null() || !b.is_aligned() {
+        return None;
+    }
+    // SAFETY: non-null and aligned; by the contract it points at a `StateBox<M>`, whose magic
+    // tells a live state from a freed one.
+    unsafe { ((*b).magic == state_magic::<M>()).then(|| &mut *b) }
+}
+
+/// The snapshot behind the argument `s`, or a logged `Error`.
+///
+/// # Safety
+/// As [`state_box`].
+unsafe fn snapshot_arg<'a, M: Model>(
+    inst: &Instance<M>,
+    call: Call,
+    s: FmuState,
+) -> Result<&'a mut Snapshot<M>, Status> {
+    if s.is_null() {
+        return Err(inst.error(call, "argument FMUstate is NULL"));
+    }
+    // SAFETY: forwarded contract.
+    match unsafe { state_box::<M>(s) } {
+        Some(b) => Ok(&mut b.snapshot),
+        None => Err(inst.error(call, not_a_state::<M>(s))),
+    }
+}
+
+fn not_a_state<M: Model>(s: FmuState) -> String {
+    format!(
+        "FMUstate {s:p} is not a live FMU state of {} (freed, misaligned, or not from this FMU)",
+        M::INFO.model_identifier
+    )
+}
+
+/// The argument `FMUstate*` of get, free and deserialize: the slot, and the live state `*slot`
+/// points at unless it is NULL; a logged `Error` for a NULL slot or a `*slot` that is not a live
+/// state of this model.
+///
+/// # Safety
+/// `slot` is NULL or writable; `*slot` as [`state_box`].
+unsafe fn state_slot<'a, M: Model>(
+    inst: &Instance<M>,
+    call: Call,
+    slot: *mut FmuState,
+) -> Result<(&'a mut FmuState, Option<&'a mut StateBox<M>>), Status> {
+    if slot.is_null() || !slot.is_aligned() {
+        return Err(inst.error(call, "argument FMUstate* is NULL or misaligned"));
+    }
+    // SAFETY: non-null, aligned and writable by the contract.
+    let slot = unsafe { &mut *slot };
+    if slot.is_null() {
+        return Ok((slot, None));
+    }
+    // SAFETY: forwarded contract.
+    match unsafe { state_box::<M>(*slot) } {
+        Some(b) => Ok((slot, Some(b))),
+        None => Err(inst.error(call, format_args!("*{}", not_a_state::<M>(*slot)))),
+    }
+}
+
+/// Puts `snapshot` in the live state `existing` if there is one, else in a new one at `*slot`.
+fn store<M: Model>(slot: &mut FmuState, existing: Option<&mut StateBox<M>>, snapshot: Snapshot<M>) {
+    match existing {
+        Some(b) => b.snapshot = snapshot,
+        None => {
+            let b = Box::new(StateBox {
+                magic: state_magic::<M>(),
+                snapshot,
+            });
+            *slot = Box::into_raw(b).cast::<c_void>();
+        }
+    }
+}
+
+/// `fmi2GetFMUstate`: a new state, or `*state` overwritten when it is a live state of this model.
+///
+/// # Safety
+/// As [`instance`] and [`state_slot`].
+pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_int {
+    let call = Call::GetFmuState;
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, call, |inst| {
+            inst.trace(call, || format!("FMUstate*={state:p}"));
+            let (slot, existing) = match state_slot(inst, call, state) {
+                Ok(s) => s,
+                Err(s) => return s,
+            };
+            match inst.get_fmu_state() {
+                Ok(snapshot) => {
+                    store(slot, existing, snapshot);
+                    Status::Ok
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// `fmi2SetFMUstate`.
+///
+/// # Safety
+/// As [`instance`] and [`state_box`].
+pub unsafe fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> c_int {
+    let call = Call::SetFmuState;
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, call, |inst| {
+            inst.trace(call, || format!("FMUstate={state:p}"));
+            match snapshot_arg(inst, call, state) {
+                Ok(snapshot) => inst.set_fmu_state(snapshot),
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// `fmi2FreeFMUstate`: frees `*state` and sets it to NULL; a NULL `*state` is ignored.
+///
+/// # Safety
+/// As [`instance`] and [`state_slot`].
+pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_int {
+    let call = Call::FreeFmuState;
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, call, |inst| {
+            inst.trace(call, || format!("FMUstate*={state:p}"));
+            let (slot, existing) = match state_slot::<M>(inst, call, state) {
+                Ok(s) => s,
+                Err(s) => return s,
+            };
+            let status = inst.free_fmu_state();
+            if status != Status::Ok {
+                return status;
+            }
+            if let Some(b) = existing {
+                // Clear the tag first, so that a second free of the same pointer is recognised
+                // (as long as the memory is not reused).
+                b.magic = 0;
+                // SAFETY: a live state made by `Box::into_raw` in `store`, not used after this.
+                drop(Box::from_raw((*slot).cast::<StateBox<M>>()));
+                *slot = std::ptr::null_mut();
+            }
+            Status::Ok
+        })
+    }
+}
+
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// As [`instance`] and [`state_box`]; `size` NULL or writable.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Component,
+    state: FmuState,
+    size: *mut usize,
+) -> c_int {
+    let call = Call::SerializedFmuStateSize;
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, call, |inst| {
+            inst.trace(call, || format!("FMUstate={state:p}"));
+            if size.is_null() || !size.is_aligned() {
+                return inst.error(call, "argument size is NULL or misaligned");
+            }
+            let snapshot = match snapshot_arg(inst, call, state) {
+                Ok(s) => s,
+                Err(s) => return s,
+            };
+            match inst.serialized_fmu_state_size(snapshot) {
+                Ok(n) => {
+                    *size = n;
+                    Status::Ok
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// `fmi2SerializeFMUstate`.
+///
+/// # Safety
+/// As [`instance`], [`state_box`] and [`slice`] (`bytes` writable).
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: Component,
+    state: FmuState,
+    bytes: *mut c_char,
+    size: usize,
+) -> c_int {
+    let call = Call::SerializeFmuState;
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, call, |inst| {
+            inst.trace(call, || format!("FMUstate={state:p}, size={size}"));
+            let args = (
+                snapshot_arg(inst, call, state),
+                slice_mut(inst, call, "serializedState[]", bytes.cast::<u8>(), size),
+            );
+            match args {
+                (Ok(snapshot), Ok(out)) => inst.serialize_fmu_state(snapshot, out),
+                (Err(s), _) | (_, Err(s)) => s,
+            }
+        })
+    }
+}
+
+/// `fmi2DeSerializeFMUstate`: a new state, or `*state` overwritten when it is a live state of
+/// this model; nothing changes when the bytes are refused.
+///
+/// # Safety
+/// As [`instance`], [`slice`] and [`state_slot`].
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: Component,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut FmuState,
+) -> c_int {
+    let call = Call::DeSerializeFmuState;
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, call, |inst| {
+            inst.trace(call, || format!("size={size}, FMUstate*={state:p}"));
+            let bytes = match slice(inst, call, "serializedState[]", bytes.cast::<u8>(), size) {
+                Ok(b) => b,
+                Err(s) => return s,
+            };
+            let (slot, existing) = match state_slot(inst, call, state) {
+                Ok(s) => s,
+                Err(s) => return s,
+            };
+            match inst.deserialize_fmu_state(bytes) {
+                Ok(snapshot) => {
+                    store(slot, existing, snapshot);
+                    Status::Ok
+                }
+                Err(s) => s,
+            }
+        })
+    }
 }
 
 /// `fmi2GetRealStatus`.
@@ -790,54 +1060,54 @@ macro_rules! export_fmu {
             }
         }
         /// # Safety
-        /// `c` NULL or from `fmi2Instantiate`.
+        /// Pointers as the FMI 2.0 standard describes; checked where possible.
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, _state: *mut FmuState) -> c_int {
-            unsafe { ffi::unsupported::<Model>(c, Call::GetFmuState) }
+        pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut FmuState) -> c_int {
+            unsafe { ffi::get_fmu_state::<Model>(c, state) }
         }
         /// # Safety
-        /// `c` NULL or from `fmi2Instantiate`.
+        /// Pointers as the FMI 2.0 standard describes; checked where possible.
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, _state: FmuState) -> c_int {
-            unsafe { ffi::unsupported::<Model>(c, Call::SetFmuState) }
+        pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: FmuState) -> c_int {
+            unsafe { ffi::set_fmu_state::<Model>(c, state) }
         }
         /// # Safety
-        /// `c` NULL or from `fmi2Instantiate`.
+        /// Pointers as the FMI 2.0 standard describes; checked where possible.
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, _state: *mut FmuState) -> c_int {
-            unsafe { ffi::unsupported::<Model>(c, Call::FreeFmuState) }
+        pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut FmuState) -> c_int {
+            unsafe { ffi::free_fmu_state::<Model>(c, state) }
         }
         /// # Safety
-        /// `c` NULL or from `fmi2Instantiate`.
+        /// Pointers as the FMI 2.0 standard describes; checked where possible.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
             c: Component,
-            _state: FmuState,
-            _size: *mut usize,
+            state: FmuState,
+            size: *mut usize,
         ) -> c_int {
-            unsafe { ffi::unsupported::<Model>(c, Call::SerializedFmuStateSize) }
+            unsafe { ffi::serialized_fmu_state_size::<Model>(c, state, size) }
         }
         /// # Safety
-        /// `c` NULL or from `fmi2Instantiate`.
+        /// Pointers as the FMI 2.0 standard describes; checked where possible.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2SerializeFMUstate(
             c: Component,
-            _state: FmuState,
-            _bytes: *mut c_char,
-            _size: usize,
+            state: FmuState,
+            bytes: *mut c_char,
+            size: usize,
         ) -> c_int {
-            unsafe { ffi::unsupported::<Model>(c, Call::SerializeFmuState) }
+            unsafe { ffi::serialize_fmu_state::<Model>(c, state, bytes, size) }
         }
         /// # Safety
-        /// `c` NULL or from `fmi2Instantiate`.
+        /// Pointers as the FMI 2.0 standard describes; checked where possible.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             c: Component,
-            _bytes: *const c_char,
-            _size: usize,
-            _state: *mut FmuState,
+            bytes: *const c_char,
+            size: usize,
+            state: *mut FmuState,
         ) -> c_int {
-            unsafe { ffi::unsupported::<Model>(c, Call::DeSerializeFmuState) }
+            unsafe { ffi::deserialize_fmu_state::<Model>(c, bytes, size, state) }
         }
         /// # Safety
         /// `c` NULL or from `fmi2Instantiate`.

@@ -5,13 +5,18 @@
 //! bad value) returns `Error`, logs why and changes nothing, so the instance stays in its state.
 //! An `fmi2ExitInitializationMode` refused for inconsistent parameters stays in initialization
 //! mode. A step that fails (a non-finite state) puts the instance in the `error` state, where only
-//! the getters, `fmi2Reset` and `fmi2FreeInstance` are allowed.
+//! the getters, `fmi2Reset`, `fmi2FreeInstance` and the FMU-state calls are allowed.
+//!
+//! FMU states: `fmi2GetFMUstate` takes a [`Snapshot`] (a copy of the model, the state, the times
+//! and the dirty flag) and `fmi2SetFMUstate` restores it, so that the instance continues bit for
+//! bit as it did from there; `fmu_state` serializes snapshots.
 
 use std::fmt::Display;
 
 use crate::fmi::description::{
     Causality, Initial, ValueRef, VarType, Variability, Variable, VariableStore,
 };
+use crate::fmi::fmu_state::{self, Snapshot};
 use crate::fmi::logging::{Category, Filter, Sink, Status};
 use crate::fmi::model::{Model, Report, Value};
 use crate::fmi::state::{Call, State};
@@ -146,6 +151,42 @@ fn settable(v: &Variable, state: State) -> Result<(), &'static str> {
         _ if v.causality == Causality::Input => Ok(()),
         _ if v.variability == Variability::Tunable => Ok(()),
         _ => Err("cannot be set after initialization (set it before fmi2ExitInitializationMode)"),
+    }
+}
+
+/// The checks of a value a variable may hold, beyond its type and whether it may be set now:
+/// finite, within the XML's min/max, and the model's own check. `Err` names the variable.
+fn check_value<M: Model>(model: &M, v: &Variable, value: Value) -> Result<(), String> {
+    if let Value::Real(x) = value
+        && !x.is_finite()
+    {
+        return Err(format!("variable \"{}\": value {x} is not finite", v.name));
+    }
+    let x = match value {
+        Value::Real(x) => x,
+        Value::Integer(i) => f64::from(i),
+        Value::Boolean(_) => 0.0,
+    };
+    if v.min.is_some_and(|min| x < min) || v.max.is_some_and(|max| x > max) {
+        return Err(format!(
+            "variable \"{}\": value {x} is outside [{}, {}]",
+            v.name,
+            v.min.unwrap_or(f64::NEG_INFINITY),
+            v.max.unwrap_or(f64::INFINITY)
+        ));
+    }
+    model
+        .check(v.vr, value)
+        .map_err(|why| format!("variable \"{}\": {why}", v.name))
+}
+
+/// The value of any variable of a store, as a [`Value`].
+fn value_of(store: &impl VariableStore, v: &Variable) -> Option<Value> {
+    match v.ty {
+        VarType::Real => store.real(v.vr).map(Value::Real),
+        VarType::Integer => store.integer(v.vr).map(Value::Integer),
+        VarType::Boolean => store.boolean(v.vr).map(Value::Boolean),
+        VarType::String => None,
     }
 }
 
@@ -390,33 +431,7 @@ impl<M: Model> Instance<M> {
                 format_args!("variable \"{}\" ({}) {why}", v.name, v.kind()),
             ));
         }
-        if let Value::Real(x) = value.value() {
-            if !x.is_finite() {
-                return Err(self.error(
-                    call,
-                    format_args!("variable \"{}\": value {x} is not finite", v.name),
-                ));
-            }
-        }
-        let x = match value.value() {
-            Value::Real(x) => x,
-            Value::Integer(i) => f64::from(i),
-            Value::Boolean(_) => 0.0,
-        };
-        if v.min.is_some_and(|min| x < min) || v.max.is_some_and(|max| x > max) {
-            return Err(self.error(
-                call,
-                format_args!(
-                    "variable \"{}\": value {x} is outside [{}, {}]",
-                    v.name,
-                    v.min.unwrap_or(f64::NEG_INFINITY),
-                    v.max.unwrap_or(f64::INFINITY)
-                ),
-            ));
-        }
-        self.model
-            .check(vr, value.value())
-            .map_err(|why| self.error(call, format_args!("variable \"{}\": {why}", v.name)))
+        check_value(&self.model, v, value.value()).map_err(|why| self.error(call, why))
     }
 
     /// Sets `vrs` to `value(i)`: checks every value first and stores them only if all are
@@ -608,6 +623,88 @@ impl<M: Model> Instance<M> {
                 self.error(call, format_args!("step [{t}, {}] failed: {why}", t + h))
             }
         }
+    }
+
+    /// `fmi2GetFMUstate`: a copy of everything the instance needs to continue from now.
+    pub fn get_fmu_state(&self) -> Result<Snapshot<M>, Status> {
+        self.allow(Call::GetFmuState)?;
+        Ok(Snapshot {
+            model: self.model.clone(),
+            state: self.state,
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            dirty: self.dirty,
+        })
+    }
+
+    /// `fmi2SetFMUstate`: continue from `snapshot` (which stays valid).
+    pub fn set_fmu_state(&mut self, snapshot: &Snapshot<M>) -> Status {
+        if let Err(s) = self.allow(Call::SetFmuState) {
+            return s;
+        }
+        self.model.clone_from(&snapshot.model);
+        self.state = snapshot.state;
+        self.time = snapshot.time;
+        self.start_time = snapshot.start_time;
+        self.stop_time = snapshot.stop_time;
+        self.dirty = snapshot.dirty;
+        Status::Ok
+    }
+
+    /// `fmi2FreeFMUstate`: the state check (the FFI layer frees the snapshot when it passes).
+    pub fn free_fmu_state(&self) -> Status {
+        match self.allow(Call::FreeFmuState) {
+            Ok(()) => Status::Ok,
+            Err(s) => s,
+        }
+    }
+
+    /// `fmi2SerializedFMUstateSize`.
+    pub fn serialized_fmu_state_size(&self, snapshot: &Snapshot<M>) -> Result<usize, Status> {
+        self.allow(Call::SerializedFmuStateSize)?;
+        Ok(fmu_state::encode(snapshot).len())
+    }
+
+    /// `fmi2SerializeFMUstate`: writes the serialized state at the start of `out`, which must be
+    /// at least `fmi2SerializedFMUstateSize` bytes long.
+    pub fn serialize_fmu_state(&self, snapshot: &Snapshot<M>, out: &mut [u8]) -> Status {
+        let call = Call::SerializeFmuState;
+        if let Err(s) = self.allow(call) {
+            return s;
+        }
+        let bytes = fmu_state::encode(snapshot);
+        match out.get_mut(..bytes.len()) {
+            Some(head) => {
+                head.copy_from_slice(&bytes);
+                Status::Ok
+            }
+            None => self.error(
+                call,
+                format_args!(
+                    "the buffer of {} bytes is too small for the state's {} bytes (fmi2SerializedFMUstateSize)",
+                    out.len(),
+                    bytes.len()
+                ),
+            ),
+        }
+    }
+
+    /// `fmi2DeSerializeFMUstate`: the snapshot `bytes` hold, if they are an intact state of this
+    /// model whose parameters and inputs pass the checks of a set value; else a logged `Error`.
+    pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
+        let call = Call::DeSerializeFmuState;
+        self.allow(call)?;
+        let snapshot = fmu_state::decode::<M>(bytes).map_err(|why| self.error(call, why))?;
+        let settable =
+            |v: &&Variable| matches!(v.causality, Causality::Parameter | Causality::Input);
+        for v in M::INFO.variables.iter().filter(settable) {
+            let value =
+                value_of(snapshot.model.variables(), v).expect("generated table and store agree");
+            check_value(&snapshot.model, v, value)
+                .map_err(|why| self.error(call, format_args!("the state's {why}")))?;
+        }
+        Ok(snapshot)
     }
 
     /// Everything a model does not provide: state check, then a logged refusal.

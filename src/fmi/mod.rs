@@ -3,15 +3,19 @@
 
 pub mod description;
 pub mod ffi;
+pub mod fmu_state;
 pub mod instance;
 pub mod logging;
 pub mod model;
 pub mod state;
 
 #[cfg(test)]
+mod fmu_state_tests;
+#[cfg(test)]
 mod tests;
 
 pub use description::{ModelInfo, ValueRef, Variable, VariableStore};
+pub use fmu_state::{Persist, Reader, Snapshot, Writer};
 pub use instance::Instance;
 pub use logging::Status;
 pub use model::{Model, Report, Value};

@@ -4,6 +4,7 @@
 //! [`Instance`]: crate::fmi::instance::Instance
 
 use crate::fmi::description::{ModelInfo, ValueRef, VariableStore};
+use crate::fmi::fmu_state::Persist;
 
 /// Where a model reports warnings while it computes (the instance forwards them to the logger).
 pub trait Report {
@@ -18,9 +19,12 @@ pub enum Value {
     Boolean(bool),
 }
 
-pub trait Model: Send + Sized + 'static {
+/// A model is `Clone` (`fmi2GetFMUstate` takes a copy of it) and `Persist`
+/// (`fmi2SerializeFMUstate` writes it: its generated `Variables`, then its internal state without
+/// caches; `load` refuses values the model cannot hold, e.g. a non-finite state).
+pub trait Model: Persist + Clone + Send + Sized + 'static {
     /// The generated `Variables` struct: fields named as in the XML, start values as default.
-    type Variables: VariableStore + Default + Clone + Send;
+    type Variables: VariableStore + Persist + Default + Clone + Send;
 
     /// The generated metadata (identifier, GUID, description text, variable table).
     const INFO: &'static ModelInfo;

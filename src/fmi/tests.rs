@@ -9,7 +9,7 @@ use crate::fmi::state::{Call, State};
 use crate::models::plant::{FlexibleJointPlant, GUID, vr};
 
 #[derive(Clone, Default)]
-struct Recorder(Arc<Mutex<Vec<(Status, String)>>>);
+pub(super) struct Recorder(Arc<Mutex<Vec<(Status, String)>>>);
 
 impl Sink for Recorder {
     fn log(&self, status: Status, _category: &str, message: &str) {
@@ -18,7 +18,11 @@ impl Sink for Recorder {
 }
 
 impl Recorder {
-    fn last(&self) -> String {
+    pub(super) fn messages(&self) -> Vec<(Status, String)> {
+        self.0.lock().unwrap().clone()
+    }
+
+    pub(super) fn last(&self) -> String {
         self.0
             .lock()
             .unwrap()

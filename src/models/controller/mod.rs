@@ -16,6 +16,7 @@ pub use generated::{GUID, INFO, MODEL_DESCRIPTION, Variables, vr};
 use nalgebra::Vector4;
 
 use crate::fmi::description::{ModelInfo, ValueRef};
+use crate::fmi::fmu_state::{Persist, Reader, Writer};
 use crate::fmi::model::{Model, Report, Value};
 use crate::models::sfjrm::Parameters;
 use observer::{Gains, Observer};
@@ -25,6 +26,7 @@ use smc::{Command, Design};
 /// A `doStep` needing more observer substeps than this is refused.
 pub const MAX_SUBSTEPS: f64 = 1e7;
 
+#[derive(Clone, Debug)]
 pub struct SmcHgoController {
     v: Variables,
     /// `None` until initialized.
@@ -129,6 +131,54 @@ impl SmcHgoController {
             let order = self.v.y_extrapolation_order as usize;
             (self.samples.extrapolation(order), order)
         }
+    }
+}
+
+/// The serialized controller: its variables, the observer (defined flag, d and chain, zeros when
+/// not defined; its gains and nominal model are the fixed parameters', its propagator a cache),
+/// the samples of y, the input derivatives of y and their order, and the warned flag.
+impl Persist for SmcHgoController {
+    fn save(&self, w: &mut Writer) {
+        self.v.save(w);
+        w.bool(self.observer.is_some());
+        let (d, chain) = self
+            .observer
+            .as_ref()
+            .map_or_else(Default::default, Observer::parts);
+        w.f64s(d.as_slice());
+        w.f64s(chain.as_slice());
+        self.samples.save(w);
+        w.f64s(&self.y_derivatives);
+        w.u64(self.y_derivative_order as u64);
+        w.bool(self.warned);
+    }
+
+    fn load(r: &mut Reader) -> Result<Self, String> {
+        let v = Variables::load(r)?;
+        let defined = r.bool("the observer's defined flag")?;
+        let d = Vector4::from(r.finite_array::<4>("the observer's deviation d")?);
+        let chain = Vector4::from(r.finite_array::<4>("the observer's chain")?);
+        let samples = Samples::load(r)?;
+        let y_derivatives = r.finite_array("the input derivatives of y")?;
+        let order = r.u64("the order of the input derivatives of y")?;
+        if order > y_derivatives.len() as u64 {
+            return Err(format!(
+                "the order of the input derivatives of y is {order}, not in 0..=3"
+            ));
+        }
+        let warned = r.bool("the warned flag")?;
+        let mut c = SmcHgoController {
+            v,
+            observer: None,
+            samples,
+            y_derivatives,
+            y_derivative_order: order as usize,
+            warned,
+        };
+        if defined {
+            c.observer = Some(Observer::from_parts(c.gains(), c.parameters(), d, chain));
+        }
+        Ok(c)
     }
 }
 
@@ -249,9 +299,12 @@ impl Model for SmcHgoController {
             ));
         }
         let observer = self.observer.as_mut().ok_or("not initialized")?;
+        let before = observer.parts();
         observer.advance(u, y, step);
         let xi_hat = observer.xi_hat();
         if !xi_hat.iter().all(|x| x.is_finite()) {
+            // Keep the last finite estimate, as the plant keeps its last finite state.
+            observer.set_parts(before);
             return Err(format!("the observer state became non-finite: {xi_hat:?}"));
         }
         self.y_derivative_order = 0;

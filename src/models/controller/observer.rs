@@ -121,6 +121,24 @@ impl Observer {
         }
     }
 
+    /// An observer with the deviation `d` from the Taylor chain `chain` (what `parts` gave).
+    pub fn from_parts(gains: Gains, p: Parameters, d: Vector4<f64>, chain: Vector4<f64>) -> Self {
+        let mut observer = Observer::new(gains, p, d);
+        observer.chain = chain;
+        observer
+    }
+
+    /// The state that depends on y and u, not on the gains: (d, chain). The rest of the observer
+    /// is its design and a cache.
+    pub fn parts(&self) -> (Vector4<f64>, Vector4<f64>) {
+        (self.d, self.chain)
+    }
+
+    pub fn set_parts(&mut self, (d, chain): (Vector4<f64>, Vector4<f64>)) {
+        self.d = d;
+        self.chain = chain;
+    }
+
     /// The estimate xi_hat now.
     pub fn xi_hat(&self) -> Vector4<f64> {
         self.chain + self.d

@@ -2,6 +2,8 @@
 //! Taylor coefficients (y, y', y'', y''') at t. Either the master's input derivatives, or the
 //! polynomial through the controller's last samples (order 0 = hold, the plain FMI semantics).
 
+use crate::fmi::fmu_state::{Persist, Reader, Writer};
+
 /// The last samples (t, y), newest first.
 #[derive(Clone, Debug, Default)]
 pub struct Samples {
@@ -55,6 +57,31 @@ impl Samples {
             basis = next;
         }
         [coeffs[0], coeffs[1], 2.0 * coeffs[2], 6.0 * coeffs[3]]
+    }
+}
+
+/// All four slots (unused ones are 0), then the number of samples.
+impl Persist for Samples {
+    fn save(&self, w: &mut Writer) {
+        w.f64s(&self.times);
+        w.f64s(&self.values);
+        w.u64(self.len as u64);
+    }
+
+    fn load(r: &mut Reader) -> Result<Self, String> {
+        let times: [f64; 4] = r.finite_array("the sample times")?;
+        let values = r.finite_array("the samples of y")?;
+        let len = r.u64("the number of samples")?;
+        if len > 4 {
+            return Err(format!("{len} samples of y, at most 4"));
+        }
+        let len = len as usize;
+        for i in 0..len {
+            if times[..i].contains(&times[i]) {
+                return Err(format!("the sample times {:?} repeat", &times[..len]));
+            }
+        }
+        Ok(Samples { times, values, len })
     }
 }
 

@@ -12,6 +12,7 @@ pub use generated::{GUID, INFO, MODEL_DESCRIPTION, Variables, vr};
 use nalgebra::Vector4;
 
 use crate::fmi::description::{ModelInfo, ValueRef};
+use crate::fmi::fmu_state::{Persist, Reader, Writer};
 use crate::fmi::model::{Model, Report, Value};
 use crate::models::sfjrm::Parameters;
 use crate::numerics::rk4;
@@ -20,6 +21,7 @@ use torque::Torque;
 /// A `doStep` needing more RK4 substeps than this is refused (no endless substepping).
 pub const MAX_SUBSTEPS: f64 = 1e7;
 
+#[derive(Clone, Debug)]
 pub struct FlexibleJointPlant {
     v: Variables,
     /// Physical state (theta1, omega1, theta2, omega2); `None` until initialized, when the
@@ -56,6 +58,32 @@ impl FlexibleJointPlant {
     /// The physical state now.
     pub fn state(&self) -> Vector4<f64> {
         self.z.unwrap_or_else(|| self.start_state())
+    }
+}
+
+/// The serialized plant: its variables, then z (defined flag and 4 values, zeros when not
+/// defined), the input-derivative polynomials and t.
+impl Persist for FlexibleJointPlant {
+    fn save(&self, w: &mut Writer) {
+        self.v.save(w);
+        w.bool(self.z.is_some());
+        w.f64s(self.z.unwrap_or_default().as_slice());
+        self.torque.save(w);
+        w.f64(self.t);
+    }
+
+    fn load(r: &mut Reader) -> Result<Self, String> {
+        let v = Variables::load(r)?;
+        let defined = r.bool("the state's defined flag")?;
+        let z = Vector4::from(r.finite_array::<4>("the state z")?);
+        let torque = Torque::load(r)?;
+        let t = r.finite("the time t")?;
+        Ok(FlexibleJointPlant {
+            v,
+            z: defined.then_some(z),
+            torque,
+            t,
+        })
     }
 }
 

@@ -5,6 +5,7 @@
 
 use super::{Variables, vr};
 use crate::fmi::description::ValueRef;
+use crate::fmi::fmu_state::{Persist, Reader, Writer};
 
 #[derive(Clone, Debug, Default)]
 pub struct Torque {
@@ -76,6 +77,20 @@ impl Torque {
 
     pub fn step_done(&mut self) {
         *self = Torque::default();
+    }
+}
+
+impl Persist for Torque {
+    fn save(&self, w: &mut Writer) {
+        w.f64s(&self.tau);
+        w.f64s(&self.tau_d);
+    }
+
+    fn load(r: &mut Reader) -> Result<Self, String> {
+        Ok(Torque {
+            tau: r.finite_array("the derivatives of tau")?,
+            tau_d: r.finite_array("the derivatives of tau_d")?,
+        })
     }
 }
 

@@ -1,0 +1,418 @@
+//! FMU states (FMI 2.0, section 2.1.8): the snapshot of an instance that `fmi2GetFMUstate` takes
+//! and `fmi2SetFMUstate` restores, and its versioned binary form for `fmi2SerializeFMUstate` and
+//! `fmi2DeSerializeFMUstate`. Safe Rust: `ffi` only boxes snapshots behind the master's pointers.
+//!
+//! The serialized form, every number little-endian:
+//!
+//! | bytes | field |
+//! |---|---|
+//! | 8 | magic `SFJRMFS\0` |
+//! | 4 | format version (u32, [`FORMAT_VERSION`]) |
+//! | 4 | length n of the GUID (u32) |
+//! | n | the model's GUID (UTF-8; 38 bytes for the generated ones) |
+//! | 1 | the instance's state (bit number of [`State`]: 0 instantiated .. 7 error) |
+//! | 8 | time (f64) |
+//! | 8 | start time (f64) |
+//! | 1 | stop time defined (0 or 1) |
+//! | 8 | stop time (f64; 0 when not defined) |
+//! | 1 | dirty: outputs not recomputed since the last change (0 or 1) |
+//! | 8 | length p of the model's payload (u64) |
+//! | p | the model's payload: [`Persist::save`] of the model |
+//! | 4 | CRC-32 (IEEE) of every byte before it |
+//!
+//! so a state is [`FIXED_SIZE`] + n + p bytes. Each model's payload starts with its generated
+//! `Variables` (every variable of the model description, in XML order: Real as f64, Integer as
+//! i32, Boolean as one byte) followed by the model's internal state; caches are not written.
+//! Bump [`FORMAT_VERSION`] when this layout or a model's payload changes.
+
+use crate::fmi::model::Model;
+use crate::fmi::state::State;
+
+/// The first bytes of every serialized state.
+pub const MAGIC: [u8; 8] = *b"SFJRMFS\0";
+/// The layout version this binary writes and reads.
+pub const FORMAT_VERSION: u32 = 1;
+/// Bytes of a serialized state besides the GUID and the payload.
+pub const FIXED_SIZE: usize = 8 + 4 + 4 + 1 + 8 + 8 + 1 + 8 + 1 + 8 + 4;
+
+/// Everything an instance needs to continue from where it was: the model (variables and
+/// internal state), the state machine's state, the time and the experiment's bounds.
+#[derive(Clone, Debug)]
+pub struct Snapshot<M: Model> {
+    pub(crate) model: M,
+    pub(crate) state: State,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) dirty: bool,
+}
+
+impl<M: Model> Snapshot<M> {
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+}
+
+/// A value that writes itself to a serialized FMU state and reads itself back: the generated
+/// `Variables`, each model, and the parts of a model's internal state.
+pub trait Persist: Sized {
+    fn save(&self, w: &mut Writer);
+
+    /// What `save` wrote; `Err` names a value that is missing or that the type cannot hold
+    /// (e.g. a non-finite state).
+    fn load(r: &mut Reader) -> Result<Self, String>;
+}
+
+/// Appends little-endian numbers to a byte vector.
+#[derive(Debug, Default)]
+pub struct Writer {
+    bytes: Vec<u8>,
+}
+
+impl Writer {
+    pub fn f64(&mut self, x: f64) {
+        self.bytes.extend_from_slice(&x.to_le_bytes());
+    }
+
+    pub fn f64s(&mut self, xs: &[f64]) {
+        for x in xs {
+            self.f64(*x);
+        }
+    }
+
+    pub fn i32(&mut self, x: i32) {
+        self.bytes.extend_from_slice(&x.to_le_bytes());
+    }
+
+    pub fn u32(&mut self, x: u32) {
+        self.bytes.extend_from_slice(&x.to_le_bytes());
+    }
+
+    pub fn u64(&mut self, x: u64) {
+        self.bytes.extend_from_slice(&x.to_le_bytes());
+    }
+
+    pub fn u8(&mut self, x: u8) {
+        self.bytes.push(x);
+    }
+
+    /// One byte, 0 or 1.
+    pub fn bool(&mut self, x: bool) {
+        self.u8(u8::from(x));
+    }
+
+    pub fn raw(&mut self, bytes: &[u8]) {
+        self.bytes.extend_from_slice(bytes);
+    }
+
+    pub fn len(&self) -> usize {
+        self.bytes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.bytes.is_empty()
+    }
+
+    pub fn into_bytes(self) -> Vec<u8> {
+        self.bytes
+    }
+}
+
+/// Reads what a [`Writer`] wrote; every read names the value, for the message when it is missing
+/// or invalid.
+#[derive(Debug)]
+pub struct Reader<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> Reader<'a> {
+    pub fn new(bytes: &'a [u8]) -> Self {
+        Reader { bytes, pos: 0 }
+    }
+
+    /// Bytes not read yet.
+    pub fn remaining(&self) -> usize {
+        self.bytes.len() - self.pos
+    }
+
+    /// Bytes read so far.
+    pub fn position(&self) -> usize {
+        self.pos
+    }
+
+    pub fn raw(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+        if self.remaining() < n {
+            return Err(format!(
+                "the data end after {} bytes, before {what} ({n} bytes)",
+                self.bytes.len()
+            ));
+        }
+        let bytes = &self.bytes[self.pos..self.pos + n];
+        self.pos += n;
+        Ok(bytes)
+    }
+
+    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
+        let bytes = self.raw(N, what)?;
+        Ok(bytes.try_into().expect("raw returned N bytes"))
+    }
+
+    /// Any f64, NaN and infinities included.
+    pub fn f64(&mut self, what: &str) -> Result<f64, String> {
+        self.array(what).map(f64::from_le_bytes)
+    }
+
+    /// A finite f64.
+    pub fn finite(&mut self, what: &str) -> Result<f64, String> {
+        let x = self.f64(what)?;
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(format!("{what} = {x} is not finite"))
+        }
+    }
+
+    /// `N` finite f64.
+    pub fn finite_array<const N: usize>(&mut self, what: &str) -> Result<[f64; N], String> {
+        let mut xs = [0.0; N];
+        for (i, x) in xs.iter_mut().enumerate() {
+            *x = self.finite(&format!("{what}[{i}]"))?;
+        }
+        Ok(xs)
+    }
+
+    pub fn i32(&mut self, what: &str) -> Result<i32, String> {
+        self.array(what).map(i32::from_le_bytes)
+    }
+
+    pub fn u32(&mut self, what: &str) -> Result<u32, String> {
+        self.array(what).map(u32::from_le_bytes)
+    }
+
+    pub fn u64(&mut self, what: &str) -> Result<u64, String> {
+        self.array(what).map(u64::from_le_bytes)
+    }
+
+    pub fn u8(&mut self, what: &str) -> Result<u8, String> {
+        self.array::<1>(what).map(|[b]| b)
+    }
+
+    /// One byte that must be 0 or 1.
+    pub fn bool(&mut self, what: &str) -> Result<bool, String> {
+        match self.u8(what)? {
+            0 => Ok(false),
+            1 => Ok(true),
+            b => Err(format!("{what} = {b} is not a Boolean (0 or 1)")),
+        }
+    }
+}
+
+const STATES: [State; 9] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepInProgress,
+    State::StepFailed,
+    State::StepCanceled,
+    State::Terminated,
+    State::Error,
+    State::Fatal,
+];
+
+/// The byte of a state: the number of its bit.
+fn state_code(state: State) -> u8 {
+    (state as u16).trailing_zeros() as u8
+}
+
+/// The serialized form of `s` (see the module's documentation).
+pub fn encode<M: Model>(s: &Snapshot<M>) -> Vec<u8> {
+    let mut payload = Writer::default();
+    s.model.save(&mut payload);
+    let guid = M::INFO.guid.as_bytes();
+    let mut w = Writer::default();
+    w.raw(&MAGIC);
+    w.u32(FORMAT_VERSION);
+    w.u32(u32::try_from(guid.len()).expect("a GUID is short"));
+    w.raw(guid);
+    w.u8(state_code(s.state));
+    w.f64(s.time);
+    w.f64(s.start_time);
+    w.bool(s.stop_time.is_some());
+    w.f64(s.stop_time.unwrap_or(0.0));
+    w.bool(s.dirty);
+    w.u64(payload.len() as u64);
+    w.raw(&payload.into_bytes());
+    let crc = crc32fast::hash(&w.bytes);
+    w.u32(crc);
+    w.into_bytes()
+}
+
+/// The snapshot `bytes` hold, if they are a complete, intact state of model `M` in this format;
+/// else why not. Checked in turn: the magic, the version, the length the header declares, the
+/// checksum, the GUID, the instance's fields, and the model's payload (its length and values).
+/// The runtime's checks of the variables' values are the instance's (`deserialize_fmu_state`).
+pub fn decode<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
+    let info = M::INFO;
+    let mut r = Reader::new(bytes);
+    let truncated =
+        |why: String| format!("the buffer of {} bytes is truncated: {why}", bytes.len());
+    let magic = r.raw(MAGIC.len(), "the magic").map_err(truncated)?;
+    if magic != MAGIC {
+        return Err(format!(
+            "not a serialized FMU state of this FMU: it starts with {magic:02x?}, not the magic {MAGIC:02x?}"
+        ));
+    }
+    let version = r.u32("the format version").map_err(truncated)?;
+    if version != FORMAT_VERSION {
+        return Err(format!(
+            "unknown format version {version}: this binary reads version {FORMAT_VERSION}"
+        ));
+    }
+    let mut header = || -> Result<_, String> {
+        let n = r.u32("the GUID's length")? as usize;
+        let guid = r.raw(n, "the GUID")?;
+        let fields = (
+            r.u8("the instance state")?,
+            r.f64("the time")?,
+            r.f64("the start time")?,
+            r.u8("the stop time flag")?,
+            r.f64("the stop time")?,
+            r.u8("the dirty flag")?,
+        );
+        let p = r.u64("the payload's length")?;
+        Ok((guid, fields, p, r.position()))
+    };
+    let (guid, fields, p, payload_start) = header().map_err(truncated)?;
+    let declared = usize::try_from(p)
+        .ok()
+        .and_then(|p| p.checked_add(payload_start + 4));
+    match declared {
+        Some(n) if n == bytes.len() => {}
+        Some(n) if n < bytes.len() => {
+            return Err(format!(
+                "the buffer holds {} bytes, {} more than the {n} its header declares",
+                bytes.len(),
+                bytes.len() - n
+            ));
+        }
+        _ => {
+            return Err(truncated(format!(
+                "its header declares a payload of {p} bytes, {} bytes in all",
+                declared.map_or_else(|| "more than 2^64".to_string(), |n| n.to_string())
+            )));
+        }
+    }
+    let (body, crc) = bytes.split_at(bytes.len() - 4);
+    let stored = u32::from_le_bytes(crc.try_into().expect("4 bytes"));
+    let computed = crc32fast::hash(body);
+    if stored != computed {
+        return Err(format!(
+            "checksum mismatch: the state's CRC-32 is {stored:#010x}, its bytes give {computed:#010x} (corrupted)"
+        ));
+    }
+    if guid != info.guid.as_bytes() {
+        return Err(format!(
+            "the state is of the model with GUID \"{}\", not of {} (GUID \"{}\")",
+            String::from_utf8_lossy(guid),
+            info.model_identifier,
+            info.guid
+        ));
+    }
+    let (code, time, start_time, stop_flag, stop_time, dirty) = fields;
+    let state = STATES
+        .get(usize::from(code))
+        .copied()
+        .filter(|s| !matches!(s, State::StepInProgress | State::Fatal))
+        .ok_or_else(|| format!("instance state {code} is not one an FMU state can hold"))?;
+    let flag = |b: u8, what: &str| match b {
+        0 => Ok(false),
+        1 => Ok(true),
+        _ => Err(format!("the {what} {b} is not a Boolean (0 or 1)")),
+    };
+    let stop_defined = flag(stop_flag, "stop time flag")?;
+    let dirty = flag(dirty, "dirty flag")?;
+    if !(time.is_finite() && start_time.is_finite()) {
+        return Err(format!(
+            "time {time} or start time {start_time} is not finite"
+        ));
+    }
+    if stop_defined && !(stop_time.is_finite() && stop_time >= start_time) {
+        return Err(format!(
+            "stop time {stop_time} is not a finite time >= the start time {start_time}"
+        ));
+    }
+    let payload = &body[payload_start..];
+    let mut pr = Reader::new(payload);
+    let model = M::load(&mut pr).map_err(|why| {
+        format!(
+            "the model's payload of {} bytes does not hold a state of {}: {why}",
+            payload.len(),
+            info.model_identifier
+        )
+    })?;
+    if pr.remaining() != 0 {
+        return Err(format!(
+            "the model's payload is {} bytes, but a state of {} is {} bytes",
+            payload.len(),
+            info.model_identifier,
+            pr.position()
+        ));
+    }
+    Ok(Snapshot {
+        model,
+        state,
+        time,
+        start_time,
+        stop_time: stop_defined.then_some(stop_time),
+        dirty,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_round_trip_bit_for_bit() {
+        let mut w = Writer::default();
+        w.f64(-0.0);
+        w.f64(f64::NAN);
+        w.f64(1e-310);
+        w.i32(-7);
+        w.u64(u64::MAX);
+        w.bool(true);
+        let bytes = w.into_bytes();
+        assert_eq!(bytes.len(), 8 * 3 + 4 + 8 + 1);
+        let mut r = Reader::new(&bytes);
+        assert_eq!(r.f64("a").unwrap().to_bits(), (-0.0f64).to_bits());
+        assert!(r.finite("b").unwrap_err().contains("b = NaN is not finite"));
+        assert_eq!(r.f64("c").unwrap(), 1e-310);
+        assert_eq!(r.i32("d").unwrap(), -7);
+        assert_eq!(r.u64("e").unwrap(), u64::MAX);
+        assert!(r.bool("f").unwrap());
+        assert_eq!(r.remaining(), 0);
+        assert!(r.u8("g").unwrap_err().contains("before g"));
+        assert!(
+            Reader::new(&[2])
+                .bool("h")
+                .unwrap_err()
+                .contains("not a Boolean")
+        );
+    }
+
+    #[test]
+    fn state_codes_are_bit_numbers() {
+        for (i, s) in STATES.iter().enumerate() {
+            assert_eq!(usize::from(state_code(*s)), i);
+        }
+    }
+}
