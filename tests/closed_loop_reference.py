@@ -24,17 +24,24 @@ Controller, with its own NOMINAL parameters (they may differ from the plant's):
 
 u is a continuous function of the state here: there is no sampling and no reconstruction of y.
 
-Numerics. The 8 states (plant and observer) form one ODE solved with scipy's Radau (rtol 1e-10). The
-right-hand side is only piecewise smooth: it has kinks where |s| = phi (sat), |u_smc| = u_max (the
-clamp) and |xi_hat_i| = xi_hat_limit_i (the estimate limits). Stepping over a kink ruins the error
-control of a high-order method (naive Radau at rtol 1e-10 takes many minutes), so the trajectory is
-integrated piece by piece: on each piece the branch of every clip is fixed, which makes the vector field
-smooth (analytic), and terminal events on the kink surfaces end the piece. Each event function only
-fires in the direction that leaves the current branch (towards the other side of its kink), so the
-event that just ended a piece cannot fire again at the restart point; the new branch is the one on the
-side the trajectory crossed to, and the vector field is continuous across the kink, so the restart
-needs no reinitialization. The end point of each piece is recomputed by an ordinary step to the event
-time (not taken from the dense output), so restarts keep the accuracy of the integrator.
+Numerics. The 8 states form one ODE solved with scipy's Radau (rtol 1e-10, atol 1e-12 on z and xi_hat):
+the plant state z and the observer's scaled estimation error eta = D(eps)^-1 (T(z) - xi_hat) of the
+paper's eqs 46-49 (see _Model). That change of variables is exact; it only removes the rounding that
+the gain alpha4 / eps^4 puts on y - xi_hat1 in the raw variables, which stalls the step-size control for
+small eps (eps = 1e-3: minutes instead of a second, even at rtol 1e-6).
+
+The right-hand side is only piecewise smooth: it has kinks where |s| = phi (sat), |u_smc| = u_max (the
+clamp) and |xi_hat_i| = xi_hat_limit_i (the estimate limits). Stepping over kinks ruins the error
+control of a high-order method (naive Radau at rtol 1e-10 takes many minutes per case), so the
+trajectory is integrated piece by piece: on each piece the branch of every clip is fixed, which makes the
+vector field smooth (analytic), and terminal events on the kink surfaces end the piece. Each event
+function only fires in the direction that leaves the current branch (towards the other side of its
+kink), so the event that just ended a piece cannot fire again at the restart point, whatever side of the
+surface the located root lies on by rounding; the new branch is the one on the side the trajectory
+crossed to. The vector field is continuous across the kinks, so a restart needs no reinitialization, and
+a graze (touch and return) costs at most two extra zero-length pieces. The end point of each piece is
+recomputed by an ordinary integrator step to the event time (not taken from the lower-order dense
+output), so restarts keep the accuracy of the integrator. A 10 s case takes about 0.5-2 s.
 
 sgn (boundary_layer = 0) makes the vector field discontinuous at s = 0 and the continuous loop slides
 on s = 0 (a Filippov solution), which this reference does not model: it refuses such cases.
@@ -100,14 +107,31 @@ def loop_spec(plant=None, ctrl=None, stop_time=10.0) -> LoopSpec:
         unknown = sorted(set(given) - set(known))
         if unknown:
             raise KeyError(f"the reference does not model {what} parameter(s) {unknown}")
-    norm = lambda d: tuple(sorted((k, bool(v) if k in BOOLEAN else float(v)) for k, v in d.items()))
-    return LoopSpec(norm(plant), norm(ctrl), float(stop_time))
+
+    def norm(given, defaults):
+        """Only what differs from the defaults, typed: equal cases get equal (cache) keys."""
+        typed = ((k, bool(v) if k in BOOLEAN else float(v)) for k, v in given.items())
+        return tuple(sorted((k, v) for k, v in typed if v != defaults[k]))
+
+    return LoopSpec(norm(plant, PLANT_DEFAULTS), norm(ctrl, CTRL_DEFAULTS), float(stop_time))
 
 
 # --- the model ---------------------------------------------------------------------------------------
 
 class _Model:
-    """Right-hand side, Jacobian and kink functions of the 8-state loop for one fixed branch.
+    """Right-hand side and kink functions of the 8-state loop for one fixed branch.
+
+    State y = (z1..z4, eta1..eta4): the plant state and the observer's scaled estimation error
+    eta = D(eps)^-1 (T(z) - xi_hat), D = diag(eps^3, eps^2, eps, 1), as in the paper's eqs 46-49 (T with
+    the plant's parameters). This is only a change of variables (xi_hat = T(z) - D eta), exact for any
+    parameters, but it keeps the integration well conditioned: in the raw variables xi_hat4' contains
+    (a4 / eps^4)(y - xi_hat1), whose rounding (1e12 times the rounding of y - xi_hat1 at eps = 1e-3)
+    stalls the error control; in eta the fast part is (1/eps) A0 eta (eq 74), of moderate size.
+
+        eta_i' = (eta_{i+1} - alpha_i eta1) / eps                     i = 1, 2, 3
+        eta4'  = d/dt T4(z) - F_nom(xi_hat) - b_nom u - alpha4 eta1 / eps
+
+    with d/dt T4(z) from the chain rule on eqs 3-6 (the plant's own jerk rate, disturbance included).
 
     The branch is a tuple (ms, mu, m1, m2, m3, m4) of -1/0/+1: ms selects sat(s/phi) = s/phi (0) or
     +-1; mu selects u = u_smc (0) or +-u_max; m_i selects xi_i = xi_hat_i (0) or +-xi_hat_limit_i
@@ -137,112 +161,66 @@ class _Model:
         self.saturate = bool(c["saturate"])
         self.umax = c["u_max"]
         self.ofc = bool(c["output_feedback"])
-        eps = c["eps"]
-        self.h = [c["alpha1"] / eps, c["alpha2"] / eps**2, c["alpha3"] / eps**3, c["alpha4"] / eps**4]
+        self.eps = eps = c["eps"]
+        self.alpha = [c[f"alpha{i}"] for i in range(1, 5)]
+        self.D = [eps**3, eps**2, eps, 1.0]
         self.lim = [c[f"xi_hat_limit{i}"] for i in range(1, 5)] if self.ofc else [0.0] * 4
 
-    # -- pieces of the formulas
+    # -- formulas
     def F(self, x1, x2, x3):
         """eq 21 with the nominal parameters."""
         return -self.an * math.sin(x1) * (self.kJn - x2 * x2) - (self.kIn + self.kJn + self.an * math.cos(x1)) * x3
 
-    def dF(self, x1, x2, x3):
-        an = self.an
-        return (-an * math.cos(x1) * (self.kJn - x2 * x2) + an * math.sin(x1) * x3,
-                2.0 * an * math.sin(x1) * x2,
-                -(self.kIn + self.kJn + an * math.cos(x1)))
-
     def T(self, z1, z2, z3, z4):
         """eqs 12-15 with the plant's parameters."""
-        return (z1, z2, -self.a * math.sin(z1) - self.kI * (z1 - z3),
-                -self.a * math.cos(z1) * z2 - self.kI * (z2 - z4))
+        return [z1, z2, -self.a * math.sin(z1) - self.kI * (z1 - z3),
+                -self.a * math.cos(z1) * z2 - self.kI * (z2 - z4)]
 
-    def xi_used(self, y, br):
-        """(xi used by the SMC, d xi / d state as 4 rows of 8) in branch br."""
-        if not self.ofc:
-            z1, z2, z3, z4 = y[0], y[1], y[2], y[3]
-            a, kI = self.a, self.kI
-            x = self.T(z1, z2, z3, z4)
-            dx = ((1, 0, 0, 0, 0, 0, 0, 0), (0, 1, 0, 0, 0, 0, 0, 0),
-                  (-a * math.cos(z1) - kI, 0, kI, 0, 0, 0, 0, 0),
-                  (a * math.sin(z1) * z2, -a * math.cos(z1) - kI, 0, kI, 0, 0, 0, 0))
-            return x, dx
-        x, dx = [], []
-        for i in range(4):
-            m = br[2 + i]
-            x.append(y[4 + i] if m == 0 else m * self.lim[i])
-            row = [0.0] * 8
-            row[4 + i] = 1.0 if m == 0 else 0.0
-            dx.append(row)
-        return x, dx
+    def xi_hat(self, y):
+        xi = self.T(y[0], y[1], y[2], y[3])
+        return xi, [xi[i] - self.D[i] * y[4 + i] for i in range(4)]
 
     def control(self, y, br):
-        """s, sat value, u_smc, u in branch br."""
-        x, _ = self.xi_used(y, br)
+        """(s, u_smc, u, xi, xi_hat) at state y (a list) in branch br."""
+        xi, xh = self.xi_hat(y)
+        if self.ofc:
+            x = [xh[i] if br[2 + i] == 0 else br[2 + i] * self.lim[i] for i in range(4)]
+        else:
+            x = xi
         s = self.c1 * x[0] + self.c2 * x[1] + self.c3 * x[2] + x[3]
         sw = s / self.phi if br[0] == 0 else float(br[0])
         u_smc = (-self.c1 * x[1] - self.c2 * x[2] - self.c3 * x[3] - self.F(x[0], x[1], x[2]) - self.beta * sw) / self.bn
         u = u_smc if br[1] == 0 else br[1] * self.umax
-        return s, sw, u_smc, u
+        return s, u_smc, u, xi, xh
 
     def rhs(self, t, y, br):
         y = y.tolist()
-        z1, z2, z3, z4, h1, h2, h3, h4 = y
-        _, _, _, u = self.control(y, br)
+        z1, z2, z3, z4, e1, e2, e3, e4 = y
+        _, _, u, _, xh = self.control(y, br)
         d = self.dA * math.sin(self.dW * t)
-        e = z1 - h1
-        g = self.h
+        a, kI = self.a, self.kI
+        z2d = -a * math.sin(z1) - kI * (z1 - z3)
+        z4d = self.kJ * (z1 - z3) + (u + d) * self.invJ
+        jerk_rate = a * math.sin(z1) * z2 * z2 - a * math.cos(z1) * z2d - kI * (z2d - z4d)  # d/dt T4(z)
+        al, ie = self.alpha, 1.0 / self.eps
         return np.array([
-            z2,
-            -self.a * math.sin(z1) - self.kI * (z1 - z3),
-            z4,
-            self.kJ * (z1 - z3) + (u + d) * self.invJ,
-            h2 + g[0] * e,
-            h3 + g[1] * e,
-            h4 + g[2] * e,
-            self.F(h1, h2, h3) + self.bn * u + g[3] * e,
+            z2, z2d, z4, z4d,
+            (e2 - al[0] * e1) * ie,
+            (e3 - al[1] * e1) * ie,
+            (e4 - al[2] * e1) * ie,
+            jerk_rate - self.F(xh[0], xh[1], xh[2]) - self.bn * u - al[3] * e1 * ie,
         ])
-
-    def jac(self, t, y, br):
-        y = y.tolist()
-        z1, h1, h2, h3 = y[0], y[4], y[5], y[6]
-        x, dx = self.xi_used(y, br)
-        du = np.zeros(8)
-        if br[1] == 0:
-            k = self.beta / self.phi if br[0] == 0 else 0.0
-            f1, f2, f3 = self.dF(x[0], x[1], x[2])
-            dudx = (-f1 - k * self.c1, -self.c1 - f2 - k * self.c2, -self.c2 - f3 - k * self.c3, -self.c3 - k)
-            du = np.asarray(dudx) @ np.asarray(dx, dtype=float) / self.bn
-        J = np.zeros((8, 8))
-        J[0, 1] = 1.0
-        J[1, 0] = -self.a * math.cos(z1) - self.kI
-        J[1, 2] = self.kI
-        J[2, 3] = 1.0
-        J[3, 0] = self.kJ
-        J[3, 2] = -self.kJ
-        J[3] += du * self.invJ
-        g = self.h
-        for i in range(4):
-            J[4 + i, 0] += g[i]
-            J[4 + i, 4] -= g[i]
-            if i < 3:
-                J[4 + i, 5 + i] += 1.0
-        J[7, 4:7] += self.dF(h1, h2, h3)
-        J[7] += self.bn * du
-        return J
 
     # -- branches and kinks
     def branch_at(self, y):
         """The branch that holds at state y (ties resolved to the unclipped side)."""
         y = list(y)
-        lims = []
-        for i in range(4):
-            L, v = self.lim[i], y[4 + i]
-            lims.append(0 if L <= 0 or abs(v) <= L else int(math.copysign(1, v)))
+        _, xh = self.xi_hat(y)
+        lims = [0 if L <= 0 or abs(v) <= L else int(math.copysign(1, v)) for L, v in zip(self.lim, xh)]
         br = [0, 0, *lims]
-        s, _, _, _ = self.control(y, tuple(br))
+        s = self.control(y, tuple(br))[0]
         br[0] = 0 if abs(s) <= self.phi else int(math.copysign(1, s))
-        _, _, u_smc, _ = self.control(y, tuple(br))
+        u_smc = self.control(y, tuple(br))[1]
         br[1] = 0 if (not self.saturate or abs(u_smc) <= self.umax) else int(math.copysign(1, u_smc))
         return tuple(br)
 
@@ -269,10 +247,10 @@ class _Model:
 
         kinks(lambda y: self.control(y.tolist(), br)[0], self.phi, 0)
         if self.saturate:
-            kinks(lambda y: self.control(y.tolist(), br)[2], self.umax, 1)
+            kinks(lambda y: self.control(y.tolist(), br)[1], self.umax, 1)
         for i in range(4):
             if self.lim[i] > 0:
-                kinks(lambda y, i=i: y[4 + i], self.lim[i], 2 + i)
+                kinks(lambda y, i=i: self.xi_hat(y.tolist())[1][i], self.lim[i], 2 + i)
         return out
 
     def initial_state(self):
@@ -281,14 +259,19 @@ class _Model:
         xh0 = [c[f"xi_hat{i}_start"] for i in range(1, 5)]
         if c["observer_init_from_y"]:
             xh0[0] = z0[0]
-        return np.array(z0 + xh0, dtype=float)
+        xi0 = self.T(*z0)
+        return np.array(z0 + [(xi0[i] - xh0[i]) / self.D[i] for i in range(4)], dtype=float)
+
+    def atol(self, atol):
+        """Absolute tolerances: atol on z and on xi_hat (so atol / D_i on eta_i)."""
+        return np.array([atol] * 4 + [atol / d for d in self.D])
 
 
 # --- the solution ------------------------------------------------------------------------------------
 
 @dataclass
 class Solution:
-    """The continuous closed loop on [0, stop_time]: evaluate at any times with sol(t)."""
+    """The continuous closed loop on [0, stop_time]: evaluate at any times with sol(t) or sol.theta1(t)."""
 
     spec: LoopSpec
     pieces: list = field(default_factory=list)  # (t_start, t_end, branch, OdeSolution)
@@ -297,60 +280,66 @@ class Solution:
     njev: int = 0
     seconds: float = 0.0
     rtol: float = 0.0
+    atol: float = 0.0
 
-    def __call__(self, t) -> np.ndarray:
-        """Record array with COLUMNS at the times t (within [0, stop_time])."""
+    def _states(self, t):
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        model = _Model(self.spec)
         starts = np.array([p[0] for p in self.pieces])
         k = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(self.pieces) - 1)
         y = np.empty((t.size, 8))
-        branches = [None] * t.size
         for j in np.unique(k):
             sel = k == j
-            y[sel] = self.pieces[j][3](np.clip(t[sel], self.pieces[j][0], self.pieces[j][1])).T
-            for i in np.flatnonzero(sel):
-                branches[i] = self.pieces[j][2]
-        extra = np.empty((t.size, 8))
+            t0, t1, _, dense = self.pieces[j]
+            y[sel] = dense(np.clip(t[sel], t0, t1)).T
+        return t, k, y
+
+    def theta1(self, t):
+        """Link angle at the times t (fast path)."""
+        return self._states(t)[2][:, 0]
+
+    def __call__(self, t) -> np.ndarray:
+        """Record array with COLUMNS at the times t (within [0, stop_time])."""
+        t, k, y = self._states(t)
+        model = _Model(self.spec)
+        rows = np.empty((t.size, len(COLUMNS)))
         for i in range(t.size):
             yi = y[i].tolist()
-            s, _, u_smc, u = model.control(yi, branches[i])
-            extra[i, :4] = model.T(*yi[:4])
-            extra[i, 4] = model.dA * math.sin(model.dW * t[i])
-            extra[i, 5:] = (u, u_smc, s)
-        return np.rec.fromarrays(np.column_stack([t, y, extra]).T, names=COLUMNS)
+            s, u_smc, u, xi, xh = model.control(yi, self.pieces[k[i]][2])
+            rows[i] = [t[i], *yi[:4], *xh, *xi, model.dA * math.sin(model.dW * t[i]), u, u_smc, s]
+        return np.rec.fromarrays(rows.T, names=COLUMNS)
 
     def summary(self):
-        return (f"{len(self.pieces)} pieces, {self.events} events, {self.nfev} rhs calls, {self.njev} Jacobians, "
-                f"{self.seconds:.2f} s (Radau, rtol {self.rtol:g})")
+        return (f"{len(self.pieces)} smooth pieces, {self.nfev} rhs calls, {self.njev} Jacobians, "
+                f"{self.seconds:.2f} s (Radau, rtol {self.rtol:g}, atol {self.atol:g})")
 
 
 def solve(spec: LoopSpec, rtol=1e-10, atol=1e-12, max_pieces=20000) -> Solution:
-    """Integrate the loop of spec over [0, spec.stop_time] piecewise smooth (see the module docstring)."""
+    """Integrate the loop of spec over [0, spec.stop_time] piecewise smooth (see the module docstring).
+
+    atol applies to z and to xi_hat (scaled to the eta variables)."""
     start = time.perf_counter()
     model = _Model(spec)
+    atol_v = model.atol(atol)
     y = model.initial_state()
     t, t_end = 0.0, spec.stop_time
     br = model.branch_at(y)
-    sol = Solution(spec, rtol=rtol)
+    sol = Solution(spec, rtol=rtol, atol=atol)
     while t < t_end:
         if len(sol.pieces) >= max_pieces:
             raise RuntimeError(f"more than {max_pieces} smooth pieces by t = {t}: chattering across a kink?")
         evs = model.events(br)
         fun = lambda tt, yy, br=br: model.rhs(tt, yy, br)
-        jac = lambda tt, yy, br=br: model.jac(tt, yy, br)
-        r = solve_ivp(fun, (t, t_end), y, method="Radau", rtol=rtol, atol=atol, jac=jac,
-                      dense_output=True, events=[e for e, _ in evs])
+        r = solve_ivp(fun, (t, t_end), y, method="Radau", rtol=rtol, atol=atol_v, dense_output=True,
+                      events=[e for e, _ in evs])
         if r.status < 0:
             raise RuntimeError(f"reference integration failed at t = {t} in branch {br}: {r.message}")
         sol.nfev += r.nfev
         sol.njev += r.njev
         if r.status == 1:  # a kink: which one, and where exactly
-            hit = [(te[0], i) for i, te in enumerate(r.t_events) if len(te)]
-            t_ev, i_ev = min(hit)
-            # Recompute the end point by a step of the integrator rather than from the dense output.
-            if r.t.size >= 2 and r.t[-2] < t_ev:
-                rr = solve_ivp(fun, (r.t[-2], t_ev), r.y[:, -2], method="Radau", rtol=rtol, atol=atol, jac=jac)
+            t_ev, i_ev = min((te[0], i) for i, te in enumerate(r.t_events) if len(te))
+            # The end point by a step of the integrator, not from the (lower order) dense output.
+            if r.t.size >= 3 and r.t[-2] < t_ev:
+                rr = solve_ivp(fun, (r.t[-2], t_ev), r.y[:, -2], method="Radau", rtol=rtol, atol=atol_v)
                 sol.nfev += rr.nfev
                 y_ev = rr.y[:, -1]
             else:
@@ -365,7 +354,13 @@ def solve(spec: LoopSpec, rtol=1e-10, atol=1e-12, max_pieces=20000) -> Solution:
     return sol
 
 
+SOLVED: list = []
+"""(spec, Solution) of every case cached() computed, in order (for timing reports)."""
+
+
 @lru_cache(maxsize=None)
 def cached(spec: LoopSpec, rtol=1e-10, atol=1e-12) -> Solution:
     """solve(), computed once per case and tolerances in a session."""
-    return solve(spec, rtol=rtol, atol=atol)
+    sol = solve(spec, rtol=rtol, atol=atol)
+    SOLVED.append((spec, sol))
+    return sol

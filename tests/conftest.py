@@ -3,9 +3,15 @@
 Run from the repository root after `cargo xtask dist`:
 
     .venv/bin/python -m pytest tests [--steps=1e-2,1e-3,1e-4] [--dist-dir=dist]
+
+Closed loop (tests/test_closed_loop.py), one case of your choice against the continuous reference:
+
+    .venv/bin/python -m pytest tests/test_closed_loop.py -k cli [--cl-scenario=ofc|sfc] [--cl-step=1e-4]
+        [--cl-stop-time=10] [--cl-tol=3e-2] [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...]
 """
 
 import itertools
+import sys
 from pathlib import Path
 
 import fmpy
@@ -24,6 +30,17 @@ def pytest_addoption(parser):
                      help="comma-separated communication step sizes for the open-loop runs")
     parser.addoption("--dist-dir", default=str(REPO / "dist"),
                      help="directory holding the packed FMUs (default: <repo>/dist)")
+    group = parser.getgroup("closed loop", "the case of test_closed_loop.py -k cli")
+    group.addoption("--cl-step", type=float, default=1e-4, help="communication step [s] (default 1e-4)")
+    group.addoption("--cl-stop-time", type=float, default=10.0, help="stop time [s] (default 10)")
+    group.addoption("--cl-scenario", choices=("ofc", "sfc"), default="ofc",
+                    help="ofc: output feedback (y only); sfc: state feedback (xi1..xi4 connected)")
+    group.addoption("--cl-tol", type=float, default=3e-2,
+                    help="bound on max |theta1 - reference| over the run [rad] (default 3e-2)")
+    group.addoption("--plant", action="append", default=[], metavar="NAME=VALUE",
+                    help="plant start value, repeatable (e.g. --plant K=0.36 --plant d_amplitude=0.05)")
+    group.addoption("--ctrl", action="append", default=[], metavar="NAME=VALUE",
+                    help="controller start value, repeatable (e.g. --ctrl eps=0.001 --ctrl observer_init_from_y=true)")
 
 
 def pytest_configure(config):
@@ -40,6 +57,41 @@ def pytest_generate_tests(metafunc):
 @pytest.fixture(scope="session")
 def repo_root():
     return REPO
+
+
+def parse_assignments(items, option):
+    """["eps=0.001", "saturate=false", "y_extrapolation_order=0"] -> {"eps": 0.001, "saturate": False, ...}."""
+    values = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        name, text = name.strip(), text.strip()
+        if not sep or not name or not text:
+            raise pytest.UsageError(f"{option} expects NAME=VALUE, got {item!r}")
+        if text.lower() in ("true", "false"):
+            values[name] = text.lower() == "true"
+        else:
+            try:
+                values[name] = int(text)
+            except ValueError:
+                try:
+                    values[name] = float(text)
+                except ValueError:
+                    raise pytest.UsageError(f"{option} {item!r}: {text!r} is not a number or true/false") from None
+    return values
+
+
+@pytest.fixture(scope="session")
+def cli_closed_loop(request):
+    """The closed-loop case given by --cl-step, --cl-stop-time, --cl-scenario, --cl-tol, --plant, --ctrl."""
+    opt = request.config.getoption
+    return {
+        "step": opt("--cl-step"),
+        "stop_time": opt("--cl-stop-time"),
+        "output_feedback": opt("--cl-scenario") == "ofc",
+        "plant": parse_assignments(opt("--plant"), "--plant"),
+        "ctrl": parse_assignments(opt("--ctrl"), "--ctrl"),
+        "tol": opt("--cl-tol"),
+    }
 
 
 @pytest.fixture(scope="session")
@@ -105,3 +157,15 @@ def make_plant(plant_md, plant_dir, log_sink):
 @pytest.fixture
 def plant(make_plant):
     return make_plant()
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Timings of the closed-loop reference solutions computed in this session (if any)."""
+    ref = sys.modules.get("closed_loop_reference")
+    if ref is None or not ref.SOLVED:
+        return
+    terminalreporter.section("closed-loop reference solutions")
+    for spec, sol in ref.SOLVED:
+        terminalreporter.write_line(f"{dict(spec.plant)} {dict(spec.ctrl)} 0..{spec.stop_time:g} s: {sol.summary()}")
+    total = sum(sol.seconds for _, sol in ref.SOLVED)
+    terminalreporter.write_line(f"{len(ref.SOLVED)} cases, {total:.1f} s in all")
