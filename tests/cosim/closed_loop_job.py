@@ -28,7 +28,9 @@ def settling_time(t, y, band):
 
 
 def summary(name, r, sfc):
-    return (f"{name:13s} settles (|theta1| < 1e-3 rad) at {settling_time(r.time, r.theta1, 1e-3):6.3f} s; "
+    settle = settling_time(r.time, r.theta1, 1e-3)
+    settles = f"at {settle:6.3f} s" if np.isfinite(settle) else "not by the end"
+    return (f"{name:13s} settles (|theta1| < 1e-3 rad) {settles}; "
             f"max |theta1| {np.abs(r.theta1).max():.4f} rad; max |u| {np.abs(r.u).max():6.3f} N.m; "
             f"max |theta1 - theta1_SFC| {np.abs(r.theta1 - sfc.theta1).max():.4f} rad; "
             f"theta1(end) {r.theta1[-1]: .3e} rad")

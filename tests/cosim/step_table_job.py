@@ -71,7 +71,8 @@ def run(out: Path, tolerance: float, eps_values, stop_time: float):
             summary.append(f"| {eps:g} | {name} | {largest} | {trusted:.2g} s |")
             print(f"eps {eps:g}, {name}: largest step within {tolerance:g} rad: {largest}; trusted {trusted:.2g} s", flush=True)
         lines.append("")
-    text = "\n".join(lines[:7] + ["## Summary", ""] + summary + [""] + lines[7:]) + "\n"
+    header = 6  # title, blank, paragraph, blank, command, blank
+    text = "\n".join(lines[:header] + ["## Summary", ""] + summary + [""] + lines[header:]) + "\n"
     path = out / "step_table.md"
     path.write_text(text)
     print(f"wrote {path}")
