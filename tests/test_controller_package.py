@@ -3,20 +3,15 @@
 FMUs, and the direct feedthrough those declarations claim, observed on live instances."""
 
 import math
-import re
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 import zipfile
-from pathlib import Path
 
 import pytest
 from fmpy.validation import validate_fmu
 
 from controller_io import XI, XI_HAT, controller, nominal_u, controller_dir, controller_fmu, controller_md, make_controller  # noqa: F401
+from package_checks import assert_zip_layout, fmutool_check
 
-SO = "binaries/linux64/SmcHgoController.so"
-REQUIRED_ENTRIES = ("modelDescription.xml", SO, "documentation/index.html")
 
 # The spec's table, by hand: name -> (type, causality, variability, start, unit, min, max).
 # start None = no start value (calculated); unit None = dimensionless (no unit attribute).
@@ -76,15 +71,6 @@ BASE_UNITS = {
 }
 BASE_NAMES = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
 DEG = 180.0 / math.pi
-ANSI = re.compile(r"\x1b\[[0-9;]*m")
-
-
-def fmutool_check(fmu_path):
-    """Run `fmutool -input FMU -check` (fmu-manipulation-toolbox); return (exit code, plain output)."""
-    fmutool = Path(sys.executable).parent / "fmutool"
-    run = subprocess.run([str(fmutool), "-input", str(fmu_path), "-check"],
-                         capture_output=True, text=True, timeout=120)
-    return run.returncode, ANSI.sub("", run.stdout + run.stderr)
 
 
 @pytest.fixture(scope="module")
@@ -126,18 +112,7 @@ def test_fmutool_check_passes(controller_fmu):
 
 
 def test_zip_layout(controller_fmu):
-    with zipfile.ZipFile(controller_fmu) as z:
-        infos = z.infolist()
-        names = [i.filename for i in infos]
-        for entry in REQUIRED_ENTRIES:
-            assert entry in names
-        assert names == sorted(names), "entries are not sorted"
-        assert len(set(names)) == len(names), "duplicate entries"
-        assert len({i.date_time for i in infos}) == 1, "entries do not share one fixed timestamp"
-        assert all(not n.startswith("/") and "\\" not in n and ".." not in n.split("/") for n in names)
-        so = z.read(SO)
-        assert so[:4] == b"\x7fELF" and so[4] == 2, "not a 64-bit ELF shared object"
-        assert b"<html" in z.read("documentation/index.html").lower()
+    assert_zip_layout(controller_fmu, "SmcHgoController")
 
 
 def test_co_simulation_capabilities(xml_root):

@@ -3,7 +3,6 @@
 import re
 import shutil
 import subprocess
-import sys
 import time
 import uuid
 import zipfile
@@ -11,18 +10,8 @@ from pathlib import Path
 
 import pytest
 from fmpy.validation import validate_fmu
+from package_checks import assert_zip_layout, fmutool_check
 
-SO = "binaries/linux64/FlexibleJointPlant.so"
-REQUIRED_ENTRIES = ("modelDescription.xml", SO, "documentation/index.html")
-ANSI = re.compile(r"\x1b\[[0-9;]*m")
-
-
-def fmutool_check(fmu_path):
-    """Run `fmutool -input FMU -check`; return (exit code, output without colour codes)."""
-    fmutool = Path(sys.executable).parent / "fmutool"
-    run = subprocess.run([str(fmutool), "-input", str(fmu_path), "-check"],
-                         capture_output=True, text=True, timeout=120)
-    return run.returncode, ANSI.sub("", run.stdout + run.stderr)
 
 
 def rewrite_model_description(src, dst, edit):
@@ -68,18 +57,7 @@ def test_fmutool_check_rejects_a_broken_copy(plant_fmu, tmp_path):
 
 
 def test_zip_layout(plant_fmu):
-    with zipfile.ZipFile(plant_fmu) as z:
-        infos = z.infolist()
-        names = [i.filename for i in infos]
-        for entry in REQUIRED_ENTRIES:
-            assert entry in names
-        assert names == sorted(names), "entries are not sorted"
-        assert len(set(names)) == len(names), "duplicate entries"
-        assert len({i.date_time for i in infos}) == 1, "entries do not share one fixed timestamp"
-        assert all(not n.startswith("/") and "\\" not in n and ".." not in n.split("/") for n in names)
-        so = z.read(SO)
-        assert so[:4] == b"\x7fELF" and so[4] == 2, "not a 64-bit ELF shared object"
-        assert b"<html" in z.read("documentation/index.html").lower()
+    assert_zip_layout(plant_fmu, "FlexibleJointPlant")
 
 
 def test_packed_description_is_the_source_with_its_guid(plant_fmu, plant_md, repo_root):
