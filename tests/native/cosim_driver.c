@@ -1,0 +1,343 @@
+/* A small FMI 2.0 co-simulation master in C for FlexibleJointPlant and SmcHgoController, used by
+ * tests/test_memory.py (natively and under valgrind).
+ *
+ * Every argument is KEY=VALUE:
+ *   mode=closed-loop|cycles
+ *   plant.so=PATH plant.guid=GUID plant.uri=URI   (and ctrl.so, ctrl.guid, ctrl.uri)
+ *   p.NAME=VR, c.NAME=VR                           value references from the modelDescription.xml
+ *   p.unknown_vr=VR, c.unknown_vr=VR               a value reference that neither model declares
+ *   closed-loop: stop=S h=H feedback=output|state  (the fmpy master's order of calls, cosim/master.py)
+ *   cycles:      n=N
+ * closed-loop prints "theta1 %.17g %a" and "u %.17g %a" at the stop time, plus "refused K" and
+ * "state-restore ok"; any unexpected status makes the driver exit with status 1.
+ */
+#include <dlfcn.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef void *fmi2Component;
+typedef void *fmi2FMUstate;
+typedef unsigned int fmi2ValueReference;
+typedef int fmi2Boolean;
+typedef int fmi2Status;
+enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending };
+
+typedef struct {
+    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
+    void *(*allocateMemory)(size_t, size_t);
+    void (*freeMemory)(void *);
+    void (*stepFinished)(void *, fmi2Status);
+    void *componentEnvironment;
+} fmi2CallbackFunctions;
+
+typedef struct {
+    const char *label;
+    void *lib;
+    fmi2Component (*Instantiate)(const char *, int, const char *, const char *,
+                                 const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean);
+    void (*FreeInstance)(fmi2Component);
+    fmi2Status (*SetupExperiment)(fmi2Component, fmi2Boolean, double, double, fmi2Boolean, double);
+    fmi2Status (*EnterInitializationMode)(fmi2Component);
+    fmi2Status (*ExitInitializationMode)(fmi2Component);
+    fmi2Status (*Terminate)(fmi2Component);
+    fmi2Status (*GetReal)(fmi2Component, const fmi2ValueReference *, size_t, double *);
+    fmi2Status (*SetReal)(fmi2Component, const fmi2ValueReference *, size_t, const double *);
+    fmi2Status (*SetBoolean)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Boolean *);
+    fmi2Status (*DoStep)(fmi2Component, double, double, fmi2Boolean);
+    fmi2Status (*GetFMUstate)(fmi2Component, fmi2FMUstate *);
+    fmi2Status (*SetFMUstate)(fmi2Component, fmi2FMUstate);
+    fmi2Status (*FreeFMUstate)(fmi2Component, fmi2FMUstate *);
+    fmi2Status (*SerializedFMUstateSize)(fmi2Component, fmi2FMUstate, size_t *);
+    fmi2Status (*SerializeFMUstate)(fmi2Component, fmi2FMUstate, char *, size_t);
+    fmi2Status (*DeSerializeFMUstate)(fmi2Component, const char *, size_t, fmi2FMUstate *);
+    const char *guid, *uri;
+} Fmu;
+
+static int g_argc;
+static char **g_argv;
+
+static const char *arg(const char *key) {
+    size_t n = strlen(key);
+    for (int i = 1; i < g_argc; i++)
+        if (strncmp(g_argv[i], key, n) == 0 && g_argv[i][n] == '=') return g_argv[i] + n + 1;
+    fprintf(stderr, "cosim_driver: missing argument %s=...\n", key);
+    exit(2);
+}
+
+static fmi2ValueReference vr(const char *prefix, const char *name) {
+    char key[128];
+    snprintf(key, sizeof key, "%s.%s", prefix, name);
+    return (fmi2ValueReference)strtoul(arg(key), NULL, 10);
+}
+
+static void die(const char *what) {
+    fprintf(stderr, "cosim_driver: FAILED: %s\n", what);
+    exit(1);
+}
+
+static void check(fmi2Status st, fmi2Status want, const char *what) {
+    if (st != want) {
+        fprintf(stderr, "cosim_driver: %s returned %d, expected %d\n", what, st, want);
+        exit(1);
+    }
+}
+#define OK(call) check((call), fmi2OK, #call)
+#define REFUSED(call) (check((call), fmi2Error, #call), refused++)
+
+static void logger(void *env, const char *instance, fmi2Status status, const char *category,
+                   const char *message, ...) {
+    (void)env;
+    va_list ap;
+    va_start(ap, message);
+    fprintf(stderr, "[%s] %d %s: ", instance ? instance : "?", status, category ? category : "?");
+    vfprintf(stderr, message, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+static const fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
+
+static void *sym(Fmu *f, const char *name) {
+    void *p = dlsym(f->lib, name);
+    if (!p) {
+        fprintf(stderr, "cosim_driver: %s: no symbol %s\n", f->label, name);
+        exit(2);
+    }
+    return p;
+}
+
+static void load(Fmu *f, const char *label) {
+    char key[64];
+    memset(f, 0, sizeof *f);
+    f->label = label;
+    snprintf(key, sizeof key, "%s.so", label);
+    f->lib = dlopen(arg(key), RTLD_NOW | RTLD_LOCAL);
+    if (!f->lib) {
+        fprintf(stderr, "cosim_driver: dlopen: %s\n", dlerror());
+        exit(2);
+    }
+    snprintf(key, sizeof key, "%s.guid", label);
+    f->guid = arg(key);
+    snprintf(key, sizeof key, "%s.uri", label);
+    f->uri = arg(key);
+    *(void **)&f->Instantiate = sym(f, "fmi2Instantiate");
+    *(void **)&f->FreeInstance = sym(f, "fmi2FreeInstance");
+    *(void **)&f->SetupExperiment = sym(f, "fmi2SetupExperiment");
+    *(void **)&f->EnterInitializationMode = sym(f, "fmi2EnterInitializationMode");
+    *(void **)&f->ExitInitializationMode = sym(f, "fmi2ExitInitializationMode");
+    *(void **)&f->Terminate = sym(f, "fmi2Terminate");
+    *(void **)&f->GetReal = sym(f, "fmi2GetReal");
+    *(void **)&f->SetReal = sym(f, "fmi2SetReal");
+    *(void **)&f->SetBoolean = sym(f, "fmi2SetBoolean");
+    *(void **)&f->DoStep = sym(f, "fmi2DoStep");
+    *(void **)&f->GetFMUstate = sym(f, "fmi2GetFMUstate");
+    *(void **)&f->SetFMUstate = sym(f, "fmi2SetFMUstate");
+    *(void **)&f->FreeFMUstate = sym(f, "fmi2FreeFMUstate");
+    *(void **)&f->SerializedFMUstateSize = sym(f, "fmi2SerializedFMUstateSize");
+    *(void **)&f->SerializeFMUstate = sym(f, "fmi2SerializeFMUstate");
+    *(void **)&f->DeSerializeFMUstate = sym(f, "fmi2DeSerializeFMUstate");
+}
+
+static fmi2Component instantiate(Fmu *f, const char *name) {
+    fmi2Component c = f->Instantiate(name, 1 /* fmi2CoSimulation */, f->guid, f->uri, &callbacks, 0, 0);
+    if (!c) die("fmi2Instantiate returned NULL");
+    return c;
+}
+
+/* get -> serialize -> free -> deserialize: the returned state came back through bytes. */
+static fmi2FMUstate round_trip_state(Fmu *f, fmi2Component c) {
+    fmi2FMUstate s = NULL, s2 = NULL;
+    size_t size = 0;
+    OK(f->GetFMUstate(c, &s));
+    if (!s) die("fmi2GetFMUstate gave NULL");
+    OK(f->SerializedFMUstateSize(c, s, &size));
+    char *buf = malloc(size);
+    OK(f->SerializeFMUstate(c, s, buf, size));
+    OK(f->FreeFMUstate(c, &s));
+    if (s) die("fmi2FreeFMUstate did not clear the pointer");
+    OK(f->DeSerializeFMUstate(c, buf, size, &s2));
+    free(buf);
+    if (!s2) die("fmi2DeSerializeFMUstate gave NULL");
+    return s2;
+}
+
+/* ---------------------------------------------------------------------------------------------- */
+
+#define NP 9
+#define NC 7
+static const char *PLANT_OUT[NP] = {"theta1", "omega1", "theta2", "omega2", "xi1", "xi2", "xi3", "xi4", "d"};
+static const char *CTRL_OUT[NC] = {"u", "u_smc", "s", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4"};
+static const char *XI[4] = {"xi1", "xi2", "xi3", "xi4"};
+
+typedef struct {
+    Fmu *P, *Q;
+    fmi2Component p, q;
+    fmi2ValueReference vp_out[NP], vq_out[NC], v_y, v_xi_in[4], v_tau;
+    int state_feedback;
+    double po[NP], co[NC];
+} Loop;
+
+/* Plant outputs -> controller inputs -> u -> plant tau (cosim/master.py, exchange). */
+static void exchange(Loop *L) {
+    OK(L->P->GetReal(L->p, L->vp_out, NP, L->po));
+    OK(L->Q->SetReal(L->q, &L->v_y, 1, &L->po[0]));
+    if (L->state_feedback) OK(L->Q->SetReal(L->q, L->v_xi_in, 4, &L->po[4]));
+    OK(L->Q->GetReal(L->q, L->vq_out, NC, L->co));
+    OK(L->P->SetReal(L->p, &L->v_tau, 1, &L->co[0]));
+}
+
+static int closed_loop(void) {
+    Fmu P, Q;
+    load(&P, "plant");
+    load(&Q, "ctrl");
+    double stop_arg = atof(arg("stop")), h = atof(arg("h"));
+    int state_feedback = strcmp(arg("feedback"), "state") == 0;
+    long n = lround(stop_arg / h);
+    double stop = (double)n * h;
+    int refused = 0;
+
+    Loop L = {&P, &Q, NULL, NULL, {0}, {0}, 0, {0}, 0, state_feedback, {0}, {0}};
+    for (int i = 0; i < NP; i++) L.vp_out[i] = vr("p", PLANT_OUT[i]);
+    for (int i = 0; i < NC; i++) L.vq_out[i] = vr("c", CTRL_OUT[i]);
+    for (int i = 0; i < 4; i++) L.v_xi_in[i] = vr("c", XI[i]);
+    L.v_y = vr("c", "y");
+    L.v_tau = vr("p", "tau");
+    fmi2ValueReference p_unknown = vr("p", "unknown_vr"), c_unknown = vr("c", "unknown_vr");
+    fmi2ValueReference v_of = vr("c", "output_feedback");
+
+    L.p = instantiate(&P, "plant");
+    L.q = instantiate(&Q, "controller");
+    double stop_time = stop * (1 + 1e-12) + 1e-12;
+    OK(P.SetupExperiment(L.p, 0, 0.0, 0.0, 1, stop_time));
+    OK(P.EnterInitializationMode(L.p));
+    OK(Q.SetupExperiment(L.q, 0, 0.0, 0.0, 1, stop_time));
+    fmi2Boolean of = !state_feedback;
+    OK(Q.SetBoolean(L.q, &v_of, 1, &of));
+    OK(Q.EnterInitializationMode(L.q));
+
+    /* Refused in initialization mode: doStep (wrong state), unknown vr, NaN. */
+    double x = 0, nan_value = NAN;
+    REFUSED(P.DoStep(L.p, 0.0, h, 1));
+    REFUSED(Q.DoStep(L.q, 0.0, h, 1));
+    REFUSED(P.GetReal(L.p, &p_unknown, 1, &x));
+    REFUSED(Q.SetReal(L.q, &c_unknown, 1, &x));
+
+    OK(P.ExitInitializationMode(L.p));
+    OK(P.GetReal(L.p, L.vp_out, NP, L.po));
+    OK(Q.SetReal(L.q, &L.v_y, 1, &L.po[0]));
+    if (state_feedback) OK(Q.SetReal(L.q, L.v_xi_in, 4, &L.po[4]));
+    OK(Q.ExitInitializationMode(L.q));
+
+    long mid = n / 2;
+    for (long k = 0; k < n; k++) {
+        double t = (double)k * h;
+        if (k == mid) {
+            /* Refused calls mid-run: they must change nothing. */
+            REFUSED(P.SetReal(L.p, &L.v_tau, 1, &nan_value));
+            REFUSED(Q.SetReal(L.q, &L.v_y, 1, &nan_value));
+            REFUSED(P.GetReal(L.p, &p_unknown, 1, &x));
+            REFUSED(Q.GetReal(L.q, &c_unknown, 1, &x));
+            REFUSED(P.SetReal(L.p, &p_unknown, 1, &x));
+            REFUSED(P.DoStep(L.p, t + h, h, 1)); /* does not continue the previous step */
+            /* Snapshot both (through serialized bytes), run ahead with another torque, restore. */
+            fmi2FMUstate sp = round_trip_state(&P, L.p), sq = round_trip_state(&Q, L.q);
+            double po0[NP], co0[NC];
+            OK(P.GetReal(L.p, L.vp_out, NP, po0));
+            OK(Q.GetReal(L.q, L.vq_out, NC, co0));
+            for (int j = 0; j < 50; j++) {
+                double tj = (double)(k + j) * h, push = 5.0;
+                exchange(&L);
+                OK(P.SetReal(L.p, &L.v_tau, 1, &push));
+                OK(P.DoStep(L.p, tj, h, 0));
+                OK(Q.DoStep(L.q, tj, h, 0));
+            }
+            OK(P.SetFMUstate(L.p, sp));
+            OK(Q.SetFMUstate(L.q, sq));
+            OK(P.FreeFMUstate(L.p, &sp));
+            OK(Q.FreeFMUstate(L.q, &sq));
+            double po1[NP], co1[NC];
+            OK(P.GetReal(L.p, L.vp_out, NP, po1));
+            OK(Q.GetReal(L.q, L.vq_out, NC, co1));
+            if (memcmp(po0, po1, sizeof po0) || memcmp(co0, co1, sizeof co0))
+                die("outputs after fmi2SetFMUstate differ from the snapshot's");
+            printf("state-restore ok\n");
+        }
+        exchange(&L);
+        OK(P.DoStep(L.p, t, h, 1));
+        OK(Q.DoStep(L.q, t, h, 1));
+    }
+    exchange(&L);
+    printf("theta1 %.17g %a\n", L.po[0], L.po[0]);
+    printf("u %.17g %a\n", L.co[0], L.co[0]);
+    printf("xi_hat1 %.17g %a\n", L.co[3], L.co[3]);
+
+    OK(P.Terminate(L.p));
+    OK(Q.Terminate(L.q));
+    REFUSED(P.DoStep(L.p, stop, h, 1)); /* terminated */
+    REFUSED(Q.DoStep(L.q, stop, h, 1));
+    printf("refused %d\n", refused);
+    P.FreeInstance(L.p);
+    Q.FreeInstance(L.q);
+    dlclose(P.lib);
+    dlclose(Q.lib);
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------------- */
+
+static void one_cycle(Fmu *f, const char *prefix, long i) {
+    char name[64];
+    snprintf(name, sizeof name, "%s_%ld", f->label, i);
+    fmi2Component c = instantiate(f, name);
+    double h = 1e-3, value;
+    OK(f->SetupExperiment(c, 0, 0.0, 0.0, 1, 1.0));
+    fmi2ValueReference par = vr(prefix, "param"), in = vr(prefix, "input"), out = vr(prefix, "output");
+    value = atof(arg(strcmp(prefix, "p") == 0 ? "p.param_value" : "c.param_value")) * (1.0 + 1e-3 * (double)(i % 100));
+    OK(f->SetReal(c, &par, 1, &value));
+    OK(f->EnterInitializationMode(c));
+    OK(f->ExitInitializationMode(c));
+    for (int k = 0; k < 5; k++) {
+        double u = 0.01 * k;
+        OK(f->SetReal(c, &in, 1, &u));
+        OK(f->DoStep(c, k * h, h, 1));
+    }
+    fmi2FMUstate s = NULL;
+    OK(f->GetFMUstate(c, &s));
+    OK(f->DoStep(c, 5 * h, h, 0));
+    OK(f->SetFMUstate(c, s));
+    OK(f->FreeFMUstate(c, &s));
+    fmi2FMUstate s2 = round_trip_state(f, c);
+    OK(f->FreeFMUstate(c, &s2));
+    OK(f->GetReal(c, &out, 1, &value));
+    if (!isfinite(value)) die("non-finite output");
+    OK(f->Terminate(c));
+    f->FreeInstance(c);
+}
+
+static int cycles(void) {
+    Fmu P, Q;
+    load(&P, "plant");
+    load(&Q, "ctrl");
+    long n = atol(arg("n"));
+    for (long i = 0; i < n; i++) {
+        one_cycle(&P, "p", i);
+        one_cycle(&Q, "c", i);
+    }
+    printf("cycles %ld\n", n);
+    dlclose(P.lib);
+    dlclose(Q.lib);
+    return 0;
+}
+
+int main(int argc, char **argv) {
+    g_argc = argc;
+    g_argv = argv;
+    const char *mode = arg("mode");
+    if (strcmp(mode, "closed-loop") == 0) return closed_loop();
+    if (strcmp(mode, "cycles") == 0) return cycles();
+    fprintf(stderr, "cosim_driver: unknown mode %s\n", mode);
+    return 2;
+}

@@ -1,0 +1,41 @@
+"""Shared by tests/test_memory.py and tests/test_threads.py: the packaged FMUs unzipped, with their
+GUID, library and value references read from each modelDescription.xml."""
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import fmpy
+
+PLANT_FMU = "FlexibleJointPlant.fmu"
+CONTROLLER_FMU = "SmcHgoController.fmu"
+
+
+class Unzipped:
+    """One FMU unzipped into a directory: guid, identifier, so, uri, vr[name], types[name]."""
+
+    def __init__(self, fmu: Path, into: Path):
+        self.fmu = Path(fmu)
+        self.dir = Path(fmpy.extract(str(fmu), str(into)))
+        root = ET.parse(self.dir / "modelDescription.xml").getroot()
+        self.guid = root.get("guid")
+        self.identifier = root.find("CoSimulation").get("modelIdentifier")
+        self.so = self.dir / "binaries" / "linux64" / f"{self.identifier}.so"
+        self.uri = (self.dir / "resources").as_uri()
+        self.vr, self.types = {}, {}
+        for sv in root.iter("ScalarVariable"):
+            name = sv.get("name")
+            self.vr[name] = int(sv.get("valueReference"))
+            self.types[name] = next(ch.tag for ch in sv if ch.tag in ("Real", "Integer", "Boolean", "String"))
+        # A value reference the model does not declare (of any type).
+        self.unknown_vr = max(self.vr.values()) + 1000
+
+
+def unzip_both(dist_dir: Path, tmp: Path):
+    dist_dir = Path(dist_dir).resolve()
+    out = []
+    for name, sub in ((PLANT_FMU, "plant"), (CONTROLLER_FMU, "ctrl")):
+        path = dist_dir / name
+        if not path.is_file():
+            raise FileNotFoundError(f"{path} does not exist: run `cargo xtask dist` first")
+        out.append(Unzipped(path, tmp / sub))
+    return tuple(out)

@@ -1,0 +1,164 @@
+"""Memory safety of both FMUs under valgrind memcheck, driven by the C master tests/native/cosim_driver.c.
+
+- closed-loop (output feedback, and state feedback): no invalid access, no use of uninitialised
+  values, and the same final theta1 as the same driver run natively (bit-identical printout) and as
+  the fmpy master cosim.master (to 1e-12). The run exercises get/serialize/deserialize/set FMU state
+  mid-run and refused calls (unknown value reference, NaN, doStep in the wrong state).
+- cycles: many instantiate ... free cycles of each FMU (with FMU states) leak nothing
+  ("definitely lost" and "indirectly lost" both 0 bytes).
+
+valgrind is required: the tests fail (they do not skip) when it is missing.
+"""
+
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from native_fmus import unzip_both
+
+HERE = Path(__file__).resolve().parent
+SOURCE = HERE / "native" / "cosim_driver.c"
+STOP_TIME = 2.0
+STEP = 1e-4
+CYCLES = 1000
+VALGRIND = ["valgrind", "--tool=memcheck", "--error-exitcode=99", "--leak-check=full",
+            "--errors-for-leak-kinds=definite,indirect", "--track-origins=yes"]
+
+PLANT_VARS = ["theta1", "omega1", "theta2", "omega2", "xi1", "xi2", "xi3", "xi4", "d", "tau"]
+CTRL_VARS = ["u", "u_smc", "s", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4", "y", "xi1", "xi2", "xi3",
+             "xi4", "output_feedback"]
+
+
+@pytest.fixture(scope="module")
+def fmus(request, tmp_path_factory):
+    try:
+        return unzip_both(request.config.getoption("--dist-dir"), tmp_path_factory.mktemp("mem_fmus"))
+    except FileNotFoundError as e:
+        pytest.fail(str(e), pytrace=False)
+
+
+@pytest.fixture(scope="module")
+def driver(tmp_path_factory):
+    if shutil.which("gcc") is None:
+        pytest.fail("gcc is needed to build tests/native/cosim_driver.c", pytrace=False)
+    exe = tmp_path_factory.mktemp("driver") / "cosim_driver"
+    subprocess.run(["gcc", "-O1", "-g", "-Wall", "-Wextra", "-Werror", "-o", str(exe), str(SOURCE),
+                    "-ldl", "-lm"], check=True)
+    return exe
+
+
+@pytest.fixture(scope="module")
+def valgrind():
+    if shutil.which("valgrind") is None:
+        pytest.fail("valgrind is not installed: install it (e.g. `apt-get install valgrind`) to run "
+                    "the memory tests", pytrace=False)
+    return VALGRIND
+
+
+def common_args(plant, ctrl):
+    args = [f"plant.so={plant.so}", f"plant.guid={plant.guid}", f"plant.uri={plant.uri}",
+            f"ctrl.so={ctrl.so}", f"ctrl.guid={ctrl.guid}", f"ctrl.uri={ctrl.uri}",
+            f"p.unknown_vr={plant.unknown_vr}", f"c.unknown_vr={ctrl.unknown_vr}"]
+    args += [f"p.{n}={plant.vr[n]}" for n in PLANT_VARS]
+    args += [f"c.{n}={ctrl.vr[n]}" for n in CTRL_VARS]
+    return args
+
+
+def closed_loop_args(plant, ctrl, feedback):
+    return ["mode=closed-loop", f"stop={STOP_TIME!r}", f"h={STEP!r}", f"feedback={feedback}",
+            *common_args(plant, ctrl)]
+
+
+def cycles_args(plant, ctrl, n):
+    return ["mode=cycles", f"n={n}", *common_args(plant, ctrl),
+            f"p.param={plant.vr['theta1_start']}", "p.param_value=0.1",
+            f"p.input={plant.vr['tau']}", f"p.output={plant.vr['theta1']}",
+            f"c.param={ctrl.vr['eps']}", "c.param_value=0.01",
+            f"c.input={ctrl.vr['y']}", f"c.output={ctrl.vr['u']}"]
+
+
+def run(cmd, timeout=300):
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    return proc
+
+
+def final_values(stdout):
+    """{"theta1": (text, hex), "u": ..., "xi_hat1": ...} from the driver's printout."""
+    values = {}
+    for line in stdout.splitlines():
+        parts = line.split()
+        if len(parts) == 3 and parts[0] in ("theta1", "u", "xi_hat1"):
+            values[parts[0]] = (parts[1], parts[2])
+    return values
+
+
+def memcheck_errors(stderr):
+    m = re.search(r"ERROR SUMMARY: (\d+) errors", stderr)
+    assert m, f"no valgrind ERROR SUMMARY in:\n{stderr[-3000:]}"
+    return int(m.group(1))
+
+
+def leak_summary(stderr):
+    """{"definitely lost": bytes, "indirectly lost": ..., "possibly lost": ..., "still reachable": ...}."""
+    out = {}
+    for kind in ("definitely lost", "indirectly lost", "possibly lost", "still reachable"):
+        m = re.search(rf"{kind}: ([\d,]+) bytes in ([\d,]+) blocks", stderr)
+        if m:
+            out[kind] = int(m.group(1).replace(",", ""))
+    return out
+
+
+def fmpy_final(plant, ctrl, output_feedback):
+    from cosim.master import Case, cosimulate
+
+    rows = cosimulate(Case(step=STEP, stop_time=STOP_TIME, output_feedback=output_feedback,
+                           plant_fmu=plant.fmu, controller_fmu=ctrl.fmu))
+    return float(rows["theta1"][-1]), float(rows["u"][-1])
+
+
+@pytest.mark.parametrize("feedback", ["output", "state"])
+def test_closed_loop_memcheck_clean_and_same_result(feedback, fmus, driver, valgrind):
+    plant, ctrl = fmus
+    args = closed_loop_args(plant, ctrl, feedback)
+
+    native = run([str(driver), *args])
+    assert native.returncode == 0, native.stderr[-3000:]
+    assert "state-restore ok" in native.stdout
+    assert re.search(r"^refused 12$", native.stdout, re.M), native.stdout
+    want = final_values(native.stdout)
+    assert set(want) == {"theta1", "u", "xi_hat1"}, native.stdout
+
+    vg = run([*valgrind, str(driver), *args])
+    errors = memcheck_errors(vg.stderr)
+    assert vg.returncode != 99 and errors == 0, vg.stderr[-6000:]
+    assert vg.returncode == 0, vg.stderr[-3000:]
+    assert "ERROR SUMMARY: 0 errors" in vg.stderr
+    for bad in ("Invalid read", "Invalid write", "uninitialised", "Invalid free", "Mismatched free"):
+        assert bad not in vg.stderr, vg.stderr[-6000:]
+    # Bit-identical under valgrind and natively.
+    assert final_values(vg.stdout) == want, (vg.stdout, native.stdout)
+
+    theta1, u = fmpy_final(plant, ctrl, feedback == "output")
+    assert abs(float(want["theta1"][0]) - theta1) <= 1e-12, (want, theta1)
+    assert abs(float(want["u"][0]) - u) <= 1e-12, (want, u)
+
+
+def test_cycles_leak_nothing(fmus, driver, valgrind):
+    plant, ctrl = fmus
+    args = cycles_args(plant, ctrl, CYCLES)
+    native = run([str(driver), *args])
+    assert native.returncode == 0, native.stderr[-3000:]
+
+    vg = run([*valgrind, str(driver), *args], timeout=600)
+    assert f"cycles {CYCLES}" in vg.stdout, vg.stderr[-3000:]
+    assert memcheck_errors(vg.stderr) == 0, vg.stderr[-6000:]
+    assert vg.returncode == 0, vg.stderr[-6000:]
+    leaks = leak_summary(vg.stderr)
+    if "All heap blocks were freed -- no leaks are possible" in vg.stderr:
+        leaks = {"definitely lost": 0, "indirectly lost": 0}
+    assert leaks.get("definitely lost") == 0, (leaks, vg.stderr[-6000:])
+    assert leaks.get("indirectly lost") == 0, (leaks, vg.stderr[-6000:])
+    print(f"valgrind leak summary after {CYCLES} cycles of each FMU: {leaks}")
