@@ -270,3 +270,34 @@ def test_plant_has_no_direct_feedthrough_but_d_follows_tau_d(plant):
     after = plant.get(*states, "d")
     assert list(after[:-1]) == list(before[:-1]), "tau_d changed a state output before a doStep"
     assert after[-1] - before[-1] == pytest.approx(0.25, rel=1e-12), "d does not follow tau_d at once"
+
+
+def knowns(md):
+    """What an initial unknown may depend on: inputs and parameters with initial = exact."""
+    return {v.name for v in md.modelVariables
+            if v.causality == "input" or (v.causality == "parameter" and v.initial in (None, "exact"))}
+
+
+@pytest.mark.parametrize("which", ["plant", "controller"])
+def test_initial_unknowns_are_the_outputs_and_calculated_parameters(which, plant_md, controller_md):
+    md = plant_md if which == "plant" else controller_md
+    unknowns = {u.variable.name for u in md.initialUnknowns}
+    computed = {v.name for v in md.modelVariables if v.causality in ("output", "calculatedParameter")}
+    assert unknowns == computed
+    allowed = knowns(md)
+    for u in md.initialUnknowns:
+        assert {d.name for d in u.dependencies or []} <= allowed, u.variable.name
+
+
+def test_plant_initial_dependencies_follow_eqs_12_to_15(plant_md):
+    """At initialization the outputs follow from the *_start parameters: theta1 = xi1 from theta1_start,
+    xi3 (eq 14) from M, L, g, K, I and both angles, xi4 (eq 15) from M, L, g, K, I, theta1 and both rates,
+    d from tau_d and the built-in sinusoid's parameters."""
+    deps = {u.variable.name: {d.name for d in u.dependencies} for u in plant_md.initialUnknowns}
+    params = {"M", "L", "g", "K", "I"}
+    assert deps["theta1"] == deps["xi1"] == {"theta1_start"}
+    assert deps["omega1"] == deps["xi2"] == {"omega1_start"}
+    assert deps["theta2"] == {"theta2_start"} and deps["omega2"] == {"omega2_start"}
+    assert deps["xi3"] == params | {"theta1_start", "theta2_start"}
+    assert deps["xi4"] == params | {"theta1_start", "omega1_start", "omega2_start"}
+    assert deps["d"] == {"tau_d", "d_amplitude", "d_frequency"}
