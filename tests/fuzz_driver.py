@@ -1,0 +1,429 @@
+"""Child-process interpreter of tests/test_fuzz.py: runs random sequences of FMI 2.0 calls on one
+FMU's shared library (through the ctypes signatures and loader of tests/hostile_driver.py) and
+checks every call against the contract of README.md, "How the FMUs behave towards a master".
+
+    python fuzz_driver.py UNZIP_DIR < sequences.jsonl
+
+reads one JSON sequence (a list of operations, see OPS) per line on stdin, and answers on stdout:
+"C <k>" before call k of the sequence (so that the parent can time out a hanging call and name
+it), then "R <json>" with {"ok", "detail", "calls", "statuses"} when the sequence is done. At the
+end of stdin it prints "SUMMARY sequences=... calls=... statuses={...}". A crash (a signal) kills
+the child: the parent then knows the sequence and the call that was running.
+
+The oracle, per call: the status is one of 0..4, never fmi2Fatal (the runtime only goes fatal on
+an internal panic); a call on a NULL instance returns fmi2Error; a call that returns fmi2Error
+leaves the serialized FMU state byte-identical (compared before and after, when the instance lets
+itself be serialized), except for the documented transition of a failing fmi2DoStep into the
+error state, where the getters then still work; fmi2Instantiate returns NULL exactly for the
+arguments README.md says it refuses.
+
+To replay one sequence printed by a failing test:
+
+    echo '<sequence json>' | python tests/fuzz_driver.py UNZIP_DIR
+"""
+
+import ctypes as C
+import json
+import math
+import struct
+import sys
+
+from hostile_driver import (DISCARD, ERROR, FATAL, OK, WARNING, Callbacks, Ctx, c_state, c_vr,
+                            ints, reals, vrs)
+
+STATUS_NAMES = {OK: "OK", WARNING: "Warning", DISCARD: "Discard", ERROR: "Error", FATAL: "Fatal"}
+CATEGORIES = [b"logAll", b"logFmiCalls", b"logStatusError", b"logStatusWarning",
+              b"logStatusDiscard", b"logStatusFatal", b"logStatusPending", b"logNoSuchCategory", b""]
+
+
+class Violation(AssertionError):
+    pass
+
+
+class Runner:
+    """Interprets sequences for one FMU; one Runner lives as long as its child process."""
+
+    def __init__(self, unzip_dir):
+        self.ctx = Ctx(unzip_dir)
+        self.L = self.ctx.lib
+        md = self.ctx.md
+        self.all_vars = md.vars
+        self.by_type = {t: [v["vr"] for v in md.vars if v["type"] == t]
+                        for t in ("Real", "Integer", "Boolean", "String")}
+        self.max_vr = max(v["vr"] for v in md.vars)
+        self.garbage = C.create_string_buffer(b"\x01" * 64)  # kept alive: a "foreign" FMU state
+        self.zeroed = C.create_string_buffer(64)
+        self.sequences = 0
+        self.calls = 0
+        self.statuses = {}
+        self.discards = []
+        self.compared = 0  # refused calls whose serialized state was compared
+
+    # ---- argument decoding
+
+    def vr(self, code, ty):
+        kind, n = code
+        if kind == "t":  # a valid vr of the function's type (or of any type if none)
+            pool = self.by_type.get(ty) or [v["vr"] for v in self.all_vars]
+            return pool[n % len(pool)]
+        if kind == "v":  # any valid vr
+            return self.all_vars[n % len(self.all_vars)]["vr"]
+        if kind == "u":  # just out of range
+            return self.max_vr + 1 + n
+        return n  # "r": raw, any unsigned int
+
+    def vr_array(self, codes, ty):
+        if codes is None:
+            return None
+        return vrs(*[self.vr(c, ty) for c in codes]) if codes else (c_vr * 1)()
+
+    @staticmethod
+    def real(x):
+        return {"nan": math.nan, "inf": math.inf, "-inf": -math.inf}.get(x, x) if isinstance(x, str) else x
+
+    def count(self, args, n_override):
+        return len(args) if n_override is None else n_override
+
+    # ---- the oracle
+
+    def fingerprint(self, c):
+        """The serialized FMU state (after a read refreshing lazily computed outputs, as
+        hostile_driver.Ctx.fingerprint does), or None where the instance refuses to serialize."""
+        if not c:
+            return None
+        L = self.L
+        L.fmi2GetReal(c, vrs(self.ctx.real_output), 1, reals(0.0))
+        s = c_state()
+        if L.fmi2GetFMUstate(c, C.byref(s)) != OK:
+            return None
+        try:
+            size = C.c_size_t()
+            if L.fmi2SerializedFMUstateSize(c, s, C.byref(size)) != OK:
+                return None
+            buf = C.create_string_buffer(size.value)
+            if L.fmi2SerializeFMUstate(c, s, buf, size.value) != OK:
+                return None
+            return buf.raw
+        finally:
+            L.fmi2FreeFMUstate(c, C.byref(s))
+
+    def record(self, status):
+        self.calls += 1
+        key = "void/pointer" if status is None else STATUS_NAMES.get(status, str(status))
+        self.statuses[key] = self.statuses.get(key, 0) + 1
+
+    # ---- one sequence
+
+    def run(self, ops):
+        self.sequences += 1
+        self.c = None
+        self.states = []  # live FMU state handles (c_state) of the current instance
+        self.blobs = []   # serialized states (bytes), valid across instances of this FMU
+        self.t = 0.0      # the communication point a well-behaved master would use next
+        self.ctx.log.clear()
+        statuses = {}
+        try:
+            self.c = self.ctx.instantiate()
+            if not self.c:
+                raise Violation("fmi2Instantiate with valid arguments returned NULL")
+            for k, op in enumerate(ops):
+                print(f"C {k}", flush=True)
+                status = self.step(op)
+                key = "void/pointer" if status is None else STATUS_NAMES.get(status, str(status))
+                statuses[key] = statuses.get(key, 0) + 1
+                self.ctx.log.clear()
+            result = {"ok": True, "detail": ""}
+        except Violation as e:
+            result = {"ok": False, "detail": f"call {k}: {op!r}: {e}" if ops else str(e)}
+        finally:
+            self.cleanup()
+        result["calls"] = sum(statuses.values())
+        result["statuses"] = statuses
+        return result
+
+    def cleanup(self):
+        if self.c:
+            for s in self.states:
+                self.L.fmi2FreeFMUstate(self.c, C.byref(s))
+            self.L.fmi2FreeInstance(self.c)
+        self.c, self.states = None, []
+
+    def drop_instance(self):
+        self.c, self.states = None, []  # the states went with the instance: never used again
+
+    def step(self, op):
+        name, a = op[0], op[1] if len(op) > 1 else {}
+        c = self.c
+        if name == "fmi2FreeInstance":
+            if c:
+                for s in self.states:
+                    self.L.fmi2FreeFMUstate(c, C.byref(s))
+                self.L.fmi2FreeInstance(c)
+            else:
+                self.L.fmi2FreeInstance(None)
+            self.drop_instance()
+            self.record(None)
+            return None
+        if name == "fmi2Instantiate":
+            return self.instantiate(a)
+        if name in ("fmi2GetTypesPlatform", "fmi2GetVersion"):
+            got = getattr(self.L, name)()
+            if got != {"fmi2GetTypesPlatform": b"default", "fmi2GetVersion": b"2.0"}[name]:
+                raise Violation(f"{name} returned {got!r}")
+            self.record(None)
+            return None
+        call, after_ok = self.build(name, a, c)
+        before = self.fingerprint(c)
+        seen = len(self.ctx.log)
+        status = call()
+        self.call_log = [r[1:] for r in self.ctx.log[seen:] if r[2] != "logFmiCalls"]
+        self.record(status)
+        if status == DISCARD:
+            self.discards.append((name, self.call_log))
+        if status not in STATUS_NAMES:
+            raise Violation(f"{name} returned {status}, not an fmi2Status")
+        if status == FATAL:
+            raise Violation(f"{name} returned fmi2Fatal; log: {self.call_log}")
+        if not c and status != ERROR:
+            raise Violation(f"{name} on a NULL instance returned {status}, expected fmi2Error")
+        if status in (OK, WARNING):
+            if after_ok:
+                after_ok()
+        elif status == ERROR and before is not None:
+            self.compared += 1
+            after = self.fingerprint(c)
+            if after != before:
+                self.check_error_transition(name, c, after)
+        return status
+
+    def check_error_transition(self, name, c, after):
+        """The one documented change on failure: fmi2DoStep with a non-finite state enters the
+        error state, where the getters still work and fmi2DoStep is refused."""
+        if name != "fmi2DoStep":
+            raise Violation(f"{name} returned fmi2Error but changed the instance; "
+                            f"log: {self.call_log}")
+        out = reals(0.0)
+        got = self.L.fmi2GetReal(c, vrs(self.ctx.real_output), 1, out)
+        if got not in (OK, WARNING):
+            raise Violation(f"fmi2DoStep failed and changed the instance, then fmi2GetReal "
+                            f"returned {got} (the error state keeps the getters)")
+        if not any("non-finite" in r[2] for r in self.call_log):
+            raise Violation(f"fmi2DoStep returned fmi2Error and changed the instance without a "
+                            f"non-finite state; log: {self.call_log}")
+
+    def instantiate(self, a):
+        if self.c:
+            for s in self.states:
+                self.L.fmi2FreeFMUstate(self.c, C.byref(s))
+            self.L.fmi2FreeInstance(self.c)
+        self.drop_instance()
+        guid = {"ok": None, "wrong": "{00000000-0000-0000-0000-000000000000}", "null": False,
+                "empty": ""}[a["guid"]]
+        name = {"ok": None, "empty": "", "null": "NULL"}[a["name"]]
+        cb = "default" if a["callbacks"] == "ok" else (
+            None if a["callbacks"] == "null" else C.byref(Callbacks(
+                type(self.ctx.callbacks.logger)(), self.ctx._alloc, self.ctx._free,
+                type(self.ctx.callbacks.stepFinished)(), None)))
+        if name == "NULL":
+            c = self.L.fmi2Instantiate(None, a["kind"], self.ctx.md.guid.encode(), b"file:///x",
+                                       C.byref(self.ctx.callbacks), 0, a["logging"])
+        else:
+            c = self.ctx.instantiate(name, kind=a["kind"], guid=guid, callbacks=cb,
+                                     logging_on=a["logging"])
+        self.record(None)
+        valid = (a["guid"] == "ok" and a["name"] == "ok" and a["callbacks"] == "ok" and a["kind"] == 1)
+        if bool(c) != valid:
+            if c:
+                self.L.fmi2FreeInstance(c)
+            raise Violation(f"fmi2Instantiate({a}) returned {'an instance' if c else 'NULL'}")
+        self.c = c or None
+        self.t = 0.0
+        return None
+
+    # ---- building a call: (call, what to do after success)
+
+    def build(self, name, a, c):
+        L = self.L
+        n_over = a.get("n")
+        if name == "fmi2SetDebugLogging":
+            cats = a["cats"]
+            arr = None if cats is None else (C.c_char_p * max(1, len(cats)))(*[CATEGORIES[i % len(CATEGORIES)] for i in cats])
+            n = 0 if cats is None else len(cats)
+            return (lambda: L.fmi2SetDebugLogging(c, a["on"], n, arr)), None
+        if name == "fmi2SetupExperiment":
+            r = self.real
+            args = (a["tol_def"], r(a["tol"]), r(a["start"]), a["stop_def"], r(a["stop"]))
+
+            def ok():
+                self.t = args[2]
+            return (lambda: L.fmi2SetupExperiment(c, *args)), ok
+        if name in ("fmi2EnterInitializationMode", "fmi2ExitInitializationMode",
+                    "fmi2Terminate", "fmi2CancelStep"):
+            return (lambda: getattr(L, name)(c)), None
+        if name == "fmi2Reset":
+            def ok():
+                self.t = 0.0
+            return (lambda: L.fmi2Reset(c)), ok
+        if name.startswith("fmi2Get") and name[7:] in ("Real", "Integer", "Boolean", "String"):
+            ty = name[7:]
+            codes = a["vrs"]
+            v = self.vr_array(codes, ty)
+            n = self.count(codes or [], n_over)
+            size = max(1, len(codes or []))
+            out = None if codes is None else {
+                "Real": C.c_double * size, "Integer": C.c_int * size, "Boolean": C.c_int * size,
+                "String": C.c_char_p * size}[ty]()
+            if a.get("null_out"):
+                out = None
+            return (lambda: getattr(L, name)(c, v, n, out)), None
+        if name.startswith("fmi2Set") and name[7:] in ("Real", "Integer", "Boolean", "String"):
+            ty = name[7:]
+            codes = a["vrs"]
+            v = self.vr_array(codes, ty)
+            n = self.count(codes or [], n_over)
+            vals = a["vals"]
+            k = len(codes or [])
+            if vals is None or codes is None:
+                arr = None
+            else:
+                vals = (vals * (k // max(1, len(vals)) + 1))[:k] if vals else [0] * k
+                if ty == "Real":
+                    arr = (C.c_double * max(1, k))(*[self.real(x) for x in vals])
+                elif ty == "String":
+                    arr = (C.c_char_p * max(1, k))(*[None if x is None else str(x).encode() for x in vals])
+                else:
+                    arr = (C.c_int * max(1, k))(*[int(x) for x in vals])
+            return (lambda: getattr(L, name)(c, v, n, arr)), None
+        if name == "fmi2DoStep":
+            r = self.real
+            t = {"cur": self.t, "cur+": self.t + 1e-9, "0": 0.0}.get(a["t"], None)
+            t = r(a["t"]) if t is None else t
+            h = r(a["h"])
+
+            def ok():
+                self.t = t + h
+            return (lambda: L.fmi2DoStep(c, t, h, a["nsp"])), ok
+        if name in ("fmi2GetStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
+                    "fmi2GetRealStatus", "fmi2GetStringStatus"):
+            out = None if a.get("null_out") else (
+                C.c_double() if name == "fmi2GetRealStatus" else
+                C.c_char_p() if name == "fmi2GetStringStatus" else C.c_int())
+            return (lambda: getattr(L, name)(c, a["kind"], None if out is None else C.byref(out))), None
+        if name in ("fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives"):
+            codes = a["vrs"]
+            v = self.vr_array(codes, "Real")
+            k = len(codes or [])
+            n = self.count(codes or [], n_over)
+            orders = None if codes is None else (C.c_int * max(1, k))(*([a["order"]] * k))
+            vals = None if codes is None else (C.c_double * max(1, k))(*([self.real(a["val"])] * k))
+            return (lambda: getattr(L, name)(c, v, n, orders, vals)), None
+        if name == "fmi2GetDirectionalDerivative":
+            u, z = a["unknowns"], a["knowns"]
+            vu, vz = self.vr_array(u, "Real"), self.vr_array(z, "Real")
+            nu, nz = len(u or []), len(z or [])
+            seed = None if z is None else (C.c_double * max(1, nz))(*([1.0] * nz))
+            out = None if u is None else (C.c_double * max(1, nu))()
+            return (lambda: L.fmi2GetDirectionalDerivative(c, vu, nu, vz, nz, seed, out)), None
+        if name == "fmi2GetFMUstate":
+            if a["slot"] == "null":
+                return (lambda: L.fmi2GetFMUstate(c, None)), None
+            reuse = a["slot"] == "reuse" and self.states
+            slot = self.states[a["i"] % len(self.states)] if reuse else c_state()
+
+            def ok():
+                if not reuse and slot.value:
+                    self.states.append(slot)
+            return (lambda: L.fmi2GetFMUstate(c, C.byref(slot))), ok
+        if name == "fmi2SetFMUstate":
+            ptr = self.state_ptr(a)
+            return (lambda: L.fmi2SetFMUstate(c, ptr)), None
+        if name == "fmi2FreeFMUstate":
+            if a["which"] == "null_slot":
+                return (lambda: L.fmi2FreeFMUstate(c, None)), None
+            if a["which"] == "state" and self.states:
+                slot = self.states[a["i"] % len(self.states)]
+
+                def ok():
+                    if not slot.value:
+                        self.states.remove(slot)
+                return (lambda: L.fmi2FreeFMUstate(c, C.byref(slot))), ok
+            slot = c_state(self.state_ptr(a))
+            return (lambda: L.fmi2FreeFMUstate(c, C.byref(slot))), None
+        if name == "fmi2SerializedFMUstateSize":
+            ptr = self.state_ptr(a)
+            size = C.c_size_t()
+            out = None if a.get("null_out") else C.byref(size)
+            return (lambda: L.fmi2SerializedFMUstateSize(c, ptr, out)), None
+        if name == "fmi2SerializeFMUstate":
+            ptr = self.state_ptr(a)
+            size = C.c_size_t()
+            if ptr and self.L.fmi2SerializedFMUstateSize(c, ptr, C.byref(size)) != OK:
+                size.value = 64
+            want = size.value if ptr else 64
+            n = max(0, want + a["delta"])
+            buf = None if a.get("null_buf") else C.create_string_buffer(max(1, n))
+
+            def ok():
+                self.blobs.append(buf.raw[:n])
+            return (lambda: L.fmi2SerializeFMUstate(c, ptr, buf, n)), (ok if buf is not None else None)
+        if name == "fmi2DeSerializeFMUstate":
+            data = self.blob(a)
+            buf = None if data is None else C.create_string_buffer(data, max(1, len(data)))
+            n = len(data or b"")
+            slot = c_state()
+            out = None if a.get("null_out") else C.byref(slot)
+
+            def ok():
+                if out is not None and slot.value:
+                    self.states.append(slot)
+            return (lambda: L.fmi2DeSerializeFMUstate(c, buf, n, out)), ok
+        raise ValueError(f"unknown operation {name}")
+
+    def state_ptr(self, a):
+        which = a["which"]
+        if which == "state" and self.states:
+            return self.states[a["i"] % len(self.states)].value
+        if which == "garbage":
+            return C.addressof(self.garbage)
+        if which == "zeroed":
+            return C.addressof(self.zeroed)
+        return None  # "null", or no live state
+
+    def blob(self, a):
+        kind = a["blob"]
+        if kind == "null":
+            return None
+        if kind == "random":
+            return bytes(a["bytes"])
+        if not self.blobs:
+            return bytes(a["bytes"])
+        data = bytearray(self.blobs[a["i"] % len(self.blobs)])
+        if kind == "truncated" and data:
+            data = data[:a["pos"] % len(data)]
+        elif kind == "flip" and data:
+            data[a["pos"] % len(data)] ^= 1 << (a["bit"] % 8)
+        elif kind == "extended":
+            data += bytes(a["bytes"]) or b"\0"
+        elif kind == "time" and len(data) > 8:  # a plausible double anywhere: passes no CRC
+            p = a["pos"] % (len(data) - 8)
+            data[p:p + 8] = struct.pack("<d", math.nan)
+        return bytes(data)
+
+
+def main(argv):
+    runner = Runner(argv[1])
+    for line in sys.stdin:
+        line = line.strip()
+        if not line:
+            continue
+        result = runner.run(json.loads(line))
+        print("R " + json.dumps(result), flush=True)
+    hist = dict(sorted(runner.statuses.items()))
+    for d in runner.discards[:3]:
+        print(f"DISCARD {d}", file=sys.stderr)
+    print(f"SUMMARY sequences={runner.sequences} calls={runner.calls} refused_compared={runner.compared} statuses={json.dumps(hist)}",
+          flush=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv)
