@@ -57,6 +57,7 @@ class Runner:
         self.calls = 0
         self.statuses = {}
         self.discards = []
+        self.error_transitions = 0  # failing fmi2DoStep into the error state
         self.compared = 0  # refused calls whose serialized state was compared
 
     # ---- argument decoding
@@ -68,6 +69,8 @@ class Runner:
             return pool[n % len(pool)]
         if kind == "v":  # any valid vr
             return self.all_vars[n % len(self.all_vars)]["vr"]
+        if kind == "in":  # the first Real input
+            return self.ctx.real_input
         if kind == "u":  # just out of range
             return self.max_vr + 1 + n
         return n  # "r": raw, any unsigned int
@@ -118,7 +121,8 @@ class Runner:
         self.sequences += 1
         self.c = None
         self.states = []  # live FMU state handles (c_state) of the current instance
-        self.blobs = []   # serialized states (bytes), valid across instances of this FMU
+        self.blobs = []   # serialized states (bytes, their time), valid across instances of this FMU
+        self.state_time = {}  # FMU state address -> the time it was taken at
         self.t = 0.0      # the communication point a well-behaved master would use next
         self.ctx.log.clear()
         statuses = {}
@@ -202,14 +206,19 @@ class Runner:
         if name != "fmi2DoStep":
             raise Violation(f"{name} returned fmi2Error but changed the instance; "
                             f"log: {self.call_log}")
+        self.error_transitions += 1
         out = reals(0.0)
         got = self.L.fmi2GetReal(c, vrs(self.ctx.real_output), 1, out)
         if got not in (OK, WARNING):
             raise Violation(f"fmi2DoStep failed and changed the instance, then fmi2GetReal "
                             f"returned {got} (the error state keeps the getters)")
-        if not any("non-finite" in r[2] for r in self.call_log):
-            raise Violation(f"fmi2DoStep returned fmi2Error and changed the instance without a "
-                            f"non-finite state; log: {self.call_log}")
+        # the error state refuses fmi2DoStep (a probe at the right communication point), changing
+        # nothing; step complete would take it. The message is not required: logging may be off.
+        probe_before = self.fingerprint(c)
+        got = self.L.fmi2DoStep(c, self.t, 1e-3, 1)
+        if got != ERROR or self.fingerprint(c) != probe_before:
+            raise Violation(f"fmi2DoStep returned fmi2Error and changed the instance, but it is not in "
+                            f"the error state (a valid fmi2DoStep then returned {got}); log: {self.call_log}")
 
     def instantiate(self, a):
         if self.c:
@@ -333,10 +342,14 @@ class Runner:
             def ok():
                 if not reuse and slot.value:
                     self.states.append(slot)
+                self.state_time[slot.value] = self.t
             return (lambda: L.fmi2GetFMUstate(c, C.byref(slot))), ok
         if name == "fmi2SetFMUstate":
             ptr = self.state_ptr(a)
-            return (lambda: L.fmi2SetFMUstate(c, ptr)), None
+
+            def ok():
+                self.t = self.state_time.get(ptr, self.t)
+            return (lambda: L.fmi2SetFMUstate(c, ptr)), ok
         if name == "fmi2FreeFMUstate":
             if a["which"] == "null_slot":
                 return (lambda: L.fmi2FreeFMUstate(c, None)), None
@@ -364,10 +377,10 @@ class Runner:
             buf = None if a.get("null_buf") else C.create_string_buffer(max(1, n))
 
             def ok():
-                self.blobs.append(buf.raw[:n])
+                self.blobs.append((buf.raw[:n], self.state_time.get(ptr)))
             return (lambda: L.fmi2SerializeFMUstate(c, ptr, buf, n)), (ok if buf is not None else None)
         if name == "fmi2DeSerializeFMUstate":
-            data = self.blob(a)
+            data, t = self.blob(a)
             buf = None if data is None else C.create_string_buffer(data, max(1, len(data)))
             n = len(data or b"")
             slot = c_state()
@@ -376,6 +389,7 @@ class Runner:
             def ok():
                 if out is not None and slot.value:
                     self.states.append(slot)
+                    self.state_time[slot.value] = self.t if t is None else t
             return (lambda: L.fmi2DeSerializeFMUstate(c, buf, n, out)), ok
         raise ValueError(f"unknown operation {name}")
 
@@ -392,12 +406,11 @@ class Runner:
     def blob(self, a):
         kind = a["blob"]
         if kind == "null":
-            return None
-        if kind == "random":
-            return bytes(a["bytes"])
-        if not self.blobs:
-            return bytes(a["bytes"])
-        data = bytearray(self.blobs[a["i"] % len(self.blobs)])
+            return None, None
+        if kind == "random" or not self.blobs:
+            return bytes(a["bytes"]), None
+        data, t = self.blobs[a["i"] % len(self.blobs)]
+        data = bytearray(data)
         if kind == "truncated" and data:
             data = data[:a["pos"] % len(data)]
         elif kind == "flip" and data:
@@ -407,7 +420,7 @@ class Runner:
         elif kind == "time" and len(data) > 8:  # a plausible double anywhere: passes no CRC
             p = a["pos"] % (len(data) - 8)
             data[p:p + 8] = struct.pack("<d", math.nan)
-        return bytes(data)
+        return bytes(data), t
 
 
 def main(argv):
@@ -421,7 +434,8 @@ def main(argv):
     hist = dict(sorted(runner.statuses.items()))
     for d in runner.discards[:3]:
         print(f"DISCARD {d}", file=sys.stderr)
-    print(f"SUMMARY sequences={runner.sequences} calls={runner.calls} refused_compared={runner.compared} statuses={json.dumps(hist)}",
+    print(f"SUMMARY sequences={runner.sequences} calls={runner.calls} refused_compared={runner.compared} "
+          f"error_transitions={runner.error_transitions} statuses={json.dumps(hist)}",
           flush=True)
 
 

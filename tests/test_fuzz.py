@@ -171,7 +171,7 @@ def children(request, tmp_path_factory):
 special = st.sampled_from(["nan", "inf", "-inf", 0.0, -0.0, 1e308, -1e308, 5e-324, 1e300])
 reals = st.one_of(st.floats(-10, 10), special, st.floats(allow_nan=False, allow_infinity=False))
 i32 = st.integers(-2**31, 2**31 - 1)
-vr_code = st.one_of(st.tuples(st.just("t"), st.integers(0, 63)),
+vr_code = st.one_of(st.tuples(st.just("t"), st.integers(0, 63)), st.just(("in", 0)),
                     st.tuples(st.just("v"), st.integers(0, 63)),
                     st.tuples(st.just("u"), st.integers(0, 1000)),
                     st.tuples(st.just("r"), st.sampled_from([0, 2**31, 2**32 - 1]) | st.integers(0, 2**32 - 1)))
@@ -248,20 +248,50 @@ OPS = {
                                        st.booleans()).map(
         lambda x: ["fmi2SerializeFMUstate", {**x[0], "delta": x[1], "null_buf": x[2]}]),
     "fmi2DeSerializeFMUstate": blob.map(lambda a: ["fmi2DeSerializeFMUstate", a]),
-    "fmi2Instantiate": _op("fmi2Instantiate",
+    "fmi2Instantiate": st.just(["fmi2Instantiate", {"guid": "ok", "name": "ok", "callbacks": "ok",
+                                                    "kind": 1, "logging": 1}]) | _op("fmi2Instantiate",
                            guid=st.sampled_from(["ok", "ok", "ok", "wrong", "null", "empty"]),
                            name=st.sampled_from(["ok", "ok", "ok", "empty", "null"]),
                            callbacks=st.sampled_from(["ok", "ok", "ok", "null", "no_logger"]),
                            kind=st.sampled_from([1, 1, 1, 0, 7]), logging=st.sampled_from([0, 1])),
 }
 
-# A prefix that reaches step complete more often than random calls would.
+# Chunks that reach the states where most calls are allowed more often than random calls would:
+# initialization up to step complete, an FMU-state round trip, free and instantiate again, steps, a failing step.
 SETUP = [["fmi2SetupExperiment", {"tol_def": 0, "tol": 0.0, "start": 0.0, "stop_def": 0, "stop": 0.0}],
          ["fmi2EnterInitializationMode"], ["fmi2ExitInitializationMode"]]
-op = st.one_of(*OPS.values())
-sequences = st.tuples(st.sampled_from(FMUS), st.integers(0, 3),
-                      st.integers(0, MAX_CALLS).flatmap(lambda n: st.lists(op, min_size=n, max_size=n))).map(
-    lambda x: (x[0], SETUP[:x[1]] + x[2]))
+_last = {"which": "state", "i": -1}
+ROUND_TRIP = [["fmi2GetFMUstate", {"slot": "new", "i": 0}],
+              ["fmi2SerializedFMUstateSize", {**_last, "null_out": False}],
+              ["fmi2SerializeFMUstate", {**_last, "delta": 0, "null_buf": False}],
+              ["fmi2DeSerializeFMUstate", {"blob": "exact", "i": -1, "pos": 0, "bit": 0, "bytes": [],
+                                           "null_out": False}],
+              ["fmi2SetFMUstate", _last]]
+# A huge input makes the state non-finite within a step: the documented move to the error state.
+FAIL_STEP = [["fmi2SetReal", {"vrs": [["in", 0]], "n": None, "vals": [1e308]}],
+             ["fmi2DoStep", {"t": "cur", "h": 1e-2, "nsp": 1}]]
+REINSTANTIATE = [["fmi2FreeInstance"], ["fmi2Instantiate", {"guid": "ok", "name": "ok", "callbacks": "ok",
+                                                            "kind": 1, "logging": 1}]]
+# Rare: what ends or replaces the instance, and the two functions without an instance.
+RARE = ("fmi2FreeInstance", "fmi2Instantiate", "fmi2GetTypesPlatform", "fmi2GetVersion")
+_common = st.one_of(*(s for f, s in OPS.items() if f not in RARE)).map(lambda o: [o])
+_chunks = {
+    "call": _common,
+    "rare": st.one_of(*(OPS[f] for f in RARE)).map(lambda o: [o]),
+    "setup": st.just(SETUP),
+    "round trip": st.integers(1, 5).map(lambda k: ROUND_TRIP[:k]),
+    "reinstantiate": st.just(REINSTANTIATE + SETUP),
+    "fail step": st.just(FAIL_STEP),
+    "steps": st.tuples(st.integers(1, 4), st.sampled_from([1e-3, 1e-2, 1e-4])).map(
+        lambda x: [["fmi2DoStep", {"t": "cur", "h": x[1], "nsp": 1}]] * x[0]),
+}
+# sampled_from weighs its (repeated) elements evenly: about 2/3 single random calls
+_chunk = st.sampled_from(["call"] * 14 + ["rare", "setup", "setup", "round trip", "round trip",
+                                          "reinstantiate", "fail step", "steps", "steps"]).flatmap(_chunks.get)
+sequences = st.tuples(
+    st.sampled_from(FMUS), st.sampled_from([3, 3, 3, 0, 1, 2]),
+    st.integers(0, MAX_CALLS).flatmap(lambda n: st.lists(_chunk, min_size=n, max_size=n))).map(
+    lambda x: (x[0], (SETUP[:x[1]] + [o for chunk in x[2] for o in chunk])[:MAX_CALLS]))
 
 
 def test_every_function_is_fuzzed():
