@@ -126,6 +126,7 @@ class Runner:
         self.t = 0.0      # the communication point a well-behaved master would use next
         self.ctx.log.clear()
         statuses = {}
+        k, op = None, None
         try:
             self.c = self.ctx.instantiate()
             if not self.c:
@@ -138,7 +139,7 @@ class Runner:
                 self.ctx.log.clear()
             result = {"ok": True, "detail": ""}
         except Violation as e:
-            result = {"ok": False, "detail": f"call {k}: {op!r}: {e}" if ops else str(e)}
+            result = {"ok": False, "detail": f"call {k}: {op!r}: {e}" if op is not None else str(e)}
         finally:
             self.cleanup()
         result["calls"] = sum(statuses.values())

@@ -22,8 +22,10 @@ Long run: the environment variable FUZZ_EXAMPLES sets the number of examples, e.
 
     FUZZ_EXAMPLES=20000 pytest tests/test_fuzz.py --dist-dir dist -s
 
-FUZZ_SEED=<int> draws other sequences (with derandomize off). The session ends with one summary
-line per FMU from its child: sequences, calls and the histogram of the returned statuses.
+FUZZ_SEED=<int> draws other sequences (with derandomize off). The session ends with a "fuzz"
+section: one summary line per FMU from its (last) child, with sequences, calls, refused calls whose
+serialized state was compared, failing steps into the error state and the histogram of the
+returned statuses ("void/pointer": the calls that return no status), and the total over both.
 """
 
 import json
@@ -136,6 +138,13 @@ class Totals:
     def __init__(self):
         self.sequences, self.calls, self.statuses, self.failures = 0, 0, {}, 0
         self.started = time.monotonic()
+        self.lines = []
+
+    def pytest_terminal_summary(self, terminalreporter):
+        if self.lines:
+            terminalreporter.section("fuzz")
+            for line in self.lines:
+                terminalreporter.write_line(line)
 
     def add(self, r):
         self.sequences += 1
@@ -155,14 +164,15 @@ def children(request, tmp_path_factory):
             pytest.fail(f"{fmu} does not exist: run `cargo xtask dist` first", pytrace=False)
         out[model] = Child(Path(fmpy.extract(str(fmu), str(tmp_path_factory.mktemp(f"fuzz_{model}")))))
     totals = Totals()
+    request.config.pluginmanager.register(totals, "fuzz_totals")
     yield out, totals
     for model, child in out.items():
         child.close()
-        for s in child.summaries:
-            print(f"\nfuzz {model} child: {s}")
-    print(f"\nfuzz total: sequences={totals.sequences} calls={totals.calls} "
-          f"statuses={json.dumps(dict(sorted(totals.statuses.items())))} "
-          f"failing={totals.failures} duration={time.monotonic() - totals.started:.1f} s")
+        totals.lines += [f"{model} child: {s}" for s in child.summaries]
+    totals.lines.append(
+        f"total: sequences={totals.sequences} calls={totals.calls} "
+        f"statuses={json.dumps(dict(sorted(totals.statuses.items())))} "
+        f"failing={totals.failures} duration={time.monotonic() - totals.started:.1f} s")
 
 
 # --------------------------------------------------------------------------------------------
