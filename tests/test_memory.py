@@ -162,3 +162,35 @@ def test_cycles_leak_nothing(fmus, driver, valgrind):
     assert leaks.get("definitely lost") == 0, (leaks, vg.stderr[-6000:])
     assert leaks.get("indirectly lost") == 0, (leaks, vg.stderr[-6000:])
     print(f"valgrind leak summary after {CYCLES} cycles of each FMU: {leaks}")
+
+
+# --- the hostile-caller suite under memcheck ---------------------------------------------------------
+
+# Cases that, by design, hand the FMU pointers to memory that is not (or no longer) what the FMU
+# expects: its best-effort check reads the magic tag there, which memcheck rightly reports.
+BY_DESIGN_INVALID_READS = {"misc[foreign FMU state pointers]", "free[double free of an instance, best-effort]",
+                           "free[double free of an FMU state, best-effort]"}
+
+
+@pytest.mark.parametrize("which", [0, 1], ids=["plant", "controller"])
+def test_hostile_suite_memcheck_clean(which, fmus, valgrind):
+    """Every case of tests/hostile_driver.py but those above, under memcheck: every case passes and
+    memcheck reports no error. CPython's own uninitialised-value reports inside libpython are
+    suppressed (tests/native/cpython.supp: only errors whose top frames are in libpython)."""
+    import json
+    import sys
+
+    import hostile_driver
+
+    names = [n for n in hostile_driver.CASES if n not in BY_DESIGN_INVALID_READS]
+    here = Path(__file__).resolve().parent
+    run = subprocess.run(
+        [*valgrind[:3], f"--suppressions={here / 'native' / 'cpython.supp'}", "--errors-for-leak-kinds=none",
+         sys.executable, str(here / "hostile_driver.py"), str(fmus[which].dir), *names],
+        capture_output=True, text=True, timeout=600, cwd=here,
+        env={"PYTHONMALLOC": "malloc", "PATH": "/usr/bin:/bin"})
+    results = [json.loads(line) for line in run.stdout.splitlines() if line.startswith("{")]
+    assert [r["case"] for r in results] == names, run.stderr[-3000:]
+    assert all(r["ok"] for r in results), [r for r in results if not r["ok"]]
+    summary = re.search(r"ERROR SUMMARY: (\d+) errors", run.stderr)
+    assert summary and summary.group(1) == "0" and run.returncode != 99, run.stderr[-6000:]
