@@ -6,7 +6,6 @@ instances log through the process-wide sink of fmu_log, like the plant's.
 
 import itertools
 import math
-from ctypes import c_double, c_int, c_uint
 from pathlib import Path
 
 import fmpy
@@ -16,6 +15,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2True
 
 import fmu_log
+from plant_io import set_input_derivatives
 
 CONTROLLER_FMU = "SmcHgoController.fmu"
 XI = ("xi1", "xi2", "xi3", "xi4")
@@ -76,12 +76,7 @@ class Controller:
                 self.fmu.setReal([self.vr[name]], [float(value)])
 
     def set_input_derivatives(self, name, derivatives):
-        """Set der^k(name) = derivatives[k-1] for k = 1..len(derivatives)."""
-        n = len(derivatives)
-        vrs = (c_uint * n)(*([self.vr[name]] * n))
-        orders = (c_int * n)(*range(1, n + 1))
-        values = (c_double * n)(*derivatives)
-        self.fmu.fmi2SetRealInputDerivatives(self.fmu.component, vrs, n, orders, values)
+        set_input_derivatives(self.fmu, self.vr[name], derivatives)
 
     def setup(self, start_time=0.0, **start_values):
         """setupExperiment, start values, enterInitializationMode: the instance is left in initialization mode."""

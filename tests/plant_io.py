@@ -9,6 +9,15 @@ XI = ("xi1", "xi2", "xi3", "xi4")
 OUTPUTS = STATE + XI + ("d",)
 
 
+def set_input_derivatives(fmu, vr, derivatives):
+    """Set der^k(vr) = derivatives[k-1] for k = 1..len(derivatives) (FMI 2.0 values, not / k!)."""
+    n = len(derivatives)
+    vrs = (c_uint * n)(*([vr] * n))
+    orders = (c_int * n)(*range(1, n + 1))
+    values = (c_double * n)(*derivatives)
+    fmu.fmi2SetRealInputDerivatives(fmu.component, vrs, n, orders, values)
+
+
 class Plant:
     """An FMU2Slave with value references looked up by name from its model description."""
 
@@ -28,12 +37,7 @@ class Plant:
         self.fmu.setReal([self.vr[n] for n in values], list(values.values()))
 
     def set_input_derivatives(self, name, derivatives):
-        """Set der^k(name) = derivatives[k-1] for k = 1..len(derivatives) (FMI 2.0 values, not / k!)."""
-        n = len(derivatives)
-        vrs = (c_uint * n)(*([self.vr[name]] * n))
-        orders = (c_int * n)(*range(1, n + 1))
-        values = (c_double * n)(*derivatives)
-        self.fmu.fmi2SetRealInputDerivatives(self.fmu.component, vrs, n, orders, values)
+        set_input_derivatives(self.fmu, self.vr[name], derivatives)
 
     def initialize(self, start_time=0.0, **start_values):
         self.fmu.setupExperiment(startTime=start_time)

@@ -32,29 +32,8 @@ CHUNK = 125  # steps a thread does on one loop before putting it back in the que
 THETA1_START = [-0.3 + 0.6 * i / (N_LOOPS - 1) for i in range(N_LOOPS)]
 EPS = [0.005 * 10 ** (i / (N_LOOPS - 1)) for i in range(N_LOOPS)]  # 0.005 .. 0.05
 
-c_vr, c_comp, c_state, P = C.c_uint, C.c_void_p, C.c_void_p, C.POINTER
-LOGGER = C.CFUNCTYPE(None, C.c_void_p, C.c_char_p, C.c_int, C.c_char_p, C.c_char_p)
-ALLOC = C.CFUNCTYPE(C.c_void_p, C.c_size_t, C.c_size_t)
-FREE = C.CFUNCTYPE(None, C.c_void_p)
-STEP_FINISHED = C.CFUNCTYPE(None, C.c_void_p, C.c_int)
-
-
-class Callbacks(C.Structure):
-    _fields_ = [("logger", LOGGER), ("allocateMemory", ALLOC), ("freeMemory", FREE),
-                ("stepFinished", STEP_FINISHED), ("componentEnvironment", C.c_void_p)]
-
-
-SIGNATURES = {
-    "fmi2Instantiate": (c_comp, [C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, P(Callbacks), C.c_int, C.c_int]),
-    "fmi2FreeInstance": (None, [c_comp]),
-    "fmi2SetupExperiment": (C.c_int, [c_comp, C.c_int, C.c_double, C.c_double, C.c_int, C.c_double]),
-    "fmi2EnterInitializationMode": (C.c_int, [c_comp]),
-    "fmi2ExitInitializationMode": (C.c_int, [c_comp]),
-    "fmi2Terminate": (C.c_int, [c_comp]),
-    "fmi2GetReal": (C.c_int, [c_comp, P(c_vr), C.c_size_t, P(C.c_double)]),
-    "fmi2SetReal": (C.c_int, [c_comp, P(c_vr), C.c_size_t, P(C.c_double)]),
-    "fmi2DoStep": (C.c_int, [c_comp, C.c_double, C.c_double, C.c_int]),
-}
+# The C API's types and signatures, declared once for the ctypes tests.
+from hostile_driver import ALLOC, FREE, LOGGER, SIGNATURES, STEP_FINISHED, Callbacks, c_vr  # noqa: E402
 
 LIBC = C.CDLL(None)
 LIBC.calloc.restype, LIBC.calloc.argtypes = C.c_void_p, [C.c_size_t, C.c_size_t]
