@@ -109,7 +109,7 @@ def test_packing_twice_gives_identical_bytes(repo_root, tmp_path):
     first = _pack(repo_root, tmp_path / "first")
     time.sleep(2.1)  # zip timestamps have a 2 s resolution: a wall-clock timestamp would now differ
     second = _pack(repo_root, tmp_path / "second")
-    assert "FlexibleJointPlant.fmu" in first
+    assert {"FlexibleJointPlant.fmu", "SmcHgoController.fmu", "SfjrmClosedLoop.ssp"} <= set(first)
     assert sorted(first) == sorted(second)
     for name in first:
         assert first[name] == second[name], f"{name} differs between two packings"

@@ -36,6 +36,9 @@ class Case:
     ``stop_time`` (the last one is shortened to land on it). ``output_feedback`` False connects xi1..xi4 (state feedback).
     ``derivatives`` passes the plant's exact derivatives of theta1 (orders 1..3) to the controller's
     input derivatives of y. ``plant`` and ``ctrl`` are start values by variable name.
+    ``inputs_start_at_zero`` keeps the connected inputs (y, xi1..xi4, tau) at 0 at initialization and
+    over the first step, as a Jacobi master whose connector values start at 0 does
+    (``fmpy.ssp.simulate_ssp``); from the second step on, the values are the same.
     """
 
     step: float | list[float] = 1e-4
@@ -44,6 +47,7 @@ class Case:
     derivatives: bool = False
     plant: dict[str, float] = field(default_factory=dict)
     ctrl: dict[str, float | bool | int] = field(default_factory=dict)
+    inputs_start_at_zero: bool = False
     plant_fmu: Path = DIST / "FlexibleJointPlant.fmu"
     controller_fmu: Path = DIST / "SmcHgoController.fmu"
 
@@ -143,13 +147,15 @@ def _run(case: Case, plant: Unit, ctrl: Unit) -> np.ndarray:
     def exchange(t, k):
         """Plant outputs -> controller inputs -> u -> plant input; record row k."""
         p = plant.slave.getReal(vr_plant_out)
-        ctrl.slave.setReal(vr_y, [p[0]])
-        if case.derivatives:
+        zero = case.inputs_start_at_zero and k == 0
+        p_in = np.zeros(len(p)) if zero else p
+        ctrl.slave.setReal(vr_y, [p_in[0]])
+        if case.derivatives and not zero:
             ctrl.slave.setRealInputDerivatives(vr_y3, orders, plant.slave.getRealOutputDerivatives(vr_theta1, orders))
         if not case.output_feedback:
-            ctrl.slave.setReal(vr_xi_in, [p[i] for i in xi_index])
+            ctrl.slave.setReal(vr_xi_in, [p_in[i] for i in xi_index])
         c = ctrl.slave.getReal(vr_ctrl_out)
-        plant.slave.setReal(vr_tau, [c[0]])
+        plant.slave.setReal(vr_tau, [0.0 if zero else c[0]])
         rows[k, 0] = t
         rows[k, 1 : 1 + len(p)] = p
         rows[k, 1 + len(p) :] = c
@@ -157,6 +163,8 @@ def _run(case: Case, plant: Unit, ctrl: Unit) -> np.ndarray:
     plant.slave.exitInitializationMode()
     # The controller reads y (and xi) before it leaves initialization: observer_init_from_y uses it.
     p0 = plant.slave.getReal(vr_plant_out)
+    if case.inputs_start_at_zero:
+        p0 = np.zeros(len(p0))
     ctrl.slave.setReal(vr_y, [p0[0]])
     if not case.output_feedback:
         ctrl.slave.setReal(vr_xi_in, [p0[i] for i in xi_index])

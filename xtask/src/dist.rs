@@ -1,6 +1,7 @@
 //! `cargo xtask dist`: release build of every FMU crate and a reproducible `.fmu` zip each
 //! (sorted entries, fixed timestamps and permissions), holding the model description embedded
-//! in the binary's crate, the shared library and the documentation.
+//! in the binary's crate, the shared library and the documentation; then the SSP of the closed
+//! loop holding both (`ssp.rs`).
 
 use std::fs;
 use std::io::{Cursor, Write};
@@ -10,7 +11,7 @@ use sfjrm::fmi::ModelInfo;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
-use crate::{Result, cargo, doc, root, run};
+use crate::{Result, cargo, doc, root, run, ssp};
 
 /// The cargo package of an FMU: its model identifier in snake case.
 pub fn package_name(model_identifier: &str) -> String {
@@ -33,11 +34,19 @@ pub fn dist(out_dir: &Path) -> Result {
     }
     run(&mut build)?;
     fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
-    for m in models {
-        let path = out_dir.join(format!("{}.fmu", m.model_identifier));
-        fs::write(&path, pack(m)?).map_err(|e| format!("{}: {e}", path.display()))?;
-        eprintln!("xtask: wrote {}", path.display());
+    let mut fmus = Vec::new();
+    for m in &models {
+        let bytes = pack(m)?;
+        write(&out_dir.join(format!("{}.fmu", m.model_identifier)), &bytes)?;
+        fmus.push((m.model_identifier.to_string(), bytes));
     }
+    let archive = zip(ssp::entries(&models, &fmus)?)?;
+    write(&out_dir.join(ssp::FILE_NAME), &archive)
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result {
+    fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    eprintln!("xtask: wrote {}", path.display());
     Ok(())
 }
 
@@ -47,7 +56,7 @@ fn pack(m: &ModelInfo) -> Result<Vec<u8>> {
         package_name(m.model_identifier)
     ));
     let binary = fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
-    let mut entries: Vec<(String, Vec<u8>)> = vec![
+    let entries: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".into(),
             m.model_description.as_bytes().to_vec(),
@@ -61,6 +70,11 @@ fn pack(m: &ModelInfo) -> Result<Vec<u8>> {
             doc::index_html(m)?.into_bytes(),
         ),
     ];
+    zip(entries)
+}
+
+/// A reproducible zip: sorted entries, fixed timestamps and permissions.
+fn zip(mut entries: Vec<(String, Vec<u8>)>) -> Result<Vec<u8>> {
     entries.sort();
     let options = SimpleFileOptions::default()
         .compression_method(CompressionMethod::Deflated)

@@ -1,7 +1,7 @@
 //! Project tasks: `cargo xtask <command>`.
 //!
 //! - `dist [--out-dir DIR]`: build the FMU libraries in release mode and pack `DIR/<Model>.fmu`
-//!   (default `dist/`).
+//!   (default `dist/`), and `DIR/SfjrmClosedLoop.ssp`, the closed loop as an SSP holding both.
 //! - `run [ARGS]`: the main job: `dist`, the Python venv, then the co-simulation job
 //!   (`python -m cosim ARGS`, default `closed-loop`), writing into `results/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
@@ -10,6 +10,7 @@
 mod dist;
 mod doc;
 mod python;
+mod ssp;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};

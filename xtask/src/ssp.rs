@@ -1,0 +1,285 @@
+//! `dist/SfjrmClosedLoop.ssp`: the closed loop as an SSP 1.0 archive, `SystemStructure.ssd` at the
+//! root and both FMUs under `resources/`.
+//!
+//! The SSD is generated from the model descriptions, so no variable is named twice: every parameter
+//! of both FMUs is bound, inline, at its start value (the FMUs' start values are the paper's default
+//! scenario: output feedback, eps = 0.01, clamp +-10 N.m, x(0) = (0.1, 0, 0, 0), observer from 0);
+//! connector types and units, and the unit definitions, come from the same XML. The only names
+//! written here are the two components and the two connections of output feedback.
+//!
+//! The XML uses the prefixes `ssd`, `ssc`, `ssv` for the SSP namespaces: libcosim's parser
+//! (boost property_tree) matches element names with these prefixes literally.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use quick_xml::XmlVersion;
+use quick_xml::events::{BytesStart, Event};
+use sfjrm::fmi::ModelInfo;
+
+use crate::Result;
+
+pub const FILE_NAME: &str = "SfjrmClosedLoop.ssp";
+
+/// (component name, model identifier).
+const COMPONENTS: [(&str, &str); 2] = [
+    ("plant", "FlexibleJointPlant"),
+    ("controller", "SmcHgoController"),
+];
+
+/// Output feedback: (start element, start connector, end element, end connector).
+const CONNECTIONS: [(&str, &str, &str, &str); 2] = [
+    ("plant", "theta1", "controller", "y"),
+    ("controller", "u", "plant", "tau"),
+];
+
+const STOP_TIME: &str = "10";
+/// The communication step the README recommends for eps = 0.01 (h <= 1e-4 s); read by libcosim
+/// from its annotation.
+const STEP_SIZE: &str = "0.0001";
+
+/// A `ScalarVariable` as the SSD needs it.
+struct Var {
+    name: String,
+    ty: String,
+    causality: String,
+    unit: Option<String>,
+    start: Option<String>,
+}
+
+struct Description {
+    /// name -> attributes of `BaseUnit` (kg, m, s, ...), from `UnitDefinitions`.
+    units: BTreeMap<String, Vec<(String, String)>>,
+    vars: Vec<Var>,
+}
+
+fn attributes(e: &BytesStart) -> Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    for a in e.attributes() {
+        let a = a.map_err(|err| err.to_string())?;
+        let key = a.key.as_ref().to_string();
+        let value = a
+            .normalized_value(XmlVersion::Implicit1_0)
+            .map_err(|err| err.to_string())?
+            .into_owned();
+        out.push((key, value));
+    }
+    Ok(out)
+}
+
+fn get(attrs: &[(String, String)], key: &str) -> Option<String> {
+    attrs.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone())
+}
+
+fn parse(text: &str) -> Result<Description> {
+    let mut reader = quick_xml::Reader::from_str(text);
+    let mut desc = Description {
+        units: BTreeMap::new(),
+        vars: Vec::new(),
+    };
+    let mut unit: Option<String> = None;
+    loop {
+        let event = reader.read_event().map_err(|e| e.to_string())?;
+        let e = match &event {
+            Event::Start(e) | Event::Empty(e) => e,
+            Event::Eof => break,
+            _ => continue,
+        };
+        let attrs = attributes(e)?;
+        match e.name().as_ref() {
+            "Unit" => unit = get(&attrs, "name"),
+            "BaseUnit" => {
+                let name = unit.take().ok_or("BaseUnit outside a Unit")?;
+                desc.units.insert(name, attrs);
+            }
+            "ScalarVariable" => desc.vars.push(Var {
+                name: get(&attrs, "name").ok_or("ScalarVariable without name")?,
+                ty: String::new(),
+                causality: get(&attrs, "causality").unwrap_or_else(|| "local".into()),
+                unit: None,
+                start: None,
+            }),
+            tag @ ("Real" | "Integer" | "Boolean" | "String") => {
+                let v = desc
+                    .vars
+                    .last_mut()
+                    .ok_or("type element outside a variable")?;
+                v.ty = tag.to_string();
+                v.unit = get(&attrs, "unit");
+                v.start = get(&attrs, "start");
+            }
+            _ => {}
+        }
+    }
+    Ok(desc)
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// `unit="..."` or nothing.
+fn unit_attr(v: &Var) -> String {
+    v.unit
+        .as_deref()
+        .map(|u| format!(" unit=\"{}\"", escape(u)))
+        .unwrap_or_default()
+}
+
+/// The connectors and the parameter binding of one component.
+fn component(
+    out: &mut String,
+    name: &str,
+    identifier: &str,
+    desc: &Description,
+    used_units: &mut BTreeMap<String, Vec<(String, String)>>,
+) -> Result {
+    let connected = |v: &Var| {
+        CONNECTIONS
+            .iter()
+            .any(|&(se, sc, ee, ec)| (se == name && sc == v.name) || (ee == name && ec == v.name))
+    };
+    let parameters: Vec<&Var> = desc
+        .vars
+        .iter()
+        .filter(|v| v.causality == "parameter")
+        .collect();
+    let connectors: Vec<&Var> = desc.vars.iter().filter(|v| connected(v)).collect();
+    for &(se, sc, ee, ec) in &CONNECTIONS {
+        for (element, connector) in [(se, sc), (ee, ec)] {
+            if element == name && !connectors.iter().any(|v| v.name == connector) {
+                return Err(format!("{identifier} has no variable {connector}"));
+            }
+        }
+    }
+    let _ = writeln!(
+        out,
+        "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" \
+         source=\"resources/{identifier}.fmu\">\n        <ssd:Connectors>"
+    );
+    for v in connectors {
+        if let Some(u) = &v.unit {
+            let base = desc
+                .units
+                .get(u)
+                .ok_or_else(|| format!("{identifier}.{}: unit {u} is not defined", v.name))?;
+            used_units.insert(u.clone(), base.clone());
+        }
+        let unit = if v.ty == "Real" {
+            unit_attr(v)
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            out,
+            "          <ssd:Connector name=\"{}\" kind=\"{}\"><ssc:{}{unit}/></ssd:Connector>",
+            escape(&v.name),
+            v.causality,
+            v.ty
+        );
+    }
+    let _ = writeln!(
+        out,
+        "        </ssd:Connectors>\n        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            \
+         <ssd:ParameterValues>\n              <ssv:ParameterSet version=\"1.0\" name=\"paper_default\">\n                \
+         <ssv:Parameters>"
+    );
+    for v in parameters {
+        let start = v
+            .start
+            .as_deref()
+            .ok_or_else(|| format!("{identifier}.{}: parameter without a start value", v.name))?;
+        let unit = if v.ty == "Real" {
+            unit_attr(v)
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            out,
+            "                  <ssv:Parameter name=\"{}\"><ssv:{} value=\"{}\"{unit}/></ssv:Parameter>",
+            escape(&v.name),
+            v.ty,
+            escape(start)
+        );
+    }
+    let _ = writeln!(
+        out,
+        "                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          \
+         </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n      </ssd:Component>"
+    );
+    Ok(())
+}
+
+/// The text of `SystemStructure.ssd` for these models.
+pub fn system_structure(models: &[&ModelInfo]) -> Result<String> {
+    let mut components = String::new();
+    let mut units = BTreeMap::new();
+    for (name, identifier) in COMPONENTS {
+        let m = models
+            .iter()
+            .find(|m| m.model_identifier == identifier)
+            .ok_or_else(|| format!("no FMU {identifier}"))?;
+        let desc = parse(m.model_description).map_err(|e| format!("{identifier}: {e}"))?;
+        component(&mut components, name, identifier, &desc, &mut units)?;
+    }
+    let mut out = String::from(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+         <ssd:SystemStructureDescription\n  \
+         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\"\n  \
+         xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\"\n  \
+         xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\"\n  \
+         xmlns:osp=\"http://opensimulationplatform.com/SSP/OSPAnnotations\"\n  \
+         version=\"1.0\" name=\"SfjrmClosedLoop\" generationTool=\"sfjrm xtask\"\n  \
+         description=\"Output-feedback sliding-mode control with a high-gain observer of a single-link \
+         flexible-joint robot (Ullah et al., Sensors 2021, 21, 3252), the paper's default case: every \
+         parameter bound at the FMUs' start values\">\n  \
+         <ssd:System name=\"ClosedLoop\">\n    <ssd:Elements>\n",
+    );
+    out.push_str(&components);
+    out.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
+    for (se, sc, ee, ec) in CONNECTIONS {
+        let _ = writeln!(
+            out,
+            "      <ssd:Connection startElement=\"{se}\" startConnector=\"{sc}\" endElement=\"{ee}\" endConnector=\"{ec}\"/>"
+        );
+    }
+    out.push_str("    </ssd:Connections>\n  </ssd:System>\n  <ssd:Units>\n");
+    for (name, base) in &units {
+        let attrs: String = base
+            .iter()
+            .map(|(k, v)| format!(" {k}=\"{}\"", escape(v)))
+            .collect();
+        let _ = writeln!(
+            out,
+            "    <ssc:Unit name=\"{}\"><ssc:BaseUnit{attrs}/></ssc:Unit>",
+            escape(name)
+        );
+    }
+    let _ = write!(
+        out,
+        "  </ssd:Units>\n  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{STOP_TIME}\">\n    \
+         <ssd:Annotations>\n      <ssc:Annotation type=\"com.opensimulationplatform\">\n        \
+         <osp:Algorithm><osp:FixedStepAlgorithm baseStepSize=\"{STEP_SIZE}\"/></osp:Algorithm>\n      \
+         </ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>\n\
+         </ssd:SystemStructureDescription>\n"
+    );
+    Ok(out)
+}
+
+/// The archive's entries: the SSD and the packed FMUs (model identifier, bytes).
+pub fn entries(
+    models: &[&ModelInfo],
+    fmus: &[(String, Vec<u8>)],
+) -> Result<Vec<(String, Vec<u8>)>> {
+    let mut entries = vec![(
+        "SystemStructure.ssd".to_string(),
+        system_structure(models)?.into_bytes(),
+    )];
+    for (identifier, bytes) in fmus {
+        entries.push((format!("resources/{identifier}.fmu"), bytes.clone()));
+    }
+    Ok(entries)
+}
