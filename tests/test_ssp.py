@@ -293,8 +293,15 @@ def test_fmpy_differs_from_gauss_seidel_by_a_first_order_start_error(ssp_path, f
     for h in (STEP, STEP / 2, STEP / 4):
         run = fmpy_run if h == STEP else run_fmpy(ssp_path, h, STOP)
         ref = master(h, STOP, zero_start=False)
-        d = max_diffs(run, {n: ref[n][1:] for n in ("theta1", "u")})
+        ref = {n: ref[n][1:] for n in ("time", "theta1", "u")}
+        d = max_diffs(run, ref)
         measured.append(("fmpy.ssp.simulate_ssp", h, "master (Gauss-Seidel)", d))
+        if h == STEP:
+            for after in (0.01, 0.1, 0.5):
+                late = ref["time"] > after
+                measured.append(("fmpy.ssp.simulate_ssp", h, f"master (Gauss-Seidel), t > {after:g} s",
+                                 max_diffs({n: run[n][late] for n in ("theta1", "u")},
+                                           {n: ref[n][late] for n in ("theta1", "u")})))
         diffs[h] = d["theta1"]
     d = list(diffs.values())
     assert d[0] > 1e3 * TOL, f"the zero start makes no difference: {diffs}"
@@ -336,3 +343,35 @@ def test_each_binding_form_reaches_the_fmus(tool, ssp_path, tmp_path):
 def bindings_of(ssp):
     with zipfile.ZipFile(ssp) as zf:
         return bindings(etree.parse(io.BytesIO(zf.read("SystemStructure.ssd"))).getroot())
+
+
+def test_fmpy_ignores_the_ssds_bindings(ssp_path, tmp_path):
+    """Evidence for the limitation worked around above: without a parameter_set, simulate_ssp runs
+    the FMUs' start values whatever the SSD binds."""
+    other = with_bindings(ssp_path, tmp_path / "other.ssp", OTHER)
+    stop = 0.2
+    r = simulate_ssp(str(other), stop_time=stop, step_size=STEP)
+    n = int(round(stop / STEP))
+    run = {"theta1": r["plant.theta1"][:n], "u": r["controller.u"][:n]}
+    default = master(STEP, stop, zero_start=True)
+    assert_agree(run, {k: default[k][1:] for k in ("theta1", "u")}, "fmpy.ssp without parameter_set vs defaults")
+
+
+def test_fmpy_sets_the_boolean_literal_false_as_true(ssp_path, tmp_path):
+    """Evidence for the Boolean conversion above: in an SSD binding saturate = false, passed as the
+    SSD's literal string, the binding reaches the controller as true (the clamp stays on); converted
+    to bool, it switches the clamp off."""
+    unclamped = with_bindings(ssp_path, tmp_path / "unclamped.ssp", {"controller": {"saturate": False}})
+    stop = 0.2
+    n = int(round(stop / STEP))
+    literal = fmpy_parameter_set(unclamped)
+    for p in literal.parameters:
+        if p.type == "Boolean":
+            p.value = "true" if p.value else "false"
+    assert any(p.name == "controller.saturate" and p.value == "false" for p in literal.parameters)
+    r = simulate_ssp(str(unclamped), stop_time=stop, step_size=STEP, parameter_set=literal)
+    clamped = master(STEP, stop, zero_start=True)
+    assert_agree({"theta1": r["plant.theta1"][:n], "u": r["controller.u"][:n]},
+                 {k: clamped[k][1:] for k in ("theta1", "u")}, "fmpy.ssp with the literal 'false'")
+    converted = run_fmpy(unclamped, STEP, stop)
+    assert np.abs(converted["u"]).max() > 20.0, "saturate = false did not switch the clamp off"
