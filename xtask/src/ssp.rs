@@ -27,8 +27,11 @@ const COMPONENTS: [(&str, &str); 2] = [
     ("controller", "SmcHgoController"),
 ];
 
-/// Output feedback: (start element, start connector, end element, end connector).
-const CONNECTIONS: [(&str, &str, &str, &str); 2] = [
+/// (start element, start connector, end element, end connector).
+type Connection = (&'static str, &'static str, &'static str, &'static str);
+
+/// Output feedback.
+const CONNECTIONS: [Connection; 2] = [
     ("plant", "theta1", "controller", "y"),
     ("controller", "u", "plant", "tau"),
 ];
@@ -135,10 +138,11 @@ fn component(
     name: &str,
     identifier: &str,
     desc: &Description,
+    connections: &[Connection],
     used_units: &mut BTreeMap<String, Vec<(String, String)>>,
 ) -> Result {
     let connected = |v: &Var| {
-        CONNECTIONS
+        connections
             .iter()
             .any(|&(se, sc, ee, ec)| (se == name && sc == v.name) || (ee == name && ec == v.name))
     };
@@ -148,7 +152,7 @@ fn component(
         .filter(|v| v.causality == "parameter")
         .collect();
     let connectors: Vec<&Var> = desc.vars.iter().filter(|v| connected(v)).collect();
-    for &(se, sc, ee, ec) in &CONNECTIONS {
+    for &(se, sc, ee, ec) in connections {
         for (element, connector) in [(se, sc), (ee, ec)] {
             if element == name && !connectors.iter().any(|v| v.name == connector) {
                 return Err(format!("{identifier} has no variable {connector}"));
@@ -215,6 +219,10 @@ fn component(
 
 /// The text of `SystemStructure.ssd` for these models.
 pub fn system_structure(models: &[&ModelInfo]) -> Result<String> {
+    system_structure_with(models, &CONNECTIONS)
+}
+
+fn system_structure_with(models: &[&ModelInfo], connections: &[Connection]) -> Result<String> {
     let mut components = String::new();
     let mut units = BTreeMap::new();
     for (name, identifier) in COMPONENTS {
@@ -223,7 +231,14 @@ pub fn system_structure(models: &[&ModelInfo]) -> Result<String> {
             .find(|m| m.model_identifier == identifier)
             .ok_or_else(|| format!("no FMU {identifier}"))?;
         let desc = parse(m.model_description).map_err(|e| format!("{identifier}: {e}"))?;
-        component(&mut components, name, identifier, &desc, &mut units)?;
+        component(
+            &mut components,
+            name,
+            identifier,
+            &desc,
+            connections,
+            &mut units,
+        )?;
     }
     let mut out = String::from(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
@@ -240,7 +255,7 @@ pub fn system_structure(models: &[&ModelInfo]) -> Result<String> {
     );
     out.push_str(&components);
     out.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
-    for (se, sc, ee, ec) in CONNECTIONS {
+    for (se, sc, ee, ec) in connections {
         let _ = writeln!(
             out,
             "      <ssd:Connection startElement=\"{se}\" startConnector=\"{sc}\" endElement=\"{ee}\" endConnector=\"{ec}\"/>"
@@ -282,4 +297,72 @@ pub fn entries(
         entries.push((format!("resources/{identifier}.fmu"), bytes.clone()));
     }
     Ok(entries)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sfjrm::fmi::description::{Causality, VarType};
+
+    #[test]
+    fn binds_every_parameter_of_the_runtime_tables_and_connects_output_feedback() {
+        let ssd = system_structure(&sfjrm::fmus()).unwrap();
+        for (name, identifier) in COMPONENTS {
+            let m = sfjrm::fmus()
+                .into_iter()
+                .find(|m| m.model_identifier == identifier)
+                .unwrap();
+            let start = ssd
+                .find(&format!("<ssd:Component name=\"{name}\""))
+                .unwrap();
+            let part = &ssd[start..start + ssd[start..].find("</ssd:Component>").unwrap()];
+            // The variable tables build.rs generated, an independent reading of the same XML.
+            for v in m
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Parameter)
+            {
+                let ty = match v.ty {
+                    VarType::Real => "Real",
+                    VarType::Integer => "Integer",
+                    VarType::Boolean => "Boolean",
+                    VarType::String => "String",
+                };
+                let binding = format!("<ssv:Parameter name=\"{}\"><ssv:{ty} value=", v.name);
+                assert_eq!(part.matches(&binding).count(), 1, "{name}.{}", v.name);
+            }
+            let bound = part.matches("<ssv:Parameter ").count();
+            let parameters = m
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Parameter)
+                .count();
+            assert_eq!(bound, parameters, "{name}");
+        }
+        assert!(ssd.contains(
+            "<ssd:Connection startElement=\"plant\" startConnector=\"theta1\" \
+             endElement=\"controller\" endConnector=\"y\"/>"
+        ));
+        assert!(ssd.contains(
+            "<ssd:Connection startElement=\"controller\" startConnector=\"u\" \
+             endElement=\"plant\" endConnector=\"tau\"/>"
+        ));
+        assert!(ssd.contains("<ssd:DefaultExperiment startTime=\"0\" stopTime=\"10\">"));
+    }
+
+    #[test]
+    fn a_connection_to_an_unknown_variable_is_an_error_naming_it() {
+        let err = system_structure_with(&sfjrm::fmus(), &[("plant", "theta9", "controller", "y")])
+            .unwrap_err();
+        assert!(
+            err.contains("FlexibleJointPlant has no variable theta9"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_missing_fmu_is_an_error_naming_it() {
+        let err = system_structure(&sfjrm::fmus()[..1]).unwrap_err();
+        assert!(err.contains("no FMU SmcHgoController"), "{err}");
+    }
 }
