@@ -1,0 +1,1 @@
+"""The plant written as a PythonFMU, and its build."""
