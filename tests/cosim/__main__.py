@@ -5,9 +5,13 @@
                         [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...] [--out FILE.csv]
     python -m cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
     python -m cosim plant [--step H] [--stop-time T]           the plant alone, open loop
+    python -m cosim bench [--native FILE.json] [--out-dir DIR] [--runs N] [--steps N]
+                                                              fmpy closed-loop throughput, share inside our
+                                                              FMUs, PythonFMU plant; results/bench.{md,json}
 """
 
 import argparse
+import sys
 from pathlib import Path
 
 from cosim import closed_loop_job, plant_job
@@ -75,6 +79,15 @@ def main(argv=None):
     plant.add_argument("--stop-time", type=float, default=10.0)
     plant.add_argument("--step", type=float, default=1e-3, help="communication step [s]")
 
+    bench = sub.add_parser("bench", help="closed-loop throughput in the fmpy master, the PythonFMU plant, the report")
+    bench.add_argument("--native", type=Path, help="the native benchmark's results (results/bench_native.json)")
+    bench.add_argument("--out-dir", type=Path, default=ROOT / "results", help="where bench.md and bench.json go")
+    bench.add_argument("--runs", type=int, default=9, help="repetitions of each loop (default 9)")
+    bench.add_argument("--steps", type=int, default=20_000, help="communication steps per loop (default 20000)")
+    bench.add_argument("--dist", type=Path, default=DIST)
+    bench.add_argument("--build-dir", type=Path, default=ROOT / "target" / "pythonfmu",
+                       help="where `pythonfmu build` puts the PythonFMU plant")
+
     args = parser.parse_args(argv)
     if args.job == "closed-loop":
         closed_loop_job.run(args.out, args.step, args.stop_time, args.output_interval)
@@ -91,6 +104,13 @@ def main(argv=None):
         print(f"{args.scenario}: {len(result)} points to t = {result.time[-1]:g} s; "
               f"theta1(end) = {result.theta1[-1]:.4e} rad, max |theta1| = {abs(result.theta1).max():.4f} rad, "
               f"max |u| = {abs(result.u).max():.3f} N.m; wrote {args.out}")
+    elif args.job == "bench":
+        from cosim import bench_job  # needs pythonfmu
+
+        if args.runs < 1 or args.steps < 1:
+            parser.error("--runs and --steps must be >= 1")
+        bench_job.run(args.native, args.out_dir, args.runs, args.steps, args.dist, args.build_dir,
+                      argv=sys.argv[1:] if argv is None else argv)
     else:
         plant_job.run(args.fmu, args.out, args.stop_time, args.step)
 

@@ -113,13 +113,14 @@ def cosimulate(case: Case) -> np.ndarray:
     plant = Unit(case.plant_fmu, "plant")
     ctrl = Unit(case.controller_fmu, "controller")
     try:
-        return _run(case, plant, ctrl)
+        return run_units(case, plant, ctrl)
     finally:
         plant.close()
         ctrl.close()
 
 
-def _run(case: Case, plant: Unit, ctrl: Unit) -> np.ndarray:
+def run_units(case: Case, plant: Unit, ctrl: Unit) -> np.ndarray:
+    """The loop of `cosimulate` on two instantiated units (set up, initialized, stepped; not freed)."""
     steps = case.steps()
     stop = float(case.times()[-1])
     ctrl_values = {"output_feedback": case.output_feedback, **case.ctrl}

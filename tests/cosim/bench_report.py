@@ -1,0 +1,158 @@
+"""The benchmark report: the targets of issue #6 with their verdicts, `results/bench.md` and
+`results/bench.json`, built from the native results (or their absence) and the Python part.
+
+A verdict follows from the numbers only: "met" when the measured value is within the limit, "not met"
+when it is not, "not measured" when the number is absent. Benchmarks report; they never fail a test.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from cosim import bench_native
+
+PLANT, CONTROLLER = "FlexibleJointPlant", "SmcHgoController"
+
+
+def _row(target, limit, measured, unit, source, at_most=True, note=""):
+    if measured is None:
+        verdict = "not measured"
+    else:
+        verdict = "met" if (measured <= limit if at_most else measured >= limit) else "not met"
+    return {"target": target, "limit": limit, "at_most": at_most, "measured": measured, "unit": unit,
+            "verdict": verdict, "source": source, "note": note}
+
+
+def _strict(entries, group, fmu, h, **wanted):
+    """ffi_ns of the entry that matches everything asked, else (None, why)."""
+    entry, unmatched = bench_native.find(entries, group, fmu, h, **wanted)
+    if entry is None or unmatched:
+        return None, "; ".join(unmatched)
+    return entry, ""
+
+
+def targets(native: dict | None, python: dict | None) -> list[dict]:
+    entries = native["entries"] if native else []
+    rows = []
+
+    ratios = [e for e in entries if e.get("ratio") is not None]
+    worst = max(ratios, key=lambda e: e["ratio"], default=None)
+    rows.append(_row("FFI overhead over the direct call (worst entry)", 10.0,
+                     None if worst is None else 100.0 * (worst["ratio"] - 1.0), "%", "native",
+                     note="" if worst is None else f"{worst['fmu']} {worst['group']} {worst['case']}"))
+
+    plant, why = _strict(entries, "doStep", PLANT, 1e-3)
+    rows.append(_row("plant doStep, h = 1e-3", 300.0, plant and plant["ffi_ns"], "ns", "native",
+                     note=plant["case"] if plant else why))
+    ctrl, why = _strict(entries, "doStep", CONTROLLER, 1e-3, output_feedback=True, eps=0.001,
+                        y_extrapolation_order=3, derivatives=False)
+    rows.append(_row("controller doStep, output feedback, eps = 0.001, h = 1e-3", 500.0,
+                     ctrl and ctrl["ffi_ns"], "ns", "native", note=ctrl["case"] if ctrl else why))
+
+    comparisons = (python or {}).get("pythonfmu", [])
+    for key, how in (("ratio", "in the fmpy master, both timed around ctypes"),
+                     ("ratio_without_ctypes", "ctypes' call overhead taken off both (estimate)")):
+        ratios = [c[key] for c in comparisons if c.get(key) is not None]
+        rows.append(_row(f"faster than the PythonFMU plant per doStep, {how} (smallest ratio)", 50.0,
+                         min(ratios, default=None), "x", "python", at_most=False))
+
+    loops = (python or {}).get("closed_loop", [])
+    for key, how in (("share_native", "native per-call costs x call counts"),
+                     ("share_ctypes", "time around the raw ctypes calls")):
+        shares = [c[key] for c in loops if c.get(key) is not None]
+        rows.append(_row(f"our FMUs' share of the fmpy closed loop's wall time, {how} (largest case)", 10.0,
+                         None if not shares else 100.0 * max(shares), "%", "python"))
+
+    alloc = (native or {}).get("allocations")
+    if isinstance(alloc, dict) and alloc:
+        total = sum(int(v) for v in alloc.values())
+        rows.append(_row("heap allocations on the doStep / get / set path", 0, total, "allocations", "native",
+                         note=", ".join(f"{k}: {v}" for k, v in alloc.items())))
+    else:
+        rows.append(_row("heap allocations on the doStep / get / set path", 0, None, "allocations", "native",
+                         note="not in the native file: checked by the Rust test with a counting allocator"))
+    return rows
+
+
+def fmt(x, digits=4):
+    if x is None:
+        return "-"
+    if isinstance(x, bool) or isinstance(x, int):
+        return str(x)
+    return f"{x:.{digits}g}"
+
+
+def _table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return lines
+
+
+def markdown(report: dict) -> str:
+    out = ["# Benchmarks", ""]
+    out += [f"Written {report['date']} by `{report['command']}`; medians over repeated runs on this machine "
+            f"({report['machine']['python'].get('cpu', '?')}, {report['machine']['python'].get('cores', '?')} cores, "
+            f"load average {report['machine']['python'].get('load_before', '?')} before the Python part).", ""]
+
+    out += ["## Targets", ""]
+    out += _table(["target", "limit", "measured", "verdict", "note"],
+                  [[t["target"], ("<= " if t["at_most"] else ">= ") + f"{fmt(t['limit'])} {t['unit']}",
+                    f"{fmt(t['measured'])} {t['unit']}" if t["measured"] is not None else "-", t["verdict"],
+                    t["note"]] for t in report["targets"]])
+    out.append("")
+
+    out += ["## Native (C ABI of the packaged .so, dlopen from Rust)", ""]
+    native = report["native"]
+    if native.get("data") is None:
+        out += [f"No native results: {native['reason']}. Only the Python part is shown.", ""]
+    else:
+        data = native["data"]
+        machine = data.get("machine", {})
+        out += [f"From `{native['file']}` ({', '.join(f'{k}: {v}' for k, v in machine.items())}).", ""]
+        out += _table(["group", "fmu", "case", "h", "ffi ns", "direct ns", "ratio", "runs"],
+                      [[e["group"], e["fmu"], e["case"], fmt(e.get("h")), fmt(e["ffi_ns"]), fmt(e.get("direct_ns")),
+                        fmt(e.get("ratio"), 3), fmt(e.get("runs"))] for e in data["entries"]])
+        out.append("")
+
+    python = report["python"]
+    out += ["## Python: the fmpy closed loop (`tests/cosim/master.py`)", ""]
+    out += [f"{python['runs']} runs of each loop, interleaved; timer overhead {python['timer_overhead_ns']:.0f} ns "
+            "per timed interval (subtracted).", ""]
+    out += _table(["case", "steps", "wall s", "steps/s", "us/step", "our FMUs, native estimate",
+                   "our FMUs, around ctypes"],
+                  [[c["case"], c["steps"], fmt(c["wall_s"]), fmt(c["steps_per_s"]), fmt(c["ns_per_step"] / 1e3),
+                    "-" if c["share_native"] is None else f"{100 * c['share_native']:.1f} %",
+                    f"{100 * c['share_ctypes']:.1f} %"] for c in python["closed_loop"]])
+    out.append("")
+    out += ["Per call in the loop (ns; around ctypes = median per call in the timed runs, native = the entry "
+            "of the native file used for the estimate):", ""]
+    rows = []
+    for c in python["closed_loop"]:
+        for k in c["calls"]:
+            rows.append([c["case"], k["fmu"], k["function"] + ("" if k["n"] is None else f" ({k['n']})"),
+                         fmt(k["per_step"], 3), fmt(k["ctypes_ns"]), fmt(k["native_ns"]),
+                         (k["native_case"] or "-") + (f" (nearest: {k['native_unmatched']})"
+                                                      if k["native_unmatched"] else "")])
+    out += _table(["case", "fmu", "call", "per step", "around ctypes", "native", "native entry"], rows)
+    out.append("")
+
+    out += ["## Python: the same plant as a PythonFMU, in the same master", ""]
+    out += _table(["loop", "h", "steps", "our plant doStep ns", "PythonFMU doStep ns", "ratio",
+                   "ctypes per call ns (est.)", "ratio without ctypes (est.)", "loop steps/s, ours",
+                   "loop steps/s, PythonFMU"],
+                  [[c["case"], fmt(c["h"]), c["steps"], fmt(c["ours_ns"]), fmt(c["python_ns"]), fmt(c["ratio"], 3),
+                    fmt(c.get("ctypes_call_ns")), fmt(c.get("ratio_without_ctypes"), 3),
+                    fmt(c["ours_steps_per_s"]), fmt(c["python_steps_per_s"])] for c in python["pythonfmu"]])
+    out.append("")
+    out += ["## Method", ""] + [f"- {line}" for line in python["method"]] + [""]
+    return "\n".join(out)
+
+
+def write(out_dir: Path, report: dict) -> tuple[Path, Path]:
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    md, js = out_dir / "bench.md", out_dir / "bench.json"
+    md.write_text(markdown(report))
+    js.write_text(json.dumps(report, indent=1) + "\n")
+    return md, js

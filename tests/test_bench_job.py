@@ -1,0 +1,65 @@
+"""`python -m cosim bench` end to end on short loops (1 run, 200 steps) and the fixture native file: it
+writes both files, and the calls it timed are exactly those the master's loop makes. Bad input stops
+it with a clear message. No timing is asserted."""
+
+import json
+
+import pytest
+
+from cosim.__main__ import main
+
+FIXTURE = "fixtures/bench_native_sample.json"
+STEPS = 200
+
+
+@pytest.fixture(scope="module")
+def report(repo_root, plant_fmu, tmp_path_factory):
+    out = tmp_path_factory.mktemp("bench")
+    main(["bench", "--native", str(repo_root / "tests" / FIXTURE), "--out-dir", str(out), "--runs", "1",
+          "--steps", str(STEPS), "--dist", str(plant_fmu.parent), "--build-dir", str(out / "pythonfmu")])
+    return out
+
+
+def test_writes_markdown_and_json(report):
+    data = json.loads((report / "bench.json").read_text())
+    md = (report / "bench.md").read_text()
+    assert data["native"]["data"]["machine"]["cpu"] == "fixture" and "cpu: fixture" in md
+    assert {t["verdict"] for t in data["targets"]} <= {"met", "not met", "not measured"}
+    assert len(data["python"]["closed_loop"]) == 4 and len(data["python"]["pythonfmu"]) == 2
+    for case in data["python"]["closed_loop"]:
+        assert case["case"] in md and case["steps"] == STEPS
+        assert 0 < case["share_ctypes"] and 0 < case["share_native"]
+    assert (report / "pythonfmu" / "FlexibleJointPlantPy.fmu").is_file()
+
+
+def test_timed_calls_are_the_loops_calls(report):
+    """Per run: each FMU steps STEPS times; outputs are read and inputs set at every communication point
+    (STEPS + 1) plus once before the controller leaves initialization (plant outputs, controller y/xi)."""
+    data = json.loads((report / "bench.json").read_text())
+    for case in data["python"]["closed_loop"]:
+        counts = {(c["fmu"], c["function"], c["n"]): round(c["per_step"] * STEPS) for c in case["calls"]}
+        expected = {
+            ("FlexibleJointPlant", "fmi2DoStep", None): STEPS,
+            ("SmcHgoController", "fmi2DoStep", None): STEPS,
+            ("FlexibleJointPlant", "fmi2GetReal", 9): STEPS + 2,
+            ("SmcHgoController", "fmi2GetReal", 7): STEPS + 1,
+            ("FlexibleJointPlant", "fmi2SetReal", 1): STEPS + 1,  # tau
+        }
+        ctrl_reals = case["ctrl"].get("eps") is not None  # eps is set as a start value before initialization
+        expected[("SmcHgoController", "fmi2SetReal", 1)] = STEPS + 2 + int(ctrl_reals)  # y (+ eps)
+        if not case["output_feedback"]:
+            expected[("SmcHgoController", "fmi2SetReal", 4)] = STEPS + 2  # xi1..xi4
+        assert counts == expected, case["case"]
+
+
+def test_missing_fmus_and_bad_native_file_stop_with_a_message(tmp_path, repo_root):
+    with pytest.raises(SystemExit, match="does not exist: run `cargo xtask dist` first"):
+        main(["bench", "--dist", str(tmp_path), "--out-dir", str(tmp_path), "--runs", "1", "--steps", "10"])
+    bad = tmp_path / "bench_native.json"
+    bad.write_text('{"schema": 1}')
+    with pytest.raises(SystemExit, match="entries"):
+        main(["bench", "--native", str(bad), "--out-dir", str(tmp_path), "--runs", "1", "--steps", "10"])
+    with pytest.raises(SystemExit) as exit_info:
+        main(["bench", "--runs", "0"])
+    assert exit_info.value.code == 2
+    assert not (tmp_path / "bench.md").exists()

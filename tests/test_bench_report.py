@@ -1,0 +1,131 @@
+"""The benchmark report builder on a fixture native file (tests/fixtures/bench_native_sample.json, made-up
+numbers in the native benchmark's shape) and a made-up Python part: every verdict follows from the
+numbers and the limits, the native entries are found by what they were measured with, and a missing or
+malformed native file is reported or refused. No timing happens here."""
+
+import copy
+import json
+
+import pytest
+
+from cosim import bench_native, bench_report
+
+FIXTURE = "fixtures/bench_native_sample.json"
+
+
+@pytest.fixture
+def native(repo_root):
+    data, reason = bench_native.load(repo_root / "tests" / FIXTURE)
+    assert reason is None
+    return data
+
+
+@pytest.fixture
+def python_part():
+    """A made-up Python part with the fields the report reads."""
+    loop = {"case": "c", "steps": 10, "wall_s": 1e-3, "steps_per_s": 1e4, "ns_per_step": 1e5,
+            "share_native": 0.04, "share_ctypes": 0.3, "calls": []}
+    comparison = {"case": "p", "h": 1e-3, "steps": 10, "ours_ns": 800.0, "python_ns": 8000.0, "ratio": 10.0,
+                  "ctypes_call_ns": 550.0, "ratio_without_ctypes": 29.8, "ours_steps_per_s": 1.0,
+                  "python_steps_per_s": 1.0}
+    return {"runs": 1, "timer_overhead_ns": 40.0, "closed_loop": [loop, {**loop, "share_native": 0.12}],
+            "pythonfmu": [comparison, {**comparison, "ratio": 60.0, "ratio_without_ctypes": 80.0}],
+            "method": ["m"]}
+
+
+def verdict_of(rows, start):
+    (row,) = [r for r in rows if r["target"].startswith(start)]
+    return row
+
+
+def test_each_verdict_follows_from_its_number(native, python_part):
+    rows = bench_report.targets(native, python_part)
+    for row in rows:
+        if row["measured"] is None:
+            assert row["verdict"] == "not measured"
+        elif row["at_most"]:
+            assert row["verdict"] == ("met" if row["measured"] <= row["limit"] else "not met"), row
+        else:
+            assert row["verdict"] == ("met" if row["measured"] >= row["limit"] else "not met"), row
+    ffi = verdict_of(rows, "FFI overhead")
+    worst = max(e["ratio"] for e in native["entries"] if e["ratio"] is not None)
+    assert ffi["measured"] == pytest.approx(100 * (worst - 1)) and ffi["verdict"] == "met"
+    assert verdict_of(rows, "plant doStep")["measured"] == 250.0
+    # The controller target is the output-feedback, eps = 0.001, order 3 entry at h = 1e-3 (not order 0,
+    # not the one with input derivatives, not h = 1e-4).
+    assert verdict_of(rows, "controller doStep")["measured"] == 480.0
+    shares = [r for r in rows if r["target"].startswith("our FMUs' share")]
+    assert [s["measured"] for s in shares] == [pytest.approx(12.0), pytest.approx(30.0)]  # the largest case
+    assert [s["verdict"] for s in shares] == ["not met", "not met"]
+    ratios = [r for r in rows if r["target"].startswith("faster than the PythonFMU")]
+    assert [r["measured"] for r in ratios] == [10.0, 29.8]  # the smallest ratio
+    assert verdict_of(rows, "heap allocations")["verdict"] == "not measured"
+
+
+def test_verdicts_flip_with_the_numbers(native, python_part):
+    slow = copy.deepcopy(native)
+    for e in slow["entries"]:
+        if e["group"] == "doStep" and e["fmu"] == "FlexibleJointPlant" and e["h"] == 1e-3:
+            e["ffi_ns"], e["ratio"] = 301.0, 1.2
+    fast = copy.deepcopy(python_part)
+    for c in fast["closed_loop"]:
+        c["share_native"], c["share_ctypes"] = 0.05, 0.1
+    for c in fast["pythonfmu"]:
+        c["ratio"], c["ratio_without_ctypes"] = 50.0, 51.0
+    slow["allocations"] = {"doStep": 0, "getReal": 0, "setReal": 1}
+    rows = bench_report.targets(slow, fast)
+    assert verdict_of(rows, "plant doStep")["verdict"] == "not met"
+    assert verdict_of(rows, "FFI overhead")["measured"] == pytest.approx(20.0)
+    assert verdict_of(rows, "FFI overhead")["verdict"] == "not met"
+    assert all(r["verdict"] == "met" for r in rows if r["target"].startswith(("our FMUs' share", "faster than")))
+    assert verdict_of(rows, "heap allocations")["measured"] == 1
+    assert verdict_of(rows, "heap allocations")["verdict"] == "not met"
+
+
+def test_native_entries_are_found_by_what_they_measured(native):
+    entries = native["entries"]
+    entry, unmatched = bench_native.find(entries, "doStep", "SmcHgoController", 1e-3, output_feedback=False,
+                                         eps=0.01, y_extrapolation_order=3, derivatives=False)
+    assert entry["case"] == "SFC eps=0.01 h=1e-3" and unmatched == []
+    entry, unmatched = bench_native.find(entries, "doStep", "SmcHgoController", 1e-3, output_feedback=True,
+                                         eps=0.001, y_extrapolation_order=0, derivatives=False)
+    assert entry["case"] == "OFC eps=0.001 order=0 h=1e-3" and unmatched == []
+    entry, unmatched = bench_native.find(entries, "doStep", "SmcHgoController", 1e-3, derivatives=True)
+    assert entry["case"] == "OFC eps=0.001 derivatives h=1e-3"
+    entry, unmatched = bench_native.find(entries, "getReal", "SmcHgoController", n=7)
+    assert entry["case"] == "all 7 outputs" and unmatched == []
+    entry, unmatched = bench_native.find(entries, "setReal", "SmcHgoController", n=4)
+    assert entry["case"] == "all 5 inputs" and unmatched == ["n = 4 (entry has 5)"]
+    entry, unmatched = bench_native.find(entries, "doStep", "SmcHgoController", 1e-2, eps=0.1)
+    assert entry["case"] == "SFC eps=0.01 h=1e-2" and unmatched == ["eps = 0.1"]  # the nearest, said so
+    entry, unmatched = bench_native.find(entries, "doStep", "SmcHgoController", 5e-5)
+    assert entry is None and "h = 5e-05" in unmatched[0]
+
+
+def test_missing_native_file_is_reported_and_the_python_part_shown(tmp_path, python_part):
+    data, reason = bench_native.load(tmp_path / "absent.json")
+    assert data is None and "not found" in reason
+    report = {"date": "d", "command": "c", "machine": {"python": {}, "native": None},
+              "native": {"file": None, "data": None, "reason": reason}, "python": python_part,
+              "targets": bench_report.targets(None, python_part)}
+    md_path, json_path = bench_report.write(tmp_path, report)
+    md = md_path.read_text()
+    assert f"No native results: {reason}" in md and "Only the Python part is shown" in md
+    assert "PythonFMU" in md and "| c |" in md
+    rows = json.loads(json_path.read_text())["targets"]
+    assert verdict_of(rows, "plant doStep")["verdict"] == "not measured"
+    assert verdict_of(rows, "faster than the PythonFMU plant per doStep, in the fmpy")["verdict"] == "not met"
+
+
+@pytest.mark.parametrize("text, message", [
+    ("{", "not valid JSON"),
+    ('{"schema": 2, "entries": []}', "\"schema\": 1"),
+    ('{"schema": 1, "entries": {}}', "must be a list"),
+    ('{"schema": 1, "entries": [{"group": "doStep", "fmu": "F", "case": "x"}]}', "lacks ffi_ns"),
+    ('{"schema": 1, "entries": [{"group": "doStep", "fmu": "F", "case": "x", "ffi_ns": "fast"}]}', "not a number"),
+])
+def test_malformed_native_file_is_refused_clearly(tmp_path, text, message):
+    path = tmp_path / "bench_native.json"
+    path.write_text(text)
+    with pytest.raises(bench_native.NativeFileError, match=message):
+        bench_native.load(path)
