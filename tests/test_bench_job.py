@@ -29,6 +29,8 @@ def test_writes_markdown_and_json(report):
     for case in data["python"]["closed_loop"]:
         assert case["case"] in md and case["steps"] == STEPS
         assert 0 < case["share_ctypes"] and 0 < case["share_native"]
+        for call in case["calls"]:  # both timings of every call were taken
+            assert call["noop_ns"] > 0 and call["ctypes_ns"] > 0
     assert (report / "pythonfmu" / "FlexibleJointPlantPy.fmu").is_file()
 
 

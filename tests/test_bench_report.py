@@ -24,7 +24,7 @@ def native(repo_root):
 def python_part():
     """A made-up Python part with the fields the report reads."""
     loop = {"case": "c", "steps": 10, "wall_s": 1e-3, "steps_per_s": 1e4, "ns_per_step": 1e5,
-            "share_native": 0.04, "share_ctypes": 0.3, "calls": []}
+            "share_native": 0.04, "share_ctypes": 0.3, "share_net": 0.08, "calls": []}
     comparison = {"case": "p", "h": 1e-3, "steps": 10, "ours_ns": 800.0, "python_ns": 8000.0, "ratio": 10.0,
                   "ctypes_call_ns": 550.0, "ratio_without_ctypes": 29.8, "ours_steps_per_s": 1.0,
                   "python_steps_per_s": 1.0}
@@ -55,8 +55,8 @@ def test_each_verdict_follows_from_its_number(native, python_part):
     # not the one with input derivatives, not h = 1e-4).
     assert verdict_of(rows, "controller doStep")["measured"] == 480.0
     shares = [r for r in rows if r["target"].startswith("our FMUs' share")]
-    assert [s["measured"] for s in shares] == [pytest.approx(12.0), pytest.approx(30.0)]  # the largest case
-    assert [s["verdict"] for s in shares] == ["not met", "not met"]
+    assert [s["measured"] for s in shares] == [pytest.approx(12.0), pytest.approx(30.0), pytest.approx(8.0)]
+    assert [s["verdict"] for s in shares] == ["not met", "not met", "met"]  # the largest case decides
     ratios = [r for r in rows if r["target"].startswith("faster than the PythonFMU")]
     assert [r["measured"] for r in ratios] == [10.0, 29.8]  # the smallest ratio
     assert verdict_of(rows, "heap allocations")["verdict"] == "not measured"
@@ -69,7 +69,7 @@ def test_verdicts_flip_with_the_numbers(native, python_part):
             e["ffi_ns"], e["ratio"] = 301.0, 1.2
     fast = copy.deepcopy(python_part)
     for c in fast["closed_loop"]:
-        c["share_native"], c["share_ctypes"] = 0.05, 0.1
+        c["share_native"], c["share_ctypes"], c["share_net"] = 0.05, 0.1, 0.02
     for c in fast["pythonfmu"]:
         c["ratio"], c["ratio_without_ctypes"] = 50.0, 51.0
     slow["allocations"] = {"doStep": 0, "getReal": 0, "setReal": 1}

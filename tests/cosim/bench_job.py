@@ -3,18 +3,21 @@
 Closed loops in the project's fmpy master (`master.run_units`, the loop of `cosimulate`), each case run
 `runs` times untimed (its wall time: steps per second) and `runs` times with the raw ctypes calls timed
 (`bench_probe`), all interleaved so that a change of the machine's load hits every case alike. The
-share of the wall time spent inside our FMUs is given two ways:
+share of the wall time spent inside our FMUs is given three ways:
 
 - native estimate: for each FMI call the loop makes, its count per step times the ns per call that
   the native benchmark measured through the C ABI (bench_native.json), over the untimed wall time;
 - around ctypes: the time measured around the raw ctypes calls (ctypes' conversions of arguments and
   results + our code; timer overhead subtracted), over the untimed wall time. ctypes' share is the
-  importer's cost, not ours, so this is an upper bound.
+  importer's cost, not ours, so this is an upper bound;
+- less ctypes alone: the same, each call less the same ctypes call on an empty C function
+  (`tests/native/noop_fmi.c`), measured in every repetition.
 
 The PythonFMU plant (`tests/pyfmu/`, built with `pythonfmu build` into target/pythonfmu) runs in the
-same closed loop in place of ours (state feedback, h = 1e-3, the same controller and inputs); its doStep
+same closed loops in place of ours (state feedback, h = 1e-3 and 1e-2, the same controller); its doStep
 and ours are timed around the same raw ctypes call, so both include ctypes' call overhead (and the
-PythonFMU's own C++ wrapper and the Python interpreter on its side).
+PythonFMU's own C++ wrapper and the Python interpreter on its side); the ratio is also given with the
+empty doStep's time taken off both sides.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ import datetime
 import importlib.metadata
 import os
 import platform
+import shutil
 import sys
 import time
 from dataclasses import replace
@@ -88,27 +92,29 @@ def native_cost(entries, fmu, function, n, case: Case, h: float):
     return float(entry["ffi_ns"]), entry["case"], "; ".join(unmatched)
 
 
-def summarize(name, case, walls, probed, probed_walls, overhead, entries):
+def summarize(name, case, walls, probed, probed_walls, overhead, entries, noop):
     """One closed-loop case: medians over runs of the wall time, of each call's cost, and the shares."""
     steps = len(case.steps())
     h = float(case.step)
     wall = float(np.median(walls))
     calls, native_total, native_complete = [], 0.0, bool(entries)
     keys = sorted({k for sink in probed for k in sink}, key=str)
-    inside_ns = 0.0
+    inside_ns = net_ns = 0.0
     for fmu, function, n in keys:
         durations = [np.asarray(sink[(fmu, function, n)], dtype=float) - overhead for sink in probed]
         count = len(durations[0]) / steps
         # The median per call, not the mean: a preemption inside one call must not count as the FMU's.
         ctypes_ns = float(np.median([np.median(d) for d in durations]))
         inside_ns += count * ctypes_ns
+        noop_ns = float(np.median(noop[(function, n)]))
+        net_ns += count * (ctypes_ns - noop_ns)
         ns, native_case, unmatched = native_cost(entries, fmu, function, n, case, h)
         if ns is None:
             native_complete = False
         else:
             native_total += count * ns
         calls.append({"fmu": fmu, "function": function, "n": n, "per_step": count,
-                      "ctypes_ns": ctypes_ns,
+                      "ctypes_ns": ctypes_ns, "noop_ns": noop_ns,
                       "native_ns": ns, "native_case": native_case, "native_unmatched": unmatched})
     inside = inside_ns * steps * 1e-9
     return {
@@ -117,12 +123,13 @@ def summarize(name, case, walls, probed, probed_walls, overhead, entries):
         "probed_wall_s": float(np.median(probed_walls)),
         "steps_per_s": steps / wall, "ns_per_step": wall / steps * 1e9,
         "inside_ctypes_s": inside, "share_ctypes": inside / wall,
+        "share_net": net_ns * steps * 1e-9 / wall,
         "share_native": native_total * steps * 1e-9 / wall if native_complete else None,
         "calls": calls,
     }
 
 
-def compare(name, ours, case, walls, probed, overhead, entries):
+def compare(name, ours, case, walls, probed, overhead, entries, noop):
     """Our plant's doStep against the PythonFMU's, in the same closed loop (`ours` and `name` runs)."""
     def do_step_ns(variant, fmu):
         return float(np.median([np.median(np.asarray(s[(fmu, "fmi2DoStep", None)], float) - overhead)
@@ -132,12 +139,12 @@ def compare(name, ours, case, walls, probed, overhead, entries):
     n_steps = len(case.steps())
     mine, theirs = do_step_ns(ours, "FlexibleJointPlant"), do_step_ns(name, "FlexibleJointPlantPy")
     native, native_case, unmatched = native_cost(entries, "FlexibleJointPlant", "fmi2DoStep", None, case, h)
-    # ctypes' cost of one doStep call, estimated as what the call around ctypes adds to the native figure.
-    ctypes_ns = None if native is None or unmatched or mine <= native else mine - native
+    # ctypes' own cost of one doStep call: the empty C function of the same signature.
+    ctypes_ns = float(np.median(noop[("fmi2DoStep", None)]))
     return {
         "case": name, "h": h, "steps": n_steps, "ours_ns": mine, "python_ns": theirs, "ratio": theirs / mine,
         "native_ns": native, "native_case": native_case if not unmatched else None, "ctypes_call_ns": ctypes_ns,
-        "ratio_without_ctypes": None if ctypes_ns is None else (theirs - ctypes_ns) / native,
+        "ratio_without_ctypes": (theirs - ctypes_ns) / (mine - ctypes_ns) if mine > ctypes_ns else None,
         "ours_steps_per_s": n_steps / float(np.median(walls[ours])),
         "python_steps_per_s": n_steps / float(np.median(walls[name])),
     }
@@ -172,6 +179,10 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
     info = machine_info()
     python_fmu = build(build_dir)
     overhead = bench_probe.timer_overhead_ns()
+    template = Unit(dist / "FlexibleJointPlant.fmu", "template")  # for the argument types fmpy declares
+    ctypes_cost = bench_probe.CtypesCost(bench_probe.build_noop(build_dir), template.slave)
+    template.slave.freeInstance()  # never initialized: no terminate
+    shutil.rmtree(template.dir, ignore_errors=True)
 
     loops = cases(steps, dist)
     swapped = [(f"{name}, PythonFMU plant", name, replace(case, plant_fmu=python_fmu))
@@ -180,20 +191,25 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
     walls = {name: [] for name, _ in variants}
     probed = {name: [] for name, _ in variants}
     probed_walls = {name: [] for name, _ in variants}
+    noop = {}  # (function, n) -> ns per call of the empty C function, one per repetition
     for _ in range(runs):
         for name, case in variants:
             walls[name].append(run_once(case))
             sink = bench_probe.new_sink()
             probed_walls[name].append(run_once(case, sink))
             probed[name].append(sink)
+        called = {(function, n) for sinks in probed.values() for _, function, n in sinks[-1]}
+        for function, n in sorted(called, key=str):
+            noop.setdefault((function, n), []).append(ctypes_cost.ns(function, n, overhead))
 
-    closed = [summarize(name, case, walls[name], probed[name], probed_walls[name], overhead, entries)
+    closed = [summarize(name, case, walls[name], probed[name], probed_walls[name], overhead, entries, noop)
               for name, case in loops]
-    comparison = [compare(name, ours, case, walls, probed, overhead, entries) for name, ours, case in swapped]
+    comparison = [compare(name, ours, case, walls, probed, overhead, entries, noop) for name, ours, case in swapped]
     info["load_after"] = " ".join(f"{x:.2f}" for x in os.getloadavg())
 
     python = {
-        "runs": runs, "timer_overhead_ns": overhead, "closed_loop": closed, "pythonfmu": comparison,
+        "runs": runs, "timer_overhead_ns": overhead,
+        "ctypes_alone_ns": {f"{f}({'' if n is None else n})": float(np.median(v)) for (f, n), v in noop.items()}, "closed_loop": closed, "pythonfmu": comparison,
         "pythonfmu_source": "tests/pyfmu/flexible_joint_plant.py", "pythonfmu_fmu": str(python_fmu),
         "method": [
             "wall s / steps per s: the master's loop (`run_units`: set-up, initialization, every exchange and "
@@ -205,12 +221,15 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
             "`_functions` table), minus the timer's own overhead; the median per call (robust to a preemption "
             "inside a call) x calls per step, over the untimed time per step. It "
             "includes ctypes' conversion of arguments and results (the importer's cost), so it is an upper bound.",
+            "our FMUs, less ctypes alone: the same, each call less the median time of the same ctypes call "
+            "(same argument types and lengths) on an empty C function (tests/native/noop_fmi.c), measured in "
+            "every repetition: an estimate of the time inside our code, measured in the loop itself.",
             "PythonFMU: the same closed loop with `tests/pyfmu/flexible_joint_plant.py` (pure Python RK4, "
             "built by `pythonfmu build`) as the plant; both plants' doStep timed around the same raw ctypes "
             "call, so both sides include ctypes' call overhead, the PythonFMU side also its C++ wrapper "
-            "and the interpreter; ratio = PythonFMU ns / our ns, medians over the runs. Without ctypes: "
-            "ctypes' cost of a doStep call estimated as (ours around ctypes - ours native), taken off the "
-            "PythonFMU's figure, over our native figure: the ratio a C importer would see.",
+            "and the interpreter; ratio = PythonFMU ns / our ns, medians over the runs. Less ctypes alone: "
+            "the empty doStep's time through ctypes taken off both sides, (PythonFMU - empty) / (ours - empty): "
+            "about the ratio a C importer would see.",
         ],
     }
     report = {

@@ -52,14 +52,15 @@ def targets(native: dict | None, python: dict | None) -> list[dict]:
 
     comparisons = (python or {}).get("pythonfmu", [])
     for key, how in (("ratio", "in the fmpy master, both timed around ctypes"),
-                     ("ratio_without_ctypes", "ctypes' call overhead taken off both (estimate)")):
+                     ("ratio_without_ctypes", "less ctypes' own cost of the call (empty C function) on both sides")):
         ratios = [c[key] for c in comparisons if c.get(key) is not None]
         rows.append(_row(f"faster than the PythonFMU plant per doStep, {how} (smallest ratio)", 50.0,
                          min(ratios, default=None), "x", "python", at_most=False))
 
     loops = (python or {}).get("closed_loop", [])
     for key, how in (("share_native", "native per-call costs x call counts"),
-                     ("share_ctypes", "time around the raw ctypes calls")):
+                     ("share_ctypes", "time around the raw ctypes calls (upper bound)"),
+                     ("share_net", "time around the raw ctypes calls less ctypes' own cost")):
         shares = [c[key] for c in loops if c.get(key) is not None]
         rows.append(_row(f"our FMUs' share of the fmpy closed loop's wall time, {how} (largest case)", 10.0,
                          None if not shares else 100.0 * max(shares), "%", "python"))
@@ -119,27 +120,31 @@ def markdown(report: dict) -> str:
     out += ["## Python: the fmpy closed loop (`tests/cosim/master.py`)", ""]
     out += [f"{python['runs']} runs of each loop, interleaved; timer overhead {python['timer_overhead_ns']:.0f} ns "
             "per timed interval (subtracted).", ""]
+    def pct(x):
+        return "-" if x is None else f"{100 * x:.1f} %"
+
     out += _table(["case", "steps", "wall s", "steps/s", "us/step", "our FMUs, native estimate",
-                   "our FMUs, around ctypes"],
+                   "our FMUs, around ctypes", "our FMUs, less ctypes alone"],
                   [[c["case"], c["steps"], fmt(c["wall_s"]), fmt(c["steps_per_s"]), fmt(c["ns_per_step"] / 1e3),
-                    "-" if c["share_native"] is None else f"{100 * c['share_native']:.1f} %",
-                    f"{100 * c['share_ctypes']:.1f} %"] for c in python["closed_loop"]])
+                    pct(c["share_native"]), pct(c["share_ctypes"]), pct(c.get("share_net"))]
+                   for c in python["closed_loop"]])
     out.append("")
-    out += ["Per call in the loop (ns; around ctypes = median per call in the timed runs, native = the entry "
-            "of the native file used for the estimate):", ""]
+    out += ["Per call in the loop (ns; around ctypes = median per call in the timed runs, ctypes alone = the "
+            "same call on an empty C function, native = the entry of the native file used for the estimate):", ""]
     rows = []
     for c in python["closed_loop"]:
         for k in c["calls"]:
             rows.append([c["case"], k["fmu"], k["function"] + ("" if k["n"] is None else f" ({k['n']})"),
-                         fmt(k["per_step"], 3), fmt(k["ctypes_ns"]), fmt(k["native_ns"]),
+                         fmt(k["per_step"], 3), fmt(k["ctypes_ns"]), fmt(k.get("noop_ns")), fmt(k["native_ns"]),
                          (k["native_case"] or "-") + (f" (nearest: {k['native_unmatched']})"
                                                       if k["native_unmatched"] else "")])
-    out += _table(["case", "fmu", "call", "per step", "around ctypes", "native", "native entry"], rows)
+    out += _table(["case", "fmu", "call", "per step", "around ctypes", "ctypes alone", "native", "native entry"],
+                  rows)
     out.append("")
 
     out += ["## Python: the same plant as a PythonFMU, in the same master", ""]
     out += _table(["loop", "h", "steps", "our plant doStep ns", "PythonFMU doStep ns", "ratio",
-                   "ctypes per call ns (est.)", "ratio without ctypes (est.)", "loop steps/s, ours",
+                   "ctypes alone ns", "ratio less ctypes alone", "loop steps/s, ours",
                    "loop steps/s, PythonFMU"],
                   [[c["case"], fmt(c["h"]), c["steps"], fmt(c["ours_ns"]), fmt(c["python_ns"]), fmt(c["ratio"], 3),
                     fmt(c.get("ctypes_call_ns")), fmt(c.get("ratio_without_ctypes"), 3),
