@@ -5,8 +5,12 @@
 //! - `run [ARGS]`: the main job: `dist`, the Python venv, then the co-simulation job
 //!   (`python -m cosim ARGS`, default `closed-loop`), writing into `results/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
+//! - `bench [--native-only] [ARGS]`: `dist`, the native benchmark of both FMUs through their C ABI
+//!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m cosim bench`) that
+//!   writes `results/bench.md` and `results/bench.json`.
 //! - `venv`: create or refresh `.venv` from `tests/requirements.txt`.
 
+mod bench;
 mod dist;
 mod doc;
 mod python;
@@ -83,9 +87,10 @@ fn main() -> ExitCode {
         },
         Some("run") => main_job(rest),
         Some("test") => test(rest),
+        Some("bench") => bench::bench(rest),
         Some("venv") => python::venv().map(|_| ()),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | test [PYTEST ARGS] | venv>"
+            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | test [PYTEST ARGS] | bench [--native-only] [ARGS] | venv>"
                 .into(),
         ),
     };

@@ -1,0 +1,260 @@
+//! The packaged FMU loaded as an importer loads it: `dlopen` of its shared library and `dlsym`
+//! of the FMI 2.0 functions, called through C function pointers. The `unsafe` of the benchmark
+//! is here, kept to the loading and the calls.
+
+use std::ffi::{CString, c_char, c_int, c_void};
+use std::path::Path;
+
+use sfjrm::fmi::ValueRef;
+use sfjrm::fmi::ffi::{CallbackFunctions, Component, LoggerFn};
+
+use crate::drivers::Fmu;
+
+type Instantiate = unsafe extern "C" fn(
+    *const c_char,
+    c_int,
+    *const c_char,
+    *const c_char,
+    *const CallbackFunctions,
+    c_int,
+    c_int,
+) -> Component;
+type FreeInstance = unsafe extern "C" fn(Component);
+type SetupExperiment = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> c_int;
+type Simple = unsafe extern "C" fn(Component) -> c_int;
+type GetReal = unsafe extern "C" fn(Component, *const ValueRef, usize, *mut f64) -> c_int;
+type SetReal = unsafe extern "C" fn(Component, *const ValueRef, usize, *const f64) -> c_int;
+type SetInt = unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int) -> c_int;
+type Derivatives =
+    unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int, *const f64) -> c_int;
+type OutputDerivatives =
+    unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int, *mut f64) -> c_int;
+type DoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> c_int;
+
+/// The functions of one loaded FMU library.
+#[derive(Clone, Copy)]
+pub struct Library {
+    instantiate: Instantiate,
+    free_instance: FreeInstance,
+    setup_experiment: SetupExperiment,
+    enter_initialization_mode: Simple,
+    exit_initialization_mode: Simple,
+    get_real: GetReal,
+    set_real: SetReal,
+    set_integer: SetInt,
+    set_boolean: SetInt,
+    set_real_input_derivatives: Derivatives,
+    get_real_output_derivatives: OutputDerivatives,
+    do_step: DoStep,
+}
+
+/// The messages are not needed here; a warning is expected for large steps (see the README).
+/// The standard's logger is variadic; this one takes only the fixed arguments and is called
+/// through the variadic pointer type, which the x86-64 System V ABI makes the same call (the
+/// caller passes the fixed arguments in the same registers; the callee ignores the rest).
+unsafe extern "C" fn quiet_logger(
+    _env: *mut c_void,
+    _name: *const c_char,
+    _status: c_int,
+    _category: *const c_char,
+    _message: *const c_char,
+) {
+}
+
+fn logger() -> LoggerFn {
+    let f: unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char) =
+        quiet_logger;
+    // SAFETY: see `quiet_logger`: same fixed arguments, the variadic part is never read.
+    unsafe { std::mem::transmute(f) }
+}
+
+impl Library {
+    /// `dlopen` the library at `path` and resolve the functions the benchmark calls.
+    pub fn open(path: &Path) -> Result<Library, String> {
+        let c_path = CString::new(path.as_os_str().as_encoded_bytes())
+            .map_err(|_| format!("{}: NUL in the path", path.display()))?;
+        // SAFETY: a valid C string; RTLD_LOCAL keeps the two FMUs' identical symbol names apart.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        if handle.is_null() {
+            return Err(format!("dlopen {} failed", path.display()));
+        }
+        let symbol = |name: &str| -> Result<*mut c_void, String> {
+            let c_name = CString::new(name).expect("no NUL in FMI names");
+            // SAFETY: a live handle and a valid C string.
+            let p = unsafe { libc::dlsym(handle, c_name.as_ptr()) };
+            if p.is_null() {
+                Err(format!("{}: no symbol {name}", path.display()))
+            } else {
+                Ok(p)
+            }
+        };
+        // SAFETY: each symbol is the FMI 2.0 function of that name, whose C signature is the
+        // pointer type it is cast to (the declarations of fmi2Functions.h).
+        unsafe {
+            Ok(Library {
+                instantiate: std::mem::transmute::<*mut c_void, Instantiate>(symbol(
+                    "fmi2Instantiate",
+                )?),
+                free_instance: std::mem::transmute::<*mut c_void, FreeInstance>(symbol(
+                    "fmi2FreeInstance",
+                )?),
+                setup_experiment: std::mem::transmute::<*mut c_void, SetupExperiment>(symbol(
+                    "fmi2SetupExperiment",
+                )?),
+                enter_initialization_mode: std::mem::transmute::<*mut c_void, Simple>(symbol(
+                    "fmi2EnterInitializationMode",
+                )?),
+                exit_initialization_mode: std::mem::transmute::<*mut c_void, Simple>(symbol(
+                    "fmi2ExitInitializationMode",
+                )?),
+                get_real: std::mem::transmute::<*mut c_void, GetReal>(symbol("fmi2GetReal")?),
+                set_real: std::mem::transmute::<*mut c_void, SetReal>(symbol("fmi2SetReal")?),
+                set_integer: std::mem::transmute::<*mut c_void, SetInt>(symbol("fmi2SetInteger")?),
+                set_boolean: std::mem::transmute::<*mut c_void, SetInt>(symbol("fmi2SetBoolean")?),
+                set_real_input_derivatives: std::mem::transmute::<*mut c_void, Derivatives>(
+                    symbol("fmi2SetRealInputDerivatives")?,
+                ),
+                get_real_output_derivatives: std::mem::transmute::<*mut c_void, OutputDerivatives>(
+                    symbol("fmi2GetRealOutputDerivatives")?,
+                ),
+                do_step: std::mem::transmute::<*mut c_void, DoStep>(symbol("fmi2DoStep")?),
+            })
+        }
+    }
+}
+
+/// One instance of a loaded FMU, driven through its C functions.
+pub struct Ffi {
+    lib: Library,
+    c: Component,
+    /// Kept alive as long as the instance: the FMU may keep the pointer.
+    _functions: Box<CallbackFunctions>,
+    t: f64,
+}
+
+/// fmi2OK or fmi2Warning (the step-size warning), else the benchmark is broken.
+fn ok(call: &str, status: c_int) {
+    assert!(status <= 1, "{call} returned status {status}");
+}
+
+impl Ffi {
+    /// `fmi2Instantiate` (co-simulation) and `fmi2SetupExperiment` from t = 0, no stop time.
+    pub fn new(lib: Library, name: &str, guid: &str) -> Ffi {
+        let functions = Box::new(CallbackFunctions {
+            logger: Some(logger()),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        });
+        let c_name = CString::new(name).expect("no NUL");
+        let c_guid = CString::new(guid).expect("no NUL");
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let c = unsafe {
+            (lib.instantiate)(
+                c_name.as_ptr(),
+                1,
+                c_guid.as_ptr(),
+                c"".as_ptr(),
+                &*functions,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null(), "fmi2Instantiate of {name} failed");
+        // SAFETY: a live instance.
+        ok("fmi2SetupExperiment", unsafe {
+            (lib.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0)
+        });
+        Ffi {
+            lib,
+            c,
+            _functions: functions,
+            t: 0.0,
+        }
+    }
+}
+
+impl Drop for Ffi {
+    fn drop(&mut self) {
+        // SAFETY: a live instance, freed once.
+        unsafe { (self.lib.free_instance)(self.c) }
+    }
+}
+
+// SAFETY (every call below): `self.c` is a live instance and the slices give the lengths.
+impl Fmu for Ffi {
+    fn enter_initialization_mode(&mut self) {
+        ok("fmi2EnterInitializationMode", unsafe {
+            (self.lib.enter_initialization_mode)(self.c)
+        });
+    }
+
+    fn exit_initialization_mode(&mut self) {
+        ok("fmi2ExitInitializationMode", unsafe {
+            (self.lib.exit_initialization_mode)(self.c)
+        });
+    }
+
+    fn set_integer(&mut self, vr: ValueRef, value: i32) {
+        ok("fmi2SetInteger", unsafe {
+            (self.lib.set_integer)(self.c, &vr, 1, &value)
+        });
+    }
+
+    fn set_boolean(&mut self, vr: ValueRef, value: bool) {
+        ok("fmi2SetBoolean", unsafe {
+            (self.lib.set_boolean)(self.c, &vr, 1, &c_int::from(value))
+        });
+    }
+
+    #[inline(always)]
+    fn get_reals(&mut self, vrs: &[ValueRef], out: &mut [f64]) {
+        debug_assert_eq!(vrs.len(), out.len());
+        ok("fmi2GetReal", unsafe {
+            (self.lib.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        });
+    }
+
+    #[inline(always)]
+    fn set_reals(&mut self, vrs: &[ValueRef], values: &[f64]) {
+        debug_assert_eq!(vrs.len(), values.len());
+        ok("fmi2SetReal", unsafe {
+            (self.lib.set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        });
+    }
+
+    #[inline(always)]
+    fn set_input_derivatives(&mut self, vrs: &[ValueRef], orders: &[i32], values: &[f64]) {
+        ok("fmi2SetRealInputDerivatives", unsafe {
+            (self.lib.set_real_input_derivatives)(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                values.as_ptr(),
+            )
+        });
+    }
+
+    #[inline(always)]
+    fn output_derivatives(&mut self, vrs: &[ValueRef], orders: &[i32], out: &mut [f64]) {
+        ok("fmi2GetRealOutputDerivatives", unsafe {
+            (self.lib.get_real_output_derivatives)(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        });
+    }
+
+    #[inline(always)]
+    fn do_step(&mut self, h: f64) {
+        ok("fmi2DoStep", unsafe {
+            (self.lib.do_step)(self.c, self.t, h, 1)
+        });
+        self.t += h;
+    }
+}
