@@ -251,10 +251,12 @@ impl Fmu for Ffi {
     }
 
     #[inline(always)]
-    fn do_step(&mut self, h: f64) {
-        ok("fmi2DoStep", unsafe {
-            (self.lib.do_step)(self.c, self.t, h, 1)
-        });
-        self.t += h;
+    fn do_step_at(&mut self, t: f64, h: f64) {
+        ok("fmi2DoStep", unsafe { (self.lib.do_step)(self.c, t, h, 1) });
+        self.t = t + h;
+    }
+
+    fn time(&self) -> f64 {
+        self.t
     }
 }

@@ -21,8 +21,15 @@ pub trait Fmu {
     fn set_reals(&mut self, vrs: &[ValueRef], values: &[f64]);
     fn set_input_derivatives(&mut self, vrs: &[ValueRef], orders: &[i32], values: &[f64]);
     fn output_derivatives(&mut self, vrs: &[ValueRef], orders: &[i32], out: &mut [f64]);
+    /// `fmi2DoStep` from `t` (the end of the previous step, to rounding) over `h`.
+    fn do_step_at(&mut self, t: f64, h: f64);
+    /// The end of the last step.
+    fn time(&self) -> f64;
     /// `fmi2DoStep` from the instance's current time over `h`.
-    fn do_step(&mut self, h: f64);
+    #[inline(always)]
+    fn do_step(&mut self, h: f64) {
+        self.do_step_at(self.time(), h);
+    }
 }
 
 struct QuietSink;
@@ -123,9 +130,13 @@ impl<M: Model> Fmu for Inst<M> {
     }
 
     #[inline(always)]
-    fn do_step(&mut self, h: f64) {
-        ok(Call::DoStep, self.inst.do_step(self.t, h));
-        self.t += h;
+    fn do_step_at(&mut self, t: f64, h: f64) {
+        ok(Call::DoStep, self.inst.do_step(t, h));
+        self.t = t + h;
+    }
+
+    fn time(&self) -> f64 {
+        self.t
     }
 }
 
@@ -208,12 +219,14 @@ impl<M: Model> Fmu for Direct<M> {
     }
 
     #[inline(always)]
-    fn do_step(&mut self, h: f64) {
-        self.m
-            .do_step(self.t, h, &mut QuietReport)
-            .expect("the step");
-        self.t += h;
+    fn do_step_at(&mut self, t: f64, h: f64) {
+        self.m.do_step(t, h, &mut QuietReport).expect("the step");
+        self.t = t + h;
         self.dirty = true;
+    }
+
+    fn time(&self) -> f64 {
+        self.t
     }
 }
 
@@ -319,6 +332,16 @@ impl<P: Fmu, C: Fmu> Loop<P, C> {
             self.ctrl.set_input_derivatives(&Y_3, &ORDERS, &self.dy);
         }
         self.ctrl.do_step(h);
+    }
+
+    /// The controller's doStep alone as a master that counts time in integer nanoseconds calls
+    /// it (libcosim): from t_k = k ns 1e-9 over t_(k+1) - t_k, so that h varies in its last bits.
+    #[inline(always)]
+    pub fn controller_step_ns(&mut self, ns: u64) {
+        let seconds = |k: u64| (k * ns) as f64 * 1e-9;
+        let k = (self.ctrl.time() / seconds(1)).round() as u64;
+        let t = seconds(k);
+        self.ctrl.do_step_at(t, seconds(k + 1) - t);
     }
 
     /// Every output of both, for checking that two loops did the same work.

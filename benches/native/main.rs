@@ -48,6 +48,8 @@ impl Unit {
 #[derive(Clone, Copy, Debug)]
 enum Op {
     DoStep(f64),
+    /// The controller's doStep with h from integer nanoseconds (`Loop::controller_step_ns`).
+    DoStepNs(u64),
     /// One step of the master: every exchange of `Loop::step` and both doSteps.
     ClosedLoop(f64),
     GetReal(&'static [ValueRef]),
@@ -70,6 +72,7 @@ impl Case {
     fn h(&self) -> Option<f64> {
         match self.op {
             Op::DoStep(h) | Op::ClosedLoop(h) => Some(h),
+            Op::DoStepNs(ns) => Some(ns as f64 * 1e-9),
             _ => None,
         }
     }
@@ -92,6 +95,11 @@ fn run<P: Fmu, C: Fmu>(op: Op, unit: Unit, l: &mut Loop<P, C>, n: u64) {
         (Op::DoStep(h), _) => {
             for _ in 0..n {
                 black_box(&mut *l).controller_step(h);
+            }
+        }
+        (Op::DoStepNs(ns), _) => {
+            for _ in 0..n {
+                black_box(&mut *l).controller_step_ns(ns);
             }
         }
         (Op::ClosedLoop(h), _) => {
@@ -146,6 +154,12 @@ fn run<P: Fmu, C: Fmu>(op: Op, unit: Unit, l: &mut Loop<P, C>, n: u64) {
             }
         }
     }
+}
+
+/// The calls counted by callgrind (`--callgrind N`): nothing else runs inside.
+#[inline(never)]
+fn profiled<P: Fmu, C: Fmu>(op: Op, unit: Unit, l: &mut Loop<P, C>, n: u64) {
+    run(op, unit, l, n);
 }
 
 fn fmt_h(h: f64) -> String {
@@ -209,6 +223,17 @@ fn cases() -> Vec<Case> {
             let label = format!("OFC eps={eps} input derivatives h={}", fmt_h(h));
             add("doStep", Unit::Controller, label, Op::DoStep(h), config);
         }
+    }
+    for eps in [0.01, 0.001] {
+        let config = Config { eps, ..default };
+        let label = format!("OFC eps={eps} order 3 h=1e-4 from integer ns");
+        add(
+            "doStep",
+            Unit::Controller,
+            label,
+            Op::DoStepNs(100_000),
+            config,
+        );
     }
     let ofc = default;
     add(
@@ -338,12 +363,16 @@ struct Args {
     runs: usize,
     target: Duration,
     filter: Option<String>,
+    only: Option<String>,
+    callgrind: Option<u64>,
 }
 
 fn usage() -> ! {
     eprintln!(
         "usage: native --plant LIB.so --controller LIB.so [--out FILE.json] [--runs N] \
-         [--batch-ms MS] [--filter TEXT]"
+         [--batch-ms MS] [--filter TEXT] [--only 'GROUP FMU CASE'] [--callgrind N]\n\
+         --callgrind N: run N calls of each selected case through the C ABI only, inside\n\
+         `profiled`, for valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*profiled*'"
     );
     std::process::exit(2)
 }
@@ -356,6 +385,8 @@ fn parse_args() -> Args {
         runs: 31,
         target: Duration::from_millis(2),
         filter: None,
+        only: None,
+        callgrind: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -380,6 +411,8 @@ fn parse_args() -> Args {
             "--runs" => args.runs = (number(&value) as usize).max(1),
             "--batch-ms" => args.target = Duration::from_secs_f64(number(&value).max(0.01) / 1e3),
             "--filter" => args.filter = Some(value),
+            "--only" => args.only = Some(value),
+            "--callgrind" => args.callgrind = Some(number(&value) as u64),
             _ => {
                 eprintln!("native: unknown argument {flag}");
                 usage()
@@ -435,7 +468,19 @@ fn main() {
             .filter
             .as_ref()
             .is_some_and(|f| !key.contains(f.as_str()))
+            || args.only.as_ref().is_some_and(|k| *k != key)
         {
+            continue;
+        }
+        if let Some(n) = args.callgrind {
+            let mut ffi = warmed(
+                Ffi::new(plant_lib, "plant", plant::GUID),
+                Ffi::new(ctrl_lib, "controller", controller::GUID),
+                &case,
+            );
+            run(case.op, case.unit, &mut ffi, n / 10 + 1);
+            profiled(case.op, case.unit, &mut ffi, n);
+            println!("{key}: {n} calls profiled");
             continue;
         }
         let mut ffi = warmed(

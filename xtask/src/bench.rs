@@ -1,9 +1,14 @@
-//! `cargo xtask bench [--native-only] [BENCH ARGS]`: `dist`, then the native benchmark
-//! (`benches/native`, release) on the shared libraries taken out of the packed `dist/*.fmu`,
-//! writing `results/bench_native.json`; then, unless `--native-only`, the fmpy and PythonFMU
-//! measurements of `python -m cosim bench`, which merge it into `results/bench.md` and
+//! `cargo xtask bench [--native-only] [--dist DIR] [BENCH ARGS]`: `dist`, then the native
+//! benchmark (`benches/native`, release) on the shared libraries taken out of the packed
+//! `dist/*.fmu`, writing `results/bench_native.json`; then, unless `--native-only`, the fmpy and
+//! PythonFMU measurements of `python -m cosim bench`, which merge it into `results/bench.md` and
 //! `results/bench.json`. BENCH ARGS go to the native benchmark (`--runs N`, `--batch-ms MS`,
 //! `--filter TEXT`).
+//!
+//! `cargo xtask bench --callgrind [--dist DIR] [--out FILE]`: instructions per call of the key
+//! cases through the C ABI, counted by valgrind's callgrind (independent of the machine's load),
+//! written to `results/bench_callgrind.json` (or FILE). `--dist DIR` takes the FMUs packed in DIR
+//! instead of building them (e.g. those of an older commit, for a before/after comparison).
 
 use std::fs;
 use std::io::Read;
@@ -11,6 +16,21 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::{Result, cargo, python, root, run};
+
+/// The cases whose instructions `--callgrind` counts (keys of the native benchmark).
+const CALLGRIND_CASES: [&str; 10] = [
+    "doStep FlexibleJointPlant h=1e-3",
+    "doStep FlexibleJointPlant h=1e-2",
+    "doStep SmcHgoController SFC h=1e-3",
+    "doStep SmcHgoController OFC eps=0.001 order 3 h=1e-3",
+    "doStep SmcHgoController OFC eps=0.01 input derivatives h=1e-3",
+    "doStep SmcHgoController OFC eps=0.01 order 3 h=1e-4 from integer ns",
+    "getReal SmcHgoController all 7 outputs",
+    "setReal SmcHgoController all 5 inputs",
+    "getRealOutputDerivatives FlexibleJointPlant theta1 orders 1..3",
+    "closedLoop both OFC eps=0.01 order 3 h=1e-4",
+];
+const CALLGRIND_CALLS: u64 = 2000;
 
 /// The FMU's shared library as an importer finds it: `binaries/linux64/<id>.so` of the zip,
 /// written to `dir`.
@@ -29,33 +49,88 @@ fn extract_library(fmu: &Path, model_identifier: &str, dir: &Path) -> Result<Pat
     Ok(path)
 }
 
-pub fn bench(args: &[String]) -> Result {
-    let native_only = args.iter().any(|a| a == "--native-only");
-    let bench_args: Vec<&String> = args.iter().filter(|a| *a != "--native-only").collect();
+struct Options {
+    native_only: bool,
+    callgrind: bool,
+    dist: Option<PathBuf>,
+    out: Option<PathBuf>,
+    rest: Vec<String>,
+}
+
+fn options(args: &[String]) -> Result<Options> {
+    let mut o = Options {
+        native_only: false,
+        callgrind: false,
+        dist: None,
+        out: None,
+        rest: Vec::new(),
+    };
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--native-only" => o.native_only = true,
+            "--callgrind" => o.callgrind = true,
+            "--dist" | "--out" => {
+                let value = it.next().ok_or(format!("bench: {a} needs a value"))?;
+                let slot = if a == "--dist" {
+                    &mut o.dist
+                } else {
+                    &mut o.out
+                };
+                *slot = Some(PathBuf::from(value));
+            }
+            _ => o.rest.push(a.clone()),
+        }
+    }
+    Ok(o)
+}
+
+/// The FMUs' libraries, from `dist` (built now) or from the given directory of `.fmu` files.
+fn libraries(dist: Option<&Path>, tag: &str) -> Result<(PathBuf, PathBuf)> {
     let root = root();
-    let dist = root.join("dist");
-    crate::dist::dist(&dist)?;
+    let dir = match dist {
+        Some(d) => d.to_path_buf(),
+        None => {
+            let d = root.join("dist");
+            crate::dist::dist(&d)?;
+            d
+        }
+    };
     let target =
         std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
-    let libs = target.join("bench-fmus");
+    let libs = target.join("bench-fmus").join(tag);
     let library = |info: &sfjrm::fmi::ModelInfo| {
-        let fmu = dist.join(format!("{}.fmu", info.model_identifier));
+        let fmu = dir.join(format!("{}.fmu", info.model_identifier));
         extract_library(&fmu, info.model_identifier, &libs)
     };
-    let plant = library(&sfjrm::models::plant::INFO)?;
-    let controller = library(&sfjrm::models::controller::INFO)?;
-    let native = root.join("results/bench_native.json");
+    Ok((
+        library(&sfjrm::models::plant::INFO)?,
+        library(&sfjrm::models::controller::INFO)?,
+    ))
+}
+
+fn native_bench(plant: &Path, controller: &Path) -> Command {
     let mut cmd = cargo();
-    cmd.args(["bench", "--quiet", "--bench", "native", "--"])
+    cmd.current_dir(root())
+        .args(["bench", "--quiet", "--bench", "native", "--"])
         .arg("--plant")
-        .arg(&plant)
+        .arg(plant)
         .arg("--controller")
-        .arg(&controller)
-        .arg("--out")
-        .arg(&native)
-        .args(bench_args);
+        .arg(controller);
+    cmd
+}
+
+pub fn bench(args: &[String]) -> Result {
+    let o = options(args)?;
+    if o.callgrind {
+        return callgrind(&o);
+    }
+    let (plant, controller) = libraries(o.dist.as_deref(), "current")?;
+    let native = root().join("results/bench_native.json");
+    let mut cmd = native_bench(&plant, &controller);
+    cmd.arg("--out").arg(&native).args(&o.rest);
     run(&mut cmd)?;
-    if native_only {
+    if o.native_only {
         return Ok(());
     }
     let python = python::venv()?;
@@ -63,7 +138,48 @@ pub fn bench(args: &[String]) -> Result {
     job.args(["-m", "cosim", "bench", "--native"])
         .arg(&native)
         .arg("--out-dir")
-        .arg(root.join("results"))
-        .env("PYTHONPATH", root.join("tests"));
+        .arg(root().join("results"))
+        .env("PYTHONPATH", root().join("tests"));
     run(&mut job)
+}
+
+/// Instructions per call of each key case under callgrind, counted inside the benchmark's
+/// `profiled` function only (the warm-up and the setup are not counted).
+fn callgrind(o: &Options) -> Result {
+    let tag = if o.dist.is_some() { "other" } else { "current" };
+    let (plant, controller) = libraries(o.dist.as_deref(), tag)?;
+    // Build first, so that the runner below only runs the benchmark.
+    run(cargo().args(["bench", "--quiet", "--bench", "native", "--no-run"]))?;
+    let runner = "valgrind --tool=callgrind --callgrind-out-file=/dev/null \
+                  --collect-atstart=no --toggle-collect=*profiled*";
+    let mut rows = Vec::new();
+    for case in CALLGRIND_CASES {
+        let mut cmd = native_bench(&plant, &controller);
+        cmd.args(["--only", case, "--callgrind", &CALLGRIND_CALLS.to_string()])
+            .env("CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER", runner);
+        let out = cmd.output().map_err(|e| format!("valgrind: {e}"))?;
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let collected = stderr
+            .lines()
+            .find_map(|l| l.split("Collected :").nth(1))
+            .and_then(|n| n.trim().replace(',', "").parse::<u64>().ok())
+            .filter(|_| out.status.success())
+            .ok_or_else(|| format!("callgrind of \"{case}\" failed:\n{stderr}"))?;
+        let per_call = collected as f64 / CALLGRIND_CALLS as f64;
+        println!("{per_call:>10.0} instructions per call  {case}");
+        rows.push(format!(
+            "  {{\"case\": \"{case}\", \"instructions_per_call\": {per_call:.1}, \"calls\": {CALLGRIND_CALLS}}}"
+        ));
+    }
+    let path = o
+        .out
+        .clone()
+        .unwrap_or_else(|| root().join("results/bench_callgrind.json"));
+    if let Some(dir) = path.parent() {
+        fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let text = format!("[\n{}\n]\n", rows.join(",\n"));
+    fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    eprintln!("xtask: wrote {}", path.display());
+    Ok(())
 }

@@ -7,7 +7,8 @@
 //! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
 //! - `bench [--native-only] [ARGS]`: `dist`, the native benchmark of both FMUs through their C ABI
 //!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m cosim bench`) that
-//!   writes `results/bench.md` and `results/bench.json`.
+//!   writes `results/bench.md` and `results/bench.json`. `bench --callgrind [--dist DIR]`:
+//!   instructions per call of the key cases (`results/bench_callgrind.json`).
 //! - `venv`: create or refresh `.venv` from `tests/requirements.txt`.
 
 mod bench;
@@ -90,7 +91,7 @@ fn main() -> ExitCode {
         Some("bench") => bench::bench(rest),
         Some("venv") => python::venv().map(|_| ()),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | test [PYTEST ARGS] | bench [--native-only] [ARGS] | venv>"
+            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv>"
                 .into(),
         ),
     };

@@ -1,11 +1,15 @@
-//! No heap allocation on the plant's stepping path: the exported C functions themselves, called
+//! No heap allocation on the plant's stepping path: the exported C functions (`export_fmu!`), called
 //! as a master calls them, after one warm-up step.
 
 #[path = "../../no_alloc.rs"]
 mod no_alloc;
 
-use flexible_joint_plant as fmu;
 use sfjrm::models::plant::{GUID, vr};
+
+/// The C API exactly as the FMU's library exports it: the same macro, expanded in this test.
+mod fmu {
+    sfjrm::export_fmu!(sfjrm::models::plant::FlexibleJointPlant);
+}
 
 #[global_allocator]
 static ALLOCATOR: no_alloc::Counting = no_alloc::Counting;

@@ -1,12 +1,16 @@
 //! No heap allocation on the controller's stepping path (both feedback modes, extrapolated y and
-//! input derivatives, steps of changing length): the exported C functions themselves, called as a
+//! input derivatives, steps of changing length): the exported C functions (`export_fmu!`), called as a
 //! master calls them, after one warm-up step.
 
 #[path = "../../no_alloc.rs"]
 mod no_alloc;
 
 use sfjrm::models::controller::{GUID, vr};
-use smc_hgo_controller as fmu;
+
+/// The C API exactly as the FMU's library exports it: the same macro, expanded in this test.
+mod fmu {
+    sfjrm::export_fmu!(sfjrm::models::controller::SmcHgoController);
+}
 
 #[global_allocator]
 static ALLOCATOR: no_alloc::Counting = no_alloc::Counting;
