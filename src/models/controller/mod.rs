@@ -36,6 +36,13 @@ pub struct SmcHgoController {
     y_derivatives: [f64; 3],
     y_derivative_order: usize,
     warned: bool,
+    /// `trusted_step(eps, p)` for p = 0..=3, computed when eps is fixed (a cache: `powf` per step
+    /// was a tenth of the step's time).
+    trusted: [f64; 4],
+}
+
+fn trusted_steps(eps: f64) -> [f64; 4] {
+    std::array::from_fn(|order| trusted_step(eps, order))
 }
 
 /// s^3 + a s^2 + b s + c is Hurwitz.
@@ -155,6 +162,7 @@ impl Persist for SmcHgoController {
 
     fn load(r: &mut Reader) -> Result<Self, String> {
         let v = Variables::load(r)?;
+        let v_eps = v.eps;
         let defined = r.bool("the observer's defined flag")?;
         let d = Vector4::from(r.finite_array::<4>("the observer's deviation d")?);
         let chain = Vector4::from(r.finite_array::<4>("the observer's chain")?);
@@ -174,6 +182,7 @@ impl Persist for SmcHgoController {
             y_derivatives,
             y_derivative_order: order as usize,
             warned,
+            trusted: trusted_steps(v_eps),
         };
         if defined {
             c.observer = Some(Observer::from_parts(c.gains(), c.parameters(), d, chain));
@@ -188,6 +197,7 @@ impl Model for SmcHgoController {
 
     fn new(v: Variables) -> Self {
         SmcHgoController {
+            trusted: trusted_steps(v.eps),
             v,
             observer: None,
             samples: Samples::default(),
@@ -258,6 +268,7 @@ impl Model for SmcHgoController {
             self.xi_hat(),
         ));
         self.samples.record(start_time, self.v.y);
+        self.trusted = trusted_steps(self.v.eps);
         Ok(())
     }
 
@@ -281,7 +292,7 @@ impl Model for SmcHgoController {
         } else {
             self.v.y_extrapolation_order as usize
         };
-        let trusted = trusted_step(self.v.eps, configured);
+        let trusted = self.trusted[configured.min(3)];
         if step > trusted && !self.warned {
             self.warned = true;
             let how = if self.y_derivative_order > 0 {

@@ -96,7 +96,10 @@ pub struct Observer {
     /// The nominal model of F and b.
     p: Parameters,
     linear: [f64; 4],
-    propagator: Option<Propagator>,
+    /// The propagators of the last substep lengths, most recent first. Two, because a master
+    /// that counts time in integer nanoseconds (libcosim) gives steps t_(k+1) - t_k that
+    /// alternate between neighbouring doubles: each gets its own exact propagator.
+    propagators: [Option<Propagator>; 2],
 }
 
 /// Taylor shift: the chain (y, y', y'', y''') of a cubic, `dt` later.
@@ -117,7 +120,7 @@ impl Observer {
             gains,
             p,
             linear: linear_f(&p),
-            propagator: None,
+            propagators: [None, None],
         }
     }
 
@@ -149,14 +152,23 @@ impl Observer {
         self.p.f(xi) - self.linear[0] * xi[0] - self.linear[2] * xi[2]
     }
 
+    /// The rows of exp(M dt), from the cache or computed (and cached in place of the older one).
+    fn propagator(&mut self, dt: f64) -> SMatrix<f64, 4, N> {
+        let hit = |p: &Option<Propagator>| p.as_ref().is_some_and(|p| p.dt == dt);
+        if !hit(&self.propagators[0]) {
+            if !hit(&self.propagators[1]) {
+                self.propagators[1] = Some(Propagator::new(&self.gains, &self.p, dt));
+            }
+            self.propagators.swap(0, 1);
+        }
+        self.propagators[0].as_ref().expect("set above").rows
+    }
+
     /// Advance over `h` with y(t + s) the cubic of Taylor chain `y` and u held.
     pub fn advance(&mut self, u: f64, y: [f64; 4], h: f64) {
         let n = crate::numerics::rk4::substeps(h, max_substep(self.gains.eps)) as u64;
         let dt = h / n as f64;
-        if self.propagator.as_ref().is_none_or(|prop| prop.dt != dt) {
-            self.propagator = Some(Propagator::new(&self.gains, &self.p, dt));
-        }
-        let rows = self.propagator.as_ref().expect("set above").rows;
+        let rows = self.propagator(dt);
         let bu = self.p.b() * u;
         let mut chain = Vector4::from(y);
         self.d += self.chain - chain;

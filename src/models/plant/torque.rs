@@ -17,6 +17,11 @@ pub struct Torque {
 
 /// `value + d1 s + d2 s^2/2 + d3 s^3/6`, differentiated `k` times with respect to s, at s.
 fn taylor(value: f64, d: &[f64; 3], s: f64, k: u32) -> f64 {
+    if *d == [0.0; 3] {
+        // No derivatives set (the usual case): the sum below without its zero terms, to the bit
+        // (`0.0 + value` as the sum starts; its divisions were a third of the plant's step).
+        return if k == 0 { 0.0 + value } else { 0.0 };
+    }
     let c = [value, d[0], d[1], d[2]];
     let mut sum = 0.0;
     let mut power = 1.0;
@@ -35,7 +40,13 @@ fn taylor(value: f64, d: &[f64; 3], s: f64, k: u32) -> f64 {
 impl Torque {
     /// d(t + s) = tau_d(t + s) + d_amplitude sin(d_frequency (t + s)).
     pub fn disturbance(&self, v: &Variables, t: f64, s: f64) -> f64 {
-        taylor(v.tau_d, &self.tau_d, s, 0) + v.d_amplitude * (v.d_frequency * (t + s)).sin()
+        let input = taylor(v.tau_d, &self.tau_d, s, 0);
+        // Without the sinusoid (the default) skip its sin: half of the plant's step time.
+        if v.d_amplitude == 0.0 {
+            input
+        } else {
+            input + v.d_amplitude * (v.d_frequency * (t + s)).sin()
+        }
     }
 
     /// tau(t + s) + d(t + s): the torque in eq 6.
@@ -45,9 +56,13 @@ impl Torque {
 
     /// d^k d / dt^k at t (k = 0..3).
     pub fn disturbance_rate(&self, v: &Variables, t: f64, k: u32) -> f64 {
+        let input = taylor(v.tau_d, &self.tau_d, 0.0, k);
+        if v.d_amplitude == 0.0 {
+            return input;
+        }
         let w = v.d_frequency;
         let phase = w * t + f64::from(k) * std::f64::consts::FRAC_PI_2;
-        taylor(v.tau_d, &self.tau_d, 0.0, k) + v.d_amplitude * w.powi(k as i32) * phase.sin()
+        input + v.d_amplitude * w.powi(k as i32) * phase.sin()
     }
 
     /// d^k (tau + d) / dt^k at t (k = 0..3).
