@@ -233,6 +233,33 @@ mod tests {
         assert!(rel.max() < 1e-9, "{:?} vs {:?}", obs.xi_hat(), x);
     }
 
+    /// Steps whose lengths alternate in their last bits (a master in integer nanoseconds) and
+    /// now and then a longer one: the cached propagators give bit for bit what an observer
+    /// computing its propagator afresh for every step gives.
+    #[test]
+    fn cached_propagators_change_nothing() {
+        let gains = Gains {
+            eps: 0.01,
+            alpha: ALPHA,
+        };
+        let mut cached = Observer::new(gains, P, Vector4::new(0.1, 0.0, 0.0, 0.0));
+        let mut t: f64 = 0.0;
+        for k in 0..300u64 {
+            let h = if k % 50 == 7 {
+                2.5e-3
+            } else {
+                ((k + 1) * 100_000) as f64 * 1e-9 - (k * 100_000) as f64 * 1e-9
+            };
+            let y = [0.1 * t.cos(), -0.1 * t.sin(), -0.1 * t.cos(), 0.1 * t.sin()];
+            let (d, chain) = cached.parts();
+            let mut fresh = Observer::from_parts(gains, P, d, chain);
+            cached.advance(0.3, y, h);
+            fresh.advance(0.3, y, h);
+            assert_eq!(cached.parts(), fresh.parts(), "step {k}");
+            t += h;
+        }
+    }
+
     /// With the nonlinear F: ETD2RK against a fine RK4 of the full observer ODE.
     #[test]
     fn nonlinear_observer_matches_a_fine_explicit_solution() {
