@@ -356,6 +356,56 @@ fn warmed<P: Fmu, C: Fmu>(plant: P, ctrl: C, case: &Case) -> Loop<P, C> {
     l
 }
 
+/// One case on its three drivers, warmed up and calibrated, with the samples so far.
+struct Prepared {
+    case: Case,
+    ffi: Loop<Ffi, Ffi>,
+    inst: Loop<Inst<FlexibleJointPlant>, Inst<SmcHgoController>>,
+    direct: Loop<Direct<FlexibleJointPlant>, Direct<SmcHgoController>>,
+    batch: u64,
+    samples: [Vec<f64>; 3],
+}
+
+impl Prepared {
+    fn new(case: Case, plant_lib: Library, ctrl_lib: Library, target: Duration) -> Self {
+        let ffi = warmed(
+            Ffi::new(plant_lib, "plant", plant::GUID),
+            Ffi::new(ctrl_lib, "controller", controller::GUID),
+            &case,
+        );
+        let inst = warmed(Inst::new("plant"), Inst::new("controller"), &case);
+        let direct = warmed(Direct::new(), Direct::new(), &case);
+        let mut p = Prepared {
+            case,
+            ffi,
+            inst,
+            direct,
+            batch: 0,
+            samples: Default::default(),
+        };
+        p.batch = measure::calibrate(&mut p, target);
+        p
+    }
+}
+
+impl measure::Sides for Prepared {
+    fn sides(&self) -> usize {
+        3
+    }
+
+    fn run(&mut self, side: usize, n: u64) {
+        let (op, unit) = (self.case.op, self.case.unit);
+        match side {
+            0 => run(op, unit, &mut self.ffi, n),
+            1 => run(op, unit, &mut self.inst, n),
+            _ => run(op, unit, &mut self.direct, n),
+        }
+    }
+}
+
+/// The rounds of each case are spread over this many passes through all cases.
+const PASSES: usize = 10;
+
 struct Args {
     plant: PathBuf,
     controller: PathBuf,
@@ -382,7 +432,7 @@ fn parse_args() -> Args {
         plant: PathBuf::new(),
         controller: PathBuf::new(),
         out: None,
-        runs: 31,
+        runs: 30,
         target: Duration::from_millis(2),
         filter: None,
         only: None,
@@ -462,6 +512,7 @@ fn main() {
         "{:<26} {:<19} {:<40} {:>10} {:>10} {:>10} {:>6}",
         "group", "fmu", "case", "C ABI ns", "runtime", "model ns", "ratio"
     );
+    let mut prepared = Vec::new();
     for case in cases() {
         let key = format!("{} {} {}", case.group, case.unit.name(), case.label);
         if args
@@ -483,40 +534,32 @@ fn main() {
             println!("{key}: {n} calls profiled");
             continue;
         }
-        let mut ffi = warmed(
-            Ffi::new(plant_lib, "plant", plant::GUID),
-            Ffi::new(ctrl_lib, "controller", controller::GUID),
-            &case,
-        );
-        let mut inst = warmed(
-            Inst::<FlexibleJointPlant>::new("plant"),
-            Inst::<SmcHgoController>::new("controller"),
-            &case,
-        );
-        let mut direct = warmed(
-            Direct::<FlexibleJointPlant>::new(),
-            Direct::<SmcHgoController>::new(),
-            &case,
-        );
-        let (op, unit) = (case.op, case.unit);
-        let timing = {
-            let mut a = |n| run(op, unit, &mut ffi, n);
-            let mut b = |n| run(op, unit, &mut inst, n);
-            let mut c = |n| run(op, unit, &mut direct, n);
-            measure::compare(&mut [&mut a, &mut b, &mut c], args.runs, args.target)
-        };
-        let outputs = [ffi.outputs(), inst.outputs(), direct.outputs()];
+        prepared.push(Prepared::new(case, plant_lib, ctrl_lib, args.target));
+    }
+    let per_pass = args.runs.div_ceil(PASSES);
+    for _ in 0..PASSES {
+        for p in prepared.iter_mut() {
+            let batch = p.batch;
+            let mut samples = std::mem::take(&mut p.samples);
+            measure::sample(p, batch, per_pass, &mut samples);
+            p.samples = samples;
+        }
+    }
+    for mut p in prepared {
+        let outputs = [p.ffi.outputs(), p.inst.outputs(), p.direct.outputs()];
         let same = outputs.iter().all(|o| {
             o.iter()
                 .zip(&outputs[0])
                 .all(|(a, b)| a.to_bits() == b.to_bits())
         });
-        let [ffi_ns, inst_ns, direct_ns] = [timing.ns[0], timing.ns[1], timing.ns[2]];
+        let runs = p.samples[0].len();
+        let [ffi_ns, inst_ns, direct_ns] = std::mem::take(&mut p.samples).map(measure::median);
         let ratio = ffi_ns / direct_ns;
+        let case = &p.case;
         println!(
             "{:<26} {:<19} {:<40} {:>10.1} {:>10.1} {:>10.1} {:>6.2}{}",
             case.group,
-            unit.name(),
+            case.unit.name(),
             case.label,
             ffi_ns,
             inst_ns,
@@ -526,15 +569,15 @@ fn main() {
         );
         entries.push(json!({
             "group": case.group,
-            "fmu": unit.name(),
+            "fmu": case.unit.name(),
             "case": case.label,
             "h": case.h(),
             "ffi_ns": ffi_ns,
             "direct_ns": direct_ns,
             "ratio": ratio,
-            "runs": timing.runs,
+            "runs": runs,
             "instance_ns": inst_ns,
-            "batch": timing.batch,
+            "batch": p.batch,
             "same_outputs": same,
         }));
     }

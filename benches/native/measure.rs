@@ -1,22 +1,20 @@
-//! Interleaved timing of the three drivers of one benchmark case: each run times one batch of
-//! each side back to back (rotating which goes first), so that the machine's load, shared with
-//! other processes, weighs on all three alike, and each side's figure is the median over runs.
+//! Interleaved timing of the three drivers of each benchmark case. A round times one batch of
+//! each side back to back (rotating which goes first); the rounds of all cases are spread over
+//! several passes through the case list, so that a burst of load from other processes on this
+//! shared machine weighs on the three sides, and on all cases, alike. Each figure is the median
+//! over a case's rounds.
 
 use std::time::{Duration, Instant};
 
-/// A side of a comparison: runs its operation `n` times.
-pub type Side<'a> = &'a mut dyn FnMut(u64);
-
-/// Medians in ns per call of each side, and the batch size used.
-pub struct Timing {
-    pub ns: Vec<f64>,
-    pub batch: u64,
-    pub runs: usize,
+/// A case whose sides can be run: `side` in 0..sides(), `n` calls.
+pub trait Sides {
+    fn sides(&self) -> usize;
+    fn run(&mut self, side: usize, n: u64);
 }
 
-fn time(side: &mut dyn FnMut(u64), n: u64) -> Duration {
+fn time(s: &mut dyn Sides, side: usize, n: u64) -> Duration {
     let start = Instant::now();
-    side(n);
+    s.run(side, n);
     start.elapsed()
 }
 
@@ -30,14 +28,14 @@ pub fn median(mut xs: Vec<f64>) -> f64 {
     }
 }
 
-/// Calibrates a batch on the first side to last about `target`, runs every side the same
-/// number of times (so that all follow the same trajectory), then `runs` timed rounds.
-pub fn compare(sides: &mut [Side], runs: usize, target: Duration) -> Timing {
+/// A batch size for which side 0 takes about `target`; every side runs the same calls (so that
+/// all follow the same trajectory), then one batch each as a warm-up.
+pub fn calibrate(s: &mut dyn Sides, target: Duration) -> u64 {
     let mut n = 1u64;
     let batch = loop {
-        let t0 = time(sides[0], n);
-        for side in sides.iter_mut().skip(1) {
-            side(n);
+        let t0 = time(s, 0, n);
+        for side in 1..s.sides() {
+            s.run(side, n);
         }
         if t0 >= target / 8 || n >= 1 << 30 {
             let per_call = t0.as_secs_f64() / n as f64;
@@ -45,21 +43,21 @@ pub fn compare(sides: &mut [Side], runs: usize, target: Duration) -> Timing {
         }
         n *= 2;
     };
-    for side in sides.iter_mut() {
-        side(batch);
+    for side in 0..s.sides() {
+        s.run(side, batch);
     }
-    let k = sides.len();
-    let mut samples = vec![Vec::with_capacity(runs); k];
-    for r in 0..runs {
+    batch
+}
+
+/// `rounds` rounds of one batch per side, appending ns per call to `samples[side]`.
+pub fn sample(s: &mut dyn Sides, batch: u64, rounds: usize, samples: &mut [Vec<f64>]) {
+    let k = s.sides();
+    let offset = samples[0].len();
+    for r in 0..rounds {
         for j in 0..k {
-            let i = (r + j) % k;
-            let d = time(sides[i], batch);
-            samples[i].push(d.as_secs_f64() * 1e9 / batch as f64);
+            let side = (offset + r + j) % k;
+            let d = time(s, side, batch);
+            samples[side].push(d.as_secs_f64() * 1e9 / batch as f64);
         }
-    }
-    Timing {
-        ns: samples.into_iter().map(median).collect(),
-        batch,
-        runs,
     }
 }

@@ -22,6 +22,12 @@ pub fn substeps(h: f64, max_step: f64) -> f64 {
     (h / max_step - 1e-9).ceil().max(1.0)
 }
 
+/// `substeps(h, max_step) > limit` for an integer `limit`, without the `ceil` (a library call on
+/// baseline x86-64, which the checks before every step paid twice): ceil(x) > N <=> x > N.
+pub fn too_many_substeps(h: f64, max_step: f64, limit: f64) -> bool {
+    h / max_step - 1e-9 > limit
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -41,6 +47,25 @@ mod tests {
         };
         let ratio = error(20) / error(40);
         assert!((ratio - 16.0).abs() < 0.5, "ratio {ratio}");
+    }
+
+    #[test]
+    fn the_substep_limit_agrees_with_the_count() {
+        for (h, m) in [
+            (1.0, 1e-7),
+            (1.0 + 1e-9, 1e-7),
+            (1.0000002, 1e-7),
+            (0.5, 1e-7),
+            (1e-3, 1e-3),
+        ] {
+            for limit in [1.0, 1e7, 1e7 - 1.0] {
+                assert_eq!(
+                    too_many_substeps(h, m, limit),
+                    substeps(h, m) > limit,
+                    "{h} {m} {limit}"
+                );
+            }
+        }
     }
 
     #[test]

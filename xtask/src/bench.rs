@@ -1,9 +1,9 @@
-//! `cargo xtask bench [--native-only] [--dist DIR] [BENCH ARGS]`: `dist`, then the native
+//! `cargo xtask bench [--native-only] [--dist DIR] [--out FILE] [BENCH ARGS]`: `dist`, then the native
 //! benchmark (`benches/native`, release) on the shared libraries taken out of the packed
 //! `dist/*.fmu`, writing `results/bench_native.json`; then, unless `--native-only`, the fmpy and
 //! PythonFMU measurements of `python -m cosim bench`, which merge it into `results/bench.md` and
 //! `results/bench.json`. BENCH ARGS go to the native benchmark (`--runs N`, `--batch-ms MS`,
-//! `--filter TEXT`).
+//! `--filter TEXT`); `--out` writes the native figures elsewhere (with `--native-only`).
 //!
 //! `cargo xtask bench --callgrind [--dist DIR] [--out FILE]`: instructions per call of the key
 //! cases through the C ABI, counted by valgrind's callgrind (independent of the machine's load),
@@ -126,7 +126,10 @@ pub fn bench(args: &[String]) -> Result {
         return callgrind(&o);
     }
     let (plant, controller) = libraries(o.dist.as_deref(), "current")?;
-    let native = root().join("results/bench_native.json");
+    let native = o
+        .out
+        .clone()
+        .unwrap_or_else(|| root().join("results/bench_native.json"));
     let mut cmd = native_bench(&plant, &controller);
     cmd.arg("--out").arg(&native).args(&o.rest);
     run(&mut cmd)?;

@@ -274,8 +274,8 @@ impl Model for SmcHgoController {
 
     fn check_step(&self, step: f64) -> Result<(), String> {
         let dt = observer::max_substep(self.v.eps);
-        let n = crate::numerics::rk4::substeps(step, dt);
-        if n > MAX_SUBSTEPS {
+        if crate::numerics::rk4::too_many_substeps(step, dt, MAX_SUBSTEPS) {
+            let n = crate::numerics::rk4::substeps(step, dt);
             return Err(format!(
                 "a step of {step} s needs {n:e} observer substeps of {dt} s; at most {MAX_SUBSTEPS:e} per step"
             ));

@@ -139,8 +139,8 @@ impl Model for FlexibleJointPlant {
     }
 
     fn check_step(&self, step: f64) -> Result<(), String> {
-        let n = rk4::substeps(step, self.v.max_step);
-        if n > MAX_SUBSTEPS {
+        if rk4::too_many_substeps(step, self.v.max_step, MAX_SUBSTEPS) {
+            let n = rk4::substeps(step, self.v.max_step);
             return Err(format!(
                 "a step of {step} s needs {n:e} RK4 substeps of max_step = {} s; at most {MAX_SUBSTEPS:e} per step",
                 self.v.max_step
