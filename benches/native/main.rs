@@ -121,9 +121,9 @@ fn run<P: Fmu, C: Fmu>(op: Op, unit: Unit, l: &mut Loop<P, C>, n: u64) {
         }
         (Op::SetReal(vrs), unit) => {
             // The values of the last exchange: tau = u, tau_d = 0; y = theta1, xi = plant xi.
-            let values: Vec<f64> = match unit {
-                Unit::Plant => vec![l.c[0], 0.0],
-                _ => [l.p[0]].iter().chain(&l.p[4..8]).copied().collect(),
+            let values = match unit {
+                Unit::Plant => [l.c[0], 0.0, 0.0, 0.0, 0.0],
+                _ => [l.p[0], l.p[4], l.p[5], l.p[6], l.p[7]],
             };
             let values = &values[..vrs.len()];
             for _ in 0..n {

@@ -143,7 +143,13 @@ pub fn bench(args: &[String]) -> Result {
         .arg("--out-dir")
         .arg(root().join("results"))
         .env("PYTHONPATH", root().join("tests"));
-    run(&mut job)
+    run(&mut job).map_err(|e| {
+        format!(
+            "{e}\n(the fmpy/PythonFMU part is `python -m cosim bench`; the native figures are in {}; \
+             `cargo xtask bench --native-only` runs the native part alone)",
+            native.display()
+        )
+    })
 }
 
 /// Instructions per call of each key case under callgrind, counted inside the benchmark's
