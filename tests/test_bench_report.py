@@ -6,6 +6,7 @@ malformed native file is reported or refused. No timing happens here."""
 import copy
 import json
 
+import numpy as np
 import pytest
 
 from cosim import bench_native, bench_report
@@ -47,9 +48,13 @@ def test_each_verdict_follows_from_its_number(native, python_part):
             assert row["verdict"] == ("met" if row["measured"] <= row["limit"] else "not met"), row
         else:
             assert row["verdict"] == ("met" if row["measured"] >= row["limit"] else "not met"), row
-    ffi = verdict_of(rows, "FFI overhead")
-    worst = max(e["ratio"] for e in native["entries"] if e["ratio"] is not None)
-    assert ffi["measured"] == pytest.approx(100 * (worst - 1)) and ffi["verdict"] == "met"
+    step_ratios = [e["ratio"] for e in native["entries"] if e["ratio"] is not None and e["group"] == "doStep"]
+    median = verdict_of(rows, "FFI overhead over the direct call, doStep (median")
+    assert median["measured"] == pytest.approx(100 * (np.median(step_ratios) - 1)) and median["verdict"] == "met"
+    worst = verdict_of(rows, "FFI overhead over the direct call, doStep (worst")
+    assert worst["measured"] == pytest.approx(100 * (max(step_ratios) - 1)) and worst["verdict"] == "met"
+    # The fixture's get/set entries have no floor: not measured, not "met".
+    assert verdict_of(rows, "FFI overhead over the direct call, get/set")["verdict"] == "not measured"
     assert verdict_of(rows, "plant doStep")["measured"] == 250.0
     # The controller target is the output-feedback, eps = 0.001, order 3 entry at h = 1e-3 (not order 0,
     # not the one with input derivatives, not h = 1e-4).
@@ -73,10 +78,14 @@ def test_verdicts_flip_with_the_numbers(native, python_part):
     for c in fast["pythonfmu"]:
         c["ratio"], c["ratio_without_ctypes"] = 50.0, 51.0
     slow["allocations"] = {"doStep": 0, "getReal": 0, "setReal": 1}
+    getter = next(e for e in slow["entries"] if e["group"] == "getReal")
+    getter["direct_ns"], getter["ratio"] = getter["ffi_ns"] / 3.0, 3.0
     rows = bench_report.targets(slow, fast)
     assert verdict_of(rows, "plant doStep")["verdict"] == "not met"
-    assert verdict_of(rows, "FFI overhead")["measured"] == pytest.approx(20.0)
-    assert verdict_of(rows, "FFI overhead")["verdict"] == "not met"
+    worst = verdict_of(rows, "FFI overhead over the direct call, doStep (worst")
+    assert worst["measured"] == pytest.approx(20.0) and worst["verdict"] == "not met"
+    accessors = verdict_of(rows, "FFI overhead over the direct call, get/set")
+    assert accessors["measured"] == pytest.approx(200.0) and accessors["verdict"] == "not met"
     assert all(r["verdict"] == "met" for r in rows if r["target"].startswith(("our FMUs' share", "faster than")))
     assert verdict_of(rows, "heap allocations")["measured"] == 1
     assert verdict_of(rows, "heap allocations")["verdict"] == "not met"

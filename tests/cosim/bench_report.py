@@ -10,6 +10,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
+
 from cosim import bench_native
 
 PLANT, CONTROLLER = "FlexibleJointPlant", "SmcHgoController"
@@ -36,11 +38,20 @@ def targets(native: dict | None, python: dict | None) -> list[dict]:
     entries = native["entries"] if native else []
     rows = []
 
-    ratios = [e for e in entries if e.get("ratio") is not None]
-    worst = max(ratios, key=lambda e: e["ratio"], default=None)
-    rows.append(_row("FFI overhead over the direct call (worst entry)", 10.0,
-                     None if worst is None else 100.0 * (worst["ratio"] - 1.0), "%", "native",
-                     note="" if worst is None else f"{worst['fmu']} {worst['group']} {worst['case']}"))
+    # The overhead of the C ABI over the model alone: doStep (median and worst case) and get/set apart,
+    # since the floor of a get/set is a bare field access, the floor of a doStep the model's arithmetic.
+    steps = [e for e in entries if e.get("ratio") is not None and e["group"] == "doStep"]
+    accessors = [e for e in entries if e.get("ratio") is not None and e["group"] != "doStep"]
+    median = None if not steps else 100.0 * (float(np.median([e["ratio"] for e in steps])) - 1.0)
+    rows.append(_row("FFI overhead over the direct call, doStep (median over the cases)", 10.0, median, "%",
+                     "native", note=f"{len(steps)} doStep cases" if steps else ""))
+    for label, group in (("doStep (worst case)", steps), ("get/set and derivatives (worst entry)", accessors)):
+        worst = max(group, key=lambda e: e["ratio"], default=None)
+        note = "" if worst is None else (
+            f"{worst['fmu']} {worst['group']} {worst['case']}: {fmt(worst['ffi_ns'])} ns against "
+            f"{fmt(worst['direct_ns'])} ns")
+        rows.append(_row(f"FFI overhead over the direct call, {label}", 10.0,
+                         None if worst is None else 100.0 * (worst["ratio"] - 1.0), "%", "native", note=note))
 
     plant, why = _strict(entries, "doStep", PLANT, 1e-3)
     rows.append(_row("plant doStep, h = 1e-3", 300.0, plant and plant["ffi_ns"], "ns", "native",
