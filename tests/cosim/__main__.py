@@ -5,6 +5,7 @@
                         [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...] [--out FILE.csv]
     python -m cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
     python -m cosim plant [--step H] [--stop-time T]           the plant alone, open loop
+    python -m cosim paper [--out-dir DIR] [--quick] [--workers N] [--replot]  the paper's section 5 (results/paper/)
 """
 
 import argparse
@@ -75,6 +76,13 @@ def main(argv=None):
     plant.add_argument("--stop-time", type=float, default=10.0)
     plant.add_argument("--step", type=float, default=1e-3, help="communication step [s]")
 
+    paper = sub.add_parser("paper", help="the paper's section 5: every figure, its claims and their verdicts")
+    paper.add_argument("--out-dir", type=Path, default=ROOT / "results" / "paper")
+    paper.add_argument("--quick", action="store_true", help="smoke test: 1 s, 20x larger steps (not the reproduction)")
+    paper.add_argument("--workers", type=int, default=2, help="worker processes, 1 or 2 (default 2)")
+    paper.add_argument("--dist", type=Path, default=DIST)
+    paper.add_argument("--replot", action="store_true", help="redraw figures and summary from the saved runs")
+
     args = parser.parse_args(argv)
     if args.job == "closed-loop":
         closed_loop_job.run(args.out, args.step, args.stop_time, args.output_interval)
@@ -82,6 +90,10 @@ def main(argv=None):
         from cosim import step_table_job  # needs scipy and the reference of tests/
 
         step_table_job.run(args.out, args.tolerance, args.eps or [0.1, 0.01, 0.001], args.stop_time)
+    elif args.job == "paper":
+        from cosim.paper import job as paper_job  # needs scipy and the reference of tests/
+
+        paper_job.run(args.out_dir, args.dist, quick=args.quick, workers=args.workers, replot=args.replot)
     elif args.job == "run":
         case = Case(step=args.step, stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
                     derivatives=args.derivatives, plant=assignments(args.plant), ctrl=assignments(args.ctrl),

@@ -14,17 +14,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from cosim.master import Case, cosimulate  # noqa: E402
+from cosim.metrics import settling_time  # noqa: E402
 
 XI = ["xi1", "xi2", "xi3", "xi4"]
 UNITS = ["rad", "rad/s", "rad/s$^2$", "rad/s$^3$"]
 
 
-def settling_time(t, y, band):
-    """First time after which |y| stays within band."""
-    outside = np.nonzero(np.abs(y) > band)[0]
-    if len(outside) == 0:
-        return t[0]
-    return t[outside[-1] + 1] if outside[-1] + 1 < len(t) else np.inf
+def estimate_limits(sfc, factor=2.0):
+    """The controller's xi_hat_limit1..4: factor times the state-feedback run's peaks of xi1..xi4."""
+    return {f"xi_hat_limit{i + 1}": factor * float(np.abs(sfc[x]).max()) for i, x in enumerate(XI)}
 
 
 def summary(name, r, sfc):
@@ -39,7 +37,7 @@ def summary(name, r, sfc):
 def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3):
     out.mkdir(parents=True, exist_ok=True)
     sfc = cosimulate(Case(step=step, stop_time=stop_time, output_feedback=False))
-    limits = {f"xi_hat_limit{i + 1}": 2.0 * float(np.abs(sfc[x]).max()) for i, x in enumerate(XI)}
+    limits = estimate_limits(sfc)
     runs = {
         "sfc": sfc,
         "ofc_paper": cosimulate(Case(step=step, stop_time=stop_time)),

@@ -4,6 +4,8 @@
 //!   (default `dist/`).
 //! - `run [ARGS]`: the main job: `dist`, the Python venv, then the co-simulation job
 //!   (`python -m cosim ARGS`, default `closed-loop`), writing into `results/`.
+//! - `paper [ARGS]`: `dist`, the venv, then the reproduction of the paper's section 5
+//!   (`python -m cosim paper ARGS`), writing `results/paper/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
 //! - `venv`: create or refresh `.venv` from `tests/requirements.txt`.
 
@@ -58,18 +60,22 @@ fn test(pytest_args: &[String]) -> Result {
     run(&mut pytest)
 }
 
-fn main_job(args: &[String]) -> Result {
+/// `dist`, the venv, then `python -m cosim <first> <args>` (first = the job when args name none).
+fn cosim_job(default: &str, args: &[String], prepend: bool) -> Result {
     dist::dist(&root().join("dist"))?;
     let python = python::venv()?;
     let mut job = Command::new(python);
     job.args(["-m", "cosim"])
         .env("PYTHONPATH", root().join("tests"));
-    if args.is_empty() {
-        job.arg("closed-loop");
-    } else {
-        job.args(args);
+    if prepend || args.is_empty() {
+        job.arg(default);
     }
+    job.args(args);
     run(&mut job)
+}
+
+fn main_job(args: &[String]) -> Result {
+    cosim_job("closed-loop", args, false)
 }
 
 fn main() -> ExitCode {
@@ -82,10 +88,11 @@ fn main() -> ExitCode {
             _ => Err("usage: cargo xtask dist [--out-dir DIR]".into()),
         },
         Some("run") => main_job(rest),
+        Some("paper") => cosim_job("paper", rest, true),
         Some("test") => test(rest),
         Some("venv") => python::venv().map(|_| ()),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | test [PYTEST ARGS] | venv>"
+            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | paper [ARGS] | test [PYTEST ARGS] | venv>"
                 .into(),
         ),
     };

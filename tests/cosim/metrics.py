@@ -1,0 +1,39 @@
+"""Measures of a closed-loop trajectory, shared by the jobs: settling and convergence times,
+chattering, differences between runs sampled at the same times."""
+
+import numpy as np
+from scipy.ndimage import uniform_filter1d
+
+
+def settling_time(t, y, band):
+    """First time after which |y| stays within band (t[0] if always, inf if not by the end)."""
+    outside = np.nonzero(np.abs(y) > band)[0]
+    if len(outside) == 0:
+        return float(t[0])
+    return float(t[outside[-1] + 1]) if outside[-1] + 1 < len(t) else np.inf
+
+
+def first_time_within(t, y, band):
+    """First time |y| <= band (inf if never): the reaching time of a sliding variable."""
+    inside = np.nonzero(np.abs(y) <= band)[0]
+    return float(t[inside[0]]) if len(inside) else np.inf
+
+
+def total_variation_rate(t, u):
+    """Total variation of u per second: sum |u[k+1] - u[k]| / (t[-1] - t[0]) [unit of u / s].
+
+    A held (piecewise constant) u that switches between +-a at every sample of step h has 2 a / h;
+    a smooth u of amplitude a and angular frequency w has 2 a w / pi."""
+    return float(np.abs(np.diff(u)).sum() / (t[-1] - t[0]))
+
+
+def high_pass_rms(t, u, window):
+    """RMS of u minus its moving average over `window` seconds: the part of u faster than 1/window."""
+    n = max(1, int(round(window / float(np.median(np.diff(t))))))
+    return float(np.sqrt(np.mean((u - uniform_filter1d(u, n, mode="nearest")) ** 2)))
+
+
+def max_difference(t_a, a, t_b, b):
+    """max |a - b| over the times of a, b interpolated linearly there (inf if either is not finite)."""
+    d = np.abs(a - np.interp(t_a, t_b, b))
+    return float(d.max()) if np.all(np.isfinite(d)) else np.inf

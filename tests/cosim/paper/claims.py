@@ -1,0 +1,190 @@
+"""The paper's claims of section 5, each measured on the co-simulations, and the verdict logic.
+
+`Analysis` gives the measures (on the runs at their chosen step h); the claim functions return a
+Claim with the numbers and whether it holds; `verdict` words it, naming the changes under which a
+failing claim holds."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from cosim import metrics
+from cosim.paper.scenarios import EPS_CLAMP, EPS_NO_CLAMP
+
+SETTLE_BAND = 1e-3  # rad: |theta1| within 1 % of theta1(0)
+STATE_BAND = 0.01  # settled / converged: within 1 % of the state-feedback run's peak of that state
+FEW_SECONDS = 10.0  # s: the window the paper plots
+INDISTINGUISHABLE = 5e-3  # rad: 5 % of theta1(0), about a line width on the paper's scale
+CHATTER_RATIO = 10.0  # sat removes chattering: its total variation rate is 10x lower than sgn's
+
+
+def verdict(holds: bool, restored_by=()) -> str:
+    """'holds', 'holds only with <changes>' or 'does not hold'."""
+    if holds:
+        return "holds"
+    restored_by = list(restored_by)
+    if restored_by:
+        return "holds only with " + " / ".join(restored_by)
+    return "does not hold"
+
+
+def strictly_decreasing(values) -> bool:
+    """Each value smaller than the one before (inf = never: not smaller than inf)."""
+    v = [float(x) for x in values]
+    return all(np.isfinite(b) and b < a for a, b in zip(v, v[1:]))
+
+
+def strictly_increasing(values) -> bool:
+    """Each value larger than the one before, all finite (inf = a failed run: nothing measured)."""
+    v = [float(x) for x in values]
+    return all(np.isfinite(v)) and all(b > a for a, b in zip(v, v[1:]))
+
+
+def fmt_time(t: float) -> str:
+    return f"{t:.3g} s" if np.isfinite(t) else "never (by 10 s)"
+
+
+@dataclass
+class Claim:
+    name: str
+    figure: str
+    measured: str
+    holds: bool
+
+
+class Analysis:
+    """Measures on the runs at their chosen step h (refine 1), keyed by scenario key."""
+
+    def __init__(self, results: dict, stop_time: float):
+        self.results = results
+        self.stop_time = stop_time
+
+    def ok(self, key) -> bool:
+        o = self.results.get((key, 1))
+        return o is not None and o.error is None
+
+    def trace(self, key, refine=1):
+        return self.results[(key, refine)].trace
+
+    def outcome(self, key, refine=1):
+        return self.results[(key, refine)]
+
+    def peak(self, key, name) -> float:
+        return self.outcome(key).peaks[name] if self.ok(key) else np.inf
+
+    def delta(self, key, signal="theta1", against="sfc") -> float:
+        """max |signal(key) - signal(against)| over 0..stop_time."""
+        if not (self.ok(key) and self.ok(against)):
+            return np.inf
+        a, b = self.trace(key), self.trace(against)
+        return metrics.max_difference(a.time, a[signal], b.time, b[signal])
+
+    def band(self, i: int, sfc="sfc") -> float:
+        return STATE_BAND * self.outcome(sfc).peaks[f"xi{i}"]
+
+    def settling(self, key, i=1, sfc="sfc") -> float:
+        """Time after which xi_i stays within its band (theta1: SETTLE_BAND)."""
+        if not self.ok(key):
+            return np.inf
+        r = self.trace(key)
+        band = SETTLE_BAND if i == 1 else self.band(i, sfc)
+        return metrics.settling_time(r.time, r[f"xi{i}"], band)
+
+    def convergence(self, key, i, sfc="sfc") -> float:
+        """Time after which e_i = xi_i - xi_hat_i stays within 1 % of the SFC peak of xi_i."""
+        if not self.ok(key):
+            return np.inf
+        r = self.trace(key)
+        return metrics.settling_time(r.time, r[f"xi{i}"] - r[f"xi_hat{i}"], self.band(i, sfc))
+
+
+def sfc_settles(a: Analysis, key="sfc") -> Claim:
+    times = [a.settling(key, i, key) for i in range(1, 5)]
+    measured = (f"theta1 within {SETTLE_BAND:g} rad from {fmt_time(times[0])}; x2, x3, x4 within 1 % of their "
+                f"peaks from " + ", ".join(fmt_time(t) for t in times[1:]))
+    return Claim("SFC stabilizes the output and the states after a few seconds", "4, 5", measured,
+                 all(t <= FEW_SECONDS for t in times))
+
+
+def sat_removes_chattering(a: Analysis) -> Claim:
+    sgn = [a.outcome("sfc_sgn", k).chatter for k in (1, 10)]
+    sat = [a.outcome("sfc", k).chatter for k in (1, 10)]
+    hs = [a.outcome("sfc", k).step for k in (1, 10)]
+    measured = ("total variation of u per second in the sliding phase, sgn: "
+                + ", ".join(f"{c['tv_rate']:.4g} N.m/s at h = {h:g}" for c, h in zip(sgn, hs))
+                + "; sat: " + ", ".join(f"{c['tv_rate']:.3g}" for c in sat)
+                + "; high-pass RMS of u, sgn: " + ", ".join(f"{c['hp_rms']:.3g}" for c in sgn)
+                + " N.m, sat: " + ", ".join(f"{c['hp_rms']:.2g}" for c in sat) + " N.m")
+    holds = all(g["tv_rate"] >= CHATTER_RATIO * s["tv_rate"] for g, s in zip(sgn, sat))
+    return Claim("sgn makes u chatter; sat removes the chattering", "6, 7", measured, holds)
+
+
+def _keys(family, eps_values):
+    return [f"{family}_eps{e:g}" for e in eps_values]
+
+
+def peaking_grows(a: Analysis) -> Claim:
+    keys = _keys("no_clamp", EPS_NO_CLAMP)
+    u = [a.peak(k, "u") for k in keys]
+    x4 = [a.peak(k, "xi_hat4") for k in keys]
+    measured = ("eps " + " / ".join(f"{e:g}" for e in EPS_NO_CLAMP) + ": peak |u| "
+                + " / ".join(f"{v:.3g}" for v in u) + " N.m, peak |xi_hat4| "
+                + " / ".join(f"{v:.3g}" for v in x4) + " rad/s3")
+    return Claim("without the clamp, peaking grows as eps shrinks", "8", measured,
+                 strictly_increasing(u) and strictly_increasing(x4))
+
+
+def deviation_grows(a: Analysis) -> Claim:
+    d = [a.delta(k) for k in _keys("no_clamp", EPS_NO_CLAMP)]
+    measured = "max |theta1_OFC - theta1_SFC|, eps " + " / ".join(f"{e:g}" for e in EPS_NO_CLAMP) + ": " + \
+        " / ".join(f"{v:.3g}" for v in d) + " rad"
+    return Claim("without the clamp, OFC deviates more from SFC as eps shrinks", "8", measured,
+                 strictly_increasing(d))
+
+
+def approaches(a: Analysis, family="clamp10") -> Claim:
+    d = [a.delta(k) for k in _keys(family, EPS_CLAMP)]
+    measured = "max |theta1_OFC - theta1_SFC|, eps " + " / ".join(f"{e:g}" for e in EPS_CLAMP) + ": " + \
+        " / ".join(f"{v:.3g}" for v in d) + " rad"
+    return Claim("with the clamp, OFC approaches SFC as eps shrinks", "9", measured, strictly_decreasing(d))
+
+
+def indistinguishable(a: Analysis, family="clamp10") -> Claim:
+    d = a.delta(f"{family}_eps0.001")
+    return Claim("with the clamp, OFC is nearly indistinguishable from SFC at eps = 0.001", "9",
+                 f"max |theta1_OFC - theta1_SFC| = {d:.3g} rad (criterion <= {INDISTINGUISHABLE:g} rad)",
+                 d <= INDISTINGUISHABLE)
+
+
+def states_approach(a: Analysis, family="clamp10") -> Claim:
+    keys = _keys(family, EPS_CLAMP)
+    parts, holds = [], True
+    for i, unit in ((2, "rad/s"), (3, "rad/s2"), (4, "rad/s3")):
+        d = [a.delta(k, f"xi{i}") for k in keys]
+        holds &= strictly_decreasing(d)
+        parts.append(f"x{i}: " + " / ".join(f"{v:.3g}" for v in d) + f" {unit}")
+    return Claim("with the clamp, the states x2..x4 under OFC approach those under SFC as eps shrinks", "10-12",
+                 "max |x_i,OFC - x_i,SFC|, eps " + " / ".join(f"{e:g}" for e in EPS_CLAMP) + ": " + "; ".join(parts),
+                 holds)
+
+
+def errors_converge_faster(a: Analysis, family="clamp10") -> Claim:
+    keys = _keys(family, EPS_CLAMP)
+    parts, holds = [], True
+    for i in range(1, 5):
+        t = [a.convergence(k, i) for k in keys]
+        holds &= strictly_decreasing(t)
+        parts.append(f"e{i}: " + " / ".join(fmt_time(v) for v in t))
+    return Claim("the estimation errors e1..e4 converge faster for smaller eps", "13-16",
+                 "time after which |e_i| stays within 1 % of the SFC peak of x_i, eps "
+                 + " / ".join(f"{e:g}" for e in EPS_CLAMP) + ": " + "; ".join(parts), holds)
+
+
+CLAMP_CLAIMS = [approaches, indistinguishable, states_approach, errors_converge_faster]
+
+
+def all_claims(a: Analysis) -> list[Claim]:
+    return [sfc_settles(a), sat_removes_chattering(a), peaking_grows(a), deviation_grows(a)] + \
+        [c(a) for c in CLAMP_CLAIMS]

@@ -1,0 +1,43 @@
+"""`python -m cosim paper`: every scenario of the paper's section 5 and the alternatives, co-simulated
+at h and h / 10 in a pool of (at most) 2 processes; writes results/paper/fig*.png and summary.md."""
+
+from __future__ import annotations
+
+import pickle
+import time
+from pathlib import Path
+
+from cosim.paper import figures, runner, summary
+from cosim.paper.claims import Analysis
+from cosim.paper.scenarios import families
+
+
+RUNS = "runs.pkl"  # every run's trace and measures, for --replot
+
+
+def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, command: str = "cargo xtask paper",
+        replot: bool = False):
+    """Co-simulate everything (or, with replot, reload the runs saved by the last job in out) and
+    write the figures and the summary."""
+    if not 1 <= workers <= 2:
+        raise SystemExit("--workers must be 1 or 2 (the machine has 2 cores)")
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    if replot:
+        if not (out / RUNS).exists():
+            raise SystemExit(f"--replot: no {out / RUNS}; run the job first")
+        saved = pickle.loads((out / RUNS).read_bytes())
+        results, limits, stop, wall, quick = (saved[k] for k in ("results", "limits", "stop", "wall", "quick"))
+    else:
+        stop = 1.0 if quick else 10.0
+        scenarios = [s for fam in families(quick).values() for s in fam]
+        results, limits = runner.run_all(scenarios, stop, dist, workers=workers, reference=not quick,
+                                         log=lambda line: print(line, flush=True))
+        wall = time.perf_counter() - t0
+        (out / RUNS).write_bytes(pickle.dumps(dict(results=results, limits=limits, stop=stop, wall=wall,
+                                                   quick=quick), protocol=5))
+    a = Analysis(results, stop)
+    paths = figures.all_figures(out, a, stop)
+    md = summary.write(out / "summary.md", a, limits, command + (" --quick" if quick else ""), wall, workers, quick)
+    print(f"wrote {len(paths)} figures and {md}; co-simulations took {wall:.0f} s")
+    return md

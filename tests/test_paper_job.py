@@ -1,0 +1,70 @@
+"""Smoke test of the paper reproduction (`python -m cosim paper --quick`: 1 s, 20x larger steps):
+it runs through the FMUs, writes every figure and a summary with one row per claim of the paper.
+The reproduction itself (`cargo xtask paper`, ~10 min) is not part of the default run."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+from cosim.paper import claims, job
+
+FIGURES = ["fig04_sfc_output", "fig05_sfc_states", "fig06_u_sgn", "fig07_u_sat", "fig08_ofc_no_clamp",
+           "fig09_ofc_clamp", "fig10_x2", "fig11_x3", "fig12_x4", "fig13_e1", "fig14_e2", "fig15_e3", "fig16_e4",
+           "fig09b_ofc_clamp_remedies", "figA_clamp100", "figA_x0_normal_form", "figA_boundary_layer",
+           "figA_disturbance", "figA_convergence"]
+VERDICT = re.compile(r"^(holds|does not hold|holds only with .+)$")
+
+
+@pytest.fixture(scope="module")
+def quick_run(request, tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper")
+    dist = Path(request.config.getoption("--dist-dir")).resolve()
+    md = job.run(out, dist, quick=True, workers=2)
+    return out, md.read_text()
+
+
+def section(text, title):
+    body = text.split(f"## {title}", 1)[1].split("\n## ", 1)[0]
+    rows = [ln for ln in body.splitlines() if ln.startswith("| ")]
+    return [[c.strip() for c in ln.strip("|").split(" | ")] for ln in rows[1:]]  # without the header
+
+
+def test_every_figure_is_written(quick_run):
+    out, _ = quick_run
+    for name in FIGURES:
+        png = out / f"{name}.png"
+        assert png.is_file() and png.stat().st_size > 10_000, name
+
+
+def test_one_row_per_claim_with_a_verdict(quick_run):
+    _, text = quick_run
+    rows = section(text, "Claims")
+    expected = [c.__name__ for c in (claims.sfc_settles, claims.sat_removes_chattering, claims.peaking_grows,
+                                     claims.deviation_grows, *claims.CLAMP_CLAIMS)]
+    assert len(rows) == len(expected)
+    for row in rows:
+        assert len(row) == 4 and VERDICT.match(row[3]), row
+        assert re.search(r"\d", row[2]), row  # a measured number behind every claim
+
+
+def test_summary_names_the_choices_and_checks_convergence(quick_run):
+    _, text = quick_run
+    assert "Quick mode" in text
+    choices = {row[0] for row in section(text, "Choices the paper leaves open")}
+    assert {"boundary-layer width phi of sat(s/phi)", "clamp level", "x(0)", "disturbance"} <= choices
+    conv = section(text, "Convergence: each run at h and at h / 10")
+    assert len(conv) >= 30 and all(float(r[2]) == pytest.approx(float(r[1]) / 10) for r in conv)
+
+
+def test_replot_reuses_the_saved_runs(quick_run):
+    out, text = quick_run
+    (out / "fig04_sfc_output.png").unlink()
+    job.run(out, out, replot=True)  # no FMUs needed: the dist argument is not used
+    assert (out / "fig04_sfc_output.png").is_file()
+    assert section((out / "summary.md").read_text(), "Claims") == section(text, "Claims")
+
+
+def test_refuses_more_than_two_workers(tmp_path):
+    with pytest.raises(SystemExit, match="1 or 2"):
+        job.run(tmp_path, tmp_path, workers=3)
