@@ -84,3 +84,16 @@ def test_verdict_words():
 def test_monotonicity(values, dec, inc):
     assert claims.strictly_decreasing(values) is dec
     assert claims.strictly_increasing(values) is inc
+
+
+@pytest.mark.parametrize("times, faster", [
+    ([2.0, 0.2, 0.02], True),
+    ([0.0, 0.0, 0.0], True),  # within the band from the start for every eps: nothing slower
+    ([1.3, 0.02, 0.0], True),
+    ([0.0, 0.1, 0.0], False),
+    ([math.inf, 0.2, 0.02], True),
+    ([0.2, 0.2, 0.02], False),
+    ([0.2, math.inf, 0.02], False),
+])
+def test_convergence_times_getting_faster(times, faster):
+    assert claims.faster_or_never_out(times) is faster

@@ -36,6 +36,13 @@ def strictly_decreasing(values) -> bool:
     return all(np.isfinite(b) and b < a for a, b in zip(v, v[1:]))
 
 
+def faster_or_never_out(values) -> bool:
+    """Convergence times, each smaller than the one before, except where both are 0 (the error was
+    within its band from the start in both runs: nothing to compare)."""
+    v = [float(x) for x in values]
+    return all((a == 0.0 and b == 0.0) or (np.isfinite(b) and b < a) for a, b in zip(v, v[1:]))
+
+
 def strictly_increasing(values) -> bool:
     """Each value larger than the one before, all finite (inf = a failed run: nothing measured)."""
     v = [float(x) for x in values]
@@ -55,21 +62,23 @@ class Claim:
 
 
 class Analysis:
-    """Measures on the runs at their chosen step h (refine 1), keyed by scenario key."""
+    """Measures on the runs at their chosen step h (refine 1; refine 10: the same at h / 10), keyed
+    by scenario key."""
 
-    def __init__(self, results: dict, stop_time: float):
+    def __init__(self, results: dict, stop_time: float, refine: int = 1):
         self.results = results
         self.stop_time = stop_time
+        self.refine = refine
 
-    def ok(self, key) -> bool:
-        o = self.results.get((key, 1))
+    def ok(self, key, refine=None) -> bool:
+        o = self.results.get((key, refine or self.refine))
         return o is not None and o.error is None
 
-    def trace(self, key, refine=1):
-        return self.results[(key, refine)].trace
+    def trace(self, key, refine=None):
+        return self.results[(key, refine or self.refine)].trace
 
-    def outcome(self, key, refine=1):
-        return self.results[(key, refine)]
+    def outcome(self, key, refine=None):
+        return self.results[(key, refine or self.refine)]
 
     def peak(self, key, name) -> float:
         return self.outcome(key).peaks[name] if self.ok(key) else np.inf
@@ -175,10 +184,10 @@ def errors_converge_faster(a: Analysis, family="clamp10") -> Claim:
     parts, holds = [], True
     for i in range(1, 5):
         t = [a.convergence(k, i) for k in keys]
-        holds &= strictly_decreasing(t)
+        holds &= faster_or_never_out(t)
         parts.append(f"e{i}: " + " / ".join(fmt_time(v) for v in t))
     return Claim("the estimation errors e1..e4 converge faster for smaller eps", "13-16",
-                 "time after which |e_i| stays within 1 % of the SFC peak of x_i, eps "
+                 "time after which |e_i| stays within 1 % of the SFC peak of x_i (0: within it from the start), eps "
                  + " / ".join(f"{e:g}" for e in EPS_CLAMP) + ": " + "; ".join(parts), holds)
 
 

@@ -75,8 +75,8 @@ def figure(path: Path, a: Analysis, title: str, panels: list, ncols: int = 1):
         ax.set_ylabel(ylabel(panel.signal))
         ax.grid(True, alpha=0.3)
         if panel.title:
-            ax.set_title(panel.title, fontsize=9)
-        ax.legend(fontsize=7, loc="best")
+            ax.set_title(panel.title, fontsize=8)
+        ax.legend(fontsize=7, loc="upper right" if panel.zoom else "best")
         if panel.zoom:
             ins = ax.inset_axes([0.55, 0.12, 0.42, 0.38])
             _draw(ins, a, panel, panel.lines)
@@ -112,20 +112,22 @@ def ofc_lines(family, eps_values, sfc=SFC):
 def all_figures(out: Path, a: Analysis, stop: float) -> list[Path]:
     """Every figure; returns their paths."""
     h = {k: a.outcome(k).step for k in ("sfc", "sfc_sgn")}
-    z_sl = (0.5 * stop, 0.5 * stop + 0.05 * stop / 10)  # a window of the sliding phase
+    z_sl = (0.5 * stop, 0.5 * stop + 0.005 * stop / 10)  # 5 ms of the sliding phase (50 steps of 1e-4 s)
+    tv = {k: [a.outcome(k, r).chatter["tv_rate"] for r in (1, 10)] for k in ("sfc", "sfc_sgn")}
     made = [
         figure(out / "fig04_sfc_output.png", a, "Fig. 4: SMC output under state feedback (sat, boundary layer 0.05)",
                [Panel("theta1", [SFC], zoom=(0.5 * stop, stop))]),
         figure(out / "fig05_sfc_states.png", a, "Fig. 5: states x2, x3, x4 (normal form) under state feedback",
                [Panel(s, [SFC]) for s in ("xi2", "xi3", "xi4")], ncols=3),
         figure(out / "fig06_u_sgn.png", a, "Fig. 6: control input with sgn (state feedback, boundary_layer = 0)",
-               [Panel("u", [Line("sfc_sgn", f"sgn, h = {h['sfc_sgn']:g} s", dict(color="tab:red", lw=0.6)),
-                            Line("sfc_sgn", f"sgn, h = {h['sfc_sgn'] / 10:g} s", dict(color="k", lw=0.4), 10)],
-                      zoom=z_sl)]),
+               [Panel("u", [Line("sfc_sgn", f"sgn, h = {h['sfc_sgn']:g} s", dict(color="tab:red", lw=0.6))],
+                      zoom=z_sl, title=f"total variation of u, sliding phase: {tv['sfc_sgn'][0]:.3g} N.m/s (h = {h['sfc_sgn']:g} s), "
+               f"{tv['sfc_sgn'][1]:.3g} N.m/s (h / 10)")]),
         figure(out / "fig07_u_sat.png", a, "Fig. 7: control input with sat (state feedback, boundary layer 0.05)",
                [Panel("u", [Line("sfc", f"sat, h = {h['sfc']:g} s", dict(color="tab:blue")),
                             Line("sfc", f"sat, h = {h['sfc'] / 10:g} s", dict(color="k", ls=":"), 10)],
-                      zoom=z_sl)]),
+                      zoom=z_sl, title=f"total variation of u, sliding phase: {tv['sfc'][0]:.3g} N.m/s "
+                      f"(h = {h['sfc']:g} s), {tv['sfc'][1]:.3g} N.m/s (h / 10)")]),
         figure(out / "fig08_ofc_no_clamp.png", a, "Fig. 8: SFC and OFC without the input clamp",
                [Panel("theta1", ofc_lines("no_clamp", EPS_NO_CLAMP), zoom=(0, 0.1 * stop)),
                 Panel("u", ofc_lines("no_clamp", EPS_NO_CLAMP), xlim=(0, 0.05 * stop), symlog=1.0,

@@ -19,25 +19,38 @@ def table(header, rows):
     return lines
 
 
+def fine(a: Analysis) -> Analysis:
+    """The same measures on the runs at h / 10."""
+    return Analysis(a.results, a.stop_time, refine=10)
+
+
 def claims_rows(a: Analysis):
     rows = []
-    base = C.all_claims(a)
-    for claim in base:
+    af = fine(a)
+    for claim, claim_fine in zip(C.all_claims(a), C.all_claims(af)):
         restored = []
         fn = next((f for f in C.CLAMP_CLAIMS if f(a).name == claim.name), None) if not claim.holds else None
         if fn is not None:
             restored = [CLAMPED[r][0] for r in REMEDIES if fn(a, r).holds]
-        rows.append([claim.name, claim.figure, claim.measured, C.verdict(claim.holds, restored)])
+        rows.append([claim.name, claim.figure, claim.measured, C.verdict(claim.holds, restored),
+                     "same" if claim_fine.holds == claim.holds else C.verdict(claim_fine.holds)])
     return rows
 
 
 def remedies_rows(a: Analysis):
     rows = []
+    af = fine(a)
     for family in ["clamp10", "clamp100"] + REMEDIES:
         for fn in C.CLAMP_CLAIMS:
-            claim = fn(a, family)
-            rows.append([CLAMPED[family][0], claim.name, claim.measured, C.verdict(claim.holds)])
+            claim, claim_fine = fn(a, family), fn(af, family)
+            rows.append([CLAMPED[family][0], claim.name, claim.measured, C.verdict(claim.holds),
+                         "same" if claim_fine.holds == claim.holds else C.verdict(claim_fine.holds)])
     return rows
+
+
+def own_sfc(key: str) -> str:
+    """The state-feedback run an output-feedback run is compared with (same plant and x(0))."""
+    return "x0nf_sfc" if key.startswith("x0nf") else "dist_sfc" if key.startswith("dist") else "sfc"
 
 
 def convergence_rows(a: Analysis):
@@ -48,7 +61,7 @@ def convergence_rows(a: Analysis):
         coarse = a.results[(key, 1)]
         if coarse.error or fine.error:
             rows.append([key, f"{coarse.step:g}", f"{fine.step:g}", "failed: " + (coarse.error or fine.error),
-                         "", "", "", "", ""])
+                         "", "", "", "", "", ""])
             continue
         cr, fr = coarse.trace, fine.trace
 
@@ -68,8 +81,11 @@ def convergence_rows(a: Analysis):
         else:
             word = "NOT converged"
         ref = f"{coarse.reference_error:.2e}" if coarse.reference_error is not None else ""
+        sfc = own_sfc(key)
+        vs_sfc = "" if key == sfc else " / ".join(
+            f"{Analysis(a.results, a.stop_time, k).delta(key, against=sfc):.3g}" for k in (1, 10))
         rows.append([key, f"{coarse.step:g}", f"{fine.step:g}", f"{d('theta1'):.2e}",
-                     " / ".join(f"{100 * r:.2g} %" for r in rel), f"{du:.3g}", ref, word,
+                     " / ".join(f"{100 * r:.2g} %" for r in rel), f"{du:.3g}", ref, vs_sfc, word,
                      f"{coarse.seconds + fine.seconds:.0f}"])
     return rows
 
@@ -128,21 +144,28 @@ def write(path, a: Analysis, limits: dict, command: str, wall: float, workers: i
               "over the whole run.", "", "## Choices the paper leaves open", ""]
     lines += table(["choice", "paper", "used", "effect of the alternative"], choices_rows(a))
     lines += ["", "## Claims", ""]
-    lines += table(["claim", "Fig.", "measured", "verdict"], claims_rows(a))
+    lines += ["Measured on the runs at their step h; the last column: the verdict from the same runs at h / 10.", ""]
+    lines += table(["claim", "Fig.", "measured", "verdict", "at h / 10"], claims_rows(a))
     lines += ["", f"## Remedies and the clamp +-100 (Figs. 9-16 claims re-measured; fig09b_ofc_clamp_remedies.png, "
               "figA_clamp100.png)", "",
               "Estimate limits (xi_hat_limit1..4, twice the state-feedback peaks): "
               + ", ".join(f"{k} = {v:.3g}" for k, v in limits.items())
               + f". Tighter clamp: +-{TIGHT_CLAMP:g} N.m (state feedback needs at most "
               f"{a.peak('sfc', 'u'):.3g} N.m).", ""]
-    lines += table(["variant", "claim", "measured", "verdict"], remedies_rows(a))
+    lines += table(["variant", "claim", "measured", "verdict", "at h / 10"], remedies_rows(a))
     lines += ["", "## Convergence: each run at h and at h / 10", "",
               f"max over the run of |difference| at the common points (every point of the first 0.2 s, then "
               f"every 1e-4 s); tolerance {THETA1_TOL:g} rad for theta1 and {100 * REL_TOL:g} % of the peak for the "
               "others. 'vs reference': max |theta1 - theta1_ref| at h against the continuous-time reference "
               "(tests/closed_loop_reference.py, Radau, rtol 1e-10; not for sgn, and not in quick mode).", ""]
     lines += table(["run", "h [s]", "h/10 [s]", "theta1 [rad]", "x2 / x3 / x4 (of peak)", "u [N.m]",
-                    "vs reference [rad]", "", "cpu [s]"], convergence_rows(a))
+                    "vs reference [rad]", "max |theta1 - theta1_SFC| at h / h/10 [rad]", "", "cpu [s]"],
+                   convergence_rows(a))
+    lines += ["", "A run marked NOT converged is one whose trajectory is swung far from the origin by the "
+              "peaking transient (the link is knocked over or swings by radians, a motion sensitive to "
+              "everything, the step included): compare its h vs h/10 difference with its deviation from "
+              "state feedback in the column before; the verdicts use only deviations much larger than "
+              "that difference, and the claims table's last column repeats every verdict at h / 10."]
     lines += ["", "sgn: u switches between about +-(beta / b) around the equivalent control at every "
               "communication point once sliding, so its chattering measure scales as 1/h (compare the two "
               "steps in the claims table): it is a property of the sampled-data loop, not converged.", ""]
