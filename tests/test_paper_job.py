@@ -44,7 +44,8 @@ def test_one_row_per_claim_with_a_verdict(quick_run):
                                      claims.deviation_grows, *claims.CLAMP_CLAIMS)]
     assert len(rows) == len(expected)
     for row in rows:
-        assert len(row) == 4 and VERDICT.match(row[3]), row
+        assert len(row) == 5 and VERDICT.match(row[3]), row
+        assert row[4] == "same" or VERDICT.match(row[4]), row  # the verdict from the h / 10 runs
         assert re.search(r"\d", row[2]), row  # a measured number behind every claim
 
 

@@ -50,7 +50,7 @@ def strictly_increasing(values) -> bool:
 
 
 def fmt_time(t: float) -> str:
-    return f"{t:.3g} s" if np.isfinite(t) else "never (by 10 s)"
+    return f"{t:.3g} s" if np.isfinite(t) else "not by the end"
 
 
 @dataclass

@@ -13,9 +13,14 @@ THETA1_TOL = 1e-2  # rad: h and h / 10 agree (the step table's tolerance against
 REL_TOL = 0.05  # other signals: difference within 5 % of the signal's peak
 
 
+def cell(value) -> str:
+    """A markdown table cell: a | inside (as in |theta1|) escaped."""
+    return str(value).replace("|", "\\|")
+
+
 def table(header, rows):
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    lines = ["| " + " | ".join(cell(c) for c in header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in rows]
     return lines
 
 
