@@ -164,7 +164,7 @@ def write(path, a: Analysis, limits: dict, command: str, wall: float, workers: i
               "others. 'vs reference': max |theta1 - theta1_ref| at h against the continuous-time reference "
               "(tests/closed_loop_reference.py, Radau, rtol 1e-10; not for sgn, and not in quick mode).", ""]
     lines += table(["run", "h [s]", "h/10 [s]", "theta1 [rad]", "x2 / x3 / x4 (of peak)", "u [N.m]",
-                    "vs reference [rad]", "max |theta1 - theta1_SFC| at h / h/10 [rad]", "", "cpu [s]"],
+                    "vs reference [rad]", "max |theta1 - theta1_SFC| at h / h/10 [rad]", "", "run time h + h/10 [s]"],
                    convergence_rows(a))
     lines += ["", "A run marked NOT converged is one whose trajectory is swung far from the origin by the "
               "peaking transient (the link is knocked over or swings by radians, a motion sensitive to "
