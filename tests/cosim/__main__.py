@@ -8,6 +8,7 @@
     python -m cosim bench [--native FILE.json] [--out-dir DIR] [--runs N] [--steps N]
                                                               fmpy closed-loop throughput, share inside our
                                                               FMUs, PythonFMU plant; results/bench.{md,json}
+    python -m cosim paper [--out-dir DIR] [--quick] [--workers N] [--replot]  the paper's section 5 (results/paper/)
 """
 
 import argparse
@@ -88,6 +89,13 @@ def main(argv=None):
     bench.add_argument("--build-dir", type=Path, default=ROOT / "target" / "pythonfmu",
                        help="where `pythonfmu build` puts the PythonFMU plant")
 
+    paper = sub.add_parser("paper", help="the paper's section 5: every figure, its claims and their verdicts")
+    paper.add_argument("--out-dir", type=Path, default=ROOT / "results" / "paper")
+    paper.add_argument("--quick", action="store_true", help="smoke test: 1 s, 20x larger steps (not the reproduction)")
+    paper.add_argument("--workers", type=int, default=2, help="worker processes, 1 or 2 (default 2)")
+    paper.add_argument("--dist", type=Path, default=DIST)
+    paper.add_argument("--replot", action="store_true", help="redraw figures and summary from the saved runs")
+
     args = parser.parse_args(argv)
     if args.job == "closed-loop":
         closed_loop_job.run(args.out, args.step, args.stop_time, args.output_interval)
@@ -95,6 +103,10 @@ def main(argv=None):
         from cosim import step_table_job  # needs scipy and the reference of tests/
 
         step_table_job.run(args.out, args.tolerance, args.eps or [0.1, 0.01, 0.001], args.stop_time)
+    elif args.job == "paper":
+        from cosim.paper import job as paper_job  # needs scipy and the reference of tests/
+
+        paper_job.run(args.out_dir, args.dist, quick=args.quick, workers=args.workers, replot=args.replot)
     elif args.job == "run":
         case = Case(step=args.step, stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
                     derivatives=args.derivatives, plant=assignments(args.plant), ctrl=assignments(args.ctrl),
