@@ -108,10 +108,11 @@ class Unit:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def cosimulate(case: Case) -> np.ndarray:
-    """Run the closed loop; returns a structured array with one row per communication point."""
-    plant = Unit(case.plant_fmu, "plant")
-    ctrl = Unit(case.controller_fmu, "controller")
+def cosimulate(case: Case, logger=None) -> np.ndarray:
+    """Run the closed loop; returns a structured array with one row per communication point.
+    ``logger``: fmi2CallbackFunctions for both instances (e.g. ``fmu_log.sink().callbacks``)."""
+    plant = Unit(case.plant_fmu, "plant", logger)
+    ctrl = Unit(case.controller_fmu, "controller", logger)
     try:
         return _run(case, plant, ctrl)
     finally:
