@@ -1,0 +1,46 @@
+"""Why parameter sets fail: the gravity torque the controller cancels with its nominal M L.
+
+In the normal form (eqs 16-21) the leading term of F is -(M g L / I)(K / J) sin xi1 = -b M g L sin xi1
+(b = K / (I J)). With the plant's true b_p and the law of eq 28 built on the nominal model, the
+sliding variable obeys, near rest (xi2, xi3, xi4 small),
+
+    s' ~ -b_p g (M_p L_p - M_n L_n) sin xi1 + b_p d - (b_p / b_n) beta sw(s),
+
+so, divided by b_p, sliding is kept only while the gravity-torque error plus the disturbance stays
+below beta / b_n (= 15 / 75 = 0.2 N.m with the defaults):
+
+    |g (M_p L_p - M_n L_n) sin theta1 + d| < beta / b_n.
+
+Only the product M L enters (K, I and J change b_p, which scales both sides). Nominal state feedback
+swings from theta1 = 0.1 to 0.40 rad before it settles; there, |sin theta1| = 0.39 and the condition
+holds for |M_p L_p - M_n L_n| < 0.2 / (9.8 x 0.39) = 0.052 (less the disturbance's share).
+"""
+
+import math
+
+from cosim.campaign.sampling import NOMINAL
+
+G = 9.8
+BETA = 15.0  # disturbance_bound + reaching_gain, the controller's defaults
+NOMINAL_PEAK_THETA1 = 0.40  # peak |theta1| of nominal state feedback from theta1 = 0.1 (README)
+
+
+def b(p):
+    return p["K"] / (p["I"] * p["J"])
+
+
+def ml_ratio(p):
+    """M_p L_p / (M_n L_n)."""
+    return p["M"] * p["L"] / (NOMINAL["M"] * NOMINAL["L"])
+
+
+def torque_margin(beta=BETA):
+    """beta / b_n: the torque the switching term can dominate [N.m]."""
+    return beta / b(NOMINAL)
+
+
+def gravity_ratio(p, theta1=NOMINAL_PEAK_THETA1, beta=BETA):
+    """(|g (M_p L_p - M_n L_n) sin theta1| + d_amplitude) / (beta / b_n): above 1, sliding is lost
+    at theta1."""
+    dml = p["M"] * p["L"] - NOMINAL["M"] * NOMINAL["L"]
+    return (abs(G * dml * math.sin(theta1)) + p.get("d_amplitude", 0.0)) / torque_margin(beta)
