@@ -5,6 +5,9 @@
                         [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...] [--out FILE.csv]
     python -m cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
     python -m cosim plant [--step H] [--stop-time T]           the plant alone, open loop
+    python -m cosim campaign [--n 1000] [--seed 1] [--workers 2] [--scheduler tcp://host:port]
+                        [--out-dir results/campaign] [--stop-time 10] [--controller NAME ...]
+                        [--check-convergence K]            Monte-Carlo robustness on Dask
 """
 
 import argparse
@@ -75,6 +78,20 @@ def main(argv=None):
     plant.add_argument("--stop-time", type=float, default=10.0)
     plant.add_argument("--step", type=float, default=1e-3, help="communication step [s]")
 
+    camp = sub.add_parser("campaign", help="Monte-Carlo robustness campaign on Dask (results/campaign/)")
+    camp.add_argument("--n", type=int, default=1000, help="number of parameter sets (default 1000)")
+    camp.add_argument("--seed", type=int, default=1, help="seed of numpy's default_rng (default 1)")
+    camp.add_argument("--workers", type=int, default=2, help="worker processes of the embedded LocalCluster (default 2)")
+    camp.add_argument("--scheduler", metavar="tcp://host:port", help="use this existing Dask cluster instead")
+    camp.add_argument("--out-dir", type=Path, default=ROOT / "results" / "campaign")
+    camp.add_argument("--stop-time", type=float, default=10.0)
+    camp.add_argument("--controller", action="append", metavar="NAME",
+                      help="configurations to run (repeatable): sfc, ofc_remedies, ofc_eps0.1 (the default three), ofc_published")
+    camp.add_argument("--check-convergence", type=int, default=0, metavar="K",
+                      help="instead: the first K sets at each step h and at h/10 (convergence.md)")
+    camp.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")
+    camp.add_argument("--dist", type=Path, default=DIST)
+
     args = parser.parse_args(argv)
     if args.job == "closed-loop":
         closed_loop_job.run(args.out, args.step, args.stop_time, args.output_interval)
@@ -91,6 +108,16 @@ def main(argv=None):
         print(f"{args.scenario}: {len(result)} points to t = {result.time[-1]:g} s; "
               f"theta1(end) = {result.theta1[-1]:.4e} rad, max |theta1| = {abs(result.theta1).max():.4f} rad, "
               f"max |u| = {abs(result.u).max():.3f} N.m; wrote {args.out}")
+    elif args.job == "campaign":
+        from cosim.campaign import job  # needs dask.distributed and scipy
+
+        if args.n < 1 or args.workers < 1 or args.check_convergence < 0:
+            parser.error("--n and --workers must be >= 1, --check-convergence >= 0")
+        try:
+            job.run(args.n, args.seed, args.workers, args.scheduler, args.out_dir, args.stop_time, args.dist,
+                    args.controller, args.check_convergence, connect_timeout=args.connect_timeout)
+        except ValueError as e:
+            parser.error(str(e))
     else:
         plant_job.run(args.fmu, args.out, args.stop_time, args.step)
 

@@ -4,6 +4,8 @@
 //!   (default `dist/`).
 //! - `run [ARGS]`: the main job: `dist`, the Python venv, then the co-simulation job
 //!   (`python -m cosim ARGS`, default `closed-loop`), writing into `results/`.
+//! - `campaign [ARGS]`: `dist`, the venv, then the robustness campaign on Dask
+//!   (`python -m cosim campaign ARGS`), writing into `results/campaign/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
 //! - `venv`: create or refresh `.venv` from `tests/requirements.txt`.
 
@@ -58,18 +60,29 @@ fn test(pytest_args: &[String]) -> Result {
     run(&mut pytest)
 }
 
-fn main_job(args: &[String]) -> Result {
+/// `dist`, the venv, then `python -m cosim ARGS`.
+fn cosim_job<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Result {
     dist::dist(&root().join("dist"))?;
     let python = python::venv()?;
     let mut job = Command::new(python);
     job.args(["-m", "cosim"])
+        .args(args)
         .env("PYTHONPATH", root().join("tests"));
-    if args.is_empty() {
-        job.arg("closed-loop");
-    } else {
-        job.args(args);
-    }
     run(&mut job)
+}
+
+fn main_job(args: &[String]) -> Result {
+    if args.is_empty() {
+        cosim_job(&["closed-loop"])
+    } else {
+        cosim_job(args)
+    }
+}
+
+fn campaign(args: &[String]) -> Result {
+    let mut all = vec!["campaign".to_string()];
+    all.extend(args.iter().cloned());
+    cosim_job(&all)
 }
 
 fn main() -> ExitCode {
@@ -82,10 +95,11 @@ fn main() -> ExitCode {
             _ => Err("usage: cargo xtask dist [--out-dir DIR]".into()),
         },
         Some("run") => main_job(rest),
+        Some("campaign") => campaign(rest),
         Some("test") => test(rest),
         Some("venv") => python::venv().map(|_| ()),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | test [PYTEST ARGS] | venv>"
+            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | campaign [ARGS] | test [PYTEST ARGS] | venv>"
                 .into(),
         ),
     };
