@@ -6,6 +6,8 @@
 //!   (`python -m cosim ARGS`, default `closed-loop`), writing into `results/`.
 //! - `paper [ARGS]`: `dist`, the venv, then the reproduction of the paper's section 5
 //!   (`python -m cosim paper ARGS`), writing `results/paper/`.
+//! - `campaign [ARGS]`: `dist`, the venv, then the robustness campaign on Dask
+//!   (`python -m cosim campaign ARGS`), writing into `results/campaign/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
 //! - `bench [--native-only] [ARGS]`: `dist`, the native benchmark of both FMUs through their C ABI
 //!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m cosim bench`) that
@@ -66,7 +68,8 @@ fn test(pytest_args: &[String]) -> Result {
     run(&mut pytest)
 }
 
-/// `dist`, the venv, then `python -m cosim <first> <args>` (first = the job when args name none).
+/// `dist`, the venv, then `python -m cosim <default> ARGS` (with `prepend`), or
+/// `python -m cosim ARGS` (`default` alone when there are none).
 fn cosim_job(default: &str, args: &[String], prepend: bool) -> Result {
     dist::dist(&root().join("dist"))?;
     let python = python::venv()?;
@@ -80,10 +83,6 @@ fn cosim_job(default: &str, args: &[String], prepend: bool) -> Result {
     run(&mut job)
 }
 
-fn main_job(args: &[String]) -> Result {
-    cosim_job("closed-loop", args, false)
-}
-
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let rest = args.get(1..).unwrap_or_default();
@@ -93,13 +92,14 @@ fn main() -> ExitCode {
             [flag, dir] if flag == "--out-dir" => dist::dist(Path::new(dir)),
             _ => Err("usage: cargo xtask dist [--out-dir DIR]".into()),
         },
-        Some("run") => main_job(rest),
+        Some("run") => cosim_job("closed-loop", rest, false),
         Some("paper") => cosim_job("paper", rest, true),
+        Some("campaign") => cosim_job("campaign", rest, true),
         Some("test") => test(rest),
         Some("bench") => bench::bench(rest),
         Some("venv") => python::venv().map(|_| ()),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | paper [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv>"
+            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | paper [ARGS] | campaign [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv>"
                 .into(),
         ),
     };
