@@ -57,6 +57,22 @@ def samples(lib, observer, index, vr, count):
     return np.array(steps[:n]), np.array(times[:n]), np.array(values[:n])
 
 
+def save_outputs(lib, observer, observed, count, out_path):
+    """Saves the samples of every observed (slave index, value reference, output name) to out_path: a
+    structured array with the columns step, time_ns, time and the outputs, on the grid they share."""
+    columns, step_numbers, times_ns = {}, None, None
+    for index, vr, name in observed:
+        steps, times, values = samples(lib, observer, index, vr, count)
+        if step_numbers is None:
+            step_numbers, times_ns = steps, times
+        elif not (np.array_equal(steps, step_numbers) and np.array_equal(times, times_ns)):
+            fail(f"{name}: samples not on the common grid")
+        columns[name] = values
+    names = ["step", "time_ns", "time"] + PLANT_OUTPUTS + CONTROLLER_OUTPUTS
+    arrays = [step_numbers.astype(float), times_ns.astype(float), times_ns / 1e9] + [columns[n] for n in names[3:]]
+    np.save(out_path, np.rec.fromarrays(arrays, names=names))
+
+
 def last_error():
     from libcosimpy._internal import get_last_error_message
     return get_last_error_message()
@@ -114,18 +130,8 @@ def main(config_path, out_path):
     if not execution.step(int(config["steps"])):
         fail(f"execution.step failed: {last_error()}", current_time=execution.status().current_time)
 
-    columns, step_numbers, times_ns = {}, None, None
-    lib = libcosimc()
-    for index, found, name in observed:
-        steps, times, values = samples(lib, observer, index, found[name][0], count)
-        if step_numbers is None:
-            step_numbers, times_ns = steps, times
-        elif not (np.array_equal(steps, step_numbers) and np.array_equal(times, times_ns)):
-            fail(f"{name}: samples not on the common grid")
-        columns[name] = values
-    names = ["step", "time_ns", "time"] + PLANT_OUTPUTS + CONTROLLER_OUTPUTS
-    arrays = [step_numbers.astype(float), times_ns.astype(float), times_ns / 1e9] + [columns[n] for n in names[3:]]
-    np.save(out_path, np.rec.fromarrays(arrays, names=names))
+    save_outputs(libcosimc(), observer, [(index, found[name][0], name) for index, found, name in observed],
+                 count, out_path)
     print("RESULT " + json.dumps({"ok": True, "plant_variables": pv, "controller_variables": cv,
                                   "final_time_ns": int(execution.status().current_time)}), flush=True)
 

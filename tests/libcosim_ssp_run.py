@@ -7,7 +7,7 @@ process on some failed loads:
 CONFIG: {"ssp", "steps", "step_ns" (optional: without it the step is the SSD's own, from its
 DefaultExperiment's com.opensimulationplatform FixedStepAlgorithm annotation)}.
 OUT: a structured array, one row per communication point k = 0..steps, with the columns "step",
-"time_ns", "time" and every plant and controller output, read with libcosim_run.samples (libcosimc
+"time_ns", "time" and every plant and controller output, read with libcosim_run.save_outputs (libcosimc
 directly: libcosimpy's reader drops step 0). The report (slave names, variables, final time) goes to
 stdout as one JSON line starting with "RESULT ".
 """
@@ -15,9 +15,7 @@ stdout as one JSON line starting with "RESULT ".
 import json
 import sys
 
-import numpy as np
-
-from libcosim_run import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, fail, last_error, samples, variables
+from libcosim_run import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, fail, last_error, save_outputs, variables
 
 
 def main(config_path, out_path):
@@ -50,18 +48,8 @@ def main(config_path, out_path):
     if not execution.step(int(config["steps"])):
         fail(f"execution.step failed: {last_error()}", current_time=execution.status().current_time)
 
-    columns, step_numbers, times_ns = {}, None, None
-    lib = libcosimc()
-    for slave, name in observed:
-        steps, times, values = samples(lib, observer, index[slave], found[slave][name][0], count)
-        if step_numbers is None:
-            step_numbers, times_ns = steps, times
-        elif not (np.array_equal(steps, step_numbers) and np.array_equal(times, times_ns)):
-            fail(f"{slave}.{name}: samples not on the common grid")
-        columns[name] = values
-    names = ["step", "time_ns", "time"] + PLANT_OUTPUTS + CONTROLLER_OUTPUTS
-    arrays = [step_numbers.astype(float), times_ns.astype(float), times_ns / 1e9] + [columns[n] for n in names[3:]]
-    np.save(out_path, np.rec.fromarrays(arrays, names=names))
+    save_outputs(libcosimc(), observer, [(index[slave], found[slave][name][0], name) for slave, name in observed],
+                 count, out_path)
     print("RESULT " + json.dumps({"ok": True, "slaves": index, "variables": found,
                                   "final_time_ns": int(execution.status().current_time)}), flush=True)
 
