@@ -63,8 +63,12 @@ def test_each_verdict_follows_from_its_number(native, python_part):
     assert [s["measured"] for s in shares] == [pytest.approx(12.0), pytest.approx(30.0), pytest.approx(8.0)]
     assert [s["verdict"] for s in shares] == ["not met", "not met", "met"]  # the largest case decides
     ratios = [r for r in rows if r["target"].startswith("faster than the PythonFMU")]
-    assert [r["measured"] for r in ratios] == [10.0, 29.8]  # the smallest ratio
-    assert verdict_of(rows, "heap allocations")["verdict"] == "not measured"
+    assert [r["measured"] for r in ratios] == [10.0, 29.8, 52.0]  # the smallest ratio
+    assert [r["verdict"] for r in ratios] == ["not met", "not met", "met"]
+    assert "through the C ABI" in ratios[2]["target"] and "2e-14" in ratios[2]["note"]
+    allocations = verdict_of(rows, "heap allocations")
+    assert allocations["measured"] == 0 and allocations["verdict"] == "met"
+    assert "doStep: 0 in 1000 calls" in allocations["note"]
 
 
 def test_verdicts_flip_with_the_numbers(native, python_part):
@@ -78,6 +82,8 @@ def test_verdicts_flip_with_the_numbers(native, python_part):
     for c in fast["pythonfmu"]:
         c["ratio"], c["ratio_without_ctypes"] = 50.0, 51.0
     slow["allocations"] = {"doStep": 0, "getReal": 0, "setReal": 1}
+    python_plant = next(e for e in slow["entries"] if e["fmu"] == "FlexibleJointPlantPy" and e["h"] == 1e-2)
+    python_plant["pythonfmu_over_ours"] = 49.0
     getter = next(e for e in slow["entries"] if e["group"] == "getReal")
     getter["direct_ns"], getter["ratio"] = getter["ffi_ns"] / 3.0, 3.0
     rows = bench_report.targets(slow, fast)
@@ -86,7 +92,11 @@ def test_verdicts_flip_with_the_numbers(native, python_part):
     assert worst["measured"] == pytest.approx(20.0) and worst["verdict"] == "not met"
     accessors = verdict_of(rows, "FFI overhead over the direct call, get/set")
     assert accessors["measured"] == pytest.approx(200.0) and accessors["verdict"] == "not met"
-    assert all(r["verdict"] == "met" for r in rows if r["target"].startswith(("our FMUs' share", "faster than")))
+    assert all(r["verdict"] == "met" for r in rows if r["target"].startswith("our FMUs' share"))
+    assert all(r["verdict"] == "met" for r in rows if r["target"].startswith("faster than")
+               and "C ABI" not in r["target"])
+    c_abi = verdict_of(rows, "faster than the PythonFMU plant per doStep, through the C ABI")
+    assert c_abi["measured"] == 49.0 and c_abi["verdict"] == "not met"
     assert verdict_of(rows, "heap allocations")["measured"] == 1
     assert verdict_of(rows, "heap allocations")["verdict"] == "not met"
 
@@ -124,6 +134,38 @@ def test_missing_native_file_is_reported_and_the_python_part_shown(tmp_path, pyt
     rows = json.loads(json_path.read_text())["targets"]
     assert verdict_of(rows, "plant doStep")["verdict"] == "not measured"
     assert verdict_of(rows, "faster than the PythonFMU plant per doStep, in the fmpy")["verdict"] == "not met"
+
+
+def test_python_plant_states_that_disagree_fail_the_target(native, python_part):
+    wrong = copy.deepcopy(native)
+    for e in wrong["entries"]:
+        if e["fmu"] == "FlexibleJointPlantPy" and e["h"] == 1e-2:
+            e["max_state_difference"], e["states_agree"] = 0.3, False
+    row = verdict_of(bench_report.targets(wrong, python_part), "faster than the PythonFMU plant per doStep, through")
+    assert row["measured"] == 52.0 and row["verdict"] == "not met" and "disagree at h = 0.01" in row["note"]
+
+
+def test_absent_python_plant_and_allocations_are_not_measured_with_the_reason(native, python_part):
+    bare = copy.deepcopy(native)
+    bare["entries"] = [e for e in bare["entries"] if e["fmu"] != "FlexibleJointPlantPy"]
+    bare["pythonfmu"] = {"status": "not measured", "reason": "dlopen libpython3.11.so failed"}
+    del bare["allocations"]
+    rows = bench_report.targets(bare, python_part)
+    row = verdict_of(rows, "faster than the PythonFMU plant per doStep, through")
+    assert row["verdict"] == "not measured" and row["note"] == "dlopen libpython3.11.so failed"
+    assert verdict_of(rows, "heap allocations")["verdict"] == "not measured"
+    broken = copy.deepcopy(native)
+    broken["allocation_counter_works"] = False
+    assert verdict_of(bench_report.targets(broken, python_part), "heap allocations")["verdict"] == "not measured"
+
+
+def test_markdown_shows_the_python_plant_table(tmp_path, native, python_part):
+    report = {"date": "d", "command": "c", "machine": {"python": {}, "native": None},
+              "native": {"file": "f", "data": native, "reason": None}, "python": python_part,
+              "targets": bench_report.targets(native, python_part)}
+    md = bench_report.markdown(report)
+    assert "### The PythonFMU plant through the C ABI" in md
+    assert "| 0.001 | 1.3e+04 | 250 | 52 | 2e-14 | True | 60 | 30 |" in md
 
 
 @pytest.mark.parametrize("text, message", [

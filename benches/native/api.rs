@@ -140,6 +140,11 @@ fn ok(call: &str, status: c_int) {
 impl Ffi {
     /// `fmi2Instantiate` (co-simulation) and `fmi2SetupExperiment` from t = 0, no stop time.
     pub fn new(lib: Library, name: &str, guid: &str) -> Ffi {
+        Ffi::with_resources(lib, name, guid, "")
+    }
+
+    /// The same with `fmuResourceLocation` = `resources` (a `file://` URI).
+    pub fn with_resources(lib: Library, name: &str, guid: &str, resources: &str) -> Ffi {
         let functions = Box::new(CallbackFunctions {
             logger: Some(logger()),
             allocate_memory: None,
@@ -149,13 +154,14 @@ impl Ffi {
         });
         let c_name = CString::new(name).expect("no NUL");
         let c_guid = CString::new(guid).expect("no NUL");
+        let c_resources = CString::new(resources).expect("no NUL");
         // SAFETY: valid strings and callbacks that outlive the instance.
         let c = unsafe {
             (lib.instantiate)(
                 c_name.as_ptr(),
                 1,
                 c_guid.as_ptr(),
-                c"".as_ptr(),
+                c_resources.as_ptr(),
                 &*functions,
                 0,
                 0,

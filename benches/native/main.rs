@@ -11,6 +11,16 @@
 mod api;
 mod drivers;
 mod measure;
+#[path = "../../fmus/no_alloc.rs"]
+#[allow(dead_code)] // the allocator and `allocations` are used; the logger helpers are not
+mod no_alloc;
+mod pyfmu;
+
+/// Counts the heap allocations of the runtime and model drivers, which run in this binary (the
+/// dlopen'ed libraries have their own allocator: their C ABI path is covered by the FMU crates'
+/// `no_alloc` tests).
+#[global_allocator]
+static ALLOCATOR: no_alloc::Counting = no_alloc::Counting;
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -24,6 +34,7 @@ use sfjrm::models::plant::{self, FlexibleJointPlant, vr as pvr};
 use api::{Ffi, Library};
 use drivers::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, Config, Direct, Fmu, Inst, Loop};
 use drivers::{PLANT_INPUTS, PLANT_OUTPUTS};
+use pyfmu::{Mapped, PyPlant};
 
 const WARM_UP_TIME: f64 = 0.2;
 const ORDERS: [i32; 3] = [1, 2, 3];
@@ -342,14 +353,19 @@ fn cases() -> Vec<Case> {
     cases
 }
 
-/// A loop on any drivers, warmed up along the closed loop.
-fn warmed<P: Fmu, C: Fmu>(plant: P, ctrl: C, case: &Case) -> Loop<P, C> {
-    let mut l = Loop::new(plant, ctrl, case.config);
-    let h = case.warm_up_step();
+/// A loop on any drivers, along the closed loop for `WARM_UP_TIME` at step `h`.
+fn closed_loop<P: Fmu, C: Fmu>(plant: P, ctrl: C, config: Config, h: f64) -> Loop<P, C> {
+    let mut l = Loop::new(plant, ctrl, config);
     let n = (WARM_UP_TIME / h).round() as u64;
     for _ in 0..n {
         l.step(h);
     }
+    l
+}
+
+/// A loop on any drivers, warmed up along the closed loop.
+fn warmed<P: Fmu, C: Fmu>(plant: P, ctrl: C, case: &Case) -> Loop<P, C> {
+    let mut l = closed_loop(plant, ctrl, case.config, case.warm_up_step());
     // The derivatives the controller gets at this point (for the input-derivative cases).
     l.plant
         .output_derivatives(&[pvr::theta1; 3], &ORDERS, &mut l.dy);
@@ -364,6 +380,11 @@ struct Prepared {
     direct: Loop<Direct<FlexibleJointPlant>, Direct<SmcHgoController>>,
     batch: u64,
     samples: [Vec<f64>; 3],
+    /// Allocations are counted once the batch is calibrated and every side warmed up.
+    counting: bool,
+    /// Heap allocations and calls counted on the runtime (1) and model (2) sides.
+    allocations: [usize; 3],
+    calls: [u64; 3],
 }
 
 impl Prepared {
@@ -382,8 +403,12 @@ impl Prepared {
             direct,
             batch: 0,
             samples: Default::default(),
+            counting: false,
+            allocations: [0; 3],
+            calls: [0; 3],
         };
         p.batch = measure::calibrate(&mut p, target);
+        p.counting = true;
         p
     }
 }
@@ -397,11 +422,91 @@ impl measure::Sides for Prepared {
         let (op, unit) = (self.case.op, self.case.unit);
         match side {
             0 => run(op, unit, &mut self.ffi, n),
+            1 if self.counting => {
+                self.allocations[1] += no_alloc::allocations(|| run(op, unit, &mut self.inst, n));
+                self.calls[1] += n;
+            }
             1 => run(op, unit, &mut self.inst, n),
+            _ if self.counting => {
+                self.allocations[2] += no_alloc::allocations(|| run(op, unit, &mut self.direct, n));
+                self.calls[2] += n;
+            }
             _ => run(op, unit, &mut self.direct, n),
         }
     }
 }
+
+/// The PythonFMU plant's doStep (side 0) against our plant's (side 1), both through the C ABI,
+/// each in a loop with our controller warmed up along the closed loop at the case's step; then
+/// the plant alone is stepped with tau held, as in our plant's doStep cases.
+struct PyPrepared {
+    label: String,
+    h: f64,
+    py: Loop<Mapped, Ffi>,
+    ours: Loop<Ffi, Ffi>,
+    batch: u64,
+    samples: [Vec<f64>; 2],
+}
+
+impl PyPrepared {
+    fn new(py: &PyPlant, plant_lib: Library, ctrl_lib: Library, h: f64, target: Duration) -> Self {
+        let config = Config {
+            output_feedback: true,
+            eps: 0.01,
+            order: 3,
+            derivatives: false,
+        };
+        let controller = || Ffi::new(ctrl_lib, "controller", controller::GUID);
+        let mut p = PyPrepared {
+            label: format!("h={}", fmt_h(h)),
+            h,
+            py: closed_loop(py.instantiate(), controller(), config, h),
+            ours: closed_loop(
+                Ffi::new(plant_lib, "plant", plant::GUID),
+                controller(),
+                config,
+                h,
+            ),
+            batch: 0,
+            samples: Default::default(),
+        };
+        p.batch = measure::calibrate(&mut p, target);
+        p
+    }
+
+    /// The largest difference of the two plants' states (theta1, omega1, theta2, omega2, xi).
+    fn max_difference(&mut self) -> f64 {
+        let (mut a, mut b) = ([0.0; 8], [0.0; 8]);
+        self.py.plant.get_reals(&PLANT_OUTPUTS[..8], &mut a);
+        self.ours.plant.get_reals(&PLANT_OUTPUTS[..8], &mut b);
+        a.iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    }
+}
+
+impl measure::Sides for PyPrepared {
+    fn sides(&self) -> usize {
+        2
+    }
+
+    fn run(&mut self, side: usize, n: u64) {
+        let op = Op::DoStep(self.h);
+        match side {
+            0 => run(op, Unit::Plant, &mut self.py, n),
+            _ => run(op, Unit::Plant, &mut self.ours, n),
+        }
+    }
+}
+
+/// The PythonFMU's steps; its batches are this many times longer than the other cases' (a
+/// batch of its calls is also one of ours, which are about 100x shorter).
+const PY_STEPS: [f64; 2] = [1e-3, 1e-2];
+const PY_BATCH_FACTOR: u32 = 10;
+/// The largest state difference accepted between the two plants: same equations and RK4 substeps,
+/// so they may differ by rounding only.
+const PY_AGREEMENT: f64 = 1e-9;
 
 /// The rounds of each case are spread over this many passes through all cases.
 const PASSES: usize = 10;
@@ -415,12 +520,18 @@ struct Args {
     filter: Option<String>,
     only: Option<String>,
     callgrind: Option<u64>,
+    /// The extracted PythonFMU plant and the libpython it needs, or why there is none.
+    pyfmu: Option<PathBuf>,
+    libpython: Option<PathBuf>,
+    pyfmu_skip: Option<String>,
 }
 
 fn usage() -> ! {
     eprintln!(
         "usage: native --plant LIB.so --controller LIB.so [--out FILE.json] [--runs N] \
          [--batch-ms MS] [--filter TEXT] [--only 'GROUP FMU CASE'] [--callgrind N]\n\
+         [--pyfmu DIR --libpython LIB.so | --pyfmu-skip REASON]\n\
+         --pyfmu DIR: the PythonFMU plant's extracted .fmu, measured against ours (doStep)\n\
          --callgrind N: run N calls of each selected case through the C ABI only, inside\n\
          `profiled`, for valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*profiled*'"
     );
@@ -437,6 +548,9 @@ fn parse_args() -> Args {
         filter: None,
         only: None,
         callgrind: None,
+        pyfmu: None,
+        libpython: None,
+        pyfmu_skip: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -463,6 +577,9 @@ fn parse_args() -> Args {
             "--filter" => args.filter = Some(value),
             "--only" => args.only = Some(value),
             "--callgrind" => args.callgrind = Some(number(&value) as u64),
+            "--pyfmu" => args.pyfmu = Some(value.into()),
+            "--libpython" => args.libpython = Some(value.into()),
+            "--pyfmu-skip" => args.pyfmu_skip = Some(value),
             _ => {
                 eprintln!("native: unknown argument {flag}");
                 usage()
@@ -498,6 +615,18 @@ fn machine() -> Value {
     json!({"cpu": cpu, "rustc": rustc, "profile": "release", "cores": cores, "loadavg_at_start": load})
 }
 
+/// The PythonFMU plant from `--pyfmu` and `--libpython`, else why it is not measured.
+fn python_plant(args: &Args) -> Result<PyPlant, String> {
+    if let Some(why) = &args.pyfmu_skip {
+        return Err(why.clone());
+    }
+    match (&args.pyfmu, &args.libpython) {
+        (Some(dir), Some(lib)) => PyPlant::load(dir, lib),
+        (None, _) => Err("no --pyfmu given".into()),
+        (Some(_), None) => Err("--pyfmu needs --libpython".into()),
+    }
+}
+
 fn main() {
     let args = parse_args();
     let open = |p: &PathBuf| {
@@ -507,6 +636,7 @@ fn main() {
         })
     };
     let (plant_lib, ctrl_lib) = (open(&args.plant), open(&args.controller));
+    let py_plant = python_plant(&args);
     let mut entries = Vec::new();
     println!(
         "{:<26} {:<19} {:<40} {:>10} {:>10} {:>10} {:>6}",
@@ -536,6 +666,22 @@ fn main() {
         }
         prepared.push(Prepared::new(case, plant_lib, ctrl_lib, args.target));
     }
+    let mut py_prepared = Vec::new();
+    if let (Ok(py), None) = (&py_plant, args.callgrind) {
+        for h in PY_STEPS {
+            let key = format!("doStep {} h={}", pyfmu::MODEL_IDENTIFIER, fmt_h(h));
+            if args
+                .filter
+                .as_ref()
+                .is_some_and(|f| !key.contains(f.as_str()))
+                || args.only.as_ref().is_some_and(|k| *k != key)
+            {
+                continue;
+            }
+            let target = args.target * PY_BATCH_FACTOR;
+            py_prepared.push(PyPrepared::new(py, plant_lib, ctrl_lib, h, target));
+        }
+    }
     let per_pass = args.runs.div_ceil(PASSES);
     for _ in 0..PASSES {
         for p in prepared.iter_mut() {
@@ -544,7 +690,17 @@ fn main() {
             measure::sample(p, batch, per_pass, &mut samples);
             p.samples = samples;
         }
+        for p in py_prepared.iter_mut() {
+            let batch = p.batch;
+            let mut samples = std::mem::take(&mut p.samples);
+            measure::sample(p, batch, per_pass, &mut samples);
+            p.samples = samples;
+        }
     }
+    // The counter sees this binary's allocations: one Vec is one allocation.
+    let counter_works = no_alloc::allocations(|| drop(black_box(Vec::<u8>::with_capacity(8)))) == 1;
+    let mut allocations = serde_json::Map::new();
+    let mut allocation_calls = serde_json::Map::new();
     for mut p in prepared {
         let outputs = [p.ffi.outputs(), p.inst.outputs(), p.direct.outputs()];
         let same = outputs.iter().all(|o| {
@@ -579,9 +735,74 @@ fn main() {
             "instance_ns": inst_ns,
             "batch": p.batch,
             "same_outputs": same,
+            "allocations_runtime": p.allocations[1],
+            "allocations_model": p.allocations[2],
+            "counted_calls": p.calls[1],
+        }));
+        for (map, n) in [
+            (&mut allocations, p.allocations[1] + p.allocations[2]),
+            (&mut allocation_calls, (p.calls[1] + p.calls[2]) as usize),
+        ] {
+            let slot = map.entry(case.group).or_insert(json!(0));
+            *slot = json!(slot.as_u64().unwrap_or(0) + n as u64);
+        }
+    }
+    for mut p in py_prepared {
+        let max_difference = p.max_difference();
+        let sim_time = p.ours.plant.time();
+        let runs = p.samples[0].len();
+        let [py_ns, ours_ns] = std::mem::take(&mut p.samples).map(measure::median);
+        let speedup = py_ns / ours_ns;
+        println!(
+            "{:<26} {:<19} {:<40} {:>10.1} {:>10} {:>10} {:>6}  ours {ours_ns:.1} ns: {speedup:.1}x faster; \
+             max state difference {max_difference:.2e} after {sim_time:.0} s",
+            "doStep",
+            pyfmu::MODEL_IDENTIFIER,
+            p.label,
+            py_ns,
+            "-",
+            "-",
+            "-",
+        );
+        entries.push(json!({
+            "group": "doStep",
+            "fmu": pyfmu::MODEL_IDENTIFIER,
+            "case": p.label,
+            "h": p.h,
+            "ffi_ns": py_ns,
+            "direct_ns": null,
+            "ratio": null,
+            "runs": runs,
+            "batch": p.batch,
+            "ours_fmu": plant::INFO.model_identifier,
+            "ours_ffi_ns": ours_ns,
+            "pythonfmu_over_ours": speedup,
+            "max_state_difference": max_difference,
+            "simulated_time_s": sim_time,
+            "agreement_tolerance": PY_AGREEMENT,
+            "states_agree": max_difference <= PY_AGREEMENT,
         }));
     }
-    let doc = json!({"schema": 1, "machine": machine(), "entries": entries});
+    let python_fmu = match &py_plant {
+        Ok(_) => json!({"status": "measured", "fmu": args.pyfmu, "libpython": args.libpython}),
+        Err(why) => {
+            println!("PythonFMU plant not measured: {why}");
+            json!({"status": "not measured", "reason": why})
+        }
+    };
+    let doc = json!({
+        "schema": 1,
+        "machine": machine(),
+        "entries": entries,
+        "allocations": allocations,
+        "allocations_calls": allocation_calls,
+        "allocation_counter_works": counter_works,
+        "allocations_counted": "heap allocations (counting global allocator of the benchmark binary) during \
+            the timed calls of the runtime (Instance called from Rust) and model drivers after the warm-up, \
+            summed per group; the C ABI of the dlopen'ed libraries, with their own allocator, is covered by \
+            the FMU crates' no_alloc tests",
+        "pythonfmu": python_fmu,
+    });
     if let Some(out) = &args.out {
         if let Some(dir) = out.parent() {
             std::fs::create_dir_all(dir).expect("create the output directory");

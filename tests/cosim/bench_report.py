@@ -15,6 +15,7 @@ import numpy as np
 from cosim import bench_native
 
 PLANT, CONTROLLER = "FlexibleJointPlant", "SmcHgoController"
+PYTHON_PLANT = "FlexibleJointPlantPy"  # the PythonFMU plant's entries in the native file
 
 
 def _row(target, limit, measured, unit, source, at_most=True, note=""):
@@ -68,6 +69,8 @@ def targets(native: dict | None, python: dict | None) -> list[dict]:
         rows.append(_row(f"faster than the PythonFMU plant per doStep, {how} (smallest ratio)", 50.0,
                          min(ratios, default=None), "x", "python", at_most=False))
 
+    rows.append(_c_abi_comparison(native))
+
     loops = (python or {}).get("closed_loop", [])
     for key, how in (("share_native", "native per-call costs x call counts"),
                      ("share_ctypes", "time around the raw ctypes calls (upper bound)"),
@@ -77,14 +80,44 @@ def targets(native: dict | None, python: dict | None) -> list[dict]:
                          None if not shares else 100.0 * max(shares), "%", "python"))
 
     alloc = (native or {}).get("allocations")
-    if isinstance(alloc, dict) and alloc:
+    if isinstance(alloc, dict) and alloc and native.get("allocation_counter_works") is False:
+        rows.append(_row("heap allocations on the doStep / get / set path", 0, None, "allocations", "native",
+                         note="the benchmark's counting allocator did not count its own test allocation"))
+    elif isinstance(alloc, dict) and alloc:
         total = sum(int(v) for v in alloc.values())
+        calls = native.get("allocations_calls", {})
+        note = ", ".join(f"{k}: {v}" + (f" in {calls[k]} calls" if k in calls else "") for k, v in alloc.items())
         rows.append(_row("heap allocations on the doStep / get / set path", 0, total, "allocations", "native",
-                         note=", ".join(f"{k}: {v}" for k, v in alloc.items())))
+                         note=note + " (runtime and model drivers in the benchmark binary; the C ABI: Rust test)"))
     else:
         rows.append(_row("heap allocations on the doStep / get / set path", 0, None, "allocations", "native",
                          note="not in the native file: checked by the Rust test with a counting allocator"))
     return rows
+
+
+def python_plant_entries(native: dict | None) -> list[dict]:
+    """The native file's PythonFMU entries (its doStep beside ours, both through the C ABI)."""
+    return [e for e in (native or {}).get("entries", []) if e["fmu"] == PYTHON_PLANT]
+
+
+def _c_abi_comparison(native):
+    """The ratio PythonFMU / ours per doStep as a C importer sees it; states that disagree fail it."""
+    target = ("faster than the PythonFMU plant per doStep, through the C ABI from Rust (dlopen), as a C importer "
+              "calls it (smallest ratio)")
+    entries = [e for e in python_plant_entries(native) if e.get("pythonfmu_over_ours") is not None]
+    if not entries:
+        status = (native or {}).get("pythonfmu", {})
+        why = status.get("reason") or "no PythonFMU entries in the native file"
+        return _row(target, 50.0, None, "x", "native", at_most=False, note=why)
+    smallest = min(entries, key=lambda e: e["pythonfmu_over_ours"])
+    note = "; ".join(f"h = {fmt(e['h'])}: {fmt(e['ffi_ns'])} ns against {fmt(e['ours_ffi_ns'])} ns, states differ "
+                     f"by {fmt(e.get('max_state_difference'), 2)}" for e in entries)
+    row = _row(target, 50.0, smallest["pythonfmu_over_ours"], "x", "native", at_most=False, note=note)
+    disagree = [e for e in entries if e.get("states_agree") is False]
+    if disagree:
+        row["verdict"] = "not met"
+        row["note"] += "; the two plants' states disagree at h = " + ", ".join(fmt(e["h"]) for e in disagree)
+    return row
 
 
 def fmt(x, digits=4):
@@ -125,6 +158,21 @@ def markdown(report: dict) -> str:
         out += _table(["group", "fmu", "case", "h", "ffi ns", "direct ns", "ratio", "runs"],
                       [[e["group"], e["fmu"], e["case"], fmt(e.get("h")), fmt(e["ffi_ns"]), fmt(e.get("direct_ns")),
                         fmt(e.get("ratio"), 3), fmt(e.get("runs"))] for e in data["entries"]])
+        out.append("")
+
+        py_entries = python_plant_entries(data)
+        out += ["### The PythonFMU plant through the C ABI", ""]
+        if py_entries:
+            out += ["Its `fmi2DoStep` and ours, each library dlopen'ed and called through C function pointers, "
+                    "interleaved; both plants warmed up in the closed loop with our controller, then stepped with "
+                    "tau held; their states compared after the timed calls.", ""]
+            out += _table(["h", "PythonFMU ns", "our plant ns", "ratio", "max state difference", "agree",
+                           "simulated s", "runs"],
+                          [[fmt(e["h"]), fmt(e["ffi_ns"]), fmt(e.get("ours_ffi_ns")), fmt(e.get("pythonfmu_over_ours"), 3),
+                            fmt(e.get("max_state_difference"), 2), e.get("states_agree", "-"),
+                            fmt(e.get("simulated_time_s")), fmt(e.get("runs"))] for e in py_entries])
+        else:
+            out += ["Not measured: " + (data.get("pythonfmu", {}).get("reason") or "no entries") + "."]
         out.append("")
 
     python = report["python"]

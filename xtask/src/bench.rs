@@ -3,7 +3,10 @@
 //! `dist/*.fmu`, writing `results/bench_native.json`; then, unless `--native-only`, the fmpy and
 //! PythonFMU measurements of `python -m cosim bench`, which merge it into `results/bench.md` and
 //! `results/bench.json`. BENCH ARGS go to the native benchmark (`--runs N`, `--batch-ms MS`,
-//! `--filter TEXT`); `--out` writes the native figures elsewhere (with `--native-only`).
+//! `--filter TEXT`); `--out` writes the native figures elsewhere (with `--native-only`). Before
+//! the native benchmark the PythonFMU plant is packed (`tests/pyfmu/build.py` through the venv)
+//! and extracted, so that the benchmark also steps it through its C ABI; if that fails, the
+//! benchmark runs without it and its file says why.
 //!
 //! `cargo xtask bench --callgrind [--dist DIR] [--out FILE]`: instructions per call of the key
 //! cases through the C ABI, counted by valgrind's callgrind (independent of the machine's load),
@@ -109,6 +112,47 @@ fn libraries(dist: Option<&Path>, tag: &str) -> Result<(PathBuf, PathBuf)> {
     ))
 }
 
+/// Packs the PythonFMU plant (`tests/pyfmu/build.py`, `pythonfmu build` into target/pythonfmu),
+/// extracts the whole `.fmu` (its `resources/` hold the Python class and the `pythonfmu` package)
+/// and finds the venv's libpython, which the PythonFMU's C++ wrapper needs in the process.
+/// Returns the native benchmark's arguments for it.
+fn python_fmu() -> Result<Vec<String>> {
+    let python = python::venv()?;
+    let target =
+        std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root().join("target"), PathBuf::from);
+    let script = "import sys, sysconfig, pathlib\n\
+                  from pyfmu.build import build\n\
+                  print(build(pathlib.Path(sys.argv[1])))\n\
+                  print(pathlib.Path(sysconfig.get_config_var('LIBDIR')) / sysconfig.get_config_var('LDLIBRARY'))\n";
+    let out = Command::new(python)
+        .args(["-c", script])
+        .arg(target.join("pythonfmu"))
+        .env("PYTHONPATH", root().join("tests"))
+        .output()
+        .map_err(|e| format!("python: {e}"))?;
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let mut lines = stdout.lines().rev();
+    let (Some(libpython), Some(fmu), true) = (lines.next(), lines.next(), out.status.success())
+    else {
+        return Err(format!(
+            "building the PythonFMU plant failed: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    };
+    let dir = target.join("bench-fmus").join("pythonfmu");
+    let _ = fs::remove_dir_all(&dir);
+    let file = fs::File::open(fmu).map_err(|e| format!("{fmu}: {e}"))?;
+    zip::ZipArchive::new(file)
+        .and_then(|mut z| z.extract(&dir))
+        .map_err(|e| format!("{fmu}: {e}"))?;
+    Ok(vec![
+        "--pyfmu".into(),
+        dir.display().to_string(),
+        "--libpython".into(),
+        libpython.into(),
+    ])
+}
+
 fn native_bench(plant: &Path, controller: &Path) -> Command {
     let mut cmd = cargo();
     cmd.current_dir(root())
@@ -130,8 +174,12 @@ pub fn bench(args: &[String]) -> Result {
         .out
         .clone()
         .unwrap_or_else(|| root().join("results/bench_native.json"));
+    let pyfmu = python_fmu().unwrap_or_else(|why| {
+        eprintln!("xtask: the PythonFMU plant is not measured: {why}");
+        vec!["--pyfmu-skip".into(), why]
+    });
     let mut cmd = native_bench(&plant, &controller);
-    cmd.arg("--out").arg(&native).args(&o.rest);
+    cmd.arg("--out").arg(&native).args(&pyfmu).args(&o.rest);
     run(&mut cmd)?;
     if o.native_only {
         return Ok(());
