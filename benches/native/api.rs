@@ -140,11 +140,16 @@ fn ok(call: &str, status: c_int) {
 impl Ffi {
     /// `fmi2Instantiate` (co-simulation) and `fmi2SetupExperiment` from t = 0, no stop time.
     pub fn new(lib: Library, name: &str, guid: &str) -> Ffi {
-        Ffi::with_resources(lib, name, guid, "")
+        Ffi::with_resources(lib, name, guid, "").unwrap_or_else(|why| panic!("{why}"))
     }
 
-    /// The same with `fmuResourceLocation` = `resources` (a `file://` URI).
-    pub fn with_resources(lib: Library, name: &str, guid: &str, resources: &str) -> Ffi {
+    /// The same with `fmuResourceLocation` = `resources` (a `file://` URI), or why it failed.
+    pub fn with_resources(
+        lib: Library,
+        name: &str,
+        guid: &str,
+        resources: &str,
+    ) -> Result<Ffi, String> {
         let functions = Box::new(CallbackFunctions {
             logger: Some(logger()),
             allocate_memory: None,
@@ -167,17 +172,21 @@ impl Ffi {
                 0,
             )
         };
-        assert!(!c.is_null(), "fmi2Instantiate of {name} failed");
-        // SAFETY: a live instance.
-        ok("fmi2SetupExperiment", unsafe {
-            (lib.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0)
-        });
-        Ffi {
+        if c.is_null() {
+            return Err(format!("fmi2Instantiate of {name} returned NULL"));
+        }
+        let ffi = Ffi {
             lib,
             c,
             _functions: functions,
             t: 0.0,
+        };
+        // SAFETY: a live instance.
+        let status = unsafe { (lib.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0) };
+        if status > 1 {
+            return Err(format!("fmi2SetupExperiment of {name} returned {status}"));
         }
+        Ok(ffi)
     }
 }
 

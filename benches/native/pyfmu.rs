@@ -15,10 +15,10 @@ use std::ffi::CString;
 use std::path::{Path, PathBuf};
 
 use sfjrm::fmi::ValueRef;
-use sfjrm::models::plant;
+use sfjrm::models::plant::{self, vr as pvr};
 
 use crate::api::{Ffi, Library};
-use crate::drivers::Fmu;
+use crate::drivers::{Fmu, PLANT_OUTPUTS};
 
 pub const MODEL_IDENTIFIER: &str = "FlexibleJointPlantPy";
 
@@ -87,19 +87,68 @@ impl PyPlant {
         let resources = std::fs::canonicalize(&resources)
             .map_err(|e| format!("{}: {e}", resources.display()))?;
         let uri = format!("file://{}", resources.display());
-        Ok(PyPlant {
+        if let Some(name) = [pvr::theta1_start, pvr::tau, pvr::tau_d]
+            .iter()
+            .chain(&PLANT_OUTPUTS)
+            .find(|vr| map[**vr as usize].is_none())
+            .and_then(|vr| plant::INFO.variable(*vr))
+            .map(|v| v.name)
+        {
+            return Err(format!("{}: no variable {name}", description.display()));
+        }
+        let plant = PyPlant {
             lib,
             guid: String::leak(guid.to_string()),
             resources: String::leak(uri),
             map: Vec::leak(map),
+        };
+        plant.trial()?;
+        Ok(plant)
+    }
+
+    /// One instantiation in a child process, so that a wrapper that cannot start its interpreter
+    /// or import the class is reported here: pythonfmu's wrapper may take the process down with it
+    /// (a SIGSEGV when the class's script is missing from `resources/`).
+    fn trial(&self) -> Result<(), String> {
+        // SAFETY: the benchmark is single-threaded here (the wrapper starts threads only when
+        // instantiated); the child instantiates, frees and leaves with `_exit`.
+        let pid = unsafe { libc::fork() };
+        if pid == 0 {
+            let code = if self.try_instantiate().is_ok() { 0 } else { 1 };
+            // SAFETY: ends the child without running the parent's exit handlers.
+            unsafe { libc::_exit(code) }
+        }
+        if pid < 0 {
+            return Err("fork for the trial instantiation failed".into());
+        }
+        let mut status = 0;
+        // SAFETY: waits for the child forked above.
+        if unsafe { libc::waitpid(pid, &mut status, 0) } != pid {
+            return Err("waitpid for the trial instantiation failed".into());
+        }
+        match (libc::WIFEXITED(status), libc::WEXITSTATUS(status)) {
+            (true, 0) => Ok(()),
+            (true, _) => {
+                Err("fmi2Instantiate or fmi2SetupExperiment failed (trial instance)".into())
+            }
+            _ => Err(format!(
+                "a trial fmi2Instantiate died of signal {}",
+                libc::WTERMSIG(status)
+            )),
+        }
+    }
+
+    fn try_instantiate(&self) -> Result<Mapped, String> {
+        Ok(Mapped {
+            inner: Ffi::with_resources(self.lib, "pyplant", self.guid, self.resources)?,
+            map: self.map,
         })
     }
 
+    /// An instance (set up from t = 0); `load` has instantiated one already.
     pub fn instantiate(&self) -> Mapped {
-        Mapped {
-            inner: Ffi::with_resources(self.lib, "pyplant", self.guid, self.resources),
-            map: self.map,
-        }
+        self.try_instantiate()
+            .unwrap_or_else(|why| panic!("the PythonFMU plant: {why}"))
     }
 }
 
