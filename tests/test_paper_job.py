@@ -20,7 +20,7 @@ VERDICT = re.compile(r"^(holds|does not hold|holds only with .+)$")
 def quick_run(request, tmp_path_factory):
     out = tmp_path_factory.mktemp("paper")
     dist = Path(request.config.getoption("--dist-dir")).resolve()
-    md = job.run(out, dist, quick=True, workers=2)
+    md = job.run(out, dist, quick=True, workers=2, save_runs=True)
     return out, md.read_text()
 
 
@@ -64,6 +64,11 @@ def test_replot_reuses_the_saved_runs(quick_run):
     job.run(out, out, replot=True)  # no FMUs needed: the dist argument is not used
     assert (out / "fig04_sfc_output.png").is_file()
     assert section((out / "summary.md").read_text(), "Claims") == section(text, "Claims")
+
+
+def test_replot_without_saved_runs_says_how_to_get_them(tmp_path):
+    with pytest.raises(SystemExit, match="--save-runs"):
+        job.run(tmp_path, tmp_path, replot=True)
 
 
 def test_refuses_more_than_two_workers(tmp_path):

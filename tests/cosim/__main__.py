@@ -8,7 +8,7 @@
     python -m cosim bench [--native FILE.json] [--out-dir DIR] [--runs N] [--steps N]
                                                               fmpy closed-loop throughput, share inside our
                                                               FMUs, PythonFMU plant; results/bench.{md,json}
-    python -m cosim paper [--out-dir DIR] [--quick] [--workers N] [--replot]  the paper's section 5 (results/paper/)
+    python -m cosim paper [--out-dir DIR] [--quick] [--workers N] [--save-runs] [--replot]  the paper's section 5 (results/paper/)
     python -m cosim campaign [--n 1000] [--seed 1] [--workers 2] [--scheduler tcp://host:port]
                         [--out-dir results/campaign] [--stop-time 10] [--controller NAME ...]
                         [--check-convergence K]            Monte-Carlo robustness on Dask
@@ -97,7 +97,9 @@ def main(argv=None):
     paper.add_argument("--quick", action="store_true", help="smoke test: 1 s, 20x larger steps (not the reproduction)")
     paper.add_argument("--workers", type=int, default=2, help="worker processes, 1 or 2 (default 2)")
     paper.add_argument("--dist", type=Path, default=DIST)
-    paper.add_argument("--replot", action="store_true", help="redraw figures and summary from the saved runs")
+    paper.add_argument("--save-runs", action="store_true",
+                       help="keep every run in DIR/runs.pkl (about 0.9 GB) for --replot")
+    paper.add_argument("--replot", action="store_true", help="redraw figures and summary from the runs kept by --save-runs")
     camp = sub.add_parser("campaign", help="Monte-Carlo robustness campaign on Dask (results/campaign/)")
     camp.add_argument("--n", type=int, default=1000, help="number of parameter sets (default 1000)")
     camp.add_argument("--seed", type=int, default=1, help="seed of numpy's default_rng (default 1)")
@@ -122,7 +124,8 @@ def main(argv=None):
     elif args.job == "paper":
         from cosim.paper import job as paper_job  # needs scipy and the reference of tests/
 
-        paper_job.run(args.out_dir, args.dist, quick=args.quick, workers=args.workers, replot=args.replot)
+        paper_job.run(args.out_dir, args.dist, quick=args.quick, workers=args.workers, replot=args.replot,
+                       save_runs=args.save_runs)
     elif args.job == "run":
         case = Case(step=args.step, stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
                     derivatives=args.derivatives, plant=assignments(args.plant), ctrl=assignments(args.ctrl),

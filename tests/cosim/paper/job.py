@@ -12,12 +12,12 @@ from cosim.paper.claims import Analysis
 from cosim.paper.scenarios import families
 
 
-RUNS = "runs.pkl"  # every run's trace and measures, for --replot
+RUNS = "runs.pkl"  # every run's trace and measures (about 0.9 GB for the full job), for --replot
 
 
 def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, command: str = "cargo xtask paper",
-        replot: bool = False):
-    """Co-simulate everything (or, with replot, reload the runs saved by the last job in out) and
+        replot: bool = False, save_runs: bool = False):
+    """Co-simulate everything (or, with replot, reload the runs a job with save_runs left in out) and
     write the figures and the summary."""
     if not 1 <= workers <= 2:
         raise SystemExit("--workers must be 1 or 2 (the machine has 2 cores)")
@@ -25,7 +25,7 @@ def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, command: s
     t0 = time.perf_counter()
     if replot:
         if not (out / RUNS).exists():
-            raise SystemExit(f"--replot: no {out / RUNS}; run the job first")
+            raise SystemExit(f"--replot: no {out / RUNS}; run the job with --save-runs first")
         saved = pickle.loads((out / RUNS).read_bytes())
         results, limits, stop, wall, quick = (saved[k] for k in ("results", "limits", "stop", "wall", "quick"))
     else:
@@ -34,8 +34,11 @@ def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, command: s
         results, limits = runner.run_all(scenarios, stop, dist, workers=workers, reference=not quick,
                                          log=lambda line: print(line, flush=True))
         wall = time.perf_counter() - t0
-        (out / RUNS).write_bytes(pickle.dumps(dict(results=results, limits=limits, stop=stop, wall=wall,
-                                                   quick=quick), protocol=5))
+        if save_runs:
+            (out / RUNS).write_bytes(pickle.dumps(dict(results=results, limits=limits, stop=stop, wall=wall,
+                                                       quick=quick), protocol=5))
+        else:
+            (out / RUNS).unlink(missing_ok=True)  # runs of an earlier job no longer match the figures
     a = Analysis(results, stop)
     paths = figures.all_figures(out, a, stop)
     md = summary.write(out / "summary.md", a, limits, command + (" --quick" if quick else ""), wall, workers, quick)
