@@ -125,11 +125,12 @@ fn escape(s: &str) -> String {
 }
 
 /// `unit="..."` or nothing.
+/// ` unit="..."` for a Real with a unit; nothing for other types (SSP units are on Reals only).
 fn unit_attr(v: &Var) -> String {
-    v.unit
-        .as_deref()
-        .map(|u| format!(" unit=\"{}\"", escape(u)))
-        .unwrap_or_default()
+    match (v.ty.as_str(), v.unit.as_deref()) {
+        ("Real", Some(u)) => format!(" unit=\"{}\"", escape(u)),
+        _ => String::new(),
+    }
 }
 
 /// The connectors and the parameter binding of one component.
@@ -172,11 +173,7 @@ fn component(
                 .ok_or_else(|| format!("{identifier}.{}: unit {u} is not defined", v.name))?;
             used_units.insert(u.clone(), base.clone());
         }
-        let unit = if v.ty == "Real" {
-            unit_attr(v)
-        } else {
-            String::new()
-        };
+        let unit = unit_attr(v);
         let _ = writeln!(
             out,
             "          <ssd:Connector name=\"{}\" kind=\"{}\"><ssc:{}{unit}/></ssd:Connector>",
@@ -196,11 +193,7 @@ fn component(
             .start
             .as_deref()
             .ok_or_else(|| format!("{identifier}.{}: parameter without a start value", v.name))?;
-        let unit = if v.ty == "Real" {
-            unit_attr(v)
-        } else {
-            String::new()
-        };
+        let unit = unit_attr(v);
         let _ = writeln!(
             out,
             "                  <ssv:Parameter name=\"{}\"><ssv:{} value=\"{}\"{unit}/></ssv:Parameter>",
