@@ -15,9 +15,9 @@ from cosim.paper.scenarios import EPS_CLAMP, EPS_NO_CLAMP
 
 SETTLE_BAND = 1e-3  # rad: |theta1| within 1 % of theta1(0)
 STATE_BAND = 0.01  # settled / converged: within 1 % of the state-feedback run's peak of that state
-FEW_SECONDS = 10.0  # s: the window the paper plots
+FEW_SECONDS = 5.0  # s: "a few seconds" read as at most 5 s (half the 10 s the paper plots)
 INDISTINGUISHABLE = 5e-3  # rad: 5 % of theta1(0), about a line width on the paper's scale
-CHATTER_RATIO = 10.0  # sat removes chattering: its total variation rate is 10x lower than sgn's
+CHATTER_RATIO = 10.0  # sat removes chattering: its high-pass RMS of u (step-independent) is 10x lower than sgn's
 
 
 def verdict(holds: bool, restored_by=()) -> str:
@@ -91,7 +91,8 @@ class Analysis:
         return metrics.max_difference(a.time, a[signal], b.time, b[signal])
 
     def band(self, i: int, sfc="sfc") -> float:
-        return STATE_BAND * self.outcome(sfc).peaks[f"xi{i}"]
+        """1 % of the SFC run's peak of xi_i; NaN when that run failed (nothing is then within it)."""
+        return STATE_BAND * self.outcome(sfc).peaks[f"xi{i}"] if self.ok(sfc) else np.nan
 
     def settling(self, key, i=1, sfc="sfc") -> float:
         """Time after which xi_i stays within its band (theta1: SETTLE_BAND)."""
@@ -113,21 +114,26 @@ def sfc_settles(a: Analysis, key="sfc") -> Claim:
     times = [a.settling(key, i, key) for i in range(1, 5)]
     measured = (f"theta1 within {SETTLE_BAND:g} rad from {fmt_time(times[0])}; x2, x3, x4 within 1 % of their "
                 f"peaks from " + ", ".join(fmt_time(t) for t in times[1:]))
-    return Claim("SFC stabilizes the output and the states after a few seconds", "4, 5", measured,
-                 all(t <= FEW_SECONDS for t in times))
+    return Claim(f"SFC stabilizes the output and the states after a few seconds (criterion: within {FEW_SECONDS:g} s)",
+                 "4, 5", measured, all(t <= FEW_SECONDS for t in times))
 
 
 def sat_removes_chattering(a: Analysis) -> Claim:
+    """The verdict uses the high-pass RMS of u, which does not depend on the step (the total variation
+    rate of sgn's u grows as 1/h: reported, not judged)."""
+    name = "sgn makes u chatter; sat removes the chattering"
+    if not all(a.ok(k, r) for k in ("sfc", "sfc_sgn") for r in (1, 10)):
+        return Claim(name, "6, 7", "a run failed: nothing measured", False)
     sgn = [a.outcome("sfc_sgn", k).chatter for k in (1, 10)]
     sat = [a.outcome("sfc", k).chatter for k in (1, 10)]
     hs = [a.outcome("sfc", k).step for k in (1, 10)]
-    measured = ("total variation of u per second in the sliding phase, sgn: "
-                + ", ".join(f"{c['tv_rate']:.4g} N.m/s at h = {h:g}" for c, h in zip(sgn, hs))
-                + "; sat: " + ", ".join(f"{c['tv_rate']:.3g}" for c in sat)
-                + "; high-pass RMS of u, sgn: " + ", ".join(f"{c['hp_rms']:.3g}" for c in sgn)
-                + " N.m, sat: " + ", ".join(f"{c['hp_rms']:.2g}" for c in sat) + " N.m")
-    holds = all(g["tv_rate"] >= CHATTER_RATIO * s["tv_rate"] for g, s in zip(sgn, sat))
-    return Claim("sgn makes u chatter; sat removes the chattering", "6, 7", measured, holds)
+    measured = ("high-pass RMS of u in the sliding phase (u less its 0.05 s moving average), sgn: "
+                + ", ".join(f"{c['hp_rms']:.3g} N.m at h = {h:g}" for c, h in zip(sgn, hs))
+                + "; sat: " + ", ".join(f"{c['hp_rms']:.2g}" for c in sat) + " N.m"
+                + "; total variation of u per second, sgn: " + ", ".join(f"{c['tv_rate']:.4g}" for c in sgn)
+                + " N.m/s (it grows as 1/h), sat: " + ", ".join(f"{c['tv_rate']:.3g}" for c in sat) + " N.m/s")
+    holds = all(g["hp_rms"] >= CHATTER_RATIO * s["hp_rms"] for g, s in zip(sgn, sat))
+    return Claim(name, "6, 7", measured, holds)
 
 
 def _keys(family, eps_values):
