@@ -163,6 +163,24 @@ def test_default_experiment_and_step(ssd_root):
     assert float(algo.get("baseStepSize")) == STEP  # the step the README gives for eps = 0.01
 
 
+def test_every_unit_named_is_defined_in_the_ssd(ssd_root, plant_md, controller_md):
+    """The XML schema cannot see a dangling unit reference: every unit attribute, on connectors and on
+    parameters, names an ssc:Unit of the SSD's Units, with the base units of the model descriptions."""
+    defined = {u.get("name"): u for u in ssd_root.iterfind("ssd:Units/ssc:Unit", NS)}
+    named = {e.get("unit") for e in ssd_root.iter() if e.get("unit") is not None and e.tag != f"{{{NS['ssc']}}}Unit"}
+    assert named and named <= set(defined), sorted(named - set(defined))
+    md_units = {u.name: u for md in (plant_md, controller_md) for u in md.unitDefinitions}
+    for name in named:
+        base = defined[name].find("ssc:BaseUnit", NS)
+        expected = md_units[name].baseUnit
+        for attr in ("kg", "m", "s", "A", "K", "mol", "cd", "rad", "factor", "offset"):
+            want = getattr(expected, attr, None) if expected is not None else None
+            got = base.get(attr) if base is not None else None
+            if want not in (None, 0, 0.0) or got is not None:
+                default = 1.0 if attr == "factor" else 0.0
+                assert float(got if got is not None else default) == float(want if want is not None else default), (name, attr)
+
+
 def test_every_parameter_is_bound_at_its_start_value(ssd_root, plant_md, controller_md):
     found = bindings(ssd_root)
     for name, md in (("plant", plant_md), ("controller", controller_md)):

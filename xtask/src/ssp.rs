@@ -165,14 +165,19 @@ fn component(
         "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" \
          source=\"resources/{identifier}.fmu\">\n        <ssd:Connectors>"
     );
-    for v in connectors {
-        if let Some(u) = &v.unit {
+    // Every unit a connector or a parameter names is defined in the SSD's Units.
+    let mut use_unit = |v: &Var| -> Result {
+        if let (Some(u), true) = (&v.unit, v.ty == "Real") {
             let base = desc
                 .units
                 .get(u)
                 .ok_or_else(|| format!("{identifier}.{}: unit {u} is not defined", v.name))?;
             used_units.insert(u.clone(), base.clone());
         }
+        Ok(())
+    };
+    for v in connectors {
+        use_unit(v)?;
         let unit = unit_attr(v);
         let _ = writeln!(
             out,
@@ -193,6 +198,7 @@ fn component(
             .start
             .as_deref()
             .ok_or_else(|| format!("{identifier}.{}: parameter without a start value", v.name))?;
+        use_unit(v)?;
         let unit = unit_attr(v);
         let _ = writeln!(
             out,
