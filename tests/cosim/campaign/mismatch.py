@@ -11,9 +11,14 @@ below beta / b_n (= 15 / 75 = 0.2 N.m with the defaults):
 
     |g (M_p L_p - M_n L_n) sin theta1 + d| < beta / b_n.
 
-Only the product M L enters (K, I and J change b_p, which scales both sides). Nominal state feedback
-swings from theta1 = 0.1 to 0.40 rad before it settles; there, |sin theta1| = 0.39 and the condition
-holds for |M_p L_p - M_n L_n| < 0.2 / (9.8 x 0.39) = 0.052 (less the disturbance's share).
+In this leading term only the product M L enters. Nominal state feedback swings from theta1 = 0.1 to
+0.40 rad before it settles; there, |sin theta1| = 0.39 and the condition holds for
+|M_p L_p - M_n L_n| < 0.2 / (9.8 x 0.39) = 0.052 (less the disturbance's share).
+
+It is a leading-order predictor, not a bound: it drops (1 - b_p / b_n)(c1 xi2 + c2 xi3 + c3 xi4) and the
+K, I, J-dependent rest of F - F_n, which are of the same size along the transient (xi3 ~ 2 rad/s2,
+xi4 ~ 5 rad/s3 at the swing), so b_p / b_n also decides, within a gravity_ratio bin (the campaign's
+summary counts both).
 """
 
 import math

@@ -104,9 +104,10 @@ def markdown(s):
     for name, c in s["controllers"].items():
         lines.append(f"| {name} | " + " | ".join(str(c["below_band"][str(b)]) for b in BANDS) + " |")
     lines += ["", "## Which sets fail", "",
-              "The controller cancels the gravity torque with its nominal M L; the error g (M_p L_p - M_n L_n) "
-              "sin theta1, plus the disturbance, must stay below beta / b_n = 0.2 N.m for the sliding mode to "
-              "hold (`tests/cosim/campaign/mismatch.py` derives it). gravity_ratio = (abs(g dML sin 0.40) + "
+              "The controller cancels the gravity torque with its nominal M L; to leading order the error g (M_p L_p - "
+              "M_n L_n) sin theta1, plus the disturbance, must stay below beta / b_n = 0.2 N.m for the sliding mode to "
+              "hold (`tests/cosim/campaign/mismatch.py` derives it; a predictor, not a bound: b_p / b_n and the "
+              "K, I, J-dependent rest of the model error also count). gravity_ratio = (abs(g dML sin 0.40) + "
               "d_amplitude) / 0.2, at the 0.40 rad that nominal state feedback swings to; stabilized / runs per "
               "range of it:", "",
               "| controller | " + " | ".join(f"[{lo:g}, {hi:g})" for lo, hi in zip(GRAVITY_BINS[:-1], GRAVITY_BINS[1:]))
