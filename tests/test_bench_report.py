@@ -84,12 +84,15 @@ def test_verdicts_flip_with_the_numbers(native, python_part):
     slow["allocations"] = {"doStep": 0, "getReal": 0, "setReal": 1}
     python_plant = next(e for e in slow["entries"] if e["fmu"] == "FlexibleJointPlantPy" and e["h"] == 1e-2)
     python_plant["pythonfmu_over_ours"] = 49.0
+    slow["entries"][0]["same_outputs"] = False
     getter = next(e for e in slow["entries"] if e["group"] == "getReal")
     getter["direct_ns"], getter["ratio"] = getter["ffi_ns"] / 3.0, 3.0
     rows = bench_report.targets(slow, fast)
     assert verdict_of(rows, "plant doStep")["verdict"] == "not met"
     worst = verdict_of(rows, "FFI overhead over the direct call, doStep (worst")
     assert worst["measured"] == pytest.approx(20.0) and worst["verdict"] == "not met"
+    same = verdict_of(rows, "the C ABI, runtime and model drivers")
+    assert same["measured"] == 1 and same["verdict"] == "not met"
     accessors = verdict_of(rows, "FFI overhead over the direct call, get/set")
     assert accessors["measured"] == pytest.approx(200.0) and accessors["verdict"] == "not met"
     assert all(r["verdict"] == "met" for r in rows if r["target"].startswith("our FMUs' share"))
@@ -180,3 +183,11 @@ def test_malformed_native_file_is_refused_clearly(tmp_path, text, message):
     path.write_text(text)
     with pytest.raises(bench_native.NativeFileError, match=message):
         bench_native.load(path)
+
+
+def test_identical_driver_outputs_meet_their_row(native, python_part):
+    same = copy.deepcopy(native)
+    for e in same["entries"]:
+        e["same_outputs"] = True
+    row = verdict_of(bench_report.targets(same, python_part), "the C ABI, runtime and model drivers")
+    assert row["measured"] == 0 and row["verdict"] == "met"

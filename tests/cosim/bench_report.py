@@ -42,7 +42,7 @@ def targets(native: dict | None, python: dict | None) -> list[dict]:
     # The overhead of the C ABI over the model alone: doStep (median and worst case) and get/set apart,
     # since the floor of a get/set is a bare field access, the floor of a doStep the model's arithmetic.
     steps = [e for e in entries if e.get("ratio") is not None and e["group"] == "doStep"]
-    accessors = [e for e in entries if e.get("ratio") is not None and e["group"] != "doStep"]
+    accessors = [e for e in entries if e.get("ratio") is not None and e["group"] not in ("doStep", "closedLoop")]
     median = None if not steps else 100.0 * (float(np.median([e["ratio"] for e in steps])) - 1.0)
     rows.append(_row("FFI overhead over the direct call, doStep (median over the cases)", 10.0, median, "%",
                      "native", note=f"{len(steps)} doStep cases" if steps else ""))
@@ -53,6 +53,16 @@ def targets(native: dict | None, python: dict | None) -> list[dict]:
             f"{fmt(worst['direct_ns'])} ns")
         rows.append(_row(f"FFI overhead over the direct call, {label}", 10.0,
                          None if worst is None else 100.0 * (worst["ratio"] - 1.0), "%", "native", note=note))
+
+    # The comparisons mean something only if the drivers did the same work: their outputs, compared
+    # bit for bit after each case by the native benchmark.
+    checked = [e for e in entries if "same_outputs" in e]
+    differ = [e for e in checked if not e["same_outputs"]]
+    rows.append(_row("the C ABI, runtime and model drivers give bit-identical outputs (cases that differ)", 0,
+                     len(differ) if checked else None, "cases", "native",
+                     note=(f"{len(checked)} cases compared" + ("; differ: " + ", ".join(
+                         f"{e['fmu']} {e['group']} {e['case']}" for e in differ) if differ else ""))
+                     if checked else "no output comparison in the native file"))
 
     plant, why = _strict(entries, "doStep", PLANT, 1e-3)
     rows.append(_row("plant doStep, h = 1e-3", 300.0, plant and plant["ffi_ns"], "ns", "native",
