@@ -13,7 +13,7 @@ FIGURES = ["fig04_sfc_output", "fig05_sfc_states", "fig06_u_sgn", "fig07_u_sat",
            "fig09_ofc_clamp", "fig10_x2", "fig11_x3", "fig12_x4", "fig13_e1", "fig14_e2", "fig15_e3", "fig16_e4",
            "fig09b_ofc_clamp_remedies", "figA_clamp100", "figA_x0_normal_form", "figA_boundary_layer",
            "figA_disturbance", "figA_convergence"]
-VERDICT = re.compile(r"^(holds|does not hold|holds only with .+)$")
+VERDICT = re.compile(r"^(holds|does not hold|does not hold; holds with .+)$")
 
 
 @pytest.fixture(scope="module")

@@ -68,7 +68,7 @@ def test_verdict_words():
     assert claims.verdict(True, ["x"]) == "holds"
     assert claims.verdict(False) == "does not hold"
     assert claims.verdict(False, ["observer at y(0)", "tighter clamp"]) == \
-        "holds only with observer at y(0) / tighter clamp"
+        "does not hold; holds with observer at y(0) / tighter clamp"
 
 
 @pytest.mark.parametrize("values, dec, inc", [

@@ -21,12 +21,12 @@ CHATTER_RATIO = 10.0  # sat removes chattering: its high-pass RMS of u (step-ind
 
 
 def verdict(holds: bool, restored_by=()) -> str:
-    """'holds', 'holds only with <changes>' or 'does not hold'."""
+    """'holds', 'does not hold; holds with <changes>' or 'does not hold'."""
     if holds:
         return "holds"
     restored_by = list(restored_by)
     if restored_by:
-        return "holds only with " + " / ".join(restored_by)
+        return "does not hold; holds with " + " / ".join(restored_by)
     return "does not hold"
 
 

@@ -33,12 +33,14 @@ def claims_rows(a: Analysis):
     rows = []
     af = fine(a)
     for claim, claim_fine in zip(C.all_claims(a), C.all_claims(af)):
-        restored = []
-        fn = next((f for f in C.CLAMP_CLAIMS if f(a).name == claim.name), None) if not claim.holds else None
-        if fn is not None:
-            restored = [CLAMPED[r][0] for r in REMEDIES if fn(a, r).holds]
-        rows.append([claim.name, claim.figure, claim.measured, C.verdict(claim.holds, restored),
-                     "same" if claim_fine.holds == claim.holds else C.verdict(claim_fine.holds)])
+        def decided(c, analysis):
+            """The verdict, with the remedies that restore a failing clamp claim, on these runs."""
+            fn = next((f for f in C.CLAMP_CLAIMS if f(analysis).name == c.name), None) if not c.holds else None
+            restored = [CLAMPED[r][0] for r in REMEDIES if fn(analysis, r).holds] if fn is not None else []
+            return C.verdict(c.holds, restored)
+
+        at_h, at_fine = decided(claim, a), decided(claim_fine, af)
+        rows.append([claim.name, claim.figure, claim.measured, at_h, "same" if at_fine == at_h else at_fine])
     return rows
 
 
@@ -169,8 +171,8 @@ def write(path, a: Analysis, limits: dict, command: str, wall: float, workers: i
     lines += ["", "A run marked NOT converged is one whose trajectory is swung far from the origin by the "
               "peaking transient (the link is knocked over or swings by radians, a motion sensitive to "
               "everything, the step included): compare its h vs h/10 difference with its deviation from "
-              "state feedback in the column before; the verdicts use only deviations much larger than "
-              "that difference, and the claims table's last column repeats every verdict at h / 10."]
+              "state feedback in the column before; every verdict is decided again on the h / 10 runs (the "
+              "last column of the claims and remedies tables, the remedies that restore a claim included)."]
     lines += ["", "sgn: u switches between about +-(beta / b) around the equivalent control at every "
               "communication point once sliding, so its chattering measure scales as 1/h (compare the two "
               "steps in the claims table): it is a property of the sampled-data loop, not converged.", ""]
