@@ -642,15 +642,17 @@ fn main() {
         "{:<26} {:<19} {:<40} {:>10} {:>10} {:>10} {:>6}",
         "group", "fmu", "case", "C ABI ns", "runtime", "model ns", "ratio"
     );
+    // The cases --filter (a part of the key) and --only (the whole key) leave in.
+    let selected = |key: &str| {
+        args.filter
+            .as_ref()
+            .is_none_or(|f| key.contains(f.as_str()))
+            && args.only.as_ref().is_none_or(|k| k == key)
+    };
     let mut prepared = Vec::new();
     for case in cases() {
         let key = format!("{} {} {}", case.group, case.unit.name(), case.label);
-        if args
-            .filter
-            .as_ref()
-            .is_some_and(|f| !key.contains(f.as_str()))
-            || args.only.as_ref().is_some_and(|k| *k != key)
-        {
+        if !selected(&key) {
             continue;
         }
         if let Some(n) = args.callgrind {
@@ -670,12 +672,7 @@ fn main() {
     if let (Ok(py), None) = (&py_plant, args.callgrind) {
         for h in PY_STEPS {
             let key = format!("doStep {} h={}", pyfmu::MODEL_IDENTIFIER, fmt_h(h));
-            if args
-                .filter
-                .as_ref()
-                .is_some_and(|f| !key.contains(f.as_str()))
-                || args.only.as_ref().is_some_and(|k| *k != key)
-            {
+            if !selected(&key) {
                 continue;
             }
             let target = args.target * PY_BATCH_FACTOR;

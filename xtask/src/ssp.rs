@@ -125,14 +125,6 @@ fn escape(s: &str) -> String {
 }
 
 /// `unit="..."` or nothing.
-/// ` unit="..."` for a Real with a unit; nothing for other types (SSP units are on Reals only).
-fn unit_attr(v: &Var) -> String {
-    match (v.ty.as_str(), v.unit.as_deref()) {
-        ("Real", Some(u)) => format!(" unit=\"{}\"", escape(u)),
-        _ => String::new(),
-    }
-}
-
 /// The connectors and the parameter binding of one component.
 fn component(
     out: &mut String,
@@ -165,20 +157,23 @@ fn component(
         "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" \
          source=\"resources/{identifier}.fmu\">\n        <ssd:Connectors>"
     );
-    // Every unit a connector or a parameter names is defined in the SSD's Units.
-    let mut use_unit = |v: &Var| -> Result {
-        if let (Some(u), true) = (&v.unit, v.ty == "Real") {
-            let base = desc
-                .units
-                .get(u)
-                .ok_or_else(|| format!("{identifier}.{}: unit {u} is not defined", v.name))?;
-            used_units.insert(u.clone(), base.clone());
+    // ` unit="..."` of a Real with a unit (SSP units are on Reals only), which the SSD's Units then
+    // define; nothing for other types.
+    let mut unit_attr = |v: &Var| -> Result<String> {
+        match (&v.unit, v.ty == "Real") {
+            (Some(u), true) => {
+                let base = desc
+                    .units
+                    .get(u)
+                    .ok_or_else(|| format!("{identifier}.{}: unit {u} is not defined", v.name))?;
+                used_units.insert(u.clone(), base.clone());
+                Ok(format!(" unit=\"{}\"", escape(u)))
+            }
+            _ => Ok(String::new()),
         }
-        Ok(())
     };
     for v in connectors {
-        use_unit(v)?;
-        let unit = unit_attr(v);
+        let unit = unit_attr(v)?;
         let _ = writeln!(
             out,
             "          <ssd:Connector name=\"{}\" kind=\"{}\"><ssc:{}{unit}/></ssd:Connector>",
@@ -198,8 +193,7 @@ fn component(
             .start
             .as_deref()
             .ok_or_else(|| format!("{identifier}.{}: parameter without a start value", v.name))?;
-        use_unit(v)?;
-        let unit = unit_attr(v);
+        let unit = unit_attr(v)?;
         let _ = writeln!(
             out,
             "                  <ssv:Parameter name=\"{}\"><ssv:{} value=\"{}\"{unit}/></ssv:Parameter>",

@@ -9,16 +9,10 @@ import math
 
 import numpy as np
 
+from cosim.metrics import settling_time
+
 BAND = 0.01
 WINDOW = 1.0
-
-
-def settling_time(t, theta1, band=BAND):
-    outside = np.nonzero(~(np.abs(theta1) < band))[0]
-    if len(outside) == 0:
-        return float(t[0])
-    last = outside[-1]
-    return float(t[last + 1]) if last + 1 < len(t) else math.inf
 
 
 def evaluate(t, theta1, u, band=BAND, window=WINDOW):
