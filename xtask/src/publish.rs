@@ -1,0 +1,45 @@
+//! `cargo xtask publish`: copy the results files the docs quote from `results/` into
+//! `docs/results/`, so that every figure in the docs comes from a file a job wrote (and
+//! `tests/test_docs.py` can check the quotes against it).
+
+use std::fs;
+
+use crate::{Result, root};
+
+/// (written by a job under `results/`, copied to under `docs/results/`, the command that writes it).
+const FILES: &[(&str, &str, &str)] = &[
+    ("closed_loop.txt", "closed_loop.txt", "cargo xtask run"),
+    ("closed_loop.png", "closed_loop.png", "cargo xtask run"),
+    ("step_table.md", "step_table.md", ".venv/bin/python -m sfjrm_cosim step-table"),
+    ("paper/summary.md", "paper.md", "cargo xtask paper"),
+    ("campaign/summary.md", "campaign.md", "cargo xtask campaign"),
+    ("campaign/verdicts.png", "campaign_verdicts.png", "cargo xtask campaign"),
+    ("bench.md", "bench.md", "cargo xtask bench"),
+    ("ssp_comparison.md", "ssp_comparison.md", "cargo xtask test"),
+    ("convergence_orders.md", "convergence_orders.md", "cargo xtask test"),
+];
+
+pub fn publish() -> Result {
+    let root = root();
+    let to = root.join("docs/results");
+    fs::create_dir_all(&to).map_err(|e| format!("{}: {e}", to.display()))?;
+    let mut missing = Vec::new();
+    for (from, name, command) in FILES {
+        let source = root.join("results").join(from);
+        if !source.is_file() {
+            missing.push(format!("results/{from} (run `{command}`)"));
+            continue;
+        }
+        let target = to.join(name);
+        fs::copy(&source, &target).map_err(|e| format!("{}: {e}", source.display()))?;
+        eprintln!("xtask: results/{from} -> docs/results/{name}");
+    }
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "not copied, not written yet: {}",
+            missing.join(", ")
+        ))
+    }
+}
