@@ -11,6 +11,7 @@ Closed loop (tests/test_closed_loop.py), one case of your choice against the con
 """
 
 import itertools
+import os
 import sys
 from pathlib import Path
 
@@ -18,7 +19,7 @@ import fmpy
 import pytest
 from fmpy.fmi2 import FMU2Slave
 
-import fmu_log
+from sfjrm_cosim import fmu_log
 from plant_io import Plant
 
 REPO = Path(__file__).resolve().parent.parent
@@ -46,6 +47,8 @@ def pytest_addoption(parser):
 def pytest_configure(config):
     # Also registered here, for runs that do not pick up tests/pytest.ini (e.g. plain `pytest` at the root).
     config.addinivalue_line("markers", "slow: runs cargo to pack the FMUs again (part of the default run)")
+    # The jobs run here record their own command lines, not that of a `cargo xtask` around pytest.
+    os.environ.pop("SFJRM_COSIM_LAUNCHER", None)
 
 
 def pytest_generate_tests(metafunc):
@@ -161,7 +164,7 @@ def plant(make_plant):
 
 def pytest_terminal_summary(terminalreporter):
     """Timings of the closed-loop reference solutions computed in this session (if any)."""
-    ref = sys.modules.get("closed_loop_reference")
+    ref = sys.modules.get("sfjrm_cosim.closed_loop_reference")
     if ref is None or not ref.SOLVED:
         return
     terminalreporter.section("closed-loop reference solutions")

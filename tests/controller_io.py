@@ -14,7 +14,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2True
 
-import fmu_log
+from sfjrm_cosim import fmu_log
 from plant_io import set_input_derivatives
 
 CONTROLLER_FMU = "SmcHgoController.fmu"

@@ -1,4 +1,4 @@
-"""`python -m cosim bench` end to end on short loops (1 run, 200 steps) and the fixture native file: it
+"""`python -m sfjrm_cosim bench` end to end on short loops (1 run, 200 steps) and the fixture native file: it
 writes both files, and the calls it timed are exactly those the master's loop makes. Bad input stops
 it with a clear message. No timing is asserted."""
 
@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from cosim.__main__ import main
+from sfjrm_cosim.__main__ import main
 
 FIXTURE = "fixtures/bench_native_sample.json"
 STEPS = 200
@@ -24,6 +24,8 @@ def test_writes_markdown_and_json(report):
     data = json.loads((report / "bench.json").read_text())
     md = (report / "bench.md").read_text()
     assert data["native"]["data"]["machine"]["cpu"] == "fixture" and "cpu: fixture" in md
+    assert md.splitlines()[2].startswith("Written by `python -m sfjrm_cosim bench --native ")
+    assert data["command"].startswith("python -m sfjrm_cosim bench --native ") and data["written_by"] in md
     assert {t["verdict"] for t in data["targets"]} <= {"met", "not met", "not measured"}
     assert len(data["python"]["closed_loop"]) == 4 and len(data["python"]["pythonfmu"]) == 2
     for case in data["python"]["closed_loop"]:

@@ -9,14 +9,14 @@ import json
 import numpy as np
 import pytest
 
-from cosim import bench_native, bench_report
+from sfjrm_cosim import bench_report, bench_rust_results
 
 FIXTURE = "fixtures/bench_native_sample.json"
 
 
 @pytest.fixture
 def native(repo_root):
-    data, reason = bench_native.load(repo_root / "tests" / FIXTURE)
+    data, reason = bench_rust_results.load(repo_root / "tests" / FIXTURE)
     assert reason is None
     return data
 
@@ -106,26 +106,26 @@ def test_verdicts_flip_with_the_numbers(native, python_part):
 
 def test_native_entries_are_found_by_what_they_measured(native):
     entries = native["entries"]
-    entry, unmatched = bench_native.find(entries, "doStep", "SmcHgoController", 1e-3, output_feedback=False,
+    entry, unmatched = bench_rust_results.find(entries, "doStep", "SmcHgoController", 1e-3, output_feedback=False,
                                          eps=0.01, y_extrapolation_order=3, derivatives=False)
     assert entry["case"] == "SFC eps=0.01 h=1e-3" and unmatched == []
-    entry, unmatched = bench_native.find(entries, "doStep", "SmcHgoController", 1e-3, output_feedback=True,
+    entry, unmatched = bench_rust_results.find(entries, "doStep", "SmcHgoController", 1e-3, output_feedback=True,
                                          eps=0.001, y_extrapolation_order=0, derivatives=False)
     assert entry["case"] == "OFC eps=0.001 order=0 h=1e-3" and unmatched == []
-    entry, unmatched = bench_native.find(entries, "doStep", "SmcHgoController", 1e-3, derivatives=True)
+    entry, unmatched = bench_rust_results.find(entries, "doStep", "SmcHgoController", 1e-3, derivatives=True)
     assert entry["case"] == "OFC eps=0.001 derivatives h=1e-3"
-    entry, unmatched = bench_native.find(entries, "getReal", "SmcHgoController", n=7)
+    entry, unmatched = bench_rust_results.find(entries, "getReal", "SmcHgoController", n=7)
     assert entry["case"] == "all 7 outputs" and unmatched == []
-    entry, unmatched = bench_native.find(entries, "setReal", "SmcHgoController", n=4)
+    entry, unmatched = bench_rust_results.find(entries, "setReal", "SmcHgoController", n=4)
     assert entry["case"] == "all 5 inputs" and unmatched == ["n = 4 (entry has 5)"]
-    entry, unmatched = bench_native.find(entries, "doStep", "SmcHgoController", 1e-2, eps=0.1)
+    entry, unmatched = bench_rust_results.find(entries, "doStep", "SmcHgoController", 1e-2, eps=0.1)
     assert entry["case"] == "SFC eps=0.01 h=1e-2" and unmatched == ["eps = 0.1"]  # the nearest, said so
-    entry, unmatched = bench_native.find(entries, "doStep", "SmcHgoController", 5e-5)
+    entry, unmatched = bench_rust_results.find(entries, "doStep", "SmcHgoController", 5e-5)
     assert entry is None and "h = 5e-05" in unmatched[0]
 
 
 def test_missing_native_file_is_reported_and_the_python_part_shown(tmp_path, python_part):
-    data, reason = bench_native.load(tmp_path / "absent.json")
+    data, reason = bench_rust_results.load(tmp_path / "absent.json")
     assert data is None and "not found" in reason
     report = {"date": "d", "command": "c", "machine": {"python": {}, "native": None},
               "native": {"file": None, "data": None, "reason": reason}, "python": python_part,
@@ -181,8 +181,8 @@ def test_markdown_shows_the_python_plant_table(tmp_path, native, python_part):
 def test_malformed_native_file_is_refused_clearly(tmp_path, text, message):
     path = tmp_path / "bench_native.json"
     path.write_text(text)
-    with pytest.raises(bench_native.NativeFileError, match=message):
-        bench_native.load(path)
+    with pytest.raises(bench_rust_results.NativeFileError, match=message):
+        bench_rust_results.load(path)
 
 
 def test_identical_driver_outputs_meet_their_row(native, python_part):

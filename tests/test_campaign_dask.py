@@ -8,8 +8,8 @@ import math
 import pytest
 from distributed import LocalCluster
 
-from cosim.__main__ import main
-from cosim.campaign import driver, job, runner, sampling
+from sfjrm_cosim.__main__ import main
+from sfjrm_cosim.campaign import driver, job, runner, sampling
 
 N, STOP = 4, 1.5
 
@@ -80,7 +80,9 @@ def test_the_job_writes_the_report(tmp_path, dist, one_worker):
     for name, c in summary["controllers"].items():
         assert c["stabilized"] == sum(r["stabilized"] == "True" for r in records if r["controller"] == name)
         assert c["ci95"][0] <= c["fraction"] <= c["ci95"][1]
-    assert "seed 11" in (tmp_path / "summary.md").read_text()
+    text = (tmp_path / "summary.md").read_text()
+    assert "seed 11" in text
+    assert text.splitlines()[2].startswith("Written by `python -m sfjrm_cosim campaign` in ")
 
 
 @pytest.mark.parametrize("argv, message", [

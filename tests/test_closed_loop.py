@@ -1,4 +1,4 @@
-"""Closed-loop accuracy: FlexibleJointPlant + SmcHgoController co-simulated by cosim.master against the
+"""Closed-loop accuracy: FlexibleJointPlant + SmcHgoController co-simulated by sfjrm_cosim.master against the
 independent continuous-time reference of closed_loop_reference.py (plant eqs 3-6, SMC eqs 25/28 with
 sat and the clamp, high-gain observer eqs 35-38; Radau at rtol 1e-10, piecewise smooth).
 
@@ -28,8 +28,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-import closed_loop_reference as ref
-from cosim.master import Case, cosimulate
+from sfjrm_cosim import closed_loop_reference as ref
+from sfjrm_cosim.master import Case, cosimulate
 
 REPO = Path(__file__).resolve().parent.parent
 STOP = 10.0

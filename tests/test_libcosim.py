@@ -24,7 +24,7 @@ logFmiCalls messages):
 Consequence for the comparison: in output feedback neither FMU has direct feedthrough on a
 connected path (the plant has none, and u depends on xi1..xi4 only, which are not connected), so the
 Jacobi values equal what the fmpy master's Gauss-Seidel order plant -> controller -> plant computes,
-and libcosim is compared with cosim.master.cosimulate directly. In state feedback u depends at once on
+and libcosim is compared with sfjrm_cosim.master.cosimulate directly. In state feedback u depends at once on
 the connected xi1..xi4: libcosim's plant gets u one step late (u(xi(t_k-1)) over [t_k, t_k+1]), so
 libcosim is compared with a Jacobi replica written here on fmpy's FMU2Slave (same FMUs, same call
 order and time grid), and the Gauss-Seidel master is shown to differ from it.
@@ -47,7 +47,7 @@ import pytest
 from fmpy.fmi2 import fmi2True
 
 from controller_io import controller_fmu, controller_md, nominal_u  # noqa: F401
-from cosim.master import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, XI, Case, Unit, cosimulate
+from sfjrm_cosim.master import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, XI, Case, Unit, cosimulate
 
 HERE = Path(__file__).resolve().parent
 STEP_NS = 100_000  # 1e-4 s, exact in ns
@@ -199,7 +199,7 @@ def test_libcosim_matches_the_jacobi_replica(runs):
 
 
 def test_output_feedback_libcosim_matches_the_fmpy_master(ofc):
-    assert_agree(ofc["libcosim"], ofc["master"], "libcosim vs cosim.master.cosimulate (OFC)")
+    assert_agree(ofc["libcosim"], ofc["master"], "libcosim vs sfjrm_cosim.master.cosimulate (OFC)")
 
 
 def test_state_feedback_coupling_order_matters(sfc):

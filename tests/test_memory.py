@@ -1,8 +1,8 @@
-"""Memory safety of both FMUs under valgrind memcheck, driven by the C master tests/native/cosim_driver.c.
+"""Memory safety of both FMUs under valgrind memcheck, driven by the C master tests/c_master/cosim_driver.c.
 
 - closed-loop (output feedback, and state feedback): no invalid access, no use of uninitialised
   values, and the same final theta1 as the same driver run natively (bit-identical printout) and as
-  the fmpy master cosim.master (to 1e-12). The run exercises get/serialize/deserialize/set FMU state
+  the fmpy master sfjrm_cosim.master (to 1e-12). The run exercises get/serialize/deserialize/set FMU state
   mid-run and refused calls (unknown value reference, NaN, doStep in the wrong state).
 - cycles: many instantiate ... free cycles of each FMU (with FMU states) leak nothing
   ("definitely lost" and "indirectly lost" both 0 bytes).
@@ -17,10 +17,10 @@ from pathlib import Path
 
 import pytest
 
-from native_fmus import unzip_both
+from fmu_binaries import unzip_both
 
 HERE = Path(__file__).resolve().parent
-SOURCE = HERE / "native" / "cosim_driver.c"
+SOURCE = HERE / "c_master" / "cosim_driver.c"
 STOP_TIME = 2.0
 STEP = 1e-4
 CYCLES = 1000
@@ -43,7 +43,7 @@ def fmus(request, tmp_path_factory):
 @pytest.fixture(scope="module")
 def driver(tmp_path_factory):
     if shutil.which("gcc") is None:
-        pytest.fail("gcc is needed to build tests/native/cosim_driver.c", pytrace=False)
+        pytest.fail("gcc is needed to build tests/c_master/cosim_driver.c", pytrace=False)
     exe = tmp_path_factory.mktemp("driver") / "cosim_driver"
     subprocess.run(["gcc", "-O1", "-g", "-Wall", "-Wextra", "-Werror", "-o", str(exe), str(SOURCE),
                     "-ldl", "-lm"], check=True)
@@ -112,7 +112,7 @@ def leak_summary(stderr):
 
 
 def fmpy_final(plant, ctrl, output_feedback):
-    from cosim.master import Case, cosimulate
+    from sfjrm_cosim.master import Case, cosimulate
 
     rows = cosimulate(Case(step=STEP, stop_time=STOP_TIME, output_feedback=output_feedback,
                            plant_fmu=plant.fmu, controller_fmu=ctrl.fmu))
@@ -176,7 +176,7 @@ BY_DESIGN_INVALID_READS = {"misc[foreign FMU state pointers]", "free[double free
 def test_hostile_suite_memcheck_clean(which, fmus, valgrind):
     """Every case of tests/hostile_driver.py but those above, under memcheck: every case passes and
     memcheck reports no error. CPython's own uninitialised-value reports inside libpython are
-    suppressed (tests/native/cpython.supp: only errors whose top frames are in libpython)."""
+    suppressed (tests/c_master/cpython.supp: only errors whose top frames are in libpython)."""
     import json
     import sys
 
@@ -185,7 +185,7 @@ def test_hostile_suite_memcheck_clean(which, fmus, valgrind):
     names = [n for n in hostile_driver.CASES if n not in BY_DESIGN_INVALID_READS]
     here = Path(__file__).resolve().parent
     run = subprocess.run(
-        [*valgrind[:3], f"--suppressions={here / 'native' / 'cpython.supp'}", "--errors-for-leak-kinds=none",
+        [*valgrind[:3], f"--suppressions={here / 'c_master' / 'cpython.supp'}", "--errors-for-leak-kinds=none",
          sys.executable, str(here / "hostile_driver.py"), str(fmus[which].dir), *names],
         capture_output=True, text=True, timeout=600, cwd=here,
         env={"PYTHONMALLOC": "malloc", "PATH": "/usr/bin:/bin"})

@@ -1,4 +1,4 @@
-"""Smoke test of the paper reproduction (`python -m cosim paper --quick`: 1 s, 20x larger steps):
+"""Smoke test of the paper reproduction (`python -m sfjrm_cosim paper --quick`: 1 s, 20x larger steps):
 it runs through the FMUs, writes every figure and a summary with one row per claim of the paper.
 The reproduction itself (`cargo xtask paper`, ~10 min) is not part of the default run."""
 
@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from cosim.paper import claims, job
+from sfjrm_cosim.paper import claims, job
 
 FIGURES = ["fig04_sfc_output", "fig05_sfc_states", "fig06_u_sgn", "fig07_u_sat", "fig08_ofc_no_clamp",
            "fig09_ofc_clamp", "fig10_x2", "fig11_x3", "fig12_x4", "fig13_e1", "fig14_e2", "fig15_e3", "fig16_e4",
@@ -52,6 +52,7 @@ def test_one_row_per_claim_with_a_verdict(quick_run):
 def test_summary_names_the_choices_and_checks_convergence(quick_run):
     _, text = quick_run
     assert "Quick mode" in text
+    assert text.splitlines()[2].startswith("Written by `python -m sfjrm_cosim paper --quick` in ")
     choices = {row[0] for row in section(text, "Choices the paper leaves open")}
     assert {"boundary-layer width phi of sat(s/phi)", "clamp level", "x(0)", "disturbance"} <= choices
     conv = section(text, "Convergence: each run at h and at h / 10")

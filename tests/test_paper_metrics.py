@@ -1,4 +1,4 @@
-"""The measures and verdicts of the paper reproduction (tests/cosim/paper) on signals whose answer is
+"""The measures and verdicts of the paper reproduction (python/sfjrm_cosim/paper) on signals whose answer is
 known in closed form."""
 
 import math
@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from cosim import metrics
-from cosim.paper import claims
+from sfjrm_cosim import metrics
+from sfjrm_cosim.paper import claims
 
 
 @pytest.fixture

@@ -1,4 +1,4 @@
-"""The PythonFMU plant of the benchmark (tests/pyfmu/) against the scipy reference and our FMU's interface.
+"""The PythonFMU plant of the benchmark (python/sfjrm_cosim/pyfmu/) against the scipy reference and our FMU's interface.
 
 Open loop over 0..5 s with a staircase tau and tau_d (changes every 0.5 s, on every step grid used, so
 holding the inputs over a step is exact) and the built-in disturbance, against `reference.solve`
@@ -16,7 +16,7 @@ import pytest
 from fmpy.fmi2 import FMU2Slave
 
 import reference as ref
-from cosim.master import Case, cosimulate
+from sfjrm_cosim.master import Case, cosimulate
 from plant_io import OUTPUTS, STATE, XI
 
 STOP = 5.0
@@ -27,7 +27,7 @@ RUN = {"d_amplitude": 0.02, "d_frequency": 3.0}
 
 @pytest.fixture(scope="module")
 def python_fmu(tmp_path_factory):
-    from pyfmu.build import build
+    from sfjrm_cosim.pyfmu.build import build
 
     return build(tmp_path_factory.mktemp("pythonfmu"))
 

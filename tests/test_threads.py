@@ -21,7 +21,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 
-from native_fmus import unzip_both
+from fmu_binaries import unzip_both
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
 N_LOOPS = 64

@@ -1,10 +1,10 @@
 //! `cargo xtask bench [--native-only] [--dist DIR] [--out FILE] [BENCH ARGS]`: `dist`, then the native
 //! benchmark (`benches/native`, release) on the shared libraries taken out of the packed
 //! `dist/*.fmu`, writing `results/bench_native.json`; then, unless `--native-only`, the fmpy and
-//! PythonFMU measurements of `python -m cosim bench`, which merge it into `results/bench.md` and
+//! PythonFMU measurements of `python -m sfjrm_cosim bench`, which merge it into `results/bench.md` and
 //! `results/bench.json`. BENCH ARGS go to the native benchmark (`--runs N`, `--batch-ms MS`,
 //! `--filter TEXT`); `--out` writes the native figures elsewhere (with `--native-only`). Before
-//! the native benchmark the PythonFMU plant is packed (`tests/pyfmu/build.py` through the venv)
+//! the native benchmark the PythonFMU plant is packed (`python/sfjrm_cosim/pyfmu/build.py` through the venv)
 //! and extracted, so that the benchmark also steps it through its C ABI; if that fails, the
 //! benchmark runs without it and its file says why.
 //!
@@ -112,7 +112,7 @@ fn libraries(dist: Option<&Path>, tag: &str) -> Result<(PathBuf, PathBuf)> {
     ))
 }
 
-/// Packs the PythonFMU plant (`tests/pyfmu/build.py`, `pythonfmu build` into target/pythonfmu),
+/// Packs the PythonFMU plant (`python/sfjrm_cosim/pyfmu/build.py`, `pythonfmu build` into target/pythonfmu),
 /// extracts the whole `.fmu` (its `resources/` hold the Python class and the `pythonfmu` package)
 /// and finds the venv's libpython, which the PythonFMU's C++ wrapper needs in the process.
 /// Returns the native benchmark's arguments for it.
@@ -121,13 +121,12 @@ fn python_fmu() -> Result<Vec<String>> {
     let target =
         std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root().join("target"), PathBuf::from);
     let script = "import sys, sysconfig, pathlib\n\
-                  from pyfmu.build import build\n\
+                  from sfjrm_cosim.pyfmu.build import build\n\
                   print(build(pathlib.Path(sys.argv[1])))\n\
                   print(pathlib.Path(sysconfig.get_config_var('LIBDIR')) / sysconfig.get_config_var('LDLIBRARY'))\n";
     let out = Command::new(python)
         .args(["-c", script])
         .arg(target.join("pythonfmu"))
-        .env("PYTHONPATH", root().join("tests"))
         .output()
         .map_err(|e| format!("python: {e}"))?;
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -186,14 +185,14 @@ pub fn bench(args: &[String]) -> Result {
     }
     let python = python::venv()?;
     let mut job = Command::new(python);
-    job.args(["-m", "cosim", "bench", "--native"])
+    job.args(["-m", "sfjrm_cosim", "bench", "--native"])
         .arg(&native)
         .arg("--out-dir")
-        .arg(root().join("results"))
-        .env("PYTHONPATH", root().join("tests"));
+        .arg(root().join("results"));
+    crate::launcher(&mut job, "bench", args);
     run(&mut job).map_err(|e| {
         format!(
-            "{e}\n(the fmpy/PythonFMU part is `python -m cosim bench`; the native figures are in {}; \
+            "{e}\n(the fmpy/PythonFMU part is `python -m sfjrm_cosim bench`; the native figures are in {}; \
              `cargo xtask bench --native-only` runs the native part alone)",
             native.display()
         )

@@ -3,17 +3,18 @@
 //! - `dist [--out-dir DIR]`: build the FMU libraries in release mode and pack `DIR/<Model>.fmu`
 //!   (default `dist/`), and `DIR/SfjrmClosedLoop.ssp`, the closed loop as an SSP holding both.
 //! - `run [ARGS]`: the main job: `dist`, the Python venv, then the co-simulation job
-//!   (`python -m cosim ARGS`, default `closed-loop`), writing into `results/`.
+//!   (`python -m sfjrm_cosim ARGS`, default `closed-loop`), writing into `results/`.
 //! - `paper [ARGS]`: `dist`, the venv, then the reproduction of the paper's section 5
-//!   (`python -m cosim paper ARGS`), writing `results/paper/`.
+//!   (`python -m sfjrm_cosim paper ARGS`), writing `results/paper/`.
 //! - `campaign [ARGS]`: `dist`, the venv, then the robustness campaign on Dask
-//!   (`python -m cosim campaign ARGS`), writing into `results/campaign/`.
+//!   (`python -m sfjrm_cosim campaign ARGS`), writing into `results/campaign/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
 //! - `bench [--native-only] [ARGS]`: `dist`, the native benchmark of both FMUs through their C ABI
-//!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m cosim bench`) that
+//!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m sfjrm_cosim bench`) that
 //!   writes `results/bench.md` and `results/bench.json`. `bench --callgrind [--dist DIR]`:
 //!   instructions per call of the key cases (`results/bench_callgrind.json`).
-//! - `venv`: create or refresh `.venv` from `tests/requirements.txt`.
+//! - `venv`: create or refresh `.venv` from `tests/requirements.txt` and install the package
+//!   `python/` (`sfjrm_cosim`) in it, editable.
 
 mod bench;
 mod dist;
@@ -68,14 +69,24 @@ fn test(pytest_args: &[String]) -> Result {
     run(&mut pytest)
 }
 
-/// `dist`, the venv, then `python -m cosim <default> ARGS` (with `prepend`), or
-/// `python -m cosim ARGS` (`default` alone when there are none).
-fn cosim_job(default: &str, args: &[String], prepend: bool) -> Result {
+/// The job's record of how it was started (`SFJRM_COSIM_LAUNCHER`, read by
+/// `sfjrm_cosim.provenance`): `cargo xtask TASK ARGS`, written at the top of its results.
+pub fn launcher(job: &mut Command, task: &str, args: &[String]) {
+    let line = std::iter::once(format!("cargo xtask {task}"))
+        .chain(args.iter().cloned())
+        .collect::<Vec<_>>()
+        .join(" ");
+    job.env("SFJRM_COSIM_LAUNCHER", line);
+}
+
+/// `dist`, the venv, then `python -m sfjrm_cosim <default> ARGS` (with `prepend`), or
+/// `python -m sfjrm_cosim ARGS` (`default` alone when there are none).
+fn cosim_job(task: &str, default: &str, args: &[String], prepend: bool) -> Result {
     dist::dist(&root().join("dist"))?;
     let python = python::venv()?;
     let mut job = Command::new(python);
-    job.args(["-m", "cosim"])
-        .env("PYTHONPATH", root().join("tests"));
+    job.args(["-m", "sfjrm_cosim"]);
+    launcher(&mut job, task, args);
     if prepend || args.is_empty() {
         job.arg(default);
     }
@@ -92,9 +103,9 @@ fn main() -> ExitCode {
             [flag, dir] if flag == "--out-dir" => dist::dist(Path::new(dir)),
             _ => Err("usage: cargo xtask dist [--out-dir DIR]".into()),
         },
-        Some("run") => cosim_job("closed-loop", rest, false),
-        Some("paper") => cosim_job("paper", rest, true),
-        Some("campaign") => cosim_job("campaign", rest, true),
+        Some("run") => cosim_job("run", "closed-loop", rest, false),
+        Some("paper") => cosim_job("paper", "paper", rest, true),
+        Some("campaign") => cosim_job("campaign", "campaign", rest, true),
         Some("test") => test(rest),
         Some("bench") => bench::bench(rest),
         Some("venv") => python::venv().map(|_| ()),

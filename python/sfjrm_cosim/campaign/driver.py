@@ -2,8 +2,8 @@
 gathered in index order, so that they do not depend on the number of workers or on scheduling.
 
 By default an embedded ``LocalCluster`` (``workers`` processes, one thread each); with ``scheduler``
-an existing cluster (``tcp://host:port``), whose workers need this repository's ``tests/`` on their
-PYTHONPATH and the pinned packages (fmpy, numpy) installed, as for any job of cosim.
+an existing cluster (``tcp://host:port``), whose workers need this package (``pip install -e python/``)
+and the pinned packages (tests/requirements.txt) installed in their environment.
 """
 
 import logging
@@ -14,12 +14,12 @@ from pathlib import Path
 import numpy as np
 from distributed import Client, LocalCluster, progress
 
-from cosim.campaign import sampling
-from cosim.campaign.runner import simulate
-from cosim.master import DIST, XI, Case, cosimulate
+from sfjrm_cosim.campaign import sampling
+from sfjrm_cosim.campaign.runner import simulate
+from sfjrm_cosim.master import DIST, XI, Case, cosimulate
 
 # The controller configurations. Steps: the largest at which verdicts and metrics agree with h/10
-# (`python -m cosim campaign --check-convergence 30`); see README, "Robustness campaign".
+# (`python -m sfjrm_cosim campaign --check-convergence 30`); see README, "Robustness campaign".
 CONTROLLERS = {
     # State feedback: xi1..xi4 from the plant.
     "sfc": {"output_feedback": False, "step": 1e-3, "ctrl": {}},

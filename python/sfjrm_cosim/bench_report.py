@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cosim import bench_native
+from sfjrm_cosim import bench_rust_results
 
 PLANT, CONTROLLER = "FlexibleJointPlant", "SmcHgoController"
 PYTHON_PLANT = "FlexibleJointPlantPy"  # the PythonFMU plant's entries in the native file
@@ -29,7 +29,7 @@ def _row(target, limit, measured, unit, source, at_most=True, note=""):
 
 def _strict(entries, group, fmu, h, **wanted):
     """ffi_ns of the entry that matches everything asked, else (None, why)."""
-    entry, unmatched = bench_native.find(entries, group, fmu, h, **wanted)
+    entry, unmatched = bench_rust_results.find(entries, group, fmu, h, **wanted)
     if entry is None or unmatched:
         return None, "; ".join(unmatched)
     return entry, ""
@@ -146,7 +146,8 @@ def _table(header, rows):
 
 def markdown(report: dict) -> str:
     out = ["# Benchmarks", ""]
-    out += [f"Written {report['date']} by `{report['command']}`; medians over repeated runs on this machine "
+    written = report.get("written_by") or f"Written {report['date']} by `{report['command']}`"
+    out += [f"{written}; medians over repeated runs on this machine "
             f"({report['machine']['python'].get('cpu', '?')}, {report['machine']['python'].get('cores', '?')} cores, "
             f"load average {report['machine']['python'].get('load_before', '?')} before the Python part).", ""]
 
@@ -186,7 +187,7 @@ def markdown(report: dict) -> str:
         out.append("")
 
     python = report["python"]
-    out += ["## Python: the fmpy closed loop (`tests/cosim/master.py`)", ""]
+    out += ["## Python: the fmpy closed loop (`python/sfjrm_cosim/master.py`)", ""]
     out += [f"{python['runs']} runs of each loop, interleaved; timer overhead {python['timer_overhead_ns']:.0f} ns "
             "per timed interval (subtracted).", ""]
     def pct(x):

@@ -6,7 +6,8 @@ convergence.md and convergence.json."""
 import json
 from pathlib import Path
 
-from cosim.campaign import driver
+from sfjrm_cosim.campaign import driver
+from sfjrm_cosim.provenance import Origin
 
 
 def compare(coarse, fine, names):
@@ -27,7 +28,9 @@ def compare(coarse, fine, names):
     return out
 
 
-def run(out: Path, sets, dist: Path, stop_time: float, workers: int, scheduler, names=None, divisor=10.0):
+def run(out: Path, sets, dist: Path, stop_time: float, workers: int, scheduler, names=None, divisor=10.0,
+        origin: Origin | None = None):
+    origin = Origin.of(origin, "campaign --check-convergence")
     coarse_cfg = driver.configurations(dist, stop_time, names)
     fine_cfg = driver.configurations(dist, stop_time, names, step_divisor=divisor)
     coarse, info_c = driver.run(sets, coarse_cfg, stop_time, dist, workers, scheduler)
@@ -37,7 +40,7 @@ def run(out: Path, sets, dist: Path, stop_time: float, workers: int, scheduler, 
     (out / "convergence.json").write_text(json.dumps(
         {"sets": len(sets), "divisor": divisor, "stop_time": stop_time, "controllers": result,
          "wall_time_s": info_c["wall_time_s"] + info_f["wall_time_s"]}, indent=2) + "\n")
-    lines = ["# Campaign steps: h against h / %g" % divisor, "",
+    lines = ["# Campaign steps: h against h / %g" % divisor, "", origin.line() + ".", "",
              f"The first {len(sets)} parameter sets of the campaign, {stop_time:g} s. Differences of the metrics "
              "are over the sets stabilized at both steps.", "",
              "| controller | h | h / %g | verdicts agree | stabilized at h / at h/%g | max diff final abs(theta1) "
@@ -51,6 +54,6 @@ def run(out: Path, sets, dist: Path, stop_time: float, workers: int, scheduler, 
     lines += ["", "Sets whose verdict differs: " + "; ".join(
         f"{n}: {c['disagreeing_sets'] or 'none'}" for n, c in result.items()), ""]
     (out / "convergence.md").write_text("\n".join(lines))
-    for line in lines[6:]:
+    for line in lines[8:]:
         print(line)
     return result

@@ -65,17 +65,17 @@ def new_sink() -> defaultdict:
     return defaultdict(list)
 
 
-NOOP_SOURCE = Path(__file__).resolve().parents[1] / "native" / "noop_fmi.c"
+NOOP_SOURCE = Path(__file__).resolve().parent / "c" / "noop_fmi.c"
 
 
 def build_noop(build_dir: Path) -> Path:
-    """Compile tests/native/noop_fmi.c (empty functions with the FMI signatures) into a shared library."""
+    """Compile python/sfjrm_cosim/c/noop_fmi.c (empty functions with the FMI signatures) into a shared library."""
     build_dir = Path(build_dir)
     build_dir.mkdir(parents=True, exist_ok=True)
     lib = build_dir / "libnoop_fmi.so"
     cmd = ["gcc", "-O2", "-shared", "-fPIC", "-Wall", "-Wextra", "-Werror", "-o", str(lib), str(NOOP_SOURCE)]
     if shutil.which("gcc") is None:
-        raise RuntimeError("gcc is needed to build tests/native/noop_fmi.c (the ctypes calibration)")
+        raise RuntimeError("gcc is needed to build python/sfjrm_cosim/c/noop_fmi.c (the ctypes calibration)")
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"`{' '.join(cmd)}` failed:\n{done.stderr}")

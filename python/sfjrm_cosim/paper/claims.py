@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cosim import metrics
-from cosim.paper.scenarios import EPS_CLAMP, EPS_NO_CLAMP
+from sfjrm_cosim import metrics
+from sfjrm_cosim.paper.scenarios import EPS_CLAMP, EPS_NO_CLAMP
 
 SETTLE_BAND = 1e-3  # rad: |theta1| within 1 % of theta1(0)
 STATE_BAND = 0.01  # settled / converged: within 1 % of the state-feedback run's peak of that state

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from cosim import metrics
-from cosim.master import Case, cosimulate
-from cosim.paper.scenarios import Scenario
+from sfjrm_cosim import metrics
+from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.paper.scenarios import Scenario
 
 TRACE_DENSE_UNTIL = 0.2  # s: the peaking transient, kept at every point
 TRACE_SPACING = 1e-4  # s
@@ -81,7 +81,7 @@ def simulate(s: Scenario, refine: int, stop_time: float, limits: dict | None, di
                  **{f"xi{i}": float(np.abs(r[f"xi{i}"]).max()) for i in range(1, 5)}}
     out.chatter = chattering(r)
     if reference and refine == 1:
-        from closed_loop_reference import loop_spec, solve  # scipy; imported only where used
+        from sfjrm_cosim.closed_loop_reference import loop_spec, solve  # scipy; imported only where used
 
         ref = solve(loop_spec(plant=case.plant, ctrl={"output_feedback": s.output_feedback, **case.ctrl},
                               stop_time=stop_time))
@@ -94,7 +94,7 @@ def run_all(scenarios: list[Scenario], stop_time: float, dist: Path, workers: in
             limits_from: str = "sfc", limit_factor: float = 2.0, log=print):
     """Every scenario at h and h / REFINE. Those needing estimate limits are submitted once the run
     `limits_from` at h is done. Returns ({(key, refine): Outcome}, limits)."""
-    from cosim.closed_loop_job import estimate_limits
+    from sfjrm_cosim.closed_loop_job import estimate_limits
 
     results: dict = {}
     limits: dict = {}

@@ -1,6 +1,6 @@
 """Which communication step to use for which eps: the closed loop (output feedback, the paper's
 defaults, 10 s) co-simulated at decreasing steps for each reconstruction of y, against the
-independent continuous-time reference (tests/closed_loop_reference.py, Radau rtol 1e-10). Writes
+independent continuous-time reference (python/sfjrm_cosim/closed_loop_reference.py, Radau rtol 1e-10). Writes
 results/step_table.md: the error grid and the largest step whose theta1 stays within the tolerance."""
 
 import math
@@ -9,8 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from closed_loop_reference import loop_spec, solve
-from cosim.master import Case, cosimulate
+from sfjrm_cosim.closed_loop_reference import loop_spec, solve
+from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.provenance import Origin
 
 STEPS = [1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5]
 RECONSTRUCTIONS = {
@@ -33,18 +34,19 @@ def error(case: Case, reference) -> float:
     return float(e) if np.isfinite(e) else math.inf
 
 
-def run(out: Path, tolerance: float, eps_values, stop_time: float):
+def run(out: Path, tolerance: float, eps_values, stop_time: float, origin: Origin | None = None):
+    origin = Origin.of(origin, "step-table")
     out.mkdir(parents=True, exist_ok=True)
     lines = [
         "# Communication step versus eps",
+        "",
+        "",  # the line with the command and its wall time, once the table is done
         "",
         f"Output feedback, the paper's defaults (clamp +-10 N.m, observer from 0), {stop_time:g} s; "
         "max |theta1 - theta1_ref| over the communication points, against the continuous-time reference "
         "(Radau, rtol 1e-10). Steps are scanned from large to small and the scan stops after two steps "
         f"within {tolerance:g} rad. 'inf': the loop ran away (or a step failed). "
         "'trusted' is the step above which the controller warns: 0.1 eps^(4/(p+2)).",
-        "",
-        "Measured with `PYTHONPATH=tests .venv/bin/python -m cosim step-table`.",
         "",
     ]
     summary = ["| eps | reconstruction | largest step within tolerance | trusted (warning above) |", "|---|---|---|---|"]
@@ -71,7 +73,8 @@ def run(out: Path, tolerance: float, eps_values, stop_time: float):
             summary.append(f"| {eps:g} | {name} | {largest} | {trusted:.2g} s |")
             print(f"eps {eps:g}, {name}: largest step within {tolerance:g} rad: {largest}; trusted {trusted:.2g} s", flush=True)
         lines.append("")
-    header = 6  # title, blank, paragraph, blank, command, blank
+    lines[2] = origin.line() + "."
+    header = 6  # title, blank, command, blank, paragraph, blank
     text = "\n".join(lines[:header] + ["## Summary", ""] + summary + [""] + lines[header:]) + "\n"
     path = out / "step_table.md"
     path.write_text(text)

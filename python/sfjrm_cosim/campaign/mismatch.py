@@ -23,7 +23,7 @@ summary counts both).
 
 import math
 
-from cosim.campaign.sampling import NOMINAL
+from sfjrm_cosim.campaign.sampling import NOMINAL
 
 G = 9.8
 BETA = 15.0  # disturbance_bound + reaching_gain, the controller's defaults

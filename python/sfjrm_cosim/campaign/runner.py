@@ -11,8 +11,9 @@ import math
 import tempfile
 from pathlib import Path
 
-from cosim.campaign import metrics
-from cosim.master import Case, cosimulate
+from sfjrm_cosim import fmu_log
+from sfjrm_cosim.campaign import metrics
+from sfjrm_cosim.master import Case, cosimulate
 
 _FILES: dict[str, Path] = {}
 
@@ -37,8 +38,6 @@ def _fmu_errors(records, start):
 def simulate(index: int, params: dict, controller: str, config: dict, stop_time: float,
              plant_fmu: bytes, controller_fmu: bytes) -> dict:
     """One co-simulation; the row of runs.csv (without the parameters)."""
-    import fmu_log  # tests/ is on the workers' path, as for every job of cosim
-
     sink = fmu_log.sink()
     start = len(sink.records)
     case = Case(step=config["step"], stop_time=stop_time, output_feedback=config["output_feedback"],

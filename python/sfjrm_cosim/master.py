@@ -19,8 +19,7 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-ROOT = Path(__file__).resolve().parents[2]
-DIST = ROOT / "dist"
+from sfjrm_cosim import DIST
 
 PLANT_OUTPUTS = ["theta1", "omega1", "theta2", "omega2", "xi1", "xi2", "xi3", "xi4", "d"]
 CONTROLLER_OUTPUTS = ["u", "u_smc", "s", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4"]

@@ -1,5 +1,6 @@
-"""The native benchmark's results file (`results/bench_native.json`, written by the Rust benchmark
-that dlopens the packaged .so): loading, checking its shape, and finding the entry for a call.
+"""The Rust benchmark's results file (`results/bench_native.json`, written by `benches/native/`, which
+dlopens the packaged .so and calls it through the C ABI): loading, checking its shape, and finding the
+entry for a call.
 
 Shape (schema 1): {"schema": 1, "machine": {...}, "entries": [{"group", "fmu", "case", "h", "ffi_ns",
 "direct_ns", "ratio", "runs", ...}]}; ratio = ffi_ns / direct_ns, h and direct_ns may be null.

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from cosim.paper import claims as C
-from cosim.paper.claims import Analysis, fmt_time
-from cosim.paper.scenarios import CLAMPED, EPS_CLAMP, REMEDIES, THETA2_0_NORMAL_FORM, TIGHT_CLAMP
+from sfjrm_cosim.paper import claims as C
+from sfjrm_cosim.paper.claims import Analysis, fmt_time
+from sfjrm_cosim.paper.scenarios import CLAMPED, EPS_CLAMP, REMEDIES, THETA2_0_NORMAL_FORM, TIGHT_CLAMP
 
 THETA1_TOL = 1e-2  # rad: h and h / 10 agree (the step table's tolerance against the reference)
 REL_TOL = 0.05  # other signals: difference within 5 % of the signal's peak
@@ -136,14 +136,15 @@ def choices_rows(a: Analysis):
     ]
 
 
-def write(path, a: Analysis, limits: dict, command: str, wall: float, workers: int, quick: bool):
-    lines = ["# The paper's section 5, reproduced through the FMUs", ""]
+def write(path, a: Analysis, limits: dict, written_by: str, wall: float, workers: int, quick: bool):
+    """``written_by``: the line with the command and the job's wall time (provenance.Origin.line)."""
+    lines = ["# The paper's section 5, reproduced through the FMUs", "", written_by + ".", ""]
     if quick:
         lines += ["**Quick mode (smoke test): short stop time and large steps; the numbers are not the "
                   "reproduction.**", ""]
-    lines += [f"Command: `{command}`; wall time {wall:.0f} s with {workers} worker processes. Every run is a "
+    lines += [f"Co-simulations: wall time {wall:.0f} s with {workers} worker processes. Every run is a "
               f"co-simulation of FlexibleJointPlant.fmu and SmcHgoController.fmu over {a.stop_time:g} s "
-              "(tests/cosim/master.py), at its step h and again at h / 10.", "",
+              "(python/sfjrm_cosim/master.py), at its step h and again at h / 10.", "",
               "Measures: settling of theta1 = time after which |theta1| <= 1e-3 rad; of x_i (and convergence "
               "of e_i) = time after which |x_i| (|e_i|) stays within 1 % of the state-feedback run's peak of x_i; "
               "chattering = total variation of u per second, and RMS of u minus its 0.05 s moving average, "
@@ -164,7 +165,7 @@ def write(path, a: Analysis, limits: dict, command: str, wall: float, workers: i
               f"max over the run of |difference| at the common points (every point of the first 0.2 s, then "
               f"every 1e-4 s); tolerance {THETA1_TOL:g} rad for theta1 and {100 * REL_TOL:g} % of the peak for the "
               "others. 'vs reference': max |theta1 - theta1_ref| at h against the continuous-time reference "
-              "(tests/closed_loop_reference.py, Radau, rtol 1e-10; not for sgn, and not in quick mode).", ""]
+              "(python/sfjrm_cosim/closed_loop_reference.py, Radau, rtol 1e-10; not for sgn, and not in quick mode).", ""]
     lines += table(["run", "h [s]", "h/10 [s]", "theta1 [rad]", "x2 / x3 / x4 (of peak)", "u [N.m]",
                     "vs reference [rad]", "max |theta1 - theta1_SFC| at h / h/10 [rad]", "", "run time h + h/10 [s]"],
                    convergence_rows(a))

@@ -1,4 +1,4 @@
-"""`python -m cosim paper`: every scenario of the paper's section 5 and the alternatives, co-simulated
+"""`python -m sfjrm_cosim paper`: every scenario of the paper's section 5 and the alternatives, co-simulated
 at h and h / 10 in a pool of (at most) 2 processes; writes results/paper/fig*.png and summary.md."""
 
 from __future__ import annotations
@@ -7,18 +7,20 @@ import pickle
 import time
 from pathlib import Path
 
-from cosim.paper import figures, runner, summary
-from cosim.paper.claims import Analysis
-from cosim.paper.scenarios import families
+from sfjrm_cosim.paper import figures, runner, summary
+from sfjrm_cosim.paper.claims import Analysis
+from sfjrm_cosim.paper.scenarios import families
+from sfjrm_cosim.provenance import Origin
 
 
 RUNS = "runs.pkl"  # every run's trace and measures (about 0.9 GB for the full job), for --replot
 
 
-def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, command: str = "cargo xtask paper",
-        replot: bool = False, save_runs: bool = False):
+def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, replot: bool = False,
+        save_runs: bool = False, origin: Origin | None = None):
     """Co-simulate everything (or, with replot, reload the runs a job with save_runs left in out) and
     write the figures and the summary."""
+    origin = Origin.of(origin, "paper" + (" --quick" if quick else ""))
     if not 1 <= workers <= 2:
         raise SystemExit("--workers must be 1 or 2 (the machine has 2 cores)")
     out.mkdir(parents=True, exist_ok=True)
@@ -41,6 +43,6 @@ def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, command: s
             (out / RUNS).unlink(missing_ok=True)  # runs of an earlier job no longer match the figures
     a = Analysis(results, stop)
     paths = figures.all_figures(out, a, stop)
-    md = summary.write(out / "summary.md", a, limits, command + (" --quick" if quick else ""), wall, workers, quick)
+    md = summary.write(out / "summary.md", a, limits, origin.line(), wall, workers, quick)
     print(f"wrote {len(paths)} figures and {md}; co-simulations took {wall:.0f} s")
     return md

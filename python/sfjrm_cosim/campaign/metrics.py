@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from cosim.metrics import settling_time
+from sfjrm_cosim.metrics import settling_time
 
 BAND = 0.01
 WINDOW = 1.0

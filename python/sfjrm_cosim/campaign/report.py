@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.stats import binomtest  # noqa: E402
 
-from cosim.campaign import metrics, mismatch, sampling  # noqa: E402
+from sfjrm_cosim.campaign import metrics, mismatch, sampling  # noqa: E402
 
 METRICS = ["final_theta1", "peak_theta1", "peak_u", "settling_time", "stabilized", "error"]
 DERIVED = ["ml_ratio", "b_ratio", "gravity_ratio"]
@@ -82,7 +82,7 @@ def _fmt(x):
 
 
 def markdown(s):
-    lines = ["# Robustness campaign", "",
+    lines = ["# Robustness campaign", "", *([s["written_by"] + ".", ""] if s.get("written_by") else []),
              f"{s['n']} parameter sets, seed {s['seed']}, {s['stop_time']:g} s from theta1 = 0.1 rad at rest; "
              f"{s['runs']} co-simulations on {s['workers']} worker(s) ({s['scheduler']}): wall time "
              f"{s['wall_time_s']:.1f} s (tasks: {s['compute_time_s']:.1f} s).", "",
@@ -106,7 +106,7 @@ def markdown(s):
     lines += ["", "## Which sets fail", "",
               "The controller cancels the gravity torque with its nominal M L; to leading order the error g (M_p L_p - "
               "M_n L_n) sin theta1, plus the disturbance, must stay below beta / b_n = 0.2 N.m for the sliding mode to "
-              "hold (`tests/cosim/campaign/mismatch.py` derives it; a predictor, not a bound: b_p / b_n and the "
+              "hold (`python/sfjrm_cosim/campaign/mismatch.py` derives it; a predictor, not a bound: b_p / b_n and the "
               "K, I, J-dependent rest of the model error also count). gravity_ratio = (abs(g dML sin 0.40) + "
               "d_amplitude) / 0.2, at the 0.40 rad that nominal state feedback swings to; stabilized / runs per "
               "range of it:", "",
@@ -178,11 +178,15 @@ def plots(out: Path, records, names):
     plt.close(fig)
 
 
-def write(out: Path, sets, rows, configs, info, n, seed, stop_time):
+def write(out: Path, sets, rows, configs, info, n, seed, stop_time, written_by=None):
+    """runs.csv, summary.json, summary.md and the plots; ``written_by``: the line with the command and
+    its wall time (provenance.Origin.line), the first of summary.md and "written_by" in summary.json."""
     out.mkdir(parents=True, exist_ok=True)
     records = table(sets, rows)
     write_csv(out / "runs.csv", records)
     s = summarize(records, configs, info, n, seed, stop_time)
+    if written_by:
+        s = {"written_by": written_by, **s}
     (out / "summary.json").write_text(json.dumps(s, indent=2, default=float) + "\n")
     (out / "summary.md").write_text(markdown(s))
     plots(out, records, list(configs))

@@ -1,4 +1,4 @@
-"""`python -m cosim bench`: the Python part of the benchmark, and the report (results/bench.md, .json).
+"""`python -m sfjrm_cosim bench`: the Python part of the benchmark, and the report (results/bench.md, .json).
 
 Closed loops in the project's fmpy master (`master.run_units`, the loop of `cosimulate`), each case run
 `runs` times untimed (its wall time: steps per second) and `runs` times with the raw ctypes calls timed
@@ -11,9 +11,9 @@ share of the wall time spent inside our FMUs is given three ways:
   results + our code; timer overhead subtracted), over the untimed wall time. ctypes' share is the
   importer's cost, not ours, so this is an upper bound;
 - less ctypes alone: the same, each call less the same ctypes call on an empty C function
-  (`tests/native/noop_fmi.c`), measured in every repetition.
+  (`python/sfjrm_cosim/c/noop_fmi.c`), measured in every repetition.
 
-The PythonFMU plant (`tests/pyfmu/`, built with `pythonfmu build` into target/pythonfmu) runs in the
+The PythonFMU plant (`python/sfjrm_cosim/pyfmu/`, built with `pythonfmu build` into target/pythonfmu) runs in the
 same closed loops in place of ours (state feedback, h = 1e-3 and 1e-2, the same controller); its doStep
 and ours are timed around the same raw ctypes call, so both include ctypes' call overhead (and the
 PythonFMU's own C++ wrapper and the Python interpreter on its side); the ratio is also given with the
@@ -34,11 +34,11 @@ from pathlib import Path
 
 import numpy as np
 
-from cosim import bench_native, bench_probe, bench_report
-from cosim.master import DIST, Case, Unit, run_units
+from sfjrm_cosim import ROOT, bench_probe, bench_report, bench_rust_results
+from sfjrm_cosim.master import DIST, Case, Unit, run_units
+from sfjrm_cosim.provenance import Origin
 
-ROOT = Path(__file__).resolve().parents[2]
-COMMAND = "PYTHONPATH=tests .venv/bin/python -m cosim bench --native results/bench_native.json"
+COMMAND = ".venv/bin/python -m sfjrm_cosim bench --native results/bench_native.json"
 
 
 def cases(steps: int, dist: Path):
@@ -86,7 +86,7 @@ def native_cost(entries, fmu, function, n, case: Case, h: float):
     if group == "doStep" and fmu == "SmcHgoController":
         wanted = {"output_feedback": case.output_feedback, "eps": float(case.ctrl.get("eps", 0.01)),
                   "y_extrapolation_order": 3, "derivatives": case.derivatives}
-    entry, unmatched = bench_native.find(entries, group, fmu, step_h, **wanted)
+    entry, unmatched = bench_rust_results.find(entries, group, fmu, step_h, **wanted)
     if entry is None:
         return None, None, "; ".join(unmatched)
     return float(entry["ffi_ns"]), entry["case"], "; ".join(unmatched)
@@ -165,16 +165,17 @@ def machine_info():
 
 
 def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_000, dist: Path = DIST,
-        build_dir: Path = ROOT / "target" / "pythonfmu", argv=None):
-    from pyfmu.build import build  # tests/ is on the path; pythonfmu is needed only here
+        build_dir: Path = ROOT / "target" / "pythonfmu", origin: Origin | None = None):
+    origin = Origin.of(origin, "bench")
+    from sfjrm_cosim.pyfmu.build import build  # pythonfmu is needed only here
 
     try:
-        native, reason = bench_native.load(native_path)
-    except bench_native.NativeFileError as err:
-        raise SystemExit(f"cosim bench: {err}") from None
+        native, reason = bench_rust_results.load(native_path)
+    except bench_rust_results.NativeFileError as err:
+        raise SystemExit(f"sfjrm_cosim bench: {err}") from None
     for fmu in ("FlexibleJointPlant.fmu", "SmcHgoController.fmu"):
         if not (dist / fmu).is_file():
-            raise SystemExit(f"cosim bench: {dist / fmu} does not exist: run `cargo xtask dist` first")
+            raise SystemExit(f"sfjrm_cosim bench: {dist / fmu} does not exist: run `cargo xtask dist` first")
     entries = native["entries"] if native else []
     info = machine_info()
     python_fmu = build(build_dir)
@@ -210,7 +211,7 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
     python = {
         "runs": runs, "timer_overhead_ns": overhead,
         "ctypes_alone_ns": {f"{f}({'' if n is None else n})": float(np.median(v)) for (f, n), v in noop.items()}, "closed_loop": closed, "pythonfmu": comparison,
-        "pythonfmu_source": "tests/pyfmu/flexible_joint_plant.py", "pythonfmu_fmu": str(python_fmu),
+        "pythonfmu_source": "python/sfjrm_cosim/pyfmu/flexible_joint_plant.py", "pythonfmu_fmu": str(python_fmu),
         "method": [
             "wall s / steps per s: the master's loop (`run_units`: set-up, initialization, every exchange and "
             "doStep, the recorded rows), untimed, median over the runs; extraction and freeing excluded.",
@@ -222,9 +223,9 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
             "inside a call) x calls per step, over the untimed time per step. It "
             "includes ctypes' conversion of arguments and results (the importer's cost), so it is an upper bound.",
             "our FMUs, less ctypes alone: the same, each call less the median time of the same ctypes call "
-            "(same argument types and lengths) on an empty C function (tests/native/noop_fmi.c), measured in "
+            "(same argument types and lengths) on an empty C function (python/sfjrm_cosim/c/noop_fmi.c), measured in "
             "every repetition: an estimate of the time inside our code, measured in the loop itself.",
-            "PythonFMU: the same closed loop with `tests/pyfmu/flexible_joint_plant.py` (pure Python RK4, "
+            "PythonFMU: the same closed loop with `python/sfjrm_cosim/pyfmu/flexible_joint_plant.py` (pure Python RK4, "
             "built by `pythonfmu build`) as the plant; both plants' doStep timed around the same raw ctypes "
             "call, so both sides include ctypes' call overhead, the PythonFMU side also its C++ wrapper "
             "and the interpreter; ratio = PythonFMU ns / our ns, medians over the runs. Less ctypes alone: "
@@ -235,13 +236,14 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
     report = {
         "schema": 1,
         "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-        "command": COMMAND if argv is None else "python -m cosim " + " ".join(argv),
+        "command": origin.command,
         "commands": {"all": "cargo xtask bench", "python part": COMMAND + " --out-dir results"},
         "machine": {"python": info, "native": (native or {}).get("machine")},
         "native": {"file": None if native_path is None else str(native_path), "data": native, "reason": reason},
         "python": python,
     }
     report["targets"] = bench_report.targets(native, python)
+    report["written_by"] = origin.line()
     md, js = bench_report.write(out_dir, report)
     for t in report["targets"]:
         print(f"{t['verdict']:>12}  {t['target']}: {bench_report.fmt(t['measured'])} {t['unit']}")

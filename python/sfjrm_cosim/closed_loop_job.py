@@ -3,7 +3,8 @@ the two FMUs: state feedback, output feedback as the paper specifies it (observe
 output feedback with the standard remedies for peaking (observer started at the first measurement,
 estimates saturated to twice the state-feedback run's peaks). Writes results/closed_loop.csv (every
 variable of each run, prefixed by its name, every output_interval) and results/closed_loop.png, and
-prints one line each."""
+prints one line each; results/closed_loop.txt holds the lines it prints, the same text, under a line
+with the command and its wall time."""
 
 from pathlib import Path
 
@@ -13,8 +14,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from cosim.master import Case, cosimulate  # noqa: E402
-from cosim.metrics import settling_time  # noqa: E402
+from sfjrm_cosim.master import Case, cosimulate  # noqa: E402
+from sfjrm_cosim.metrics import settling_time  # noqa: E402
+from sfjrm_cosim.provenance import Origin  # noqa: E402
 
 XI = ["xi1", "xi2", "xi3", "xi4"]
 UNITS = ["rad", "rad/s", "rad/s$^2$", "rad/s$^3$"]
@@ -34,7 +36,8 @@ def summary(name, r, sfc):
             f"theta1(end) {r.theta1[-1]: .3e} rad")
 
 
-def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3):
+def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3, origin: Origin | None = None):
+    origin = Origin.of(origin, "closed-loop")
     out.mkdir(parents=True, exist_ok=True)
     sfc = cosimulate(Case(step=step, stop_time=stop_time, output_feedback=False))
     limits = estimate_limits(sfc)
@@ -83,8 +86,11 @@ def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3)
     fig.savefig(png, dpi=110)
     plt.close(fig)
 
-    for name, r in runs.items():
-        print(summary(name, r, sfc))
-    print("estimate limits (2x the state-feedback peaks): "
-          + ", ".join(f"{k} = {v:.3g}" for k, v in limits.items()))
-    print(f"wrote {csv} and {png}")
+    txt = out / "closed_loop.txt"
+    lines = [summary(name, r, sfc) for name, r in runs.items()]
+    lines.append("estimate limits (2x the state-feedback peaks): "
+                 + ", ".join(f"{k} = {v:.3g}" for k, v in limits.items()))
+    lines.append(f"wrote {csv}, {png} and {txt}")
+    txt.write_text("\n".join([origin.line(), *lines]) + "\n")
+    for line in lines:
+        print(line)

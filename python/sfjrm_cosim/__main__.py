@@ -1,27 +1,25 @@
 """Command line of the co-simulation jobs.
 
-    python -m cosim closed-loop [--step H] [--stop-time T]     the main job (results/closed_loop.*)
-    python -m cosim run [--step H[,H2,...]] [--stop-time T] [--scenario ofc|sfc] [--derivatives]
+    python -m sfjrm_cosim closed-loop [--step H] [--stop-time T]   the main job (results/closed_loop.*)
+    python -m sfjrm_cosim run [--step H[,H2,...]] [--stop-time T] [--scenario ofc|sfc] [--derivatives]
                         [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...] [--out FILE.csv]
-    python -m cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
-    python -m cosim plant [--step H] [--stop-time T]           the plant alone, open loop
-    python -m cosim bench [--native FILE.json] [--out-dir DIR] [--runs N] [--steps N]
+    python -m sfjrm_cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
+    python -m sfjrm_cosim plant [--step H] [--stop-time T]           the plant alone, open loop
+    python -m sfjrm_cosim bench [--native FILE.json] [--out-dir DIR] [--runs N] [--steps N]
                                                               fmpy closed-loop throughput, share inside our
                                                               FMUs, PythonFMU plant; results/bench.{md,json}
-    python -m cosim paper [--out-dir DIR] [--quick] [--workers N] [--save-runs] [--replot]  the paper's section 5 (results/paper/)
-    python -m cosim campaign [--n 1000] [--seed 1] [--workers 2] [--scheduler tcp://host:port]
+    python -m sfjrm_cosim paper [--out-dir DIR] [--quick] [--workers N] [--save-runs] [--replot]  the paper's section 5 (results/paper/)
+    python -m sfjrm_cosim campaign [--n 1000] [--seed 1] [--workers 2] [--scheduler tcp://host:port]
                         [--out-dir results/campaign] [--stop-time 10] [--controller NAME ...]
                         [--check-convergence K]            Monte-Carlo robustness on Dask
 """
 
 import argparse
-import sys
 from pathlib import Path
 
-from cosim import closed_loop_job, plant_job
-from cosim.master import DIST, Case, cosimulate, write_csv
+from sfjrm_cosim import ROOT, closed_loop_job, plant_job, provenance
+from sfjrm_cosim.master import DIST, Case, cosimulate, write_csv
 
-ROOT = Path(__file__).resolve().parents[2]
 
 
 def value(text: str):
@@ -51,7 +49,7 @@ def steps(text: str):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m cosim", description=__doc__,
+    parser = argparse.ArgumentParser(prog="python -m sfjrm_cosim", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="job", required=True)
 
@@ -115,17 +113,18 @@ def main(argv=None):
     camp.add_argument("--dist", type=Path, default=DIST)
 
     args = parser.parse_args(argv)
+    origin = provenance.Origin(provenance.command(argv))
     if args.job == "closed-loop":
-        closed_loop_job.run(args.out, args.step, args.stop_time, args.output_interval)
+        closed_loop_job.run(args.out, args.step, args.stop_time, args.output_interval, origin=origin)
     elif args.job == "step-table":
-        from cosim import step_table_job  # needs scipy and the reference of tests/
+        from sfjrm_cosim import step_table_job  # needs scipy (the continuous-time reference)
 
-        step_table_job.run(args.out, args.tolerance, args.eps or [0.1, 0.01, 0.001], args.stop_time)
+        step_table_job.run(args.out, args.tolerance, args.eps or [0.1, 0.01, 0.001], args.stop_time, origin=origin)
     elif args.job == "paper":
-        from cosim.paper import job as paper_job  # needs scipy and the reference of tests/
+        from sfjrm_cosim.paper import job as paper_job  # needs scipy (the continuous-time reference)
 
         paper_job.run(args.out_dir, args.dist, quick=args.quick, workers=args.workers, replot=args.replot,
-                       save_runs=args.save_runs)
+                       save_runs=args.save_runs, origin=origin)
     elif args.job == "run":
         case = Case(step=args.step, stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
                     derivatives=args.derivatives, plant=assignments(args.plant), ctrl=assignments(args.ctrl),
@@ -136,20 +135,19 @@ def main(argv=None):
               f"theta1(end) = {result.theta1[-1]:.4e} rad, max |theta1| = {abs(result.theta1).max():.4f} rad, "
               f"max |u| = {abs(result.u).max():.3f} N.m; wrote {args.out}")
     elif args.job == "bench":
-        from cosim import bench_job  # needs pythonfmu
+        from sfjrm_cosim import bench_job  # needs pythonfmu
 
         if args.runs < 1 or args.steps < 1:
             parser.error("--runs and --steps must be >= 1")
-        bench_job.run(args.native, args.out_dir, args.runs, args.steps, args.dist, args.build_dir,
-                      argv=sys.argv[1:] if argv is None else argv)
+        bench_job.run(args.native, args.out_dir, args.runs, args.steps, args.dist, args.build_dir, origin=origin)
     elif args.job == "campaign":
-        from cosim.campaign import job  # needs dask.distributed and scipy
+        from sfjrm_cosim.campaign import job  # needs dask.distributed and scipy
 
         if args.n < 1 or args.workers < 1 or args.check_convergence < 0:
             parser.error("--n and --workers must be >= 1, --check-convergence >= 0")
         try:
             job.run(args.n, args.seed, args.workers, args.scheduler, args.out_dir, args.stop_time, args.dist,
-                    args.controller, args.check_convergence, connect_timeout=args.connect_timeout)
+                    args.controller, args.check_convergence, connect_timeout=args.connect_timeout, origin=origin)
         except ValueError as e:
             parser.error(str(e))
     else:

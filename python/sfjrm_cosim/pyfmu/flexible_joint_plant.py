@@ -6,7 +6,7 @@ disturbance d = tau_d + d_amplitude sin(d_frequency t)) and the same integrator:
 into equal RK4 substeps no longer than max_step. Inputs are held over a step (no input derivatives).
 Plain Python floats and `math`, the fastest way to write a 4-state RK4 in pure Python.
 
-Packed by `pythonfmu build` (see `tests/pyfmu/build.py`); the model identifier is
+Packed by `pythonfmu build` (see `python/sfjrm_cosim/pyfmu/build.py`); the model identifier is
 `FlexibleJointPlantPy`, so that it can be loaded beside the Rust FMU.
 """
 

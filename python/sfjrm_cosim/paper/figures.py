@@ -12,8 +12,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from cosim.paper.claims import Analysis  # noqa: E402
-from cosim.paper.scenarios import EPS_CLAMP, EPS_NO_CLAMP, CLAMPED, REMEDIES  # noqa: E402
+from sfjrm_cosim.paper.claims import Analysis  # noqa: E402
+from sfjrm_cosim.paper.scenarios import EPS_CLAMP, EPS_NO_CLAMP, CLAMPED, REMEDIES  # noqa: E402
 
 UNITS = {"theta1": "rad", "xi1": "rad", "xi2": "rad/s", "xi3": "rad/s$^2$", "xi4": "rad/s$^3$", "u": "N.m",
          "d": "N.m"}

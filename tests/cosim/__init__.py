@@ -1,1 +1,0 @@
-"""Co-simulation jobs of the FlexibleJointPlant and SmcHgoController FMUs (fmpy based)."""
