@@ -1,4 +1,4 @@
-"""Fixtures for the FlexibleJointPlant FMU tests.
+"""Fixtures for the tests of both FMUs (FlexibleJointPlant, SmcHgoController).
 
 Run from the repository root after `cargo xtask dist`:
 
@@ -10,20 +10,19 @@ Closed loop (tests/test_closed_loop.py), one case of your choice against the con
         [--cl-stop-time=10] [--cl-tol=3e-2] [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...]
 """
 
-import itertools
 import os
 import sys
 from pathlib import Path
 
 import fmpy
 import pytest
-from fmpy.fmi2 import FMU2Slave
 
-from sfjrm_cosim import fmu_log
+from controller_io import Controller
+from instances import MODELS, instances
 from plant_io import Plant
+from sfjrm_cosim import fmu_log
 
 REPO = Path(__file__).resolve().parent.parent
-PLANT_FMU = "FlexibleJointPlant.fmu"
 
 
 def pytest_addoption(parser):
@@ -97,17 +96,32 @@ def cli_closed_loop(request):
     }
 
 
-@pytest.fixture(scope="session")
-def plant_fmu(request):
-    path = Path(request.config.getoption("--dist-dir")).resolve() / PLANT_FMU
+def packed_fmu(request, model):
+    """dist/<model>.fmu (or --dist-dir), failing the test with what to do when it is missing."""
+    path = Path(request.config.getoption("--dist-dir")).resolve() / f"{model}.fmu"
     if not path.is_file():
         pytest.fail(f"{path} does not exist: run `cargo xtask dist` in {REPO} first", pytrace=False)
     return path
 
 
 @pytest.fixture(scope="session")
+def plant_fmu(request):
+    return packed_fmu(request, MODELS["plant"])
+
+
+@pytest.fixture(scope="session")
+def controller_fmu(request):
+    return packed_fmu(request, MODELS["controller"])
+
+
+@pytest.fixture(scope="session")
 def plant_md(plant_fmu):
     return fmpy.read_model_description(str(plant_fmu))
+
+
+@pytest.fixture(scope="session")
+def controller_md(controller_fmu):
+    return fmpy.read_model_description(str(controller_fmu))
 
 
 @pytest.fixture(scope="session")
@@ -117,11 +131,13 @@ def plant_dir(plant_fmu, tmp_path_factory):
 
 
 @pytest.fixture(scope="session")
+def controller_dir(controller_fmu, tmp_path_factory):
+    return Path(fmpy.extract(str(controller_fmu), str(tmp_path_factory.mktemp("controller_fmu"))))
+
+
+@pytest.fixture(scope="session")
 def log_sink():
     return fmu_log.sink()
-
-
-_instance_numbers = itertools.count(1)
 
 
 @pytest.fixture
@@ -131,35 +147,31 @@ def make_plant(plant_md, plant_dir, log_sink):
     make_plant(guid=None, name=None, logging_on=True) -> Plant. Each instance gets a unique instance name
     (or name), used to find its messages in the log. All instances are terminated and freed at teardown.
     """
-    created = []
+    yield from instances(plant_md, plant_dir, log_sink, Plant, "plant")
 
-    def make(guid=None, name=None, logging_on=True):
-        fmu = FMU2Slave(guid=plant_md.guid if guid is None else guid,
-                        modelIdentifier=plant_md.coSimulation.modelIdentifier,
-                        unzipDirectory=str(plant_dir),
-                        instanceName=name or f"plant{next(_instance_numbers)}")
-        try:
-            fmu.instantiate(callbacks=log_sink.callbacks, loggingOn=logging_on)
-        except Exception:
-            fmu.freeLibrary()
-            raise
-        plant = Plant(fmu, plant_md, log_sink)
-        created.append(plant)
-        return plant
 
-    yield make
-
-    for plant in reversed(created):
-        try:
-            plant.fmu.terminate()
-        except fmpy.fmi1.FMICallException:
-            pass  # e.g. never initialized: terminate is not allowed there
-        plant.fmu.freeInstance()
+@pytest.fixture
+def make_controller(controller_md, controller_dir, log_sink):
+    """Factory of instantiated controllers (Controller), as make_plant: make_controller(guid=None,
+    name=None, logging_on=True) -> Controller, all log categories on by default."""
+    yield from instances(controller_md, controller_dir, log_sink, Controller, "controller")
 
 
 @pytest.fixture
 def plant(make_plant):
     return make_plant()
+
+
+@pytest.fixture
+def controller(make_controller):
+    return make_controller()
+
+
+@pytest.fixture(params=list(MODELS))
+def model(request):
+    """Each FMU in turn, by the prefix of its fixtures: "plant" (plant_fmu, plant_md, make_plant, ...)
+    or "controller"; request.getfixturevalue(f"{model}_fmu") gives the one in use."""
+    return request.param
 
 
 def pytest_terminal_summary(terminalreporter):

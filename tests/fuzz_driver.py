@@ -250,149 +250,164 @@ class Runner:
         self.t = 0.0
         return None
 
-    # ---- building a call: (call, what to do after success)
+    # ---- building a call: (call, what to do after success), one builder per function (BUILDERS)
 
     def build(self, name, a, c):
-        L = self.L
-        n_over = a.get("n")
-        if name == "fmi2SetDebugLogging":
-            cats = a["cats"]
-            arr = None if cats is None else (C.c_char_p * max(1, len(cats)))(*[CATEGORIES[i % len(CATEGORIES)] for i in cats])
-            n = 0 if cats is None else len(cats)
-            return (lambda: L.fmi2SetDebugLogging(c, a["on"], n, arr)), None
-        if name == "fmi2SetupExperiment":
-            r = self.real
-            args = (a["tol_def"], r(a["tol"]), r(a["start"]), a["stop_def"], r(a["stop"]))
+        builder = BUILDERS.get(name)
+        if builder is None:
+            raise ValueError(f"unknown operation {name}")
+        return builder(self, name, a, c)
 
-            def ok():
-                self.t = args[2]
-            return (lambda: L.fmi2SetupExperiment(c, *args)), ok
-        if name in ("fmi2EnterInitializationMode", "fmi2ExitInitializationMode",
-                    "fmi2Terminate", "fmi2CancelStep"):
-            return (lambda: getattr(L, name)(c)), None
-        if name == "fmi2Reset":
-            def ok():
-                self.t = 0.0
-            return (lambda: L.fmi2Reset(c)), ok
-        if name.startswith("fmi2Get") and name[7:] in ("Real", "Integer", "Boolean", "String"):
-            ty = name[7:]
-            codes = a["vrs"]
-            v = self.vr_array(codes, ty)
-            n = self.count(codes or [], n_over)
-            size = max(1, len(codes or []))
-            out = None if codes is None else {
-                "Real": C.c_double * size, "Integer": C.c_int * size, "Boolean": C.c_int * size,
-                "String": C.c_char_p * size}[ty]()
-            if a.get("null_out"):
-                out = None
-            return (lambda: getattr(L, name)(c, v, n, out)), None
-        if name.startswith("fmi2Set") and name[7:] in ("Real", "Integer", "Boolean", "String"):
-            ty = name[7:]
-            codes = a["vrs"]
-            v = self.vr_array(codes, ty)
-            n = self.count(codes or [], n_over)
-            vals = a["vals"]
-            k = len(codes or [])
-            if vals is None or codes is None:
-                arr = None
+    def build_debug_logging(self, name, a, c):
+        cats = a["cats"]
+        arr = None if cats is None else (C.c_char_p * max(1, len(cats)))(*[CATEGORIES[i % len(CATEGORIES)] for i in cats])
+        n = 0 if cats is None else len(cats)
+        return (lambda: self.L.fmi2SetDebugLogging(c, a["on"], n, arr)), None
+
+    def build_setup_experiment(self, name, a, c):
+        r = self.real
+        args = (a["tol_def"], r(a["tol"]), r(a["start"]), a["stop_def"], r(a["stop"]))
+
+        def ok():
+            self.t = args[2]
+        return (lambda: self.L.fmi2SetupExperiment(c, *args)), ok
+
+    def build_no_arguments(self, name, a, c):
+        return (lambda: getattr(self.L, name)(c)), None
+
+    def build_reset(self, name, a, c):
+        def ok():
+            self.t = 0.0
+        return (lambda: self.L.fmi2Reset(c)), ok
+
+    def build_get_values(self, name, a, c):
+        ty = name[7:]
+        codes = a["vrs"]
+        v = self.vr_array(codes, ty)
+        n = self.count(codes or [], a.get("n"))
+        size = max(1, len(codes or []))
+        out = None if codes is None else {
+            "Real": C.c_double * size, "Integer": C.c_int * size, "Boolean": C.c_int * size,
+            "String": C.c_char_p * size}[ty]()
+        if a.get("null_out"):
+            out = None
+        return (lambda: getattr(self.L, name)(c, v, n, out)), None
+
+    def build_set_values(self, name, a, c):
+        ty = name[7:]
+        codes = a["vrs"]
+        v = self.vr_array(codes, ty)
+        n = self.count(codes or [], a.get("n"))
+        vals = a["vals"]
+        k = len(codes or [])
+        if vals is None or codes is None:
+            arr = None
+        else:
+            vals = (vals * (k // max(1, len(vals)) + 1))[:k] if vals else [0] * k
+            if ty == "Real":
+                arr = (C.c_double * max(1, k))(*[self.real(x) for x in vals])
+            elif ty == "String":
+                arr = (C.c_char_p * max(1, k))(*[None if x is None else str(x).encode() for x in vals])
             else:
-                vals = (vals * (k // max(1, len(vals)) + 1))[:k] if vals else [0] * k
-                if ty == "Real":
-                    arr = (C.c_double * max(1, k))(*[self.real(x) for x in vals])
-                elif ty == "String":
-                    arr = (C.c_char_p * max(1, k))(*[None if x is None else str(x).encode() for x in vals])
-                else:
-                    arr = (C.c_int * max(1, k))(*[int(x) for x in vals])
-            return (lambda: getattr(L, name)(c, v, n, arr)), None
-        if name == "fmi2DoStep":
-            r = self.real
-            t = {"cur": self.t, "cur+": self.t + 1e-9, "0": 0.0}.get(a["t"], None)
-            t = r(a["t"]) if t is None else t
-            h = r(a["h"])
+                arr = (C.c_int * max(1, k))(*[int(x) for x in vals])
+        return (lambda: getattr(self.L, name)(c, v, n, arr)), None
+
+    def build_do_step(self, name, a, c):
+        r = self.real
+        t = {"cur": self.t, "cur+": self.t + 1e-9, "0": 0.0}.get(a["t"], None)
+        t = r(a["t"]) if t is None else t
+        h = r(a["h"])
+
+        def ok():
+            self.t = t + h
+        return (lambda: self.L.fmi2DoStep(c, t, h, a["nsp"])), ok
+
+    def build_status(self, name, a, c):
+        out = None if a.get("null_out") else (
+            C.c_double() if name == "fmi2GetRealStatus" else
+            C.c_char_p() if name == "fmi2GetStringStatus" else C.c_int())
+        return (lambda: getattr(self.L, name)(c, a["kind"], None if out is None else C.byref(out))), None
+
+    def build_derivatives(self, name, a, c):
+        codes = a["vrs"]
+        v = self.vr_array(codes, "Real")
+        k = len(codes or [])
+        n = self.count(codes or [], a.get("n"))
+        orders = None if codes is None else (C.c_int * max(1, k))(*([a["order"]] * k))
+        vals = None if codes is None else (C.c_double * max(1, k))(*([self.real(a["val"])] * k))
+        return (lambda: getattr(self.L, name)(c, v, n, orders, vals)), None
+
+    def build_directional_derivative(self, name, a, c):
+        u, z = a["unknowns"], a["knowns"]
+        vu, vz = self.vr_array(u, "Real"), self.vr_array(z, "Real")
+        nu, nz = len(u or []), len(z or [])
+        seed = None if z is None else (C.c_double * max(1, nz))(*([1.0] * nz))
+        out = None if u is None else (C.c_double * max(1, nu))()
+        return (lambda: self.L.fmi2GetDirectionalDerivative(c, vu, nu, vz, nz, seed, out)), None
+
+    def build_get_state(self, name, a, c):
+        if a["slot"] == "null":
+            return (lambda: self.L.fmi2GetFMUstate(c, None)), None
+        reuse = a["slot"] == "reuse" and self.states
+        slot = self.states[a["i"] % len(self.states)] if reuse else c_state()
+
+        def ok():
+            if not reuse and slot.value:
+                self.states.append(slot)
+            self.state_time[slot.value] = self.t
+        return (lambda: self.L.fmi2GetFMUstate(c, C.byref(slot))), ok
+
+    def build_set_state(self, name, a, c):
+        ptr = self.state_ptr(a)
+
+        def ok():
+            self.t = self.state_time.get(ptr, self.t)
+        return (lambda: self.L.fmi2SetFMUstate(c, ptr)), ok
+
+    def build_free_state(self, name, a, c):
+        if a["which"] == "null_slot":
+            return (lambda: self.L.fmi2FreeFMUstate(c, None)), None
+        if a["which"] == "state" and self.states:
+            slot = self.states[a["i"] % len(self.states)]
 
             def ok():
-                self.t = t + h
-            return (lambda: L.fmi2DoStep(c, t, h, a["nsp"])), ok
-        if name in ("fmi2GetStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
-                    "fmi2GetRealStatus", "fmi2GetStringStatus"):
-            out = None if a.get("null_out") else (
-                C.c_double() if name == "fmi2GetRealStatus" else
-                C.c_char_p() if name == "fmi2GetStringStatus" else C.c_int())
-            return (lambda: getattr(L, name)(c, a["kind"], None if out is None else C.byref(out))), None
-        if name in ("fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives"):
-            codes = a["vrs"]
-            v = self.vr_array(codes, "Real")
-            k = len(codes or [])
-            n = self.count(codes or [], n_over)
-            orders = None if codes is None else (C.c_int * max(1, k))(*([a["order"]] * k))
-            vals = None if codes is None else (C.c_double * max(1, k))(*([self.real(a["val"])] * k))
-            return (lambda: getattr(L, name)(c, v, n, orders, vals)), None
-        if name == "fmi2GetDirectionalDerivative":
-            u, z = a["unknowns"], a["knowns"]
-            vu, vz = self.vr_array(u, "Real"), self.vr_array(z, "Real")
-            nu, nz = len(u or []), len(z or [])
-            seed = None if z is None else (C.c_double * max(1, nz))(*([1.0] * nz))
-            out = None if u is None else (C.c_double * max(1, nu))()
-            return (lambda: L.fmi2GetDirectionalDerivative(c, vu, nu, vz, nz, seed, out)), None
-        if name == "fmi2GetFMUstate":
-            if a["slot"] == "null":
-                return (lambda: L.fmi2GetFMUstate(c, None)), None
-            reuse = a["slot"] == "reuse" and self.states
-            slot = self.states[a["i"] % len(self.states)] if reuse else c_state()
+                if not slot.value:
+                    self.states.remove(slot)
+            return (lambda: self.L.fmi2FreeFMUstate(c, C.byref(slot))), ok
+        slot = c_state(self.state_ptr(a))
+        return (lambda: self.L.fmi2FreeFMUstate(c, C.byref(slot))), None
 
-            def ok():
-                if not reuse and slot.value:
-                    self.states.append(slot)
-                self.state_time[slot.value] = self.t
-            return (lambda: L.fmi2GetFMUstate(c, C.byref(slot))), ok
-        if name == "fmi2SetFMUstate":
-            ptr = self.state_ptr(a)
+    def build_state_size(self, name, a, c):
+        ptr = self.state_ptr(a)
+        size = C.c_size_t()
+        out = None if a.get("null_out") else C.byref(size)
+        return (lambda: self.L.fmi2SerializedFMUstateSize(c, ptr, out)), None
 
-            def ok():
-                self.t = self.state_time.get(ptr, self.t)
-            return (lambda: L.fmi2SetFMUstate(c, ptr)), ok
-        if name == "fmi2FreeFMUstate":
-            if a["which"] == "null_slot":
-                return (lambda: L.fmi2FreeFMUstate(c, None)), None
-            if a["which"] == "state" and self.states:
-                slot = self.states[a["i"] % len(self.states)]
+    def build_serialize(self, name, a, c):
+        ptr = self.state_ptr(a)
+        size = C.c_size_t()
+        if ptr and self.L.fmi2SerializedFMUstateSize(c, ptr, C.byref(size)) != OK:
+            size.value = 64
+        want = size.value if ptr else 64
+        n = max(0, want + a["delta"])
+        buf = None if a.get("null_buf") else C.create_string_buffer(max(1, n))
 
-                def ok():
-                    if not slot.value:
-                        self.states.remove(slot)
-                return (lambda: L.fmi2FreeFMUstate(c, C.byref(slot))), ok
-            slot = c_state(self.state_ptr(a))
-            return (lambda: L.fmi2FreeFMUstate(c, C.byref(slot))), None
-        if name == "fmi2SerializedFMUstateSize":
-            ptr = self.state_ptr(a)
-            size = C.c_size_t()
-            out = None if a.get("null_out") else C.byref(size)
-            return (lambda: L.fmi2SerializedFMUstateSize(c, ptr, out)), None
-        if name == "fmi2SerializeFMUstate":
-            ptr = self.state_ptr(a)
-            size = C.c_size_t()
-            if ptr and self.L.fmi2SerializedFMUstateSize(c, ptr, C.byref(size)) != OK:
-                size.value = 64
-            want = size.value if ptr else 64
-            n = max(0, want + a["delta"])
-            buf = None if a.get("null_buf") else C.create_string_buffer(max(1, n))
+        def ok():
+            self.blobs.append((buf.raw[:n], self.state_time.get(ptr)))
+        return (lambda: self.L.fmi2SerializeFMUstate(c, ptr, buf, n)), (ok if buf is not None else None)
 
-            def ok():
-                self.blobs.append((buf.raw[:n], self.state_time.get(ptr)))
-            return (lambda: L.fmi2SerializeFMUstate(c, ptr, buf, n)), (ok if buf is not None else None)
-        if name == "fmi2DeSerializeFMUstate":
-            data, t = self.blob(a)
-            buf = None if data is None else C.create_string_buffer(data, max(1, len(data)))
-            n = len(data or b"")
-            slot = c_state()
-            out = None if a.get("null_out") else C.byref(slot)
+    def build_deserialize(self, name, a, c):
+        data, t = self.blob(a)
+        buf = None if data is None else C.create_string_buffer(data, max(1, len(data)))
+        n = len(data or b"")
+        slot = c_state()
+        out = None if a.get("null_out") else C.byref(slot)
 
-            def ok():
-                if out is not None and slot.value:
-                    self.states.append(slot)
-                    self.state_time[slot.value] = self.t if t is None else t
-            return (lambda: L.fmi2DeSerializeFMUstate(c, buf, n, out)), ok
-        raise ValueError(f"unknown operation {name}")
+        def ok():
+            if out is not None and slot.value:
+                self.states.append(slot)
+                self.state_time[slot.value] = self.t if t is None else t
+        return (lambda: self.L.fmi2DeSerializeFMUstate(c, buf, n, out)), ok
 
     def state_ptr(self, a):
         which = a["which"]
@@ -422,6 +437,30 @@ class Runner:
             p = a["pos"] % (len(data) - 8)
             data[p:p + 8] = struct.pack("<d", math.nan)
         return bytes(data), t
+
+
+TYPES = ("Real", "Integer", "Boolean", "String")
+# The builder of each function's call (Runner.build): name -> Runner method (self, name, args, instance).
+BUILDERS = {
+    "fmi2SetDebugLogging": Runner.build_debug_logging,
+    "fmi2SetupExperiment": Runner.build_setup_experiment,
+    **dict.fromkeys(("fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
+                     "fmi2CancelStep"), Runner.build_no_arguments),
+    "fmi2Reset": Runner.build_reset,
+    **{f"fmi2Get{ty}": Runner.build_get_values for ty in TYPES},
+    **{f"fmi2Set{ty}": Runner.build_set_values for ty in TYPES},
+    "fmi2DoStep": Runner.build_do_step,
+    **dict.fromkeys(("fmi2GetStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetRealStatus",
+                     "fmi2GetStringStatus"), Runner.build_status),
+    **dict.fromkeys(("fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives"), Runner.build_derivatives),
+    "fmi2GetDirectionalDerivative": Runner.build_directional_derivative,
+    "fmi2GetFMUstate": Runner.build_get_state,
+    "fmi2SetFMUstate": Runner.build_set_state,
+    "fmi2FreeFMUstate": Runner.build_free_state,
+    "fmi2SerializedFMUstateSize": Runner.build_state_size,
+    "fmi2SerializeFMUstate": Runner.build_serialize,
+    "fmi2DeSerializeFMUstate": Runner.build_deserialize,
+}
 
 
 def main(argv):

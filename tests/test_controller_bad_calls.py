@@ -1,6 +1,7 @@
 """Bad calls to SmcHgoController: each returns fmi2Error, logs an Error naming the function and the
 variable, changes nothing, and leaves the instance as usable as a twin that never got the bad call.
 Also the one warning the controller gives: a communication step too large for its reconstruction of y.
+The bad calls both FMUs refuse alike are in test_bad_calls.py.
 
 The step-size rule (interface spec, "Coupling"): for a reconstruction of y of order p (the parameter
 y_extrapolation_order, or the highest order of input derivatives of y set for that step) the
@@ -14,43 +15,16 @@ import re
 import pytest
 from fmpy.fmi2 import fmi2OK, fmi2Warning
 
-from controller_io import OUTPUTS, controller, controller_dir, controller_fmu, controller_md, make_controller  # noqa: F401
 from refusals import expect_refused
+from twins import ControllerTwins, y_at
 
-H = 1e-3
+H = ControllerTwins.H
+twins = ControllerTwins.pair
+outputs = ControllerTwins.values
+assert_same_as_twin = ControllerTwins.assert_same
 POSITIVE = ("M", "L", "g", "K", "I", "J", "eps")
 NON_NEGATIVE = ("reaching_gain", "disturbance_bound", "u_max", "boundary_layer",
                 "xi_hat_limit1", "xi_hat_limit2", "xi_hat_limit3", "xi_hat_limit4")
-READ_BACK = OUTPUTS + ("beta", "b")
-
-
-def y_at(t):
-    """A smooth measured link angle to feed the observer."""
-    return 0.1 * math.cos(3.0 * t)
-
-
-def twins(make_controller, **start):
-    """Two controllers with the same history: initialized (OFC unless told), one step taken; at t = H."""
-    pair = [make_controller(), make_controller()]
-    for c in pair:
-        c.initialize(**{"y": y_at(0.0), **start})
-        c.step(0.0, H)
-    return pair
-
-
-def outputs(c):
-    return list(c.get(*READ_BACK))
-
-
-def assert_same_as_twin(c, twin, t, steps=3):
-    """The instance that got refused calls evolves bit for bit like its twin (refused = no effect)."""
-    assert outputs(c) == outputs(twin)
-    for _ in range(steps):
-        for x in (c, twin):
-            x.set(y=y_at(t), xi1=0.01 * t)
-            x.step(t, H)
-        t += H
-        assert outputs(c) == outputs(twin), f"diverged at t = {t}"
 
 
 @pytest.fixture(scope="module")
@@ -139,15 +113,6 @@ def test_calculated_parameter_cannot_be_set(make_controller, name, phase):
     assert_same_as_twin(c, twin, H if phase == "stepping" else 0.0)
 
 
-@pytest.mark.parametrize("name", OUTPUTS)
-def test_output_cannot_be_set(make_controller, name):
-    c, twin = twins(make_controller)
-    before = c.get(name)[0]
-    expect_refused(c, lambda: c.set(**{name: before + 0.5}), "fmi2SetReal", name)
-    assert c.get(name)[0] == before
-    assert_same_as_twin(c, twin, H)
-
-
 @pytest.mark.parametrize("name, value", [
     ("eps", 0.02), ("c1", 7.0), ("u_max", 5.0), ("M", 1.1), ("reaching_gain", 12.0),
     ("saturate", False), ("output_feedback", False), ("observer_init_from_y", True),
@@ -179,25 +144,6 @@ def test_inputs_can_be_set(controller, phase):
         controller.step(0.0, H)
     controller.set(**values)
     assert list(controller.get(*values)) == list(values.values())
-
-
-def test_unknown_value_reference(make_controller, controller_md):
-    c, twin = twins(make_controller)
-    unknown = max(v.valueReference for v in controller_md.modelVariables) + 1000
-    expect_refused(c, lambda: c.fmu.setReal([c.vr["y"], unknown], [0.7, 1.0]), "fmi2SetReal", str(unknown))
-    assert c.get("y")[0] == y_at(0.0), "a refused call must not set the valid part of it"
-    expect_refused(c, lambda: c.fmu.getReal([c.vr["u"], unknown]), "fmi2GetReal", str(unknown))
-    assert_same_as_twin(c, twin, H)
-
-
-@pytest.mark.parametrize("value", [math.nan, math.inf], ids=["nan", "inf"])
-@pytest.mark.parametrize("name", ["y", "xi4"])
-def test_non_finite_input(make_controller, name, value):
-    c, twin = twins(make_controller)
-    before = c.get(name)[0]
-    expect_refused(c, lambda: c.set(**{name: value}), "fmi2SetReal", name)
-    assert c.get(name)[0] == before
-    assert_same_as_twin(c, twin, H)
 
 
 def test_real_setter_on_a_boolean(make_controller):

@@ -1,16 +1,15 @@
-"""The packed SmcHgoController.fmu: validity, layout, its variables against the interface spec
-(docs: shared spec interface.md, "Controller: SmcHgoController"), the declared ModelStructure of both
-FMUs, and the direct feedthrough those declarations claim, observed on live instances."""
+"""The packed SmcHgoController.fmu: its variables against the interface spec (docs: shared spec
+interface.md, "Controller: SmcHgoController"), the declared ModelStructure of both FMUs, and the direct
+feedthrough those declarations claim, observed on live instances. Validity and layout of both FMUs are
+in test_fmu_package.py."""
 
 import math
 import xml.etree.ElementTree as ET
 import zipfile
 
 import pytest
-from fmpy.validation import validate_fmu
 
-from controller_io import XI, XI_HAT, controller, nominal_u, controller_dir, controller_fmu, controller_md, make_controller  # noqa: F401
-from package_checks import assert_zip_layout, fmutool_check
+from controller_io import XI, XI_HAT, nominal_u
 
 
 # The spec's table, by hand: name -> (type, causality, variability, start, unit, min, max).
@@ -97,22 +96,6 @@ def parse_start(kind, text):
     if kind == "Integer":
         return int(text)
     return float(text)
-
-
-def test_fmpy_validation_finds_no_problem(controller_fmu):
-    assert validate_fmu(str(controller_fmu)) == []
-
-
-def test_fmutool_check_passes(controller_fmu):
-    code, out = fmutool_check(controller_fmu)
-    assert code == 0, out
-    assert "This FMU seems to be compliant with FMI-2.0." in out, out
-    assert "No semantic error against the FMI-2 standard." in out, out
-    assert not [line for line in out.splitlines() if line.startswith(("ERROR", "CRITICAL"))], out
-
-
-def test_zip_layout(controller_fmu):
-    assert_zip_layout(controller_fmu, "SmcHgoController")
 
 
 def test_co_simulation_capabilities(xml_root):
@@ -278,9 +261,8 @@ def knowns(md):
             if v.causality == "input" or (v.causality == "parameter" and v.initial in (None, "exact"))}
 
 
-@pytest.mark.parametrize("which", ["plant", "controller"])
-def test_initial_unknowns_are_the_outputs_and_calculated_parameters(which, plant_md, controller_md):
-    md = plant_md if which == "plant" else controller_md
+def test_initial_unknowns_are_the_outputs_and_calculated_parameters(request, model):
+    md = request.getfixturevalue(f"{model}_md")
     unknowns = {u.variable.name for u in md.initialUnknowns}
     computed = {v.name for v in md.modelVariables if v.causality in ("output", "calculatedParameter")}
     assert unknowns == computed

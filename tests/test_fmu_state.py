@@ -21,7 +21,6 @@ import pytest
 from fmpy.fmi2 import fmi2FMUstate, fmi2OK, fmi2Warning
 
 from controller_io import OUTPUTS as CONTROLLER_OUTPUTS
-from controller_io import controller_dir, controller_fmu, controller_md, make_controller  # noqa: F401
 from plant_io import OUTPUTS as PLANT_OUTPUTS
 from refusals import expect_refused
 
@@ -91,12 +90,13 @@ class ControllerRun:
         return out
 
 
-@pytest.fixture(params=["plant", "controller"])
-def model(request, make_plant, make_controller):
-    """A factory of driven instances of one model: model() -> PlantRun or ControllerRun."""
-    if request.param == "plant":
-        return lambda name=None: PlantRun(make_plant, name)
-    return lambda name=None: ControllerRun(make_controller, name)
+@pytest.fixture
+def driven(request, model):
+    """A factory of driven instances of each FMU in turn (conftest's model): driven() -> PlantRun or
+    ControllerRun."""
+    run = {"plant": PlantRun, "controller": ControllerRun}[model]
+    make = request.getfixturevalue(f"make_{model}")
+    return lambda name=None: run(make, name)
 
 
 def warnings(x):
@@ -113,8 +113,8 @@ def test_both_fmus_declare_fmu_states(plant_md, controller_md):
 
 # --- roll back and redo -------------------------------------------------------------------------
 
-def test_roll_back_and_redo_is_bit_identical(model):
-    a = model()
+def test_roll_back_and_redo_is_bit_identical(driven):
+    a = driven()
     a.start()
     a.run(range(5))
     state = a.x.fmu.getFMUstate()
@@ -154,8 +154,8 @@ def test_a_state_from_before_initialization_brings_back_instantiated(make_plant)
 
 # --- serialization ------------------------------------------------------------------------------
 
-def test_serialized_state_continues_in_a_fresh_instance(model):
-    a = model()
+def test_serialized_state_continues_in_a_fresh_instance(driven):
+    a = driven()
     a.start()
     a.run(range(5))
     state = a.x.fmu.getFMUstate()
@@ -165,7 +165,7 @@ def test_serialized_state_continues_in_a_fresh_instance(model):
     assert data[:8] == MAGIC
     assert a.x.fmu.guid.encode() in data[:64]
 
-    fresh = model()  # instantiated only: no setupExperiment, no initialization
+    fresh = driven()  # instantiated only: no setupExperiment, no initialization
     restored = fresh.x.fmu.deSerializeFMUstate(data)
     fresh.x.fmu.setFMUstate(restored)
     assert fresh.run(range(5, 15)) == original
@@ -174,8 +174,8 @@ def test_serialized_state_continues_in_a_fresh_instance(model):
     fresh.x.fmu.freeFMUstate(restored)
 
 
-def test_previous_states_are_reused(model):
-    a = model()
+def test_previous_states_are_reused(driven):
+    a = driven()
     a.start()
     a.run(range(2))
     state = a.x.fmu.getFMUstate()
@@ -224,8 +224,8 @@ def state_of(x):
     return data
 
 
-def test_damaged_bytes_are_refused_and_change_nothing(model):
-    a = model()
+def test_damaged_bytes_are_refused_and_change_nothing(driven):
+    a = driven()
     a.start()
     a.run(range(3))
     data = state_of(a.x)

@@ -46,7 +46,7 @@ import numpy as np
 import pytest
 from fmpy.fmi2 import fmi2True
 
-from controller_io import controller_fmu, controller_md, nominal_u  # noqa: F401
+from controller_io import nominal_u
 from sfjrm_cosim.master import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, XI, Case, Unit, cosimulate
 
 HERE = Path(__file__).resolve().parent

@@ -1,5 +1,6 @@
-"""Bad calls: each returns fmi2Error, logs an Error naming the function (and the variable), changes
-nothing, and leaves the instance as usable as a twin instance that never got the bad call."""
+"""Bad calls to FlexibleJointPlant: each returns fmi2Error, logs an Error naming the function (and the
+variable), changes nothing, and leaves the instance as usable as a twin instance that never got the bad
+call. The bad calls both FMUs refuse alike are in test_bad_calls.py."""
 
 import math
 import re
@@ -10,98 +11,22 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error
 
 import reference as ref
-from plant_io import OUTPUTS, STATE
+from plant_io import STATE
+from refusals import expect_refused, mentions
+from twins import PlantTwins
 
-H = 0.01
+H = PlantTwins.H
+twins = PlantTwins.pair
+assert_same_as_twin = PlantTwins.assert_same
 PHYSICAL = ("M", "L", "g", "K", "I", "J", "max_step")
-
-
-def mentions(message, word):
-    """word occurs in message as a whole identifier or number (tau does not match tau_d)."""
-    return re.search(rf"(?<!\w){re.escape(word)}(?!\w)", message) is not None
-
-
-def expect_refused(plant, call, function, variable=None):
-    """call() fails with fmi2Error and logs an Error message naming function (and variable)."""
-    seen = len(plant.log())
-    with pytest.raises(FMICallException) as failure:
-        call()
-    assert failure.value.function == function
-    assert failure.value.status == fmi2Error, f"{function} returned status {failure.value.status}, not fmi2Error"
-    new = plant.log()[seen:]
-    named = [r for r in new if r.status == fmi2Error and mentions(r.message, function)
-             and (variable is None or mentions(r.message, variable))]
-    what = function + (f" and {variable!r}" if variable else "")
-    assert named, f"no Error message naming {what}; new messages:\n" + "\n".join(map(str, new))
-
-
-def twins(make_plant):
-    """Two instances with the same history: initialized, inputs set, one step taken; at t = H."""
-    pair = [make_plant(), make_plant()]
-    for p in pair:
-        p.initialize(d_amplitude=0.02)
-        p.set(tau=0.05, tau_d=-0.01)
-        p.step(0.0, H)
-    return pair
-
-
-def assert_same_as_twin(plant, twin, t, steps=3):
-    """The instance that got refused calls evolves bit for bit like its twin (refused = no effect)."""
-    assert list(plant.get(*OUTPUTS)) == list(twin.get(*OUTPUTS))
-    for _ in range(steps):
-        for p in (plant, twin):
-            p.set(tau=0.03 * math.sin(t), tau_d=0.0)
-            p.step(t, H)
-        t += H
-        assert list(plant.get(*OUTPUTS)) == list(twin.get(*OUTPUTS)), f"diverged at t = {t}"
-
-
-@pytest.fixture
-def unknown_vr(plant_md):
-    return max(v.valueReference for v in plant_md.modelVariables) + 1000
 
 
 @pytest.fixture(scope="module")
 def start(plant_md):
     return {v.name: float(v.start) for v in plant_md.modelVariables if v.start is not None}
-
-
-def test_get_unknown_value_reference(make_plant, unknown_vr):
-    plant, twin = twins(make_plant)
-    expect_refused(plant, lambda: plant.fmu.getReal([plant.vr["theta1"], unknown_vr]),
-                   "fmi2GetReal", str(unknown_vr))
-    assert_same_as_twin(plant, twin, H)
-
-
-def test_set_unknown_value_reference(make_plant, unknown_vr):
-    plant, twin = twins(make_plant)
-    expect_refused(plant, lambda: plant.fmu.setReal([plant.vr["tau"], unknown_vr], [0.5, 1.0]),
-                   "fmi2SetReal", str(unknown_vr))
-    assert plant.get("tau")[0] == 0.05, "a refused call must not set the valid part of it"
-    assert_same_as_twin(plant, twin, H)
-
-
-@pytest.mark.parametrize("name", OUTPUTS)
-def test_set_output(make_plant, name):
-    plant, twin = twins(make_plant)
-    before = plant.get(name)[0]
-    expect_refused(plant, lambda: plant.set(**{name: before + 0.5}), "fmi2SetReal", name)
-    assert plant.get(name)[0] == before
-    assert_same_as_twin(plant, twin, H)
-
-
-@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf], ids=["nan", "inf", "-inf"])
-@pytest.mark.parametrize("name", ["tau", "tau_d", "d_amplitude", "d_frequency"])
-def test_non_finite_input_or_tunable(make_plant, name, value):
-    plant, twin = twins(make_plant)
-    before = plant.get(name)[0]
-    expect_refused(plant, lambda: plant.set(**{name: value}), "fmi2SetReal", name)
-    assert plant.get(name)[0] == before
-    assert_same_as_twin(plant, twin, H)
 
 
 def refused_before_init_then_usable(make_plant, start, name, value):
@@ -186,10 +111,11 @@ def test_instantiate_with_wrong_guid(make_plant, log_sink, wrong):
 
 
 def test_process_survives_all_bad_calls(request):
-    """The bad calls above, run in a child process: it must end normally, not by a signal."""
+    """The bad calls above and those of test_bad_calls.py, run in a child process: it must end normally,
+    not by a signal."""
     here = Path(__file__)
     run = subprocess.run(
-        [sys.executable, "-m", "pytest", str(here), "-q", "-p", "no:cacheprovider",
+        [sys.executable, "-m", "pytest", str(here), str(here.parent / "test_bad_calls.py"), "-q", "-p", "no:cacheprovider",
          "-k", "not process_survives", "--dist-dir", request.config.getoption("--dist-dir")],
         cwd=here.parent, capture_output=True, text=True, timeout=600)
     tail = (run.stdout + run.stderr)[-3000:]

@@ -36,7 +36,6 @@ from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import ParameterSet, read_ssd
 from lxml import etree
 
-from controller_io import controller_fmu, controller_md  # noqa: F401
 from sfjrm_cosim.master import Case, cosimulate
 
 HERE = Path(__file__).resolve().parent
