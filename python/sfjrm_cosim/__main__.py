@@ -1,4 +1,7 @@
-"""Command line of the co-simulation jobs.
+"""Command line of the co-simulation jobs: `python -m sfjrm_cosim JOB ...` or `sfjrm-cosim JOB ...`
+(the console script), from any directory; the defaults read dist/ and write results/ of the
+repository (see sfjrm_cosim.ROOT). Each job that writes a results table records in it its command
+line and wall time (sfjrm_cosim.provenance).
 
     python -m sfjrm_cosim closed-loop [--step H] [--stop-time T]   the main job (results/closed_loop.*)
     python -m sfjrm_cosim run [--step H[,H2,...]] [--stop-time T] [--scenario ofc|sfc] [--derivatives]

@@ -22,6 +22,13 @@ XI = ["xi1", "xi2", "xi3", "xi4"]
 UNITS = ["rad", "rad/s", "rad/s$^2$", "rad/s$^3$"]
 
 
+def shown(path: Path) -> str:
+    """A path as the job prints it: relative to the working directory when inside it (results/...
+    from the repository root, as `cargo xtask run` runs it), else absolute."""
+    path = path.resolve()
+    return str(path.relative_to(Path.cwd())) if path.is_relative_to(Path.cwd()) else str(path)
+
+
 def estimate_limits(sfc, factor=2.0):
     """The controller's xi_hat_limit1..4: factor times the state-feedback run's peaks of xi1..xi4."""
     return {f"xi_hat_limit{i + 1}": factor * float(np.abs(sfc[x]).max()) for i, x in enumerate(XI)}
@@ -90,7 +97,7 @@ def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3,
     lines = [summary(name, r, sfc) for name, r in runs.items()]
     lines.append("estimate limits (2x the state-feedback peaks): "
                  + ", ".join(f"{k} = {v:.3g}" for k, v in limits.items()))
-    lines.append(f"wrote {csv}, {png} and {txt}")
+    lines.append(f"wrote {shown(csv)}, {shown(png)} and {shown(txt)}")
     txt.write_text("\n".join([origin.line(), *lines]) + "\n")
     for line in lines:
         print(line)
