@@ -5,16 +5,16 @@ line and wall time (sfjrm_cosim.provenance).
 
     python -m sfjrm_cosim closed-loop [--step H] [--stop-time T]   the main job (results/closed_loop.*)
     python -m sfjrm_cosim run [--step H[,H2,...]] [--stop-time T] [--scenario ofc|sfc] [--derivatives]
-                        [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...] [--out FILE.csv]
+                              [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...] [--out FILE.csv]
     python -m sfjrm_cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
-    python -m sfjrm_cosim plant [--step H] [--stop-time T]           the plant alone, open loop
+    python -m sfjrm_cosim plant [--step H] [--stop-time T]         the plant alone, open loop
     python -m sfjrm_cosim bench [--native FILE.json] [--out-dir DIR] [--runs N] [--steps N]
-                                                              fmpy closed-loop throughput, share inside our
-                                                              FMUs, PythonFMU plant; results/bench.{md,json}
+                                                                    fmpy closed-loop throughput, share inside our
+                                                                    FMUs, PythonFMU plant; results/bench.{md,json}
     python -m sfjrm_cosim paper [--out-dir DIR] [--quick] [--workers N] [--save-runs] [--replot]  the paper's section 5 (results/paper/)
     python -m sfjrm_cosim campaign [--n 1000] [--seed 1] [--workers 2] [--scheduler tcp://host:port]
-                        [--out-dir results/campaign] [--stop-time 10] [--controller NAME ...]
-                        [--check-convergence K]            Monte-Carlo robustness on Dask
+                              [--out-dir results/campaign] [--stop-time 10] [--controller NAME ...]
+                              [--check-convergence K]            Monte-Carlo robustness on Dask
 """
 
 import argparse
