@@ -1,0 +1,161 @@
+"""Command line of the co-simulation jobs: `python -m sfjrm_cosim JOB ...` or `sfjrm-cosim JOB ...`
+(the console script), from any directory; the defaults read dist/ and write results/ of the
+repository (see sfjrm_cosim.ROOT). Each job that writes a results table records in it its command
+line and wall time (sfjrm_cosim.provenance).
+
+    python -m sfjrm_cosim closed-loop [--step H] [--stop-time T]   the main job (results/closed_loop.*)
+    python -m sfjrm_cosim run [--step H[,H2,...]] [--stop-time T] [--scenario ofc|sfc] [--derivatives]
+                              [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...] [--out FILE.csv]
+    python -m sfjrm_cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
+    python -m sfjrm_cosim plant [--step H] [--stop-time T]         the plant alone, open loop
+    python -m sfjrm_cosim bench [--native FILE.json] [--out-dir DIR] [--runs N] [--steps N]
+                                                                    fmpy closed-loop throughput, share inside our
+                                                                    FMUs, PythonFMU plant; results/bench.{md,json}
+    python -m sfjrm_cosim paper [--out-dir DIR] [--quick] [--workers N] [--save-runs] [--replot]  the paper's section 5 (results/paper/)
+    python -m sfjrm_cosim campaign [--n 1000] [--seed 1] [--workers 2] [--scheduler tcp://host:port]
+                              [--out-dir results/campaign] [--stop-time 10] [--controller NAME ...]
+                              [--check-convergence K]            Monte-Carlo robustness on Dask
+"""
+
+import argparse
+from pathlib import Path
+
+from sfjrm_cosim import ROOT, closed_loop_job, plant_job, provenance
+from sfjrm_cosim.master import DIST, Case, cosimulate, write_csv
+
+
+
+def value(text: str):
+    """A start value from the command line: true/false, an integer, or a real."""
+    low = text.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
+
+
+def assignments(pairs):
+    out = {}
+    for pair in pairs or []:
+        name, sep, text = pair.partition("=")
+        if not sep:
+            raise SystemExit(f"expected NAME=VALUE, got {pair!r}")
+        out[name.strip()] = value(text.strip())
+    return out
+
+
+def steps(text: str):
+    parts = [float(p) for p in text.split(",") if p.strip()]
+    return parts[0] if len(parts) == 1 else parts
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m sfjrm_cosim", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="job", required=True)
+
+    main_job = sub.add_parser("closed-loop", help="the paper's default case: SFC, OFC as published, OFC with remedies")
+    main_job.add_argument("--step", type=float, default=2e-5, help="communication step [s] (default 2e-5)")
+    main_job.add_argument("--stop-time", type=float, default=10.0)
+    main_job.add_argument("--out", type=Path, default=ROOT / "results")
+    main_job.add_argument("--output-interval", type=float, default=1e-3, help="CSV row spacing [s] (default 1e-3)")
+
+    run = sub.add_parser("run", help="one closed-loop co-simulation, written to a CSV")
+    run.add_argument("--step", type=steps, default=1e-4, help="a step [s], or a comma-separated list used in turn")
+    run.add_argument("--stop-time", type=float, default=10.0)
+    run.add_argument("--scenario", choices=["ofc", "sfc"], default="ofc", help="output or state feedback")
+    run.add_argument("--derivatives", action="store_true", help="pass the plant's derivatives of theta1 to the controller")
+    run.add_argument("--plant", action="append", metavar="NAME=VALUE", help="plant start value (repeatable)")
+    run.add_argument("--ctrl", action="append", metavar="NAME=VALUE", help="controller start value (repeatable)")
+    run.add_argument("--out", type=Path, default=ROOT / "results" / "run.csv")
+    run.add_argument("--dist", type=Path, default=DIST)
+
+    table = sub.add_parser("step-table", help="error versus communication step for each eps and reconstruction")
+    table.add_argument("--tolerance", type=float, default=1e-2, help="max |theta1 error| [rad] (default 1e-2)")
+    table.add_argument("--eps", type=float, action="append", help="eps values (repeatable; default 0.1, 0.01, 0.001)")
+    table.add_argument("--stop-time", type=float, default=10.0)
+    table.add_argument("--out", type=Path, default=ROOT / "results")
+
+    plant = sub.add_parser("plant", help="the plant alone in open loop from the paper's x(0)")
+    plant.add_argument("--fmu", type=Path, default=DIST / "FlexibleJointPlant.fmu")
+    plant.add_argument("--out", type=Path, default=ROOT / "results")
+    plant.add_argument("--stop-time", type=float, default=10.0)
+    plant.add_argument("--step", type=float, default=1e-3, help="communication step [s]")
+
+    bench = sub.add_parser("bench", help="closed-loop throughput in the fmpy master, the PythonFMU plant, the report")
+    bench.add_argument("--native", type=Path, help="the native benchmark's results (results/bench_native.json)")
+    bench.add_argument("--out-dir", type=Path, default=ROOT / "results", help="where bench.md and bench.json go")
+    bench.add_argument("--runs", type=int, default=9, help="repetitions of each loop (default 9)")
+    bench.add_argument("--steps", type=int, default=20_000, help="communication steps per loop (default 20000)")
+    bench.add_argument("--dist", type=Path, default=DIST)
+    bench.add_argument("--build-dir", type=Path, default=ROOT / "target" / "pythonfmu",
+                       help="where `pythonfmu build` puts the PythonFMU plant")
+
+    paper = sub.add_parser("paper", help="the paper's section 5: every figure, its claims and their verdicts")
+    paper.add_argument("--out-dir", type=Path, default=ROOT / "results" / "paper")
+    paper.add_argument("--quick", action="store_true", help="smoke test: 1 s, 20x larger steps (not the reproduction)")
+    paper.add_argument("--workers", type=int, default=2, help="worker processes, 1 or 2 (default 2)")
+    paper.add_argument("--dist", type=Path, default=DIST)
+    paper.add_argument("--save-runs", action="store_true",
+                       help="keep every run in DIR/runs.pkl (about 0.9 GB) for --replot")
+    paper.add_argument("--replot", action="store_true", help="redraw figures and summary from the runs kept by --save-runs")
+    camp = sub.add_parser("campaign", help="Monte-Carlo robustness campaign on Dask (results/campaign/)")
+    camp.add_argument("--n", type=int, default=1000, help="number of parameter sets (default 1000)")
+    camp.add_argument("--seed", type=int, default=1, help="seed of numpy's default_rng (default 1)")
+    camp.add_argument("--workers", type=int, default=2, help="worker processes of the embedded LocalCluster (default 2)")
+    camp.add_argument("--scheduler", metavar="tcp://host:port", help="use this existing Dask cluster instead")
+    camp.add_argument("--out-dir", type=Path, default=ROOT / "results" / "campaign")
+    camp.add_argument("--stop-time", type=float, default=10.0)
+    camp.add_argument("--controller", action="append", metavar="NAME",
+                      help="configurations to run (repeatable): sfc, ofc_remedies, ofc_eps0.1 (the default three), ofc_published")
+    camp.add_argument("--check-convergence", type=int, default=0, metavar="K",
+                      help="instead: the first K sets at each step h and at h/10 (convergence.md)")
+    camp.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")
+    camp.add_argument("--dist", type=Path, default=DIST)
+
+    args = parser.parse_args(argv)
+    origin = provenance.Origin(provenance.command(argv))
+    if args.job == "closed-loop":
+        closed_loop_job.run(args.out, args.step, args.stop_time, args.output_interval, origin=origin)
+    elif args.job == "step-table":
+        from sfjrm_cosim import step_table_job  # needs scipy (the continuous-time reference)
+
+        step_table_job.run(args.out, args.tolerance, args.eps or [0.1, 0.01, 0.001], args.stop_time, origin=origin)
+    elif args.job == "paper":
+        from sfjrm_cosim.paper import job as paper_job  # needs scipy (the continuous-time reference)
+
+        paper_job.run(args.out_dir, args.dist, quick=args.quick, workers=args.workers, replot=args.replot,
+                       save_runs=args.save_runs, origin=origin)
+    elif args.job == "run":
+        case = Case(step=args.step, stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
+                    derivatives=args.derivatives, plant=assignments(args.plant), ctrl=assignments(args.ctrl),
+                    plant_fmu=args.dist / "FlexibleJointPlant.fmu", controller_fmu=args.dist / "SmcHgoController.fmu")
+        result = cosimulate(case)
+        write_csv(args.out, result)
+        print(f"{args.scenario}: {len(result)} points to t = {result.time[-1]:g} s; "
+              f"theta1(end) = {result.theta1[-1]:.4e} rad, max |theta1| = {abs(result.theta1).max():.4f} rad, "
+              f"max |u| = {abs(result.u).max():.3f} N.m; wrote {args.out}")
+    elif args.job == "bench":
+        from sfjrm_cosim import bench_job  # needs pythonfmu
+
+        if args.runs < 1 or args.steps < 1:
+            parser.error("--runs and --steps must be >= 1")
+        bench_job.run(args.native, args.out_dir, args.runs, args.steps, args.dist, args.build_dir, origin=origin)
+    elif args.job == "campaign":
+        from sfjrm_cosim.campaign import job  # needs dask.distributed and scipy
+
+        if args.n < 1 or args.workers < 1 or args.check_convergence < 0:
+            parser.error("--n and --workers must be >= 1, --check-convergence >= 0")
+        try:
+            job.run(args.n, args.seed, args.workers, args.scheduler, args.out_dir, args.stop_time, args.dist,
+                    args.controller, args.check_convergence, connect_timeout=args.connect_timeout, origin=origin)
+        except ValueError as e:
+            parser.error(str(e))
+    else:
+        plant_job.run(args.fmu, args.out, args.stop_time, args.step)
+
+
+if __name__ == "__main__":
+    main()
