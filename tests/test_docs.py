@@ -95,7 +95,7 @@ def test_readme_is_short():
 
 
 def test_each_results_file_names_the_command_that_writes_it():
-    files = sorted(RESULTS.glob("*.md"))
+    files = sorted([*RESULTS.glob("*.md"), *RESULTS.glob("*.txt")])
     assert len(files) >= 5, files
     for path in files:
         if path.name == "README.md":

@@ -15,10 +15,12 @@
 //!   instructions per call of the key cases (`results/bench_callgrind.json`).
 //! - `venv`: create or refresh `.venv` from `tests/requirements.txt` and install the package
 //!   `python/` (`sfjrm_cosim`) in it, editable.
+//! - `publish`: copy the results files the docs quote from `results/` into `docs/results/`.
 
 mod bench;
 mod dist;
 mod doc;
+mod publish;
 mod python;
 mod ssp;
 
@@ -109,8 +111,9 @@ fn main() -> ExitCode {
         Some("test") => test(rest),
         Some("bench") => bench::bench(rest),
         Some("venv") => python::venv().map(|_| ()),
+        Some("publish") => publish::publish(),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | paper [ARGS] | campaign [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv>"
+            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | paper [ARGS] | campaign [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish>"
                 .into(),
         ),
     };

@@ -10,13 +10,25 @@ use crate::{Result, root};
 const FILES: &[(&str, &str, &str)] = &[
     ("closed_loop.txt", "closed_loop.txt", "cargo xtask run"),
     ("closed_loop.png", "closed_loop.png", "cargo xtask run"),
-    ("step_table.md", "step_table.md", ".venv/bin/python -m sfjrm_cosim step-table"),
+    (
+        "step_table.md",
+        "step_table.md",
+        ".venv/bin/python -m sfjrm_cosim step-table",
+    ),
     ("paper/summary.md", "paper.md", "cargo xtask paper"),
     ("campaign/summary.md", "campaign.md", "cargo xtask campaign"),
-    ("campaign/verdicts.png", "campaign_verdicts.png", "cargo xtask campaign"),
+    (
+        "campaign/verdicts.png",
+        "campaign_verdicts.png",
+        "cargo xtask campaign",
+    ),
     ("bench.md", "bench.md", "cargo xtask bench"),
     ("ssp_comparison.md", "ssp_comparison.md", "cargo xtask test"),
-    ("convergence_orders.md", "convergence_orders.md", "cargo xtask test"),
+    (
+        "convergence_orders.md",
+        "convergence_orders.md",
+        "cargo xtask test",
+    ),
 ];
 
 pub fn publish() -> Result {
