@@ -6,7 +6,7 @@
 
 use sfjrm::fmi::description::VariableStore;
 use sfjrm::fmi::logging::{Sink, Status};
-use sfjrm::fmi::state::Call;
+use sfjrm::fmi::state_machine::Call;
 use sfjrm::fmi::{Instance, Model, Report, ValueRef};
 use sfjrm::models::controller::vr as cvr;
 use sfjrm::models::plant::vr as pvr;

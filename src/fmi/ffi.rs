@@ -14,7 +14,7 @@ use crate::fmi::fmu_state::Snapshot;
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Sink, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state::Call;
+use crate::fmi::state_machine::Call;
 
 pub type Component = *mut c_void;
 pub type FmuState = *mut c_void;
@@ -887,7 +887,7 @@ macro_rules! export_fmu {
         use ::std::ffi::{c_char, c_int, c_void};
         use $crate::fmi::description::ValueRef;
         use $crate::fmi::ffi::{self, Boolean, CallbackFunctions, Component, FmuState};
-        use $crate::fmi::state::Call;
+        use $crate::fmi::state_machine::Call;
 
         type Model = $model;
 

@@ -26,7 +26,7 @@
 //! Bump [`FORMAT_VERSION`] when this layout or a model's payload changes.
 
 use crate::fmi::model::Model;
-use crate::fmi::state::State;
+use crate::fmi::state_machine::State;
 
 /// The first bytes of every serialized state.
 pub const MAGIC: [u8; 8] = *b"SFJRMFS\0";

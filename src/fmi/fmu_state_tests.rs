@@ -4,10 +4,9 @@
 use crate::fmi::description::VarType;
 use crate::fmi::fmu_state::{FIXED_SIZE, FORMAT_VERSION, Snapshot, encode};
 use crate::fmi::instance::Instance;
-use crate::fmi::logging::Status;
+use crate::fmi::logging::{Recorder, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state::{Call, State};
-use crate::fmi::tests::Recorder;
+use crate::fmi::state_machine::{Call, State};
 use crate::models::controller::{self, SmcHgoController};
 use crate::models::plant::{self, FlexibleJointPlant};
 

@@ -19,7 +19,7 @@ use crate::fmi::description::{
 use crate::fmi::fmu_state::{self, Snapshot};
 use crate::fmi::logging::{Category, Filter, Sink, Status};
 use crate::fmi::model::{Model, Report, Value};
-use crate::fmi::state::{Call, State};
+use crate::fmi::state_machine::{Call, State};
 
 /// Orders of input derivatives a model accepts (`fmi2SetRealInputDerivatives`).
 pub const MAX_INPUT_DERIVATIVE_ORDER: i32 = 3;

@@ -117,6 +117,32 @@ impl Filter {
     }
 }
 
+/// A sink that records every message it receives, for the tests.
+#[cfg(test)]
+#[derive(Clone, Default)]
+pub(crate) struct Recorder(std::sync::Arc<std::sync::Mutex<Vec<(Status, String)>>>);
+
+#[cfg(test)]
+impl Sink for Recorder {
+    fn log(&self, status: Status, _category: &str, message: &str) {
+        self.0.lock().unwrap().push((status, message.to_owned()));
+    }
+}
+
+#[cfg(test)]
+impl Recorder {
+    pub(crate) fn messages(&self) -> Vec<(Status, String)> {
+        self.0.lock().unwrap().clone()
+    }
+
+    pub(crate) fn last(&self) -> String {
+        self.messages()
+            .last()
+            .map(|m| m.1.clone())
+            .unwrap_or_default()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,12 +7,12 @@ pub mod fmu_state;
 pub mod instance;
 pub mod logging;
 pub mod model;
-pub mod state;
+pub mod state_machine;
 
 #[cfg(test)]
 mod fmu_state_tests;
 #[cfg(test)]
-mod tests;
+mod instance_tests;
 
 pub use description::{ModelInfo, ValueRef, Variable, VariableStore};
 pub use fmu_state::{Persist, Reader, Snapshot, Writer};

@@ -7,7 +7,7 @@ mod generated {
 }
 pub mod observer;
 #[cfg(test)]
-mod observer_alone;
+mod observer_tests;
 pub mod reconstruction;
 pub mod smc;
 
@@ -18,7 +18,7 @@ use nalgebra::Vector4;
 use crate::fmi::description::{ModelInfo, ValueRef};
 use crate::fmi::fmu_state::{Persist, Reader, Writer};
 use crate::fmi::model::{Model, Report, Value};
-use crate::models::sfjrm::Parameters;
+use crate::models::dynamics::Parameters;
 use observer::{Gains, Observer};
 use reconstruction::{Samples, trusted_step};
 use smc::{Command, Design};

@@ -22,7 +22,7 @@
 
 use nalgebra::{SMatrix, Vector4};
 
-use crate::models::sfjrm::Parameters;
+use crate::models::dynamics::Parameters;
 
 const N: usize = 10;
 /// Positions in the augmented state [d (4), Y (4), w0, w1].

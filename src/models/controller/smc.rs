@@ -2,7 +2,7 @@
 
 use nalgebra::Vector4;
 
-use crate::models::sfjrm::Parameters;
+use crate::models::dynamics::Parameters;
 
 /// The SMC design of Table 2 and the spec.
 #[derive(Clone, Copy, Debug, PartialEq)]

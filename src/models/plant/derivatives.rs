@@ -5,7 +5,7 @@ use nalgebra::Vector4;
 
 use super::vr;
 use crate::fmi::description::ValueRef;
-use crate::models::sfjrm::Parameters;
+use crate::models::dynamics::Parameters;
 
 /// `u` = (tau + d) and its first two time derivatives; `d` = the first three derivatives of the
 /// disturbance. `None` for an order the equations do not give without higher input derivatives.

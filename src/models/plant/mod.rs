@@ -14,7 +14,7 @@ use nalgebra::Vector4;
 use crate::fmi::description::{ModelInfo, ValueRef};
 use crate::fmi::fmu_state::{Persist, Reader, Writer};
 use crate::fmi::model::{Model, Report, Value};
-use crate::models::sfjrm::Parameters;
+use crate::models::dynamics::Parameters;
 use crate::numerics::rk4;
 use torque::Torque;
 

@@ -1,36 +1,11 @@
-//! Tests of the runtime through the plant model, with a sink that records the messages.
-
-use std::sync::{Arc, Mutex};
+//! Tests of the instance (state machine, checks, logging) through the plant model, with a sink
+//! that records the messages.
 
 use crate::fmi::instance::Instance;
-use crate::fmi::logging::{Sink, Status};
+use crate::fmi::logging::{Recorder, Sink, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state::{Call, State};
+use crate::fmi::state_machine::{Call, State};
 use crate::models::plant::{FlexibleJointPlant, GUID, vr};
-
-#[derive(Clone, Default)]
-pub(super) struct Recorder(Arc<Mutex<Vec<(Status, String)>>>);
-
-impl Sink for Recorder {
-    fn log(&self, status: Status, _category: &str, message: &str) {
-        self.0.lock().unwrap().push((status, message.to_owned()));
-    }
-}
-
-impl Recorder {
-    pub(super) fn messages(&self) -> Vec<(Status, String)> {
-        self.0.lock().unwrap().clone()
-    }
-
-    pub(super) fn last(&self) -> String {
-        self.0
-            .lock()
-            .unwrap()
-            .last()
-            .map(|m| m.1.clone())
-            .unwrap_or_default()
-    }
-}
 
 fn instance() -> (Instance<FlexibleJointPlant>, Recorder) {
     let log = Recorder::default();

@@ -5,7 +5,7 @@ use nalgebra::{Complex, Vector4};
 
 use super::observer::{Gains, Observer};
 use super::reconstruction::Samples;
-use crate::models::sfjrm::Parameters;
+use crate::models::dynamics::Parameters;
 
 const ALPHA: [f64; 4] = [4.0, 6.0, 4.0, 1.0];
 const AMPLITUDE: f64 = 0.1;
