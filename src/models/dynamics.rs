@@ -3,7 +3,7 @@
 
 use nalgebra::Vector4;
 
-/// Table 1 of the paper.
+/// The physical parameters of the manipulator (the symbols of Table 1 of the paper).
 #[allow(non_snake_case)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Parameters {
@@ -21,7 +21,34 @@ pub struct Parameters {
     pub J: f64,
 }
 
+/// The [`Parameters`] held by the fields `M`, `L`, `g`, `K`, `I`, `J` of a value, e.g. a model's
+/// generated `Variables` (the plant's true model and the controller's nominal one are read alike).
+macro_rules! parameters_of {
+    ($variables:expr) => {{
+        let v = $variables;
+        $crate::models::dynamics::Parameters {
+            M: v.M,
+            L: v.L,
+            g: v.g,
+            K: v.K,
+            I: v.I,
+            J: v.J,
+        }
+    }};
+}
+pub(crate) use parameters_of;
+
 impl Parameters {
+    /// Table 1 of the paper (also the start values of both model descriptions).
+    pub const TABLE1: Parameters = Parameters {
+        M: 1.0,
+        L: 1.0,
+        g: 9.8,
+        K: 0.3,
+        I: 0.5,
+        J: 0.008,
+    };
+
     /// M g L / I.
     pub fn gravity(&self) -> f64 {
         self.M * self.g * self.L / self.I
@@ -84,20 +111,22 @@ mod tests {
     use super::*;
     use nalgebra::Matrix4;
 
-    const TABLE1: Parameters = Parameters {
-        M: 1.0,
-        L: 1.0,
-        g: 9.8,
-        K: 0.3,
-        I: 0.5,
-        J: 0.008,
-    };
+    /// Both model descriptions start from Table 1, and both models read their parameters alike.
+    #[test]
+    fn both_models_start_from_table1() {
+        use crate::fmi::model::Model;
+        use crate::models::{controller, plant};
+        let plant = plant::FlexibleJointPlant::new(plant::Variables::default());
+        let controller = controller::SmcHgoController::new(controller::Variables::default());
+        assert_eq!(plant.parameters(), Parameters::TABLE1);
+        assert_eq!(controller.parameters(), Parameters::TABLE1);
+    }
 
     /// Linearized about the origin, I th1'' = -(MgL + K) th1 + K th2 and J th2'' = K (th1 - th2):
     /// omega^2 = (a +- sqrt(a^2 - 4 c)) / 2, a = (MgL + K)/I + K/J, c = MgL K / (I J).
     #[test]
     fn linearized_natural_frequencies_match_the_closed_form() {
-        let p = TABLE1;
+        let p = Parameters::TABLE1;
         let delta = 1e-6;
         let mut jac = Matrix4::zeros();
         for col in 0..4 {
@@ -128,7 +157,7 @@ mod tests {
     /// The normal form is the chain of time derivatives of theta1 (eqs 16-19).
     #[test]
     fn normal_form_is_the_chain_of_derivatives() {
-        let p = TABLE1;
+        let p = Parameters::TABLE1;
         let z = Vector4::new(0.3, -0.7, 0.1, 1.3);
         let torque = 0.4;
         let xi = p.normal_form(&z);
@@ -152,7 +181,7 @@ mod tests {
 
     #[test]
     fn f_rate_is_the_time_derivative_of_f() {
-        let p = TABLE1;
+        let p = Parameters::TABLE1;
         let xi = Vector4::new(0.4, -0.2, 0.9, -1.1);
         let xidot = Vector4::new(xi[1], xi[2], xi[3], 2.5);
         let delta = 1e-6;

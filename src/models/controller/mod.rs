@@ -18,7 +18,7 @@ use nalgebra::Vector4;
 use crate::fmi::description::{ModelInfo, ValueRef};
 use crate::fmi::fmu_state::{Persist, Reader, Writer};
 use crate::fmi::model::{Model, Report, Value};
-use crate::models::dynamics::Parameters;
+use crate::models::dynamics::{Parameters, parameters_of};
 use observer::{Gains, Observer};
 use reconstruction::{Samples, trusted_step};
 use smc::{Command, Design};
@@ -58,15 +58,7 @@ fn hurwitz4([a1, a2, a3, a4]: [f64; 4]) -> bool {
 impl SmcHgoController {
     /// The nominal model used by F and b.
     pub fn parameters(&self) -> Parameters {
-        let v = &self.v;
-        Parameters {
-            M: v.M,
-            L: v.L,
-            g: v.g,
-            K: v.K,
-            I: v.I,
-            J: v.J,
-        }
+        parameters_of!(&self.v)
     }
 
     pub fn design(&self) -> Design {

@@ -193,14 +193,7 @@ impl Observer {
 mod tests {
     use super::*;
 
-    const P: Parameters = Parameters {
-        M: 1.0,
-        L: 1.0,
-        g: 9.8,
-        K: 0.3,
-        I: 0.5,
-        J: 0.008,
-    };
+    const P: Parameters = Parameters::TABLE1;
     const ALPHA: [f64; 4] = [4.0, 6.0, 4.0, 1.0];
 
     /// With g = 0 and K -> 0, F vanishes and the observer is linear with a cubic input: the

@@ -14,12 +14,9 @@ const PHASE: f64 = 0.3;
 
 /// With g = 0 and K = 0 the nominal F vanishes: the observer is a pure linear differentiator.
 const NO_F: Parameters = Parameters {
-    M: 1.0,
-    L: 1.0,
     g: 0.0,
     K: 0.0,
-    I: 0.5,
-    J: 0.008,
+    ..Parameters::TABLE1
 };
 
 /// The k-th derivative of y = A sin(w t + phase).

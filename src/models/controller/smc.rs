@@ -70,14 +70,7 @@ impl Design {
 mod tests {
     use super::*;
 
-    const P: Parameters = Parameters {
-        M: 1.0,
-        L: 1.0,
-        g: 9.8,
-        K: 0.3,
-        I: 0.5,
-        J: 0.008,
-    };
+    const P: Parameters = Parameters::TABLE1;
     const DESIGN: Design = Design {
         c: [6.0, 11.0, 6.0],
         beta: 15.0,

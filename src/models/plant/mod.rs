@@ -14,7 +14,7 @@ use nalgebra::Vector4;
 use crate::fmi::description::{ModelInfo, ValueRef};
 use crate::fmi::fmu_state::{Persist, Reader, Writer};
 use crate::fmi::model::{Model, Report, Value};
-use crate::models::dynamics::Parameters;
+use crate::models::dynamics::{Parameters, parameters_of};
 use crate::numerics::rk4;
 use torque::Torque;
 
@@ -34,15 +34,7 @@ pub struct FlexibleJointPlant {
 
 impl FlexibleJointPlant {
     pub fn parameters(&self) -> Parameters {
-        let v = &self.v;
-        Parameters {
-            M: v.M,
-            L: v.L,
-            g: v.g,
-            K: v.K,
-            I: v.I,
-            J: v.J,
-        }
+        parameters_of!(&self.v)
     }
 
     fn start_state(&self) -> Vector4<f64> {
