@@ -1,6 +1,11 @@
 //! The generic FMI 2.0 co-simulation instance: owns a model, the state machine, the argument
 //! and value checks, and the status logging. Safe Rust; the C boundary is in `ffi`.
 //!
+//! Every entry point (one public method per FMI function) runs its body through one gate,
+//! `Instance::entry`: the state machine's check of the call ([`Call::allowed_in`]), then the body.
+//! Inside, a refusal is `Err(status)` whose message is already logged, so `?` carries it out; the
+//! entry returns its status (or its value) to the FFI layer.
+//!
 //! Behaviour after an error, in one rule: a call that is refused (wrong state, bad argument,
 //! bad value) returns `Error`, logs why and changes nothing, so the instance stays in its state.
 //! An `fmi2ExitInitializationMode` refused for inconsistent parameters stays in initialization
@@ -11,6 +16,7 @@
 //! and the dirty flag) and `fmi2SetFMUstate` restores it, so that the instance continues bit for
 //! bit as it did from there; `fmu_state` serializes snapshots.
 
+use std::borrow::Borrow;
 use std::fmt::Display;
 
 use crate::fmi::description::{
@@ -190,6 +196,24 @@ fn value_of(store: &impl VariableStore, v: &Variable) -> Option<Value> {
     }
 }
 
+/// The status a C function returns for what an entry point's body achieved: the refusal's
+/// status, else `Ok` (or the `Warning` a body that can warn returns).
+pub trait ToStatus {
+    fn to_status(self) -> Status;
+}
+
+impl ToStatus for Result<(), Status> {
+    fn to_status(self) -> Status {
+        self.err().unwrap_or(Status::Ok)
+    }
+}
+
+impl ToStatus for Result<Status, Status> {
+    fn to_status(self) -> Status {
+        self.unwrap_or_else(|refused| refused)
+    }
+}
+
 impl<M: Model> Instance<M> {
     /// `fmi2Instantiate` after the FFI layer has checked the pointers.
     pub fn instantiate(
@@ -270,16 +294,21 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Checks the state table; logs and refuses a call in the wrong state.
-    pub fn allow(&self, call: Call) -> Result<(), Status> {
-        if call.allowed_in(self.state) {
-            Ok(())
-        } else {
-            Err(self.error(
-                call,
-                format_args!("not allowed in state \"{}\"", self.state.name()),
-            ))
+    /// The gate every entry point goes through (the Reference FMUs' `BEGIN_FUNCTION` with its
+    /// state masks): the state machine's check of `call` (a call in the wrong state is logged and
+    /// refused), then `body`. `inst` is `&self` or `&mut self`, as the entry needs. A refusal is
+    /// `Err(status)` whose message is already logged, so that `?` carries it out of the body.
+    fn entry<I: Borrow<Self>, T>(
+        inst: I,
+        call: Call,
+        body: impl FnOnce(I) -> Result<T, Status>,
+    ) -> Result<T, Status> {
+        let state = inst.borrow().state;
+        if !call.allowed_in(state) {
+            let why = format!("not allowed in state \"{}\"", state.name());
+            return Err(inst.borrow().error(call, why));
         }
+        body(inst)
     }
 
     /// Called by the FFI layer when a model panicked: nothing of the instance can be trusted.
@@ -310,94 +339,105 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
-        let call = Call::SetDebugLogging;
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
-        match self.filter.set(on, categories) {
-            Ok(()) => Status::Ok,
-            Err(why) => self.error(call, why),
-        }
-    }
-
-    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Status {
-        let call = Call::SetupExperiment;
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
-        if !start.is_finite() {
-            return self.error(call, format_args!("startTime {start} is not finite"));
-        }
-        if let Some(stop) = stop
-            && !(stop.is_finite() && stop >= start)
-        {
-            return self.error(
-                call,
-                format_args!("stopTime {stop} is not a finite time >= startTime {start}"),
-            );
-        }
-        self.start_time = start;
-        self.stop_time = stop;
-        self.time = start;
-        self.dirty = true;
-        Status::Ok
-    }
-
-    pub fn enter_initialization_mode(&mut self) -> Status {
-        if let Err(s) = self.allow(Call::EnterInitializationMode) {
-            return s;
-        }
-        self.state = State::InitializationMode;
-        Status::Ok
-    }
-
-    pub fn exit_initialization_mode(&mut self) -> Status {
-        let call = Call::ExitInitializationMode;
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
+    /// Lets the model compute with a reporter that forwards its warnings: `Warning` if it
+    /// warned, else `Ok`; the model's `Err` as it is.
+    fn computing<R>(
+        &mut self,
+        call: Call,
+        f: impl FnOnce(&mut M, &mut dyn Report) -> Result<R, String>,
+    ) -> (Result<R, String>, Status) {
         let mut reporter = Reporter {
             sink: &*self.sink,
             filter: self.filter,
             call,
             warned: false,
         };
-        let result = self.model.initialize(self.start_time, &mut reporter);
-        let warned = reporter.warned;
-        self.time = self.start_time;
-        self.dirty = true;
-        match result {
-            Ok(()) => {
-                self.state = State::StepComplete;
-                if warned { Status::Warning } else { Status::Ok }
+        let result = f(&mut self.model, &mut reporter);
+        let status = if reporter.warned {
+            Status::Warning
+        } else {
+            Status::Ok
+        };
+        (result, status)
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
+        let call = Call::SetDebugLogging;
+        Self::entry(self, call, |inst| {
+            let set = inst.filter.set(on, categories);
+            set.map_err(|why| inst.error(call, why))
+        })
+        .to_status()
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Status {
+        let call = Call::SetupExperiment;
+        Self::entry(self, call, |inst| {
+            if !start.is_finite() {
+                return Err(inst.error(call, format_args!("startTime {start} is not finite")));
             }
+            if let Some(stop) = stop
+                && !(stop.is_finite() && stop >= start)
+            {
+                return Err(inst.error(
+                    call,
+                    format_args!("stopTime {stop} is not a finite time >= startTime {start}"),
+                ));
+            }
+            inst.start_time = start;
+            inst.stop_time = stop;
+            inst.time = start;
+            inst.dirty = true;
+            Ok(())
+        })
+        .to_status()
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        Self::entry(self, Call::EnterInitializationMode, |inst| {
+            inst.state = State::InitializationMode;
+            Ok(())
+        })
+        .to_status()
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        let call = Call::ExitInitializationMode;
+        Self::entry(self, call, |inst| {
+            let start_time = inst.start_time;
+            let (result, status) =
+                inst.computing(call, |model, report| model.initialize(start_time, report));
+            inst.time = inst.start_time;
+            inst.dirty = true;
             // The model refuses inconsistent parameters before it changes anything: stay in
             // initialization mode, so that the master can correct them and call again.
-            Err(why) => self.error(call, why),
-        }
+            result.map_err(|why| inst.error(call, why))?;
+            inst.state = State::StepComplete;
+            Ok(status)
+        })
+        .to_status()
     }
 
     pub fn terminate(&mut self) -> Status {
-        if let Err(s) = self.allow(Call::Terminate) {
-            return s;
-        }
-        self.state = State::Terminated;
-        Status::Ok
+        Self::entry(self, Call::Terminate, |inst| {
+            inst.state = State::Terminated;
+            Ok(())
+        })
+        .to_status()
     }
 
     /// `fmi2Reset`: back to `instantiated` with every start value, as after `fmi2Instantiate`.
     pub fn reset(&mut self) -> Status {
-        if let Err(s) = self.allow(Call::Reset) {
-            return s;
-        }
-        self.model = M::new(M::Variables::default());
-        self.state = State::Instantiated;
-        self.time = 0.0;
-        self.start_time = 0.0;
-        self.stop_time = None;
-        self.dirty = true;
-        Status::Ok
+        Self::entry(self, Call::Reset, |inst| {
+            inst.model = M::new(M::Variables::default());
+            inst.state = State::Instantiated;
+            inst.time = 0.0;
+            inst.start_time = 0.0;
+            inst.stop_time = None;
+            inst.dirty = true;
+            Ok(())
+        })
+        .to_status()
     }
 
     /// Reads `vrs` into `put(i, value)`; stops at the first unknown or mistyped reference.
@@ -407,20 +447,16 @@ impl<M: Model> Instance<M> {
         vrs: &[ValueRef],
         mut put: impl FnMut(usize, T),
     ) -> Status {
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
-        self.refresh();
-        for (i, vr) in vrs.iter().enumerate() {
-            match self.known(call, *vr, T::TY) {
-                Ok(_) => put(
-                    i,
-                    T::get(self.model.variables(), *vr).expect("generated table and store agree"),
-                ),
-                Err(s) => return s,
+        Self::entry(self, call, |inst| {
+            inst.refresh();
+            for (i, vr) in vrs.iter().enumerate() {
+                inst.known(call, *vr, T::TY)?;
+                let value = T::get(inst.model.variables(), *vr);
+                put(i, value.expect("generated table and store agree"));
             }
-        }
-        Status::Ok
+            Ok(())
+        })
+        .to_status()
     }
 
     fn check_set<T: Scalar>(&self, call: Call, vr: ValueRef, value: T) -> Result<(), Status> {
@@ -442,35 +478,31 @@ impl<M: Model> Instance<M> {
         vrs: &[ValueRef],
         value: impl Fn(usize) -> T,
     ) -> Status {
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
-        for (i, vr) in vrs.iter().enumerate() {
-            if let Err(s) = self.check_set(call, *vr, value(i)) {
-                return s;
+        Self::entry(self, call, |inst| {
+            for (i, vr) in vrs.iter().enumerate() {
+                inst.check_set(call, *vr, value(i))?;
             }
-        }
-        for (i, vr) in vrs.iter().enumerate() {
-            *T::slot(self.model.variables_mut(), *vr).expect("generated table and store agree") =
-                value(i);
-            self.model.value_set(*vr);
-        }
-        self.dirty |= !vrs.is_empty();
-        Status::Ok
+            for (i, vr) in vrs.iter().enumerate() {
+                let slot = T::slot(inst.model.variables_mut(), *vr);
+                *slot.expect("generated table and store agree") = value(i);
+                inst.model.value_set(*vr);
+            }
+            inst.dirty |= !vrs.is_empty();
+            Ok(())
+        })
+        .to_status()
     }
 
     /// The models have no String variables: any value reference is refused.
     pub fn string_access(&mut self, call: Call, vrs: &[ValueRef]) -> Status {
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
-        match vrs.first() {
-            None => Status::Ok,
-            Some(vr) => match self.known(call, *vr, VarType::String) {
-                Ok(_) => unreachable!("build.rs refuses String variables"),
-                Err(s) => s,
-            },
-        }
+        Self::entry(self, call, |inst| match vrs.first() {
+            None => Ok(()),
+            Some(vr) => {
+                inst.known(call, *vr, VarType::String)?;
+                unreachable!("build.rs refuses String variables")
+            }
+        })
+        .to_status()
     }
 
     pub fn set_real_input_derivatives(
@@ -480,46 +512,54 @@ impl<M: Model> Instance<M> {
         values: &[f64],
     ) -> Status {
         let call = Call::SetRealInputDerivatives;
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
-        if !M::INFO.can_interpolate_inputs {
-            return self.error(
+        Self::entry(self, call, |inst| {
+            if !M::INFO.can_interpolate_inputs {
+                return Err(inst.error(
+                    call,
+                    "this FMU does not interpolate inputs (canInterpolateInputs = false)",
+                ));
+            }
+            for ((vr, order), value) in vrs.iter().zip(orders).zip(values) {
+                inst.check_input_derivative(call, *vr, *order, *value)?;
+            }
+            for ((vr, order), value) in vrs.iter().zip(orders).zip(values) {
+                inst.model.set_input_derivative(*vr, *order, *value);
+            }
+            Ok(())
+        })
+        .to_status()
+    }
+
+    fn check_input_derivative(
+        &self,
+        call: Call,
+        vr: ValueRef,
+        order: i32,
+        value: f64,
+    ) -> Result<(), Status> {
+        let v = self.known(call, vr, VarType::Real)?;
+        if v.causality != Causality::Input {
+            return Err(self.error(
                 call,
-                "this FMU does not interpolate inputs (canInterpolateInputs = false)",
-            );
+                format_args!("variable \"{}\" ({}) is not an input", v.name, v.kind()),
+            ));
         }
-        for ((vr, order), value) in vrs.iter().zip(orders).zip(values) {
-            let v = match self.known(call, *vr, VarType::Real) {
-                Ok(v) => v,
-                Err(s) => return s,
-            };
-            if v.causality != Causality::Input {
-                return self.error(
-                    call,
-                    format_args!("variable \"{}\" ({}) is not an input", v.name, v.kind()),
-                );
-            }
-            if !(1..=MAX_INPUT_DERIVATIVE_ORDER).contains(order) {
-                return self.error(
-                    call,
-                    format_args!(
-                        "variable \"{}\": order {order} is not in 1..={MAX_INPUT_DERIVATIVE_ORDER}",
-                        v.name
-                    ),
-                );
-            }
-            if !value.is_finite() {
-                return self.error(
-                    call,
-                    format_args!("variable \"{}\": derivative {value} is not finite", v.name),
-                );
-            }
+        if !(1..=MAX_INPUT_DERIVATIVE_ORDER).contains(&order) {
+            return Err(self.error(
+                call,
+                format_args!(
+                    "variable \"{}\": order {order} is not in 1..={MAX_INPUT_DERIVATIVE_ORDER}",
+                    v.name
+                ),
+            ));
         }
-        for ((vr, order), value) in vrs.iter().zip(orders).zip(values) {
-            self.model.set_input_derivative(*vr, *order, *value);
+        if !value.is_finite() {
+            return Err(self.error(
+                call,
+                format_args!("variable \"{}\": derivative {value} is not finite", v.name),
+            ));
         }
-        Status::Ok
+        Ok(())
     }
 
     pub fn get_real_output_derivatives(
@@ -529,215 +569,208 @@ impl<M: Model> Instance<M> {
         out: &mut [f64],
     ) -> Status {
         let call = Call::GetRealOutputDerivatives;
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
+        Self::entry(self, call, |inst| {
+            inst.refresh();
+            for ((vr, order), slot) in vrs.iter().zip(orders).zip(out.iter_mut()) {
+                *slot = inst.output_derivative(call, *vr, *order)?;
+            }
+            Ok(())
+        })
+        .to_status()
+    }
+
+    fn output_derivative(&self, call: Call, vr: ValueRef, order: i32) -> Result<f64, Status> {
         let max = M::INFO.max_output_derivative_order;
-        self.refresh();
-        for ((vr, order), slot) in vrs.iter().zip(orders).zip(out.iter_mut()) {
-            let v = match self.known(call, *vr, VarType::Real) {
-                Ok(v) => v,
-                Err(s) => return s,
-            };
-            if v.causality != Causality::Output {
-                return self.error(
-                    call,
-                    format_args!("variable \"{}\" ({}) is not an output", v.name, v.kind()),
-                );
-            }
-            if !(1..=max).contains(order) {
-                return self.error(
-                    call,
-                    format_args!("variable \"{}\": order {order} is not in 1..={max} (maxOutputDerivativeOrder)", v.name),
-                );
-            }
-            match self.model.output_derivative(*vr, *order) {
-                Some(x) => *slot = x,
-                None => {
-                    return self.error(
-                        call,
-                        format_args!("variable \"{}\": no derivative of order {order}", v.name),
-                    );
-                }
-            }
+        let v = self.known(call, vr, VarType::Real)?;
+        if v.causality != Causality::Output {
+            return Err(self.error(
+                call,
+                format_args!("variable \"{}\" ({}) is not an output", v.name, v.kind()),
+            ));
         }
-        Status::Ok
+        if !(1..=max).contains(&order) {
+            return Err(self.error(
+                call,
+                format_args!(
+                    "variable \"{}\": order {order} is not in 1..={max} (maxOutputDerivativeOrder)",
+                    v.name
+                ),
+            ));
+        }
+        self.model.output_derivative(vr, order).ok_or_else(|| {
+            self.error(
+                call,
+                format_args!("variable \"{}\": no derivative of order {order}", v.name),
+            )
+        })
     }
 
     /// `fmi2DoStep`: checks the communication point, the step and the stop time, then lets the
     /// model advance. A failed step leaves the instance in the `error` state.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         let call = Call::DoStep;
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
+        Self::entry(self, call, |inst| {
+            inst.check_step(call, t, h)?;
+            let (result, status) =
+                inst.computing(call, |model, report| model.do_step(t, h, report));
+            inst.dirty = true;
+            match result {
+                Ok(()) => {
+                    inst.time = t + h;
+                    Ok(status)
+                }
+                Err(why) => {
+                    inst.state = State::Error;
+                    Err(inst.error(call, format_args!("step [{t}, {}] failed: {why}", t + h)))
+                }
+            }
+        })
+        .to_status()
+    }
+
+    /// The checks of `fmi2DoStep`'s arguments and of the model's `check_step`.
+    fn check_step(&self, call: Call, t: f64, h: f64) -> Result<(), Status> {
         if !t.is_finite() {
-            return self.error(
+            return Err(self.error(
                 call,
                 format_args!("currentCommunicationPoint {t} is not finite"),
-            );
+            ));
         }
         if !(h.is_finite() && h > 0.0) {
-            return self.error(
+            return Err(self.error(
                 call,
                 format_args!("communicationStepSize {h} must be finite and > 0"),
-            );
+            ));
         }
         let tolerance = TIME_TOLERANCE * self.time.abs().max(1.0);
         if (t - self.time).abs() > tolerance {
-            return self.error(
+            return Err(self.error(
                 call,
                 format_args!(
                     "currentCommunicationPoint {t} does not continue the previous step, which ended at {}",
                     self.time
                 ),
-            );
+            ));
         }
         if let Some(stop) = self.stop_time
             && t + h > stop + TIME_TOLERANCE * stop.abs().max(1.0)
         {
-            return self.error(
+            return Err(self.error(
                 call,
                 format_args!("the step [{t}, {}] goes past stopTime {stop}", t + h),
-            );
+            ));
         }
-        if let Err(why) = self.model.check_step(h) {
-            return self.error(call, why);
-        }
-        let mut reporter = Reporter {
-            sink: &*self.sink,
-            filter: self.filter,
-            call,
-            warned: false,
-        };
-        let result = self.model.do_step(t, h, &mut reporter);
-        let warned = reporter.warned;
-        self.dirty = true;
-        match result {
-            Ok(()) => {
-                self.time = t + h;
-                if warned { Status::Warning } else { Status::Ok }
-            }
-            Err(why) => {
-                self.state = State::Error;
-                self.error(call, format_args!("step [{t}, {}] failed: {why}", t + h))
-            }
-        }
+        self.model
+            .check_step(h)
+            .map_err(|why| self.error(call, why))
     }
 
     /// `fmi2GetFMUstate`: a copy of everything the instance needs to continue from now.
     pub fn get_fmu_state(&self) -> Result<Snapshot<M>, Status> {
-        self.allow(Call::GetFmuState)?;
-        Ok(Snapshot {
-            model: self.model.clone(),
-            state: self.state,
-            time: self.time,
-            start_time: self.start_time,
-            stop_time: self.stop_time,
-            dirty: self.dirty,
+        Self::entry(self, Call::GetFmuState, |inst| {
+            Ok(Snapshot {
+                model: inst.model.clone(),
+                state: inst.state,
+                time: inst.time,
+                start_time: inst.start_time,
+                stop_time: inst.stop_time,
+                dirty: inst.dirty,
+            })
         })
     }
 
     /// `fmi2SetFMUstate`: continue from `snapshot` (which stays valid).
     pub fn set_fmu_state(&mut self, snapshot: &Snapshot<M>) -> Status {
-        if let Err(s) = self.allow(Call::SetFmuState) {
-            return s;
-        }
-        self.model.clone_from(&snapshot.model);
-        self.state = snapshot.state;
-        self.time = snapshot.time;
-        self.start_time = snapshot.start_time;
-        self.stop_time = snapshot.stop_time;
-        self.dirty = snapshot.dirty;
-        Status::Ok
+        Self::entry(self, Call::SetFmuState, |inst| {
+            inst.model.clone_from(&snapshot.model);
+            inst.state = snapshot.state;
+            inst.time = snapshot.time;
+            inst.start_time = snapshot.start_time;
+            inst.stop_time = snapshot.stop_time;
+            inst.dirty = snapshot.dirty;
+            Ok(())
+        })
+        .to_status()
     }
 
     /// `fmi2FreeFMUstate`: the state check (the FFI layer frees the snapshot when it passes).
     pub fn free_fmu_state(&self) -> Status {
-        match self.allow(Call::FreeFmuState) {
-            Ok(()) => Status::Ok,
-            Err(s) => s,
-        }
+        Self::entry(self, Call::FreeFmuState, |_| Ok(())).to_status()
     }
 
     /// `fmi2SerializedFMUstateSize`.
     pub fn serialized_fmu_state_size(&self, snapshot: &Snapshot<M>) -> Result<usize, Status> {
-        self.allow(Call::SerializedFmuStateSize)?;
-        Ok(fmu_state::encode(snapshot).len())
+        Self::entry(self, Call::SerializedFmuStateSize, |_| {
+            Ok(fmu_state::encode(snapshot).len())
+        })
     }
 
     /// `fmi2SerializeFMUstate`: writes the serialized state at the start of `out`, which must be
     /// at least `fmi2SerializedFMUstateSize` bytes long.
     pub fn serialize_fmu_state(&self, snapshot: &Snapshot<M>, out: &mut [u8]) -> Status {
         let call = Call::SerializeFmuState;
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
-        let bytes = fmu_state::encode(snapshot);
-        match out.get_mut(..bytes.len()) {
-            Some(head) => {
-                head.copy_from_slice(&bytes);
-                Status::Ok
-            }
-            None => self.error(
-                call,
-                format_args!(
-                    "the buffer of {} bytes is too small for the state's {} bytes (fmi2SerializedFMUstateSize)",
-                    out.len(),
-                    bytes.len()
-                ),
-            ),
-        }
+        Self::entry(self, call, |inst| {
+            let bytes = fmu_state::encode(snapshot);
+            let Some(head) = out.get_mut(..bytes.len()) else {
+                return Err(inst.error(
+                    call,
+                    format_args!(
+                        "the buffer of {} bytes is too small for the state's {} bytes (fmi2SerializedFMUstateSize)",
+                        out.len(),
+                        bytes.len()
+                    ),
+                ));
+            };
+            head.copy_from_slice(&bytes);
+            Ok(())
+        })
+        .to_status()
     }
 
     /// `fmi2DeSerializeFMUstate`: the snapshot `bytes` hold, if they are an intact state of this
     /// model whose parameters and inputs pass the checks of a set value; else a logged `Error`.
     pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
         let call = Call::DeSerializeFmuState;
-        self.allow(call)?;
-        let snapshot = fmu_state::decode::<M>(bytes).map_err(|why| self.error(call, why))?;
-        let settable =
-            |v: &&Variable| matches!(v.causality, Causality::Parameter | Causality::Input);
-        for v in M::INFO.variables.iter().filter(settable) {
-            let value =
-                value_of(snapshot.model.variables(), v).expect("generated table and store agree");
-            check_value(&snapshot.model, v, value)
-                .map_err(|why| self.error(call, format_args!("the state's {why}")))?;
-        }
-        Ok(snapshot)
+        Self::entry(self, call, |inst| {
+            let snapshot = fmu_state::decode::<M>(bytes).map_err(|why| inst.error(call, why))?;
+            let settable =
+                |v: &&Variable| matches!(v.causality, Causality::Parameter | Causality::Input);
+            for v in M::INFO.variables.iter().filter(settable) {
+                let value = value_of(snapshot.model.variables(), v)
+                    .expect("generated table and store agree");
+                check_value(&snapshot.model, v, value)
+                    .map_err(|why| inst.error(call, format_args!("the state's {why}")))?;
+            }
+            Ok(snapshot)
+        })
     }
 
     /// Everything a model does not provide: state check, then a logged refusal.
     pub fn unsupported(&self, call: Call, why: &str) -> Status {
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
-        self.error(call, why)
+        Self::entry(self, call, |inst| Err::<(), _>(inst.error(call, why))).to_status()
     }
 
     /// `fmi2Get*Status`. The FMU is never asynchronous, so there is no pending status.
     pub fn status_real(&self, call: Call, kind: i32) -> Result<f64, Status> {
-        self.allow(call)?;
-        match StatusKind::from_raw(kind) {
-            Some(StatusKind::LastSuccessfulTime) => Ok(self.time),
-            other => Err(self.status_refused(call, kind, other)),
-        }
+        Self::entry(self, call, |inst| match StatusKind::from_raw(kind) {
+            Some(StatusKind::LastSuccessfulTime) => Ok(inst.time),
+            other => Err(inst.status_refused(call, kind, other)),
+        })
     }
 
     pub fn status_boolean(&self, call: Call, kind: i32) -> Result<bool, Status> {
-        self.allow(call)?;
-        match StatusKind::from_raw(kind) {
+        Self::entry(self, call, |inst| match StatusKind::from_raw(kind) {
             Some(StatusKind::Terminated) => Ok(false),
-            other => Err(self.status_refused(call, kind, other)),
-        }
+            other => Err(inst.status_refused(call, kind, other)),
+        })
     }
 
     /// `fmi2GetStatus`, `fmi2GetIntegerStatus`, `fmi2GetStringStatus`: nothing to report.
     pub fn status_none(&self, call: Call, kind: i32) -> Status {
-        if let Err(s) = self.allow(call) {
-            return s;
-        }
-        self.status_refused(call, kind, StatusKind::from_raw(kind))
+        Self::entry(self, call, |inst| {
+            Err::<(), _>(inst.status_refused(call, kind, StatusKind::from_raw(kind)))
+        })
+        .to_status()
     }
 
     fn status_refused(&self, call: Call, kind: i32, parsed: Option<StatusKind>) -> Status {
