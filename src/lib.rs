@@ -1,10 +1,17 @@
 //! FMI 2.0 co-simulation FMUs of a single-link flexible-joint robot manipulator (SFJRM) and of
 //! its sliding-mode controller with a high-gain observer (Ullah et al., Sensors 2021, 21, 3252).
 //!
-//! `fmi` is the runtime (the only `unsafe` code is in `fmi::ffi`); `models` are plain Rust.
+//! `fmi` is the runtime, `models` the models (plain Rust), `numerics` their integrators. The only
+//! `unsafe` code is the C boundary `fmi::ffi`, and the compiler holds to that: the crate denies
+//! `unsafe_code`, `fmi::ffi` alone allows it, and every other module forbids it (a `forbid`
+//! cannot be lifted inside the module). See `docs/architecture.md`.
+
+#![deny(unsafe_code)]
 
 pub mod fmi;
+#[forbid(unsafe_code)]
 pub mod models;
+#[forbid(unsafe_code)]
 pub mod numerics;
 
 /// Every model this crate exports as an FMU, for packaging.

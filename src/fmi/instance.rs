@@ -202,6 +202,12 @@ pub trait ToStatus {
     fn to_status(self) -> Status;
 }
 
+impl ToStatus for Status {
+    fn to_status(self) -> Status {
+        self
+    }
+}
+
 impl ToStatus for Result<(), Status> {
     fn to_status(self) -> Status {
         self.err().unwrap_or(Status::Ok)

@@ -1,17 +1,27 @@
 //! A reusable FMI 2.0 co-simulation runtime: the model trait, the generic instance with its
 //! state machine and checks, the log filter, and the C boundary.
 
+#[forbid(unsafe_code)]
 pub mod description;
+// The C boundary: the only module allowed `unsafe` code.
+#[allow(unsafe_code)]
 pub mod ffi;
+#[forbid(unsafe_code)]
 pub mod fmu_state;
+#[forbid(unsafe_code)]
 pub mod instance;
+#[forbid(unsafe_code)]
 pub mod logging;
+#[forbid(unsafe_code)]
 pub mod model;
+#[forbid(unsafe_code)]
 pub mod state_machine;
 
 #[cfg(test)]
+#[forbid(unsafe_code)]
 mod fmu_state_tests;
 #[cfg(test)]
+#[forbid(unsafe_code)]
 mod instance_tests;
 
 pub use description::{ModelInfo, ValueRef, Variable, VariableStore};
