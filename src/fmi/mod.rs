@@ -20,9 +20,6 @@ pub mod state_machine;
 #[cfg(test)]
 #[forbid(unsafe_code)]
 mod fmu_state_tests;
-#[cfg(test)]
-#[forbid(unsafe_code)]
-mod instance_tests;
 
 pub use description::{ModelInfo, ValueRef, Variable, VariableStore};
 pub use fmu_state::{Persist, Reader, Snapshot, Writer};

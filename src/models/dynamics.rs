@@ -7,17 +7,17 @@ use nalgebra::Vector4;
 #[allow(non_snake_case)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Parameters {
-    /// Link mass M [kg].
+    /// Link mass M (kg).
     pub M: f64,
-    /// Distance of the link's mass from the joint L [m].
+    /// Distance of the link's mass from the joint L (m).
     pub L: f64,
-    /// Gravitational acceleration g [m/s2].
+    /// Gravitational acceleration g (m/s2).
     pub g: f64,
-    /// Spring stiffness K [N.m/rad].
+    /// Spring stiffness K (N.m/rad).
     pub K: f64,
-    /// Link inertia I [kg.m2].
+    /// Link inertia I (kg.m2).
     pub I: f64,
-    /// Motor inertia J [kg.m2].
+    /// Motor inertia J (kg.m2).
     pub J: f64,
 }
 

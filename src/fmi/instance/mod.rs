@@ -4,7 +4,9 @@
 //! Every entry point (one public method per FMI function) runs its body through one gate,
 //! `Instance::entry`: the state machine's check of the call ([`Call::allowed_in`]), then the body.
 //! Inside, a refusal is `Err(status)` whose message is already logged, so `?` carries it out; the
-//! entry returns its status (or its value) to the FFI layer.
+//! entry returns its status (or its value) to the FFI layer. The entry points of the lifecycle,
+//! the step and the status calls are here, those of the values and derivatives in `values.rs`,
+//! those of the FMU states in `fmu_states.rs`.
 //!
 //! Behaviour after an error, in one rule: a call that is refused (wrong state, bad argument,
 //! bad value) returns `Error`, logs why and changes nothing, so the instance stays in its state.
@@ -12,20 +14,24 @@
 //! mode. A step that fails (a non-finite state) puts the instance in the `error` state, where only
 //! the getters, `fmi2Reset`, `fmi2FreeInstance` and the FMU-state calls are allowed.
 //!
-//! FMU states: `fmi2GetFMUstate` takes a [`Snapshot`] (a copy of the model, the state, the times
+//! FMU states: `fmi2GetFMUstate` takes a [`Snapshot`](crate::fmi::fmu_state::Snapshot) (a copy of the model, the state, the times
 //! and the dirty flag) and `fmi2SetFMUstate` restores it, so that the instance continues bit for
 //! bit as it did from there; `fmu_state` serializes snapshots.
 
 use std::borrow::Borrow;
 use std::fmt::Display;
 
-use crate::fmi::description::{
-    Causality, Initial, ValueRef, VarType, Variability, Variable, VariableStore,
-};
-use crate::fmi::fmu_state::{self, Snapshot};
+use crate::fmi::description::{ValueRef, VarType, Variable};
 use crate::fmi::logging::{Category, Filter, Sink, Status};
-use crate::fmi::model::{Model, Report, Value};
+use crate::fmi::model::{Model, Report};
 use crate::fmi::state_machine::{Call, State};
+
+mod fmu_states;
+#[cfg(test)]
+mod tests;
+mod values;
+
+pub use values::Scalar;
 
 /// Orders of input derivatives a model accepts (`fmi2SetRealInputDerivatives`).
 pub const MAX_INPUT_DERIVATIVE_ORDER: i32 = 3;
@@ -84,115 +90,6 @@ impl Report for Reporter<'_> {
             self.sink
                 .log(Status::Warning, Category::StatusWarning.name(), &text);
         }
-    }
-}
-
-/// The three value types with typed storage, so get/set are written once.
-pub trait Scalar: Copy {
-    const TY: VarType;
-    fn get(store: &impl VariableStore, vr: ValueRef) -> Option<Self>;
-    fn slot(store: &mut impl VariableStore, vr: ValueRef) -> Option<&mut Self>;
-    fn value(self) -> Value;
-}
-
-impl Scalar for f64 {
-    const TY: VarType = VarType::Real;
-    fn get(store: &impl VariableStore, vr: ValueRef) -> Option<Self> {
-        store.real(vr)
-    }
-    fn slot(store: &mut impl VariableStore, vr: ValueRef) -> Option<&mut Self> {
-        store.real_mut(vr)
-    }
-    fn value(self) -> Value {
-        Value::Real(self)
-    }
-}
-
-impl Scalar for i32 {
-    const TY: VarType = VarType::Integer;
-    fn get(store: &impl VariableStore, vr: ValueRef) -> Option<Self> {
-        store.integer(vr)
-    }
-    fn slot(store: &mut impl VariableStore, vr: ValueRef) -> Option<&mut Self> {
-        store.integer_mut(vr)
-    }
-    fn value(self) -> Value {
-        Value::Integer(self)
-    }
-}
-
-impl Scalar for bool {
-    const TY: VarType = VarType::Boolean;
-    fn get(store: &impl VariableStore, vr: ValueRef) -> Option<Self> {
-        store.boolean(vr)
-    }
-    fn slot(store: &mut impl VariableStore, vr: ValueRef) -> Option<&mut Self> {
-        store.boolean_mut(vr)
-    }
-    fn value(self) -> Value {
-        Value::Boolean(self)
-    }
-}
-
-/// May a variable be set in this state? (FMI 2.0, section 4.2.4 and the table in 2.2.7.)
-fn settable(v: &Variable, state: State) -> Result<(), &'static str> {
-    match v.causality {
-        Causality::Output | Causality::CalculatedParameter | Causality::Independent => {
-            return Err("is computed by the model and cannot be set");
-        }
-        Causality::Local => return Err("is internal and cannot be set"),
-        Causality::Parameter | Causality::Input => {}
-    }
-    if v.variability == Variability::Constant {
-        return Err("is a constant");
-    }
-    match state {
-        State::Instantiated => Ok(()),
-        State::InitializationMode
-            if v.initial == Initial::Exact || v.causality == Causality::Input =>
-        {
-            Ok(())
-        }
-        State::InitializationMode => Err("cannot be set in initialization mode"),
-        _ if v.causality == Causality::Input => Ok(()),
-        _ if v.variability == Variability::Tunable => Ok(()),
-        _ => Err("cannot be set after initialization (set it before fmi2ExitInitializationMode)"),
-    }
-}
-
-/// The checks of a value a variable may hold, beyond its type and whether it may be set now:
-/// finite, within the XML's min/max, and the model's own check. `Err` names the variable.
-fn check_value<M: Model>(model: &M, v: &Variable, value: Value) -> Result<(), String> {
-    if let Value::Real(x) = value
-        && !x.is_finite()
-    {
-        return Err(format!("variable \"{}\": value {x} is not finite", v.name));
-    }
-    let x = match value {
-        Value::Real(x) => x,
-        Value::Integer(i) => f64::from(i),
-        Value::Boolean(_) => 0.0,
-    };
-    if v.min.is_some_and(|min| x < min) || v.max.is_some_and(|max| x > max) {
-        return Err(format!(
-            "variable \"{}\": value {x} is outside [{}, {}]",
-            v.name,
-            v.min.unwrap_or(f64::NEG_INFINITY),
-            v.max.unwrap_or(f64::INFINITY)
-        ));
-    }
-    model
-        .check(v.vr, value)
-        .map_err(|why| format!("variable \"{}\": {why}", v.name))
-}
-
-/// The value of any variable of a store, as a [`Value`].
-fn value_of(store: &impl VariableStore, v: &Variable) -> Option<Value> {
-    match v.ty {
-        VarType::Real => store.real(v.vr).map(Value::Real),
-        VarType::Integer => store.integer(v.vr).map(Value::Integer),
-        VarType::Boolean => store.boolean(v.vr).map(Value::Boolean),
-        VarType::String => None,
     }
 }
 
@@ -446,171 +343,6 @@ impl<M: Model> Instance<M> {
         .to_status()
     }
 
-    /// Reads `vrs` into `put(i, value)`; stops at the first unknown or mistyped reference.
-    pub fn get_with<T: Scalar>(
-        &mut self,
-        call: Call,
-        vrs: &[ValueRef],
-        mut put: impl FnMut(usize, T),
-    ) -> Status {
-        Self::entry(self, call, |inst| {
-            inst.refresh();
-            for (i, vr) in vrs.iter().enumerate() {
-                inst.known(call, *vr, T::TY)?;
-                let value = T::get(inst.model.variables(), *vr);
-                put(i, value.expect("generated table and store agree"));
-            }
-            Ok(())
-        })
-        .to_status()
-    }
-
-    fn check_set<T: Scalar>(&self, call: Call, vr: ValueRef, value: T) -> Result<(), Status> {
-        let v = self.known(call, vr, T::TY)?;
-        if let Err(why) = settable(v, self.state) {
-            return Err(self.error(
-                call,
-                format_args!("variable \"{}\" ({}) {why}", v.name, v.kind()),
-            ));
-        }
-        check_value(&self.model, v, value.value()).map_err(|why| self.error(call, why))
-    }
-
-    /// Sets `vrs` to `value(i)`: checks every value first and stores them only if all are
-    /// acceptable, so a refused call changes nothing.
-    pub fn set_with<T: Scalar>(
-        &mut self,
-        call: Call,
-        vrs: &[ValueRef],
-        value: impl Fn(usize) -> T,
-    ) -> Status {
-        Self::entry(self, call, |inst| {
-            for (i, vr) in vrs.iter().enumerate() {
-                inst.check_set(call, *vr, value(i))?;
-            }
-            for (i, vr) in vrs.iter().enumerate() {
-                let slot = T::slot(inst.model.variables_mut(), *vr);
-                *slot.expect("generated table and store agree") = value(i);
-                inst.model.value_set(*vr);
-            }
-            inst.dirty |= !vrs.is_empty();
-            Ok(())
-        })
-        .to_status()
-    }
-
-    /// The models have no String variables: any value reference is refused.
-    pub fn string_access(&mut self, call: Call, vrs: &[ValueRef]) -> Status {
-        Self::entry(self, call, |inst| match vrs.first() {
-            None => Ok(()),
-            Some(vr) => {
-                inst.known(call, *vr, VarType::String)?;
-                unreachable!("build.rs refuses String variables")
-            }
-        })
-        .to_status()
-    }
-
-    pub fn set_real_input_derivatives(
-        &mut self,
-        vrs: &[ValueRef],
-        orders: &[i32],
-        values: &[f64],
-    ) -> Status {
-        let call = Call::SetRealInputDerivatives;
-        Self::entry(self, call, |inst| {
-            if !M::INFO.can_interpolate_inputs {
-                return Err(inst.error(
-                    call,
-                    "this FMU does not interpolate inputs (canInterpolateInputs = false)",
-                ));
-            }
-            for ((vr, order), value) in vrs.iter().zip(orders).zip(values) {
-                inst.check_input_derivative(call, *vr, *order, *value)?;
-            }
-            for ((vr, order), value) in vrs.iter().zip(orders).zip(values) {
-                inst.model.set_input_derivative(*vr, *order, *value);
-            }
-            Ok(())
-        })
-        .to_status()
-    }
-
-    fn check_input_derivative(
-        &self,
-        call: Call,
-        vr: ValueRef,
-        order: i32,
-        value: f64,
-    ) -> Result<(), Status> {
-        let v = self.known(call, vr, VarType::Real)?;
-        if v.causality != Causality::Input {
-            return Err(self.error(
-                call,
-                format_args!("variable \"{}\" ({}) is not an input", v.name, v.kind()),
-            ));
-        }
-        if !(1..=MAX_INPUT_DERIVATIVE_ORDER).contains(&order) {
-            return Err(self.error(
-                call,
-                format_args!(
-                    "variable \"{}\": order {order} is not in 1..={MAX_INPUT_DERIVATIVE_ORDER}",
-                    v.name
-                ),
-            ));
-        }
-        if !value.is_finite() {
-            return Err(self.error(
-                call,
-                format_args!("variable \"{}\": derivative {value} is not finite", v.name),
-            ));
-        }
-        Ok(())
-    }
-
-    pub fn get_real_output_derivatives(
-        &mut self,
-        vrs: &[ValueRef],
-        orders: &[i32],
-        out: &mut [f64],
-    ) -> Status {
-        let call = Call::GetRealOutputDerivatives;
-        Self::entry(self, call, |inst| {
-            inst.refresh();
-            for ((vr, order), slot) in vrs.iter().zip(orders).zip(out.iter_mut()) {
-                *slot = inst.output_derivative(call, *vr, *order)?;
-            }
-            Ok(())
-        })
-        .to_status()
-    }
-
-    fn output_derivative(&self, call: Call, vr: ValueRef, order: i32) -> Result<f64, Status> {
-        let max = M::INFO.max_output_derivative_order;
-        let v = self.known(call, vr, VarType::Real)?;
-        if v.causality != Causality::Output {
-            return Err(self.error(
-                call,
-                format_args!("variable \"{}\" ({}) is not an output", v.name, v.kind()),
-            ));
-        }
-        if !(1..=max).contains(&order) {
-            return Err(self.error(
-                call,
-                format_args!(
-                    "variable \"{}\": order {order} is not in 1..={max} (maxOutputDerivativeOrder)",
-                    v.name
-                ),
-            ));
-        }
-        self.model.output_derivative(vr, order).ok_or_else(|| {
-            self.error(
-                call,
-                format_args!("variable \"{}\": no derivative of order {order}", v.name),
-            )
-        })
-    }
-
     /// `fmi2DoStep`: checks the communication point, the step and the stop time, then lets the
     /// model advance. A failed step leaves the instance in the `error` state.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
@@ -669,86 +401,6 @@ impl<M: Model> Instance<M> {
         self.model
             .check_step(h)
             .map_err(|why| self.error(call, why))
-    }
-
-    /// `fmi2GetFMUstate`: a copy of everything the instance needs to continue from now.
-    pub fn get_fmu_state(&self) -> Result<Snapshot<M>, Status> {
-        Self::entry(self, Call::GetFmuState, |inst| {
-            Ok(Snapshot {
-                model: inst.model.clone(),
-                state: inst.state,
-                time: inst.time,
-                start_time: inst.start_time,
-                stop_time: inst.stop_time,
-                dirty: inst.dirty,
-            })
-        })
-    }
-
-    /// `fmi2SetFMUstate`: continue from `snapshot` (which stays valid).
-    pub fn set_fmu_state(&mut self, snapshot: &Snapshot<M>) -> Status {
-        Self::entry(self, Call::SetFmuState, |inst| {
-            inst.model.clone_from(&snapshot.model);
-            inst.state = snapshot.state;
-            inst.time = snapshot.time;
-            inst.start_time = snapshot.start_time;
-            inst.stop_time = snapshot.stop_time;
-            inst.dirty = snapshot.dirty;
-            Ok(())
-        })
-        .to_status()
-    }
-
-    /// `fmi2FreeFMUstate`: the state check (the FFI layer frees the snapshot when it passes).
-    pub fn free_fmu_state(&self) -> Status {
-        Self::entry(self, Call::FreeFmuState, |_| Ok(())).to_status()
-    }
-
-    /// `fmi2SerializedFMUstateSize`.
-    pub fn serialized_fmu_state_size(&self, snapshot: &Snapshot<M>) -> Result<usize, Status> {
-        Self::entry(self, Call::SerializedFmuStateSize, |_| {
-            Ok(fmu_state::encode(snapshot).len())
-        })
-    }
-
-    /// `fmi2SerializeFMUstate`: writes the serialized state at the start of `out`, which must be
-    /// at least `fmi2SerializedFMUstateSize` bytes long.
-    pub fn serialize_fmu_state(&self, snapshot: &Snapshot<M>, out: &mut [u8]) -> Status {
-        let call = Call::SerializeFmuState;
-        Self::entry(self, call, |inst| {
-            let bytes = fmu_state::encode(snapshot);
-            let Some(head) = out.get_mut(..bytes.len()) else {
-                return Err(inst.error(
-                    call,
-                    format_args!(
-                        "the buffer of {} bytes is too small for the state's {} bytes (fmi2SerializedFMUstateSize)",
-                        out.len(),
-                        bytes.len()
-                    ),
-                ));
-            };
-            head.copy_from_slice(&bytes);
-            Ok(())
-        })
-        .to_status()
-    }
-
-    /// `fmi2DeSerializeFMUstate`: the snapshot `bytes` hold, if they are an intact state of this
-    /// model whose parameters and inputs pass the checks of a set value; else a logged `Error`.
-    pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
-        let call = Call::DeSerializeFmuState;
-        Self::entry(self, call, |inst| {
-            let snapshot = fmu_state::decode::<M>(bytes).map_err(|why| inst.error(call, why))?;
-            let settable =
-                |v: &&Variable| matches!(v.causality, Causality::Parameter | Causality::Input);
-            for v in M::INFO.variables.iter().filter(settable) {
-                let value = value_of(snapshot.model.variables(), v)
-                    .expect("generated table and store agree");
-                check_value(&snapshot.model, v, value)
-                    .map_err(|why| inst.error(call, format_args!("the state's {why}")))?;
-            }
-            Ok(snapshot)
-        })
     }
 
     /// Everything a model does not provide: state check, then a logged refusal.
