@@ -499,17 +499,9 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 /// # Safety
 /// `c` as [`free_instance`]; `value` NULL or writable.
 pub unsafe fn real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> c_int {
-    let call = Call::GetRealStatus;
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        // SAFETY: NULL or writable, by the contract.
-        let Some(value) = (unsafe { value.as_mut() }) else {
-            return Err(inst.error(call, "argument value is NULL"));
-        };
-        *value = inst.status_real(call, kind)?;
-        Ok(Status::Ok)
-    };
+    let read = |inst: &Instance<M>, call| inst.status_real(call, kind);
     // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, body) }
+    unsafe { status_as(c, Call::GetRealStatus, value, read) }
 }
 
 /// `fmi2GetBooleanStatus`.
@@ -517,13 +509,27 @@ pub unsafe fn real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) 
 /// # Safety
 /// `c` as [`free_instance`]; `value` NULL or writable.
 pub unsafe fn boolean_status<M: Model>(c: Component, kind: c_int, value: *mut Boolean) -> c_int {
-    let call = Call::GetBooleanStatus;
+    let read = |inst: &Instance<M>, call| inst.status_boolean(call, kind).map(Boolean::from);
+    // SAFETY: forwarded contract.
+    unsafe { status_as(c, Call::GetBooleanStatus, value, read) }
+}
+
+/// A status call with a value: `read` of the instance written to `*value`.
+///
+/// # Safety
+/// `c` as [`free_instance`]; `value` NULL or writable.
+unsafe fn status_as<M: Model, C>(
+    c: Component,
+    call: Call,
+    value: *mut C,
+    read: impl FnOnce(&Instance<M>, Call) -> Result<C, Status>,
+) -> c_int {
     let body = |inst: &mut Instance<M>| -> Outcome {
         // SAFETY: NULL or writable, by the contract.
         let Some(value) = (unsafe { value.as_mut() }) else {
             return Err(inst.error(call, "argument value is NULL"));
         };
-        *value = Boolean::from(inst.status_boolean(call, kind)?);
+        *value = read(inst, call)?;
         Ok(Status::Ok)
     };
     // SAFETY: forwarded contract.

@@ -296,12 +296,17 @@ impl<M: Model> Instance<M> {
         .to_status()
     }
 
-    pub fn enter_initialization_mode(&mut self) -> Status {
-        Self::entry(self, Call::EnterInitializationMode, |inst| {
-            inst.state = State::InitializationMode;
+    /// An entry point whose whole work is to move the state machine to `to`.
+    fn transition(&mut self, call: Call, to: State) -> Status {
+        Self::entry(self, call, |inst| {
+            inst.state = to;
             Ok(())
         })
         .to_status()
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.transition(Call::EnterInitializationMode, State::InitializationMode)
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
@@ -322,11 +327,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn terminate(&mut self) -> Status {
-        Self::entry(self, Call::Terminate, |inst| {
-            inst.state = State::Terminated;
-            Ok(())
-        })
-        .to_status()
+        self.transition(Call::Terminate, State::Terminated)
     }
 
     /// `fmi2Reset`: back to `instantiated` with every start value, as after `fmi2Instantiate`.
