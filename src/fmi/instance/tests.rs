@@ -215,3 +215,62 @@ fn input_derivatives_are_used_over_one_step() {
         Status::Error
     );
 }
+
+#[test]
+fn every_entry_point_goes_through_the_gate() {
+    let (mut inst, log) = initialized();
+    let snapshot = inst.get_fmu_state().unwrap();
+    let bytes = crate::fmi::fmu_state::encode(&snapshot);
+    inst.set_fatal();
+    let refused = |status: Status, call: Call| {
+        assert_eq!(status, Status::Error, "{call:?}");
+        let want = format!("{}: not allowed in state \"fatal\"", call.name());
+        assert_eq!(log.last(), want);
+    };
+    refused(inst.set_debug_logging(true, &[]), Call::SetDebugLogging);
+    refused(inst.setup_experiment(0.0, None), Call::SetupExperiment);
+    refused(
+        inst.enter_initialization_mode(),
+        Call::EnterInitializationMode,
+    );
+    refused(
+        inst.exit_initialization_mode(),
+        Call::ExitInitializationMode,
+    );
+    refused(inst.terminate(), Call::Terminate);
+    refused(inst.reset(), Call::Reset);
+    refused(
+        inst.get_with(Call::GetReal, &[vr::theta1], |_, _: f64| {}),
+        Call::GetReal,
+    );
+    refused(
+        inst.set_with(Call::SetReal, &[vr::tau], |_| 0.0),
+        Call::SetReal,
+    );
+    refused(inst.string_access(Call::GetString, &[]), Call::GetString);
+    let derivatives = inst.set_real_input_derivatives(&[vr::tau], &[1], &[0.0]);
+    refused(derivatives, Call::SetRealInputDerivatives);
+    let derivatives = inst.get_real_output_derivatives(&[vr::theta1], &[1], &mut [0.0]);
+    refused(derivatives, Call::GetRealOutputDerivatives);
+    refused(inst.do_step(0.0, 1e-3), Call::DoStep);
+    refused(inst.get_fmu_state().unwrap_err(), Call::GetFmuState);
+    refused(inst.set_fmu_state(&snapshot), Call::SetFmuState);
+    refused(inst.free_fmu_state(), Call::FreeFmuState);
+    let size = inst.serialized_fmu_state_size(&snapshot);
+    refused(size.unwrap_err(), Call::SerializedFmuStateSize);
+    let serialized = inst.serialize_fmu_state(&snapshot, &mut [0; 1024]);
+    refused(serialized, Call::SerializeFmuState);
+    let deserialized = inst.deserialize_fmu_state(&bytes);
+    refused(deserialized.unwrap_err(), Call::DeSerializeFmuState);
+    let call = Call::GetDirectionalDerivative;
+    refused(inst.unsupported(call, "not provided"), call);
+    let kind = 2; // fmi2LastSuccessfulTime
+    refused(
+        inst.status_real(Call::GetRealStatus, kind).unwrap_err(),
+        Call::GetRealStatus,
+    );
+    let status = inst.status_boolean(Call::GetBooleanStatus, kind);
+    refused(status.unwrap_err(), Call::GetBooleanStatus);
+    refused(inst.status_none(Call::GetStatus, kind), Call::GetStatus);
+    assert_eq!(inst.state(), State::Fatal);
+}
