@@ -32,4 +32,8 @@ def assert_zip_layout(fmu_path, model_identifier):
         assert all(not n.startswith("/") and "\\" not in n and ".." not in n.split("/") for n in names)
         library = z.read(so)
         assert library[:4] == b"\x7fELF" and library[4] == 2, "not a 64-bit ELF shared object"
-        assert b"<html" in z.read("documentation/index.html").lower()
+        page = z.read("documentation/index.html").decode()
+        assert "<html" in page.lower()
+        assert "<!--" not in page, "a marker (<!-- GUID -->, STYLE, VARIABLES) was not filled in"
+        assert "<style>" in page
+        assert page.count("<tr><td><code>") >= 10, "no variable table"

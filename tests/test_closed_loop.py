@@ -288,6 +288,7 @@ _table: dict = {}
 
 def write_convergence_table():
     lines = ["# Observed order of convergence of the co-simulated closed loop", "",
+             "Written by `.venv/bin/python -m pytest tests/test_closed_loop.py -k convergence_order`.", "",
              "max |theta1_cosim - theta1_ref| over the run against the continuous-time reference, at steps "
              "h, h/2, h/4; order = log2(e(h) / e(h/2)). Controller defaults, observer_init_from_y = true.", ""]
     for study, rows in _table.items():

@@ -18,7 +18,7 @@ RESULTS = REPO / "docs" / "results"
 DOCS = [REPO / "README.md", *sorted(p for p in (REPO / "docs").rglob("*.md") if RESULTS not in p.parents)]
 
 QUOTE = re.compile(r"<!-- quoted from (\S+) \((.+?)\) -->\n(.*?)<!-- end of quote -->", re.S)
-LINK = re.compile(r"(?<!!)\[([^\]]*)\]\(([^)\s]+)\)|!\[[^\]]*\]\(([^)\s]+)\)")
+LINK = re.compile(r"(?<!!)\[([^\]\[\n]*)\]\(([^)\s]+)\)|!\[[^\]\[\n]*\]\(([^)\s]+)\)")
 NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?(?![\w])")
 
 
@@ -31,7 +31,8 @@ def quotes():
 def links():
     """(doc, link text or None for an image, target) for every markdown link and image."""
     for doc in DOCS:
-        text = re.sub(r"```.*?```", "", doc.read_text(), flags=re.S)  # code blocks hold no links
+        text = QUOTE.sub("", doc.read_text())  # quoted blocks are checked line by line instead
+        text = re.sub(r"```.*?```", "", text, flags=re.S)  # code blocks hold no links
         for m in LINK.finditer(text):
             yield (doc, m.group(1), m.group(2)) if m.group(2) else (doc, None, m.group(3))
 

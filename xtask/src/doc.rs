@@ -1,5 +1,6 @@
 //! `documentation/index.html`: the hand-written page `modelDescription/doc/<Model>.html` with
-//! the variable table, generated from the model description, put in at `<!-- VARIABLES -->`.
+//! the variable table, generated from the model description, put in at `<!-- VARIABLES -->`, and
+//! the shared `modelDescription/doc/style.css` at `<!-- STYLE -->`.
 
 use std::fmt::Write as _;
 use std::fs;
@@ -52,10 +53,16 @@ fn variable_table(m: &ModelInfo) -> String {
 pub fn index_html(m: &ModelInfo) -> Result<String> {
     let path = root().join(format!("modelDescription/doc/{}.html", m.model_identifier));
     let page = fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    if !page.contains("<!-- VARIABLES -->") {
-        return Err(format!("{}: no <!-- VARIABLES --> marker", path.display()));
+    for marker in ["<!-- VARIABLES -->", "<!-- STYLE -->"] {
+        if !page.contains(marker) {
+            return Err(format!("{}: no {marker} marker", path.display()));
+        }
     }
+    let style_path = root().join("modelDescription/doc/style.css");
+    let style =
+        fs::read_to_string(&style_path).map_err(|e| format!("{}: {e}", style_path.display()))?;
     Ok(page
+        .replace("<!-- STYLE -->", &format!("<style>\n{style}</style>"))
         .replace("<!-- VARIABLES -->", &variable_table(m))
         .replace("<!-- GUID -->", m.guid))
 }
