@@ -1,5 +1,5 @@
 /* Empty functions with the signatures of the FMI 2.0 calls the co-simulation loop makes.
- * `python -m cosim bench` calls them through ctypes with the argument types fmpy declares, to
+ * `python -m sfjrm_cosim bench` calls them through ctypes with the argument types fmpy declares, to
  * measure what ctypes itself costs per call (argument and result conversion, the call), so that
  * this can be told apart from the time spent inside the FMUs. They touch none of their arguments. */
 #include <stddef.h>
