@@ -28,8 +28,7 @@ import math
 import struct
 import sys
 
-from hostile_driver import (DISCARD, ERROR, FATAL, OK, WARNING, Callbacks, Ctx, c_state, c_vr,
-                            ints, reals, vrs)
+from hostile_driver import DISCARD, ERROR, FATAL, OK, WARNING, Callbacks, Ctx, c_state, c_vr, reals, vrs
 
 STATUS_NAMES = {OK: "OK", WARNING: "Warning", DISCARD: "Discard", ERROR: "Error", FATAL: "Fatal"}
 CATEGORIES = [b"logAll", b"logFmiCalls", b"logStatusError", b"logStatusWarning",

@@ -312,8 +312,8 @@ def ints(*x):
 # A valid call of every instance function (valid pointers, sensible values), to test states.
 
 def valid_call(ctx, c, function):
-    L, md = ctx.lib, ctx.md
-    o, i, p = ctx.real_output, ctx.real_input, ctx.real_param
+    L = ctx.lib
+    o, i = ctx.real_output, ctx.real_input
     out_d, out_i, out_s = reals(0.0), ints(0), (C.c_char_p * 1)()
     st = c_state()
 
