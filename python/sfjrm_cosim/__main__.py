@@ -11,10 +11,12 @@ line and wall time (sfjrm_cosim.provenance).
     python -m sfjrm_cosim bench [--native FILE.json] [--out-dir DIR] [--runs N] [--steps N]
                                                                     fmpy closed-loop throughput, share inside our
                                                                     FMUs, PythonFMU plant; results/bench.{md,json}
-    python -m sfjrm_cosim paper [--out-dir DIR] [--quick] [--workers N] [--save-runs] [--replot]  the paper's section 5 (results/paper/)
+    python -m sfjrm_cosim paper [--out-dir DIR] [--quick] [--workers N] [--save-runs] [--replot]
+                              [--sweep-summary FILE]              the paper's section 5 (results/paper/)
     python -m sfjrm_cosim campaign [--n 1000] [--seed 1] [--workers 2] [--scheduler tcp://host:port]
                               [--out-dir results/campaign] [--stop-time 10] [--controller NAME ...]
-                              [--check-convergence K]            Monte-Carlo robustness on Dask
+                              [--check-convergence K] [--sweep disturbance_bound=5,10,...]
+                                                                    Monte-Carlo robustness on Dask
 """
 
 import argparse
@@ -101,8 +103,11 @@ def main(argv=None):
     paper.add_argument("--save-runs", action="store_true",
                        help="keep every run in DIR/runs.pkl (about 0.9 GB) for --replot")
     paper.add_argument("--replot", action="store_true", help="redraw figures and summary from the runs kept by --save-runs")
+    paper.add_argument("--sweep-summary", type=Path, default=ROOT / "results" / "campaign" / "sweep" / "summary.json",
+                       help="the campaign sweep's summary.json, which judges the robustness claim "
+                            "(default results/campaign/sweep/summary.json)")
     camp = sub.add_parser("campaign", help="Monte-Carlo robustness campaign on Dask (results/campaign/)")
-    camp.add_argument("--n", type=int, default=1000, help="number of parameter sets (default 1000)")
+    camp.add_argument("--n", type=int, help="number of parameter sets (default 1000; with --sweep 300)")
     camp.add_argument("--seed", type=int, default=1, help="seed of numpy's default_rng (default 1)")
     camp.add_argument("--workers", type=int, default=2, help="worker processes of the embedded LocalCluster (default 2)")
     camp.add_argument("--scheduler", metavar="tcp://host:port", help="use this existing Dask cluster instead")
@@ -112,6 +117,9 @@ def main(argv=None):
                       help="configurations to run (repeatable): sfc, ofc_remedies, ofc_eps0.1 (the default three), ofc_published")
     camp.add_argument("--check-convergence", type=int, default=0, metavar="K",
                       help="instead: the first K sets at each step h and at h/10 (convergence.md)")
+    camp.add_argument("--sweep", metavar="NAME=V1,V2,...",
+                      help="instead: the sets at every value of a controller parameter (disturbance_bound), "
+                           "sfc and ofc_remedies by default, into OUT_DIR/sweep/")
     camp.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")
     camp.add_argument("--dist", type=Path, default=DIST)
 
@@ -127,7 +135,7 @@ def main(argv=None):
         from sfjrm_cosim.paper import job as paper_job  # needs scipy (the continuous-time reference)
 
         paper_job.run(args.out_dir, args.dist, quick=args.quick, workers=args.workers, replot=args.replot,
-                       save_runs=args.save_runs, origin=origin)
+                       save_runs=args.save_runs, origin=origin, sweep_summary=args.sweep_summary)
     elif args.job == "run":
         case = Case(step=args.step, stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
                     derivatives=args.derivatives, plant=assignments(args.plant), ctrl=assignments(args.ctrl),
@@ -146,11 +154,16 @@ def main(argv=None):
     elif args.job == "campaign":
         from sfjrm_cosim.campaign import job  # needs dask.distributed and scipy
 
+        if args.n is None:
+            from sfjrm_cosim.campaign.sweep import DEFAULT_N
+
+            args.n = DEFAULT_N if args.sweep else 1000
         if args.n < 1 or args.workers < 1 or args.check_convergence < 0:
             parser.error("--n and --workers must be >= 1, --check-convergence >= 0")
         try:
             job.run(args.n, args.seed, args.workers, args.scheduler, args.out_dir, args.stop_time, args.dist,
-                    args.controller, args.check_convergence, connect_timeout=args.connect_timeout, origin=origin)
+                    args.controller, args.check_convergence, connect_timeout=args.connect_timeout, origin=origin,
+                    sweep_text=args.sweep)
         except ValueError as e:
             parser.error(str(e))
     else:

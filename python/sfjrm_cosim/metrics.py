@@ -37,3 +37,12 @@ def max_difference(t_a, a, t_b, b):
     """max |a - b| over the times of a, b interpolated linearly there (inf if either is not finite)."""
     d = np.abs(a - np.interp(t_a, t_b, b))
     return float(d.max()) if np.all(np.isfinite(d)) else np.inf
+
+
+def clamp_fraction(t, u, u_max, rel_tol=1e-9):
+    """Fraction of the time u sits at the clamp, |u| >= u_max (1 - rel_tol): u is held over each step
+    [t[k], t[k+1]], so each step counts with its length (the last point starts no step)."""
+    t, u = np.asarray(t, dtype=float), np.asarray(u, dtype=float)
+    dt = np.diff(t)
+    at_clamp = np.abs(u[:-1]) >= u_max * (1 - rel_tol)
+    return float(dt[at_clamp].sum() / (t[-1] - t[0]))

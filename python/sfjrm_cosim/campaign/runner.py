@@ -12,7 +12,7 @@ import tempfile
 from pathlib import Path
 
 from sfjrm_cosim import fmu_log
-from sfjrm_cosim.campaign import metrics
+from sfjrm_cosim.campaign import effort, metrics
 from sfjrm_cosim.master import Case, cosimulate
 
 _FILES: dict[str, Path] = {}
@@ -37,7 +37,7 @@ def _fmu_errors(records, start):
 
 def simulate(index: int, params: dict, controller: str, config: dict, stop_time: float,
              plant_fmu: bytes, controller_fmu: bytes) -> dict:
-    """One co-simulation; the row of runs.csv (without the parameters)."""
+    """One co-simulation; the row of runs.csv (without the parameters), with the effort measures."""
     sink = fmu_log.sink()
     start = len(sink.records)
     case = Case(step=config["step"], stop_time=stop_time, output_feedback=config["output_feedback"],
@@ -50,9 +50,11 @@ def simulate(index: int, params: dict, controller: str, config: dict, stop_time:
     except Exception as e:  # noqa: BLE001 - an FMU error is a result of the campaign, not its crash
         logged = _fmu_errors(sink.records, start)
         row.update(metrics.failed())
+        row.update(effort.failed())
         row["error"] = " | ".join([f"{type(e).__name__}: {e}"] + logged[-3:])
         return row
     _fmu_errors(sink.records, start)
     row.update(metrics.evaluate(r.time, r.theta1, r.u))
+    row.update(effort.measures(r, config) if math.isfinite(row["peak_u"]) else effort.failed())
     row["error"] = "" if all(map(math.isfinite, (row["final_theta1"], row["peak_u"]))) else "non-finite values"
     return row

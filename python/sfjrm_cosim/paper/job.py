@@ -7,7 +7,7 @@ import pickle
 import time
 from pathlib import Path
 
-from sfjrm_cosim.paper import figures, runner, summary
+from sfjrm_cosim.paper import figures, robustness, runner, summary
 from sfjrm_cosim.paper.claims import Analysis
 from sfjrm_cosim.paper.scenarios import families
 from sfjrm_cosim.provenance import Origin
@@ -17,9 +17,9 @@ RUNS = "runs.pkl"  # every run's trace and measures (about 0.9 GB for the full j
 
 
 def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, replot: bool = False,
-        save_runs: bool = False, origin: Origin | None = None):
+        save_runs: bool = False, origin: Origin | None = None, sweep_summary: Path = robustness.SWEEP_SUMMARY):
     """Co-simulate everything (or, with replot, reload the runs a job with save_runs left in out) and
-    write the figures and the summary."""
+    write the figures and the summary (the robustness claim from the sweep's ``sweep_summary``)."""
     origin = Origin.of(origin, "paper" + (" --quick" if quick else ""))
     if not 1 <= workers <= 2:
         raise SystemExit("--workers must be 1 or 2 (the machine has 2 cores)")
@@ -43,6 +43,6 @@ def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, replot: bo
             (out / RUNS).unlink(missing_ok=True)  # runs of an earlier job no longer match the figures
     a = Analysis(results, stop)
     paths = figures.all_figures(out, a, stop)
-    md = summary.write(out / "summary.md", a, limits, origin.line(), wall, workers, quick)
+    md = summary.write(out / "summary.md", a, limits, origin.line(), wall, workers, quick, sweep_summary)
     print(f"wrote {len(paths)} figures and {md}; co-simulations took {wall:.0f} s")
     return md

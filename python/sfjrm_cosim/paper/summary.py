@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from sfjrm_cosim.paper import claims as C
+from sfjrm_cosim.paper import robustness
 from sfjrm_cosim.paper.claims import Analysis, fmt_time
 from sfjrm_cosim.paper.scenarios import CLAMPED, EPS_CLAMP, REMEDIES, THETA2_0_NORMAL_FORM, TIGHT_CLAMP
 
@@ -136,8 +137,10 @@ def choices_rows(a: Analysis):
     ]
 
 
-def write(path, a: Analysis, limits: dict, written_by: str, wall: float, workers: int, quick: bool):
-    """``written_by``: the line with the command and the job's wall time (provenance.Origin.line)."""
+def write(path, a: Analysis, limits: dict, written_by: str, wall: float, workers: int, quick: bool,
+          sweep_summary=robustness.SWEEP_SUMMARY):
+    """``written_by``: the line with the command and the job's wall time (provenance.Origin.line);
+    ``sweep_summary``: the campaign sweep's summary.json, which judges the robustness claim."""
     lines = ["# The paper's section 5, reproduced through the FMUs", "", written_by + ".", ""]
     if quick:
         lines += ["**Quick mode (smoke test): short stop time and large steps; the numbers are not the "
@@ -152,8 +155,11 @@ def write(path, a: Analysis, limits: dict, written_by: str, wall: float, workers
               "over the whole run.", "", "## Choices the paper leaves open", ""]
     lines += table(["choice", "paper", "used", "effect of the alternative"], choices_rows(a))
     lines += ["", "## Claims", ""]
-    lines += ["Measured on the runs at their step h; the last column: the verdict from the same runs at h / 10.", ""]
-    lines += table(["claim", "Fig.", "measured", "verdict", "at h / 10"], claims_rows(a))
+    lines += ["Measured on the runs at their step h; the last column: the verdict from the same runs at h / 10. "
+              "The robustness claim (the last row) is judged by the campaign's sweep of the disturbance bound L "
+              "(docs/campaign.md).", ""]
+    lines += table(["claim", "Fig.", "measured", "verdict", "at h / 10"],
+                   claims_rows(a) + [robustness.row(sweep_summary)])
     lines += ["", f"## Remedies and the clamp +-100 (Figs. 9-16 claims re-measured; fig09b_ofc_clamp_remedies.png, "
               "figA_clamp100.png)", "",
               "Estimate limits (xi_hat_limit1..4, twice the state-feedback peaks): "

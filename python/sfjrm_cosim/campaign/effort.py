@@ -1,0 +1,33 @@
+"""What a run costs in control effort, measured in the worker (the trajectory never leaves it): the
+fraction of time u sits at the clamp, the chattering of u in the sliding phase (the paper job's
+high-pass RMS, ``paper.runner.chattering``) and the settling time of theta1 into the paper job's band
+(``paper.claims.SETTLE_BAND``, 1e-3 rad). What is not measured (no sliding phase, a failed run) is
+None, so that rows compare equal (a NaN never does)."""
+
+import math
+
+from sfjrm_cosim import metrics
+from sfjrm_cosim.paper.claims import SETTLE_BAND
+from sfjrm_cosim.paper.runner import chattering
+
+U_MAX = 10.0  # N.m: the controller's default clamp
+NAMES = ["clamp_fraction", "hp_rms", "settling_time_paper"]
+
+
+def u_max(config) -> float:
+    """The clamp of a configuration (inf when it does not saturate)."""
+    ctrl = config.get("ctrl", {})
+    return float(ctrl.get("u_max", U_MAX)) if ctrl.get("saturate", True) else math.inf
+
+
+def measures(r, config) -> dict:
+    """The effort measures of one co-simulation result (master.cosimulate's record array)."""
+    hp_rms = chattering(r)["hp_rms"]
+    return {"clamp_fraction": metrics.clamp_fraction(r.time, r.u, u_max(config)),
+            "hp_rms": None if math.isnan(hp_rms) else hp_rms,
+            "settling_time_paper": metrics.settling_time(r.time, r.theta1, SETTLE_BAND)}
+
+
+def failed() -> dict:
+    """The effort measures of a run that did not complete: nothing measured."""
+    return {"clamp_fraction": None, "hp_rms": None, "settling_time_paper": math.inf}

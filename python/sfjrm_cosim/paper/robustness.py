@@ -1,0 +1,60 @@
+"""The paper's robustness claim (section 5, in the text, no figure), judged by the campaign's sweep of
+the disturbance bound L (``python -m sfjrm_cosim campaign --sweep disturbance_bound=...``): its
+summary.json, when present, gives the verdict at the controller's L = 5 and the smallest L at which
+the claim holds, with what that L costs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from sfjrm_cosim import ROOT
+from sfjrm_cosim.campaign.sweep import holds
+
+SWEEP_SUMMARY = ROOT / "results" / "campaign" / "sweep" / "summary.json"
+COMMAND = "cargo xtask campaign --sweep disturbance_bound=5,10,20,50,100,200,400"
+DEFAULT_L = 5.0  # the controller's disturbance_bound
+NAME = "robust to parameter variations of up to +-20 % with a matched disturbance"
+FIGURE = "text"
+LABELS = {"sfc": "state feedback", "ofc_remedies": "output feedback with the remedies"}
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.3g} %"
+
+
+def cost(e: dict) -> str:
+    return (f"median peak |u| {e['median_peak_u']:.3g} N.m (max {e['max_peak_u']:.3g}), time in the clamp "
+            f"{_pct(e['mean_clamp_fraction'])}, chattering {e['median_hp_rms']:.3g} N.m")
+
+
+def judged(entries: list[dict]) -> str:
+    """'does not hold with L = 5; holds with L >= X (cost: ...)' and its variants, for one controller."""
+    by = {e["value"]: e for e in entries}
+    at_default = by.get(DEFAULT_L)
+    head = (f"L = {DEFAULT_L:g} not swept" if at_default is None else
+            ("holds" if holds(at_default) else "does not hold") + f" with L = {DEFAULT_L:g}")
+    ok = [e for e in entries if holds(e)]
+    if not ok:
+        return f"{head}; does not hold up to L = {max(by):g}"
+    first = min(ok, key=lambda e: e["value"])
+    if first["value"] == DEFAULT_L:
+        return f"{head} (cost: {cost(first)})"
+    return f"{head}; holds with L >= {first['value']:g} (cost: {cost(first)})"
+
+
+def row(path: Path) -> list[str]:
+    """The claims table's row: claim, figure, measured, verdict, at h / 10."""
+    if not path.is_file():
+        return [NAME, FIGURE, f"not measured: run `{COMMAND}`", f"not measured: run `{COMMAND}`", "not measured"]
+    s = json.loads(path.read_text())
+    measured, verdicts = [], []
+    for controller, c in s["controllers"].items():
+        label = LABELS.get(controller, controller)
+        measured.append(f"{label}: stabilized " + " / ".join(_pct(e["fraction"]) for e in c["values"]))
+        verdicts.append(f"{label}: {judged(c['values'])}")
+    values = " / ".join(f"{v:g}" for v in s["values"])
+    return [NAME, FIGURE,
+            f"{s['n']} sets within +-20 % (the campaign's), L = {values}: " + "; ".join(measured)
+            + f"; the theory asks L >= {s['theory']['sup']:.3g} ({path.name} of the sweep)",
+            "; ".join(verdicts), "n/a (the campaign's steps: `campaign --check-convergence`)"]
