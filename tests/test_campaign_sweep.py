@@ -109,3 +109,11 @@ def test_bad_sweep_values_are_refused_with_a_message(text, message, capsys, dist
     assert exit_info.value.code not in (0, None)
     assert message in capsys.readouterr().err
     assert not any(tmp_path.iterdir())
+
+
+def test_what_n_sets_resolve():
+    r = sweep.resolution(300)
+    assert r["needed"] == 297 and r["ci95_at_needed"][0] >= 0.95  # 296 / 300 = 0.987 < 0.99
+    assert 0.05 < r["half_width_at_half"] < 0.06  # about 1.96 sqrt(0.25 / 300) = 0.057
+    assert sweep.resolution(20)["needed"] is None  # 20 / 20: the lower bound 0.832
+    assert "cannot hold" in sweep_report.resolution_text(20, {"fraction": 0.99, "ci95_low": 0.95})

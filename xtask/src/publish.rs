@@ -22,6 +22,16 @@ const FILES: &[(&str, &str, &str)] = &[
         "campaign_verdicts.png",
         "cargo xtask campaign",
     ),
+    (
+        "campaign/sweep/summary.md",
+        "sweep.md",
+        "cargo xtask campaign --sweep disturbance_bound=5,10,20,50,100,200,400",
+    ),
+    (
+        "campaign/sweep/sweep.png",
+        "sweep.png",
+        "cargo xtask campaign --sweep disturbance_bound=5,10,20,50,100,200,400",
+    ),
     ("bench.md", "bench.md", "cargo xtask bench"),
     ("ssp_comparison.md", "ssp_comparison.md", "cargo xtask test"),
     (

@@ -109,6 +109,18 @@ def smallest(entries, fraction=STABILIZED, lower=LOWER):
     return min(ok) if ok else None
 
 
+def resolution(n: int) -> dict:
+    """What n sets resolve: the fewest stabilized at which the claim holds (None if none), its interval,
+    and the half-width of the interval at half of the sets stabilized (the widest)."""
+    def of(k):
+        return report.fraction([{"stabilized": i < k, "error": ""} for i in range(n)])
+
+    needed = next((of(k) for k in range(n + 1) if holds(of(k))), None)
+    half = of(n // 2)["ci95"]
+    return {"needed": needed and needed["stabilized"], "ci95_at_needed": needed and needed["ci95"],
+            "half_width_at_half": (half[1] - half[0]) / 2}
+
+
 def summarize(drawn, nominal, configs, name, values) -> dict:
     per = {}
     for controller in dict.fromkeys(c["controller"] for c in configs.values()):

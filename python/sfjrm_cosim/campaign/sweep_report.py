@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from sfjrm_cosim.campaign.report import write_csv  # noqa: E402
+from sfjrm_cosim.campaign.sweep import resolution  # noqa: E402
 
 
 def _g(x, unit=""):
@@ -22,6 +23,16 @@ def smallest_text(s, controller) -> str:
     return f"{s['parameter']} >= {v:g}" if v is not None else f"none up to {max(s['values']):g}"
 
 
+def resolution_text(n: int, target: dict) -> str:
+    r = resolution(n)
+    head = (f"With {n} sets the half-width of a 95 % interval is at most {r['half_width_at_half']:.3f} (at {n // 2} / {n}); the "
+            f"claim (>= {100 * target['fraction']:g} % stabilized, lower bound >= {100 * target['ci95_low']:g} %) ")
+    if r["needed"] is None:
+        return head + "cannot hold: even all sets stabilized leave the lower bound below it."
+    lo, hi = r["ci95_at_needed"]
+    return head + f"needs >= {r['needed']} / {n} stabilized (interval ({lo:.3f}, {hi:.3f}))."
+
+
 def markdown(s) -> str:
     name, t = s["parameter"], s["theory"]
     lines = [f"# Sweep of {name}", "", *([s["written_by"] + ".", ""] if s.get("written_by") else []),
@@ -29,6 +40,7 @@ def markdown(s) -> str:
              f"nominal plant, {s['stop_time']:g} s from theta1 = 0.1 rad at rest; {s['runs']} co-simulations on "
              f"{s['workers']} worker(s) ({s['scheduler']}): wall time {s['wall_time_s']:.1f} s (tasks: "
              f"{s['compute_time_s']:.1f} s).", "", f"Criterion: {s['criterion']}.", "",
+             resolution_text(s["n"], s["target"]), "",
              "Per value: time at the clamp = mean over the runs of the fraction of the time abs(u) = u_max; "
              "chattering = median over the runs of the high-pass RMS of u in the sliding phase (u less its 0.05 s "
              "moving average, from the first abs(s) <= 0.05; the paper job's measure); nominal settling = time "
