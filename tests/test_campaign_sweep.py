@@ -91,7 +91,7 @@ def test_the_smallest_value_needs_99_percent_and_a_lower_bound_of_95_percent():
     few = entries({5: 20, 10: 20}, 20)
     assert few[0]["ci95"][0] == pytest.approx(0.025 ** (1 / 20))
     assert sweep.smallest(few) is None
-    s = {"parameter": "disturbance_bound", "values": [5, 10], "controllers": {"sfc": {"smallest": None}}}
+    s = {"parameter": "disturbance_bound", "values": [5, 10], "controllers": {"sfc": {"values": few}}}
     assert sweep_report.smallest_text(s, "sfc") == "none up to 10"
 
 
@@ -117,3 +117,19 @@ def test_what_n_sets_resolve():
     assert 0.05 < r["half_width_at_half"] < 0.06  # about 1.96 sqrt(0.25 / 300) = 0.057
     assert sweep.resolution(20)["needed"] is None  # 20 / 20: the lower bound 0.832
     assert "cannot hold" in sweep_report.resolution_text(20, {"fraction": 0.99, "ci95_low": 0.95})
+
+
+def test_the_range_where_the_claim_holds_and_where_it_fails_again():
+    assert sweep.holding_range(entries({5: 100, 50: 300, 100: 300, 200: 250, 400: 300}, 300)) == (50, 100, 200)
+    assert sweep.holding_range(entries({5: 100, 50: 300, 100: 300}, 300)) == (50, None, None)
+    assert sweep.holding_range(entries({5: 100, 50: 200}, 300)) is None
+    s = {"parameter": "L", "values": [5, 50, 100, 200],
+         "controllers": {"sfc": {"values": entries({5: 100, 50: 300, 100: 300, 200: 250}, 300)}}}
+    assert sweep_report.smallest_text(s, "sfc") == "L >= 50 (holds up to 100, not at 200)"
+
+
+def test_the_loop_gain_of_the_held_u_in_the_boundary_layer():
+    # beta h / phi = (L + k) h / phi: (50 + 10) 1e-3 / 0.05 = 1.2
+    assert sweep.loop_gain({"step": 1e-3, "ctrl": {}}, 50.0) == pytest.approx(1.2)
+    assert sweep.loop_gain({"step": 1e-3, "ctrl": {"boundary_layer": 0.5}}, 90.0) == pytest.approx(0.2)
+    assert sweep.loop_gain({"step": 1e-3, "ctrl": {"boundary_layer": 0.0}}, 5.0) == float("inf")

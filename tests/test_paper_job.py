@@ -108,3 +108,12 @@ def test_the_robustness_row_reads_the_sweep(quick_run, sweep_file):
 def test_without_a_sweep_the_row_says_how_to_measure_it(tmp_path):
     row = robustness.row(tmp_path / "absent.json")
     assert row[2] == row[3] == "not measured: run `cargo xtask campaign --sweep disturbance_bound=5,10,20,50,100,200,400`"
+
+
+def test_a_claim_that_fails_again_at_a_larger_bound_says_where():
+    def e(value, fraction, low):
+        return {"value": value, "fraction": fraction, "ci95": [low, 1.0], "median_peak_u": 1.45, "max_peak_u": 3.94,
+                "mean_clamp_fraction": 0.0, "median_hp_rms": 0.0062}
+    assert robustness.judged([e(5, 0.41, 0.36), e(50, 1.0, 0.988), e(100, 1.0, 0.988), e(200, 0.93, 0.9)]) == (
+        "does not hold with L = 5; holds with L >= 50 (cost: median peak |u| 1.45 N.m (max 3.94), time in the clamp "
+        "0 %, chattering 0.0062 N.m); holds up to L = 100, not at L = 200")

@@ -7,7 +7,8 @@
 //! - `paper [ARGS]`: `dist`, the venv, then the reproduction of the paper's section 5
 //!   (`python -m sfjrm_cosim paper ARGS`), writing `results/paper/`.
 //! - `campaign [ARGS]`: `dist`, the venv, then the robustness campaign on Dask
-//!   (`python -m sfjrm_cosim campaign ARGS`), writing into `results/campaign/`.
+//!   (`python -m sfjrm_cosim campaign ARGS`), writing into `results/campaign/` (with
+//!   `--sweep disturbance_bound=V1,V2,...`: `results/campaign/sweep/`).
 //! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
 //! - `bench [--native-only] [ARGS]`: `dist`, the native benchmark of both FMUs through their C ABI
 //!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m sfjrm_cosim bench`) that

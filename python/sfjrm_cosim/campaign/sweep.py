@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from sfjrm_cosim.campaign import report, sampling
+from sfjrm_cosim.campaign.theory import REACHING_GAIN
 
 SWEEPABLE = ("disturbance_bound",)  # L of eq 24: beta = disturbance_bound + reaching_gain
 CONTROLLERS = ["sfc", "ofc_remedies"]
@@ -22,6 +23,7 @@ DEFAULT_N = 300  # 7 values x 2 controllers x 300 sets fit in 15 min on 2 cores
 STABILIZED = 0.99  # the smallest value needs this fraction stabilized...
 LOWER = 0.95  # ...and this lower bound of its 95 % interval
 NOMINAL_SET = {**sampling.NOMINAL, "d_amplitude": 0.0, "d_frequency": 2.0}  # the plant's defaults
+BOUNDARY_LAYER = 0.05  # the controller's default phi of sat(s / phi)
 COLUMNS = ["final_theta1", "peak_theta1", "peak_u", "settling_time", "clamp_fraction", "hp_rms",
            "settling_time_paper", "stabilized", "error"]
 
@@ -107,6 +109,28 @@ def smallest(entries, fraction=STABILIZED, lower=LOWER):
     """The smallest value at which the claim holds (None if at none)."""
     ok = [e["value"] for e in entries if holds(e, fraction, lower)]
     return min(ok) if ok else None
+
+
+def holding_range(entries):
+    """(smallest value at which the claim holds, largest value before it fails again or None if it holds
+    up to the last value, first value above the smallest at which it fails again or None); None if it
+    holds at none."""
+    entries = sorted(entries, key=lambda e: e["value"])
+    low = smallest(entries)
+    if low is None:
+        return None
+    above = [e for e in entries if e["value"] > low]
+    again = next((e["value"] for e in above if not holds(e)), None)
+    if again is None:
+        return low, None, None
+    return low, max(e["value"] for e in entries if low <= e["value"] < again), again
+
+
+def loop_gain(config, value) -> float:
+    """beta h / phi: how far the held u moves s over one step, relative to s, inside the boundary layer
+    (above about 2 the sampled loop over-corrects s at every step: chattering set by the step h)."""
+    phi = config["ctrl"].get("boundary_layer", BOUNDARY_LAYER)
+    return (value + REACHING_GAIN) * config["step"] / phi if phi > 0 else math.inf
 
 
 def resolution(n: int) -> dict:

@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from sfjrm_cosim.campaign.report import write_csv  # noqa: E402
-from sfjrm_cosim.campaign.sweep import resolution  # noqa: E402
+from sfjrm_cosim.campaign.sweep import holding_range, loop_gain, resolution  # noqa: E402
 
 
 def _g(x, unit=""):
@@ -19,8 +19,12 @@ def _g(x, unit=""):
 
 
 def smallest_text(s, controller) -> str:
-    v = s["controllers"][controller]["smallest"]
-    return f"{s['parameter']} >= {v:g}" if v is not None else f"none up to {max(s['values']):g}"
+    """'L >= X', 'L >= X (holds up to Y, not at Z)' or 'none up to MAX'."""
+    r = holding_range(s["controllers"][controller]["values"])
+    if r is None:
+        return f"none up to {max(s['values']):g}"
+    low, high, again = r
+    return f"{s['parameter']} >= {low:g}" + ("" if again is None else f" (holds up to {high:g}, not at {again:g})")
 
 
 def resolution_text(n: int, target: dict) -> str:
@@ -44,20 +48,24 @@ def markdown(s) -> str:
              "Per value: time at the clamp = mean over the runs of the fraction of the time abs(u) = u_max; "
              "chattering = median over the runs of the high-pass RMS of u in the sliding phase (u less its 0.05 s "
              "moving average, from the first abs(s) <= 0.05; the paper job's measure); nominal settling = time "
-             "after which abs(theta1) <= 1e-3 rad on the nominal plant (the paper job's).", ""]
+             "after which abs(theta1) <= 1e-3 rad on the nominal plant (the paper job's); beta h / phi = how far the "
+             "held u moves s over one step h relative to s inside the boundary layer phi: above about 2 the sampled "
+             "loop over-corrects s at every step, and the chattering and the verdicts are set by h (the campaign's "
+             "steps are checked at h / 10 with the controller's L = 5, `campaign --check-convergence`).", ""]
     for controller, c in s["controllers"].items():
         cfg = c["config"]
         ctrl = ", ".join(f"{k} = {v:.3g}" if isinstance(v, float) else f"{k} = {v}" for k, v in cfg["ctrl"].items())
         lines += [f"## {controller}: {'output' if cfg['output_feedback'] else 'state'} feedback, h = {cfg['step']:g} s"
                   + (f", {ctrl}" if ctrl else ""), "",
                   f"| {name} | beta | stabilized | fraction (95 % CI, Clopper-Pearson) | FMU errors | median peak abs(u) "
-                  "[N.m] | max peak abs(u) [N.m] | time at the clamp | chattering [N.m] | nominal settling |",
-                  "|---|---|---|---|---|---|---|---|---|---|"]
+                  "[N.m] | max peak abs(u) [N.m] | time at the clamp | chattering [N.m] | nominal settling | beta h / phi |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
         for e in c["values"]:
             lines.append(f"| {e['value']:g} | {e['value'] + s['reaching_gain']:g} | {e['stabilized']} / {e['runs']} | "
                          f"{e['fraction']:.3f} ({e['ci95'][0]:.3f}, {e['ci95'][1]:.3f}) | {e['failed_runs']} | "
                          f"{_g(e['median_peak_u'])} | {_g(e['max_peak_u'])} | {100 * e['mean_clamp_fraction']:.2g} % | "
-                         f"{_g(e['median_hp_rms'])} | {_g(e['nominal_settling_time'], ' s')} |")
+                         f"{_g(e['median_hp_rms'])} | {_g(e['nominal_settling_time'], ' s')} | "
+                         f"{loop_gain(cfg, e['value']):.2g} |")
         lines += ["", f"Smallest {name} with >= {100 * s['target']['fraction']:g} % stabilized and the interval's lower "
                   f"bound >= {100 * s['target']['ci95_low']:g} %: {smallest_text(s, controller)}.", ""]
     lines += ["## The theory's bound", "",

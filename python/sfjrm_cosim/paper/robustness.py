@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 
 from sfjrm_cosim import ROOT
-from sfjrm_cosim.campaign.sweep import holds
+from sfjrm_cosim.campaign.sweep import holding_range, holds
 
 SWEEP_SUMMARY = ROOT / "results" / "campaign" / "sweep" / "summary.json"
 COMMAND = "cargo xtask campaign --sweep disturbance_bound=5,10,20,50,100,200,400"
@@ -34,13 +34,12 @@ def judged(entries: list[dict]) -> str:
     at_default = by.get(DEFAULT_L)
     head = (f"L = {DEFAULT_L:g} not swept" if at_default is None else
             ("holds" if holds(at_default) else "does not hold") + f" with L = {DEFAULT_L:g}")
-    ok = [e for e in entries if holds(e)]
-    if not ok:
+    r = holding_range(entries)
+    if r is None:
         return f"{head}; does not hold up to L = {max(by):g}"
-    first = min(ok, key=lambda e: e["value"])
-    if first["value"] == DEFAULT_L:
-        return f"{head} (cost: {cost(first)})"
-    return f"{head}; holds with L >= {first['value']:g} (cost: {cost(first)})"
+    low, high, again = r
+    tail = f" (cost: {cost(by[low])})" + ("" if again is None else f"; holds up to L = {high:g}, not at L = {again:g}")
+    return f"{head}{tail}" if low == DEFAULT_L else f"{head}; holds with L >= {low:g}{tail}"
 
 
 def row(path: Path) -> list[str]:
