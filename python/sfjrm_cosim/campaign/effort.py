@@ -11,7 +11,6 @@ from sfjrm_cosim.paper.claims import SETTLE_BAND
 from sfjrm_cosim.paper.runner import chattering
 
 U_MAX = 10.0  # N.m: the controller's default clamp
-NAMES = ["clamp_fraction", "hp_rms", "settling_time_paper"]
 
 
 def u_max(config) -> float:

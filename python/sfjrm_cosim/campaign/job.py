@@ -43,7 +43,6 @@ def run(n: int, seed: int, workers: int, scheduler, out: Path, stop_time: float,
     return summary
 
 
-
 def run_sweep(sets, swept, n, seed, workers, scheduler, out: Path, stop_time, dist: Path, names, show_progress,
               connect_timeout, origin: Origin):
     name, values = swept
