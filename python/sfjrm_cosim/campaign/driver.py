@@ -14,9 +14,8 @@ from pathlib import Path
 import numpy as np
 from distributed import Client, LocalCluster, progress
 
-from sfjrm_cosim.campaign import sampling
 from sfjrm_cosim.campaign.runner import simulate
-from sfjrm_cosim.master import DIST, XI, Case, cosimulate
+from sfjrm_cosim.master import XI, Case, cosimulate
 
 # The controller configurations. Steps: the largest at which verdicts and metrics agree with h/10
 # (`python -m sfjrm_cosim campaign --check-convergence 30`); see README, "Robustness campaign".

@@ -160,7 +160,7 @@ def write(path, a: Analysis, limits: dict, written_by: str, wall: float, workers
               "(docs/campaign.md).", ""]
     lines += table(["claim", "Fig.", "measured", "verdict", "at h / 10"],
                    claims_rows(a) + [robustness.row(sweep_summary)])
-    lines += ["", f"## Remedies and the clamp +-100 (Figs. 9-16 claims re-measured; fig09b_ofc_clamp_remedies.png, "
+    lines += ["", "## Remedies and the clamp +-100 (Figs. 9-16 claims re-measured; fig09b_ofc_clamp_remedies.png, "
               "figA_clamp100.png)", "",
               "Estimate limits (xi_hat_limit1..4, twice the state-feedback peaks): "
               + ", ".join(f"{k} = {v:.3g}" for k, v in limits.items())
