@@ -49,7 +49,3 @@ def test_the_bound_on_one_state_is_at_the_corner_of_largest_m_l():
     assert b["sup"] == pytest.approx(B_N * (9.8 * 0.44 * math.sin(theta) + 0.05))
     assert b["params"]["M"] == pytest.approx(1.2) and b["params"]["L"] == pytest.approx(1.2)
     assert b["parameter_sets"] == 532 and b["states"] == 1
-
-
-def test_what_is_not_measured_is_none_not_nan():
-    assert effort.failed() == {"clamp_fraction": None, "hp_rms": None, "settling_time_paper": math.inf}

@@ -7,16 +7,15 @@ None, so that rows compare equal (a NaN never does)."""
 import math
 
 from sfjrm_cosim import metrics
+from sfjrm_cosim.closed_loop_reference import CTRL_DEFAULTS
 from sfjrm_cosim.paper.claims import SETTLE_BAND
 from sfjrm_cosim.paper.runner import chattering
-
-U_MAX = 10.0  # N.m: the controller's default clamp
-
 
 def u_max(config) -> float:
     """The clamp of a configuration (inf when it does not saturate)."""
     ctrl = config.get("ctrl", {})
-    return float(ctrl.get("u_max", U_MAX)) if ctrl.get("saturate", True) else math.inf
+    saturate = ctrl.get("saturate", CTRL_DEFAULTS["saturate"])
+    return float(ctrl.get("u_max", CTRL_DEFAULTS["u_max"])) if saturate else math.inf
 
 
 def measures(r, config) -> dict:

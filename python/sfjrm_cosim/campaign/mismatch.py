@@ -24,9 +24,10 @@ summary counts both).
 import math
 
 from sfjrm_cosim.campaign.sampling import NOMINAL
+from sfjrm_cosim.closed_loop_reference import CTRL_DEFAULTS
 
-G = 9.8
-BETA = 15.0  # disturbance_bound + reaching_gain, the controller's defaults
+G = CTRL_DEFAULTS["g"]
+BETA = CTRL_DEFAULTS["disturbance_bound"] + CTRL_DEFAULTS["reaching_gain"]  # the controller's beta
 NOMINAL_PEAK_THETA1 = 0.40  # peak |theta1| of nominal state feedback from theta1 = 0.1 (README)
 
 

@@ -16,14 +16,14 @@ import numpy as np
 
 from sfjrm_cosim.campaign import report, sampling
 from sfjrm_cosim.campaign.theory import REACHING_GAIN
+from sfjrm_cosim.closed_loop_reference import CTRL_DEFAULTS, PLANT_DEFAULTS
 
 SWEEPABLE = ("disturbance_bound",)  # L of eq 24: beta = disturbance_bound + reaching_gain
 CONTROLLERS = ["sfc", "ofc_remedies"]
 DEFAULT_N = 300  # 7 values x 2 controllers x 300 sets fit in 15 min on 2 cores
 STABILIZED = 0.99  # the smallest value needs this fraction stabilized...
 LOWER = 0.95  # ...and this lower bound of its 95 % interval
-NOMINAL_SET = {**sampling.NOMINAL, "d_amplitude": 0.0, "d_frequency": 2.0}  # the plant's defaults
-BOUNDARY_LAYER = 0.05  # the controller's default phi of sat(s / phi)
+NOMINAL_SET = {**sampling.NOMINAL, **{k: PLANT_DEFAULTS[k] for k in sampling.DISTURBANCE}}  # no disturbance
 COLUMNS = ["final_theta1", "peak_theta1", "peak_u", "settling_time", "clamp_fraction", "hp_rms",
            "settling_time_paper", "stabilized", "error"]
 
@@ -129,7 +129,7 @@ def holding_range(entries):
 def loop_gain(config, value) -> float:
     """beta h / phi: how far the held u moves s over one step, relative to s, inside the boundary layer
     (above about 2 the sampled loop over-corrects s at every step: chattering set by the step h)."""
-    phi = config["ctrl"].get("boundary_layer", BOUNDARY_LAYER)
+    phi = config["ctrl"].get("boundary_layer", CTRL_DEFAULTS["boundary_layer"])
     return (value + REACHING_GAIN) * config["step"] / phi if phi > 0 else math.inf
 
 

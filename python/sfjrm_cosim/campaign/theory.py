@@ -22,16 +22,13 @@ import itertools
 import numpy as np
 
 from sfjrm_cosim.campaign import sampling
+from sfjrm_cosim.campaign.mismatch import G, b
+from sfjrm_cosim.closed_loop_reference import CTRL_DEFAULTS
 from sfjrm_cosim.master import XI, Case, cosimulate
 
-G = 9.8
-C = (6.0, 11.0, 6.0)  # c1, c2, c3 (Table 2)
-REACHING_GAIN = 10.0  # k of Table 2: beta = L + k
+C = tuple(CTRL_DEFAULTS[c] for c in ("c1", "c2", "c3"))  # Table 2
+REACHING_GAIN = CTRL_DEFAULTS["reaching_gain"]  # k of Table 2: beta = L + k
 PLANT = ["M", "L", "K", "I", "J"]
-
-
-def b(p):
-    return p["K"] / (p["I"] * p["J"])
 
 
 def F(p, xi):
