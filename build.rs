@@ -36,6 +36,9 @@ struct Var {
     start: Option<String>,
     min: Option<String>,
     max: Option<String>,
+    nominal: Option<String>,
+    /// The `derivative` attribute: the 1-based index of the variable this one is the derivative of.
+    derivative: Option<usize>,
     description: String,
 }
 
@@ -43,6 +46,11 @@ struct Description {
     model_identifier: String,
     can_interpolate_inputs: bool,
     max_output_derivative_order: i32,
+    /// `<ModelExchange>` is declared (with the same modelIdentifier as `<CoSimulation>`).
+    model_exchange: bool,
+    number_of_event_indicators: usize,
+    /// 1-based indices of `ModelStructure/Derivatives`.
+    derivatives: Vec<usize>,
     categories: Vec<String>,
     vars: Vec<Var>,
 }
@@ -92,9 +100,14 @@ fn parse(text: &str) -> Result<Description, String> {
         model_identifier: String::new(),
         can_interpolate_inputs: false,
         max_output_derivative_order: 0,
+        model_exchange: false,
+        number_of_event_indicators: 0,
+        derivatives: Vec::new(),
         categories: Vec::new(),
         vars: Vec::new(),
     };
+    let mut me_identifier = None;
+    let mut in_derivatives = false;
     let mut current: Option<Var> = None;
     loop {
         let event = reader.read_event().map_err(|e| e.to_string())?;
@@ -106,10 +119,26 @@ fn parse(text: &str) -> Result<Description, String> {
                     .push(current.take().ok_or("stray </ScalarVariable>")?);
                 continue;
             }
+            Event::End(e) if e.name().as_ref() == "Derivatives" => {
+                in_derivatives = false;
+                continue;
+            }
             Event::Eof => break,
             _ => continue,
         };
         match e.name().as_ref() {
+            "fmiModelDescription" => {
+                desc.number_of_event_indicators = attr(e, "numberOfEventIndicators")?
+                    .map_or(Ok(0), |s| s.parse())
+                    .map_err(|err| format!("numberOfEventIndicators: {err}"))?;
+            }
+            "Derivatives" => in_derivatives = !closes,
+            "Unknown" if in_derivatives => desc.derivatives.push(
+                attr(e, "index")?
+                    .ok_or("a Derivatives/Unknown without index")?
+                    .parse()
+                    .map_err(|err| format!("Derivatives/Unknown index: {err}"))?,
+            ),
             "CoSimulation" => {
                 desc.model_identifier = attr(e, "modelIdentifier")?.ok_or("no modelIdentifier")?;
                 desc.can_interpolate_inputs =
@@ -118,7 +147,10 @@ fn parse(text: &str) -> Result<Description, String> {
                     .map_or(Ok(0), |s| s.parse())
                     .map_err(|err| format!("maxOutputDerivativeOrder: {err}"))?;
             }
-            "ModelExchange" => return Err("only co-simulation is supported".into()),
+            "ModelExchange" => {
+                desc.model_exchange = true;
+                me_identifier = attr(e, "modelIdentifier")?;
+            }
             "Category" => desc
                 .categories
                 .push(attr(e, "name")?.ok_or("Category without name")?),
@@ -137,6 +169,8 @@ fn parse(text: &str) -> Result<Description, String> {
                     start: None,
                     min: None,
                     max: None,
+                    nominal: None,
+                    derivative: None,
                     description: attr(e, "description")?.unwrap_or_default(),
                     name,
                 });
@@ -155,6 +189,11 @@ fn parse(text: &str) -> Result<Description, String> {
                     v.start = attr(e, "start")?;
                     v.min = attr(e, "min")?;
                     v.max = attr(e, "max")?;
+                    v.nominal = attr(e, "nominal")?;
+                    v.derivative = attr(e, "derivative")?
+                        .map(|s| s.parse())
+                        .transpose()
+                        .map_err(|err| format!("derivative: {err}"))?;
                 }
             }
             _ => {}
@@ -162,6 +201,35 @@ fn parse(text: &str) -> Result<Description, String> {
     }
     if desc.model_identifier.is_empty() {
         return Err("no <CoSimulation> element".into());
+    }
+    if desc.model_exchange && me_identifier.as_deref() != Some(&desc.model_identifier) {
+        return Err(format!(
+            "<ModelExchange> must carry the modelIdentifier of <CoSimulation>, {} (one binary)",
+            desc.model_identifier
+        ));
+    }
+    let with_derivative = desc.vars.iter().filter(|v| v.derivative.is_some()).count();
+    if with_derivative != desc.derivatives.len() {
+        return Err(format!(
+            "{with_derivative} variables carry a derivative attribute, but ModelStructure/Derivatives lists {}",
+            desc.derivatives.len()
+        ));
+    }
+    for &i in &desc.derivatives {
+        let der = desc
+            .vars
+            .get(i.wrapping_sub(1))
+            .ok_or_else(|| format!("Derivatives/Unknown index {i} is not a variable"))?;
+        let state = der
+            .derivative
+            .and_then(|j| desc.vars.get(j.wrapping_sub(1)))
+            .ok_or_else(|| format!("{}: no derivative attribute naming a variable", der.name))?;
+        if der.ty != "Real" || state.ty != "Real" {
+            return Err(format!("{}: states and derivatives must be Real", der.name));
+        }
+    }
+    if !desc.model_exchange && !desc.derivatives.is_empty() {
+        return Err("continuous states without <ModelExchange>".into());
     }
     if desc.categories != LOG_CATEGORIES {
         return Err(format!(
@@ -207,6 +275,14 @@ fn camel(s: &str) -> String {
         .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
         .unwrap_or_default()
         .replace("parameter", "Parameter")
+}
+
+/// The Rust identifier of a variable: its name, with a derivative's `der(x)` as `der_x`.
+fn ident(name: &str) -> String {
+    match name.strip_prefix("der(").and_then(|n| n.strip_suffix(')')) {
+        Some(state) => format!("der_{state}"),
+        None => name.to_string(),
+    }
 }
 
 fn rust_type(ty: &str) -> &'static str {
@@ -286,7 +362,9 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
         let _ = writeln!(
             w,
             "    /// {}\n    pub const {}: u32 = {};",
-            v.description, v.name, v.vr
+            v.description,
+            ident(&v.name),
+            v.vr
         );
     }
     let _ = writeln!(w, "}}\n");
@@ -319,12 +397,53 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
     }
     let _ = writeln!(w, "        _ => None,\n    }}\n}}\n");
 
+    // Model Exchange: the continuous states in the order of ModelStructure/Derivatives, their
+    // derivatives and nominals.
+    let der_vars: Vec<&Var> = desc
+        .derivatives
+        .iter()
+        .map(|&i| &desc.vars[i - 1])
+        .collect();
+    let state_vars: Vec<&Var> = der_vars
+        .iter()
+        .map(|d| &desc.vars[d.derivative.expect("checked") - 1])
+        .collect();
+    let vrs = |vars: &[&Var]| {
+        vars.iter()
+            .map(|v| v.vr.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut nominals = Vec::new();
+    for v in &state_vars {
+        let x: f64 = v
+            .nominal
+            .as_deref()
+            .unwrap_or("1")
+            .parse()
+            .map_err(|e| format!("{}: nominal: {e}", v.name))?;
+        if !(x.is_finite() && x > 0.0) {
+            return Err(format!("{}: nominal must be finite and > 0", v.name));
+        }
+        nominals.push(format!("{x:?}"));
+    }
+    let _ = writeln!(
+        w,
+        "/// Number of event indicators (Model Exchange).\npub const N_EVENT_INDICATORS: usize = {};\n",
+        desc.number_of_event_indicators
+    );
     let _ = writeln!(
         w,
         "pub static INFO: ModelInfo = ModelInfo {{ model_identifier: MODEL_IDENTIFIER, guid: GUID, \
          model_description: MODEL_DESCRIPTION, variables: VARIABLES, can_interpolate_inputs: {}, \
-         max_output_derivative_order: {}, lookup }};\n",
-        desc.can_interpolate_inputs, desc.max_output_derivative_order
+         max_output_derivative_order: {}, model_exchange: {}, states: &[{}], derivatives: &[{}], \
+         nominals: &[{}], event_indicators: N_EVENT_INDICATORS, lookup }};\n",
+        desc.can_interpolate_inputs,
+        desc.max_output_derivative_order,
+        desc.model_exchange,
+        vrs(&state_vars),
+        vrs(&der_vars),
+        nominals.join(", ")
     );
 
     let _ = writeln!(
@@ -337,7 +456,7 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
             w,
             "    /// {}\n    pub {}: {},",
             v.description,
-            v.name,
+            ident(&v.name),
             rust_type(v.ty)
         );
     }
@@ -346,7 +465,7 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
         "}}\n\nimpl Default for Variables {{\n    fn default() -> Self {{\n        Self {{"
     );
     for v in &desc.vars {
-        let _ = writeln!(w, "            {}: {},", v.name, start_literal(v)?);
+        let _ = writeln!(w, "            {}: {},", ident(&v.name), start_literal(v)?);
     }
     let _ = writeln!(
         w,
@@ -377,7 +496,12 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
             }
             let _ = writeln!(w, "        match vr {{");
             for v in &of_type {
-                let _ = writeln!(w, "            {} => Some({access}self.{}),", v.vr, v.name);
+                let _ = writeln!(
+                    w,
+                    "            {} => Some({access}self.{}),",
+                    v.vr,
+                    ident(&v.name)
+                );
             }
             let _ = writeln!(w, "            _ => None,\n        }}\n    }}");
         }
@@ -393,7 +517,7 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
          fn save(&self, w: &mut crate::fmi::fmu_state::Writer) {{"
     );
     for v in &desc.vars {
-        let _ = writeln!(w, "        w.{}(self.{});", rust_type(v.ty), v.name);
+        let _ = writeln!(w, "        w.{}(self.{});", rust_type(v.ty), ident(&v.name));
     }
     let _ = writeln!(
         w,
@@ -404,7 +528,7 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
         let _ = writeln!(
             w,
             "            {}: r.{}({:?})?,",
-            v.name,
+            ident(&v.name),
             rust_type(v.ty),
             format!("variable \"{}\"", v.name)
         );

@@ -14,6 +14,16 @@
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
 
+  <ModelExchange
+    modelIdentifier="FlexibleJointPlant"
+    needsExecutionTool="false"
+    completedIntegratorStepNotNeeded="true"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
+
   <CoSimulation
     modelIdentifier="FlexibleJointPlant"
     needsExecutionTool="false"
@@ -77,20 +87,31 @@
     <!-- 22 --><ScalarVariable name="xi3" valueReference="36" causality="output" variability="continuous" initial="calculated" description="Normal-form state xi3 (eq 14): link acceleration"><Real unit="rad/s2"/></ScalarVariable>
     <!-- 23 --><ScalarVariable name="xi4" valueReference="37" causality="output" variability="continuous" initial="calculated" description="Normal-form state xi4 (eq 15): link jerk"><Real unit="rad/s3"/></ScalarVariable>
     <!-- 24 --><ScalarVariable name="d" valueReference="38" causality="output" variability="continuous" initial="calculated" description="Total disturbance torque acting now: tau_d + d_amplitude*sin(d_frequency*t)"><Real unit="N.m"/></ScalarVariable>
+    <!-- 25 --><ScalarVariable name="der(theta1)" valueReference="40" causality="local" variability="continuous" initial="calculated" description="theta1' = omega1 (eq 3; Model Exchange)"><Real unit="rad/s" derivative="16"/></ScalarVariable>
+    <!-- 26 --><ScalarVariable name="der(omega1)" valueReference="41" causality="local" variability="continuous" initial="calculated" description="omega1' = -(M g L/I) sin(theta1) - (K/I)(theta1 - theta2) (eq 4; Model Exchange)"><Real unit="rad/s2" derivative="17"/></ScalarVariable>
+    <!-- 27 --><ScalarVariable name="der(theta2)" valueReference="42" causality="local" variability="continuous" initial="calculated" description="theta2' = omega2 (eq 5; Model Exchange)"><Real unit="rad/s" derivative="18"/></ScalarVariable>
+    <!-- 28 --><ScalarVariable name="der(omega2)" valueReference="43" causality="local" variability="continuous" initial="calculated" description="omega2' = (K/J)(theta1 - theta2) + (tau + d)/J (eq 6; Model Exchange)"><Real unit="rad/s2" derivative="19"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
+    <!-- Knowns: the inputs tau (14), tau_d (15) and, in model exchange, the states 16-19. -->
     <Outputs>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
-      <Unknown index="22" dependencies=""/>
-      <Unknown index="23" dependencies=""/>
+      <Unknown index="16" dependencies="16"/>
+      <Unknown index="17" dependencies="17"/>
+      <Unknown index="18" dependencies="18"/>
+      <Unknown index="19" dependencies="19"/>
+      <Unknown index="20" dependencies="16"/>
+      <Unknown index="21" dependencies="17"/>
+      <Unknown index="22" dependencies="16 18"/>
+      <Unknown index="23" dependencies="16 17 19"/>
       <Unknown index="24" dependencies="15"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="25" dependencies="17"/>
+      <Unknown index="26" dependencies="16 18"/>
+      <Unknown index="27" dependencies="19"/>
+      <Unknown index="28" dependencies="14 15 16 18"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="16" dependencies="7"/>
       <Unknown index="17" dependencies="8"/>
@@ -101,6 +122,10 @@
       <Unknown index="22" dependencies="1 2 3 4 5 7 9"/>
       <Unknown index="23" dependencies="1 2 3 4 5 7 8 10"/>
       <Unknown index="24" dependencies="11 12 15"/>
+      <Unknown index="25" dependencies="8"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 7 9"/>
+      <Unknown index="27" dependencies="10"/>
+      <Unknown index="28" dependencies="4 6 7 9 11 12 14 15"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -10,7 +10,21 @@
   description="Sliding-mode controller with a high-gain observer for the single-link flexible-joint manipulator (Ullah et al., Sensors 2021, 21, 3252, eqs 25-39), state or output feedback"
   generationTool="sfjrm build.rs"
   variableNamingConvention="flat"
-  numberOfEventIndicators="0">
+  numberOfEventIndicators="6">
+
+  <!-- Model Exchange: the event indicators mark the kinks of the law, in this order:
+       |s| - boundary_layer (s itself when boundary_layer = 0, sgn), |u_smc| - u_max (when
+       saturate), |xi_hat_i| - xi_hat_limit_i for i = 1..4 (when the limit is in use, with output
+       feedback); an indicator not in use is 1. -->
+  <ModelExchange
+    modelIdentifier="SmcHgoController"
+    needsExecutionTool="false"
+    completedIntegratorStepNotNeeded="true"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
 
   <CoSimulation
     modelIdentifier="SmcHgoController"
@@ -90,25 +104,36 @@
     <!-- 35 --><ScalarVariable name="xi2" valueReference="42" causality="input" variability="continuous" description="Measured normal-form state xi2 (link rate); used only when output_feedback = false"><Real unit="rad/s" start="0"/></ScalarVariable>
     <!-- 36 --><ScalarVariable name="xi3" valueReference="43" causality="input" variability="continuous" description="Measured normal-form state xi3 (link acceleration); used only when output_feedback = false"><Real unit="rad/s2" start="0"/></ScalarVariable>
     <!-- 37 --><ScalarVariable name="xi4" valueReference="44" causality="input" variability="continuous" description="Measured normal-form state xi4 (link jerk); used only when output_feedback = false"><Real unit="rad/s3" start="0"/></ScalarVariable>
-    <!-- 38 --><ScalarVariable name="u" valueReference="50" causality="output" variability="continuous" initial="calculated" description="Applied torque command, held over the step"><Real unit="N.m"/></ScalarVariable>
+    <!-- 38 --><ScalarVariable name="u" valueReference="50" causality="output" variability="continuous" initial="calculated" description="Applied torque command: held over the step in co-simulation; in model exchange a continuous function of the states and inputs"><Real unit="N.m"/></ScalarVariable>
     <!-- 39 --><ScalarVariable name="u_smc" valueReference="51" causality="output" variability="continuous" initial="calculated" description="Eq 28 before the clamp"><Real unit="N.m"/></ScalarVariable>
     <!-- 40 --><ScalarVariable name="s" valueReference="52" causality="output" variability="continuous" initial="calculated" description="Sliding variable (eq 25) on the state the SMC uses"><Real unit="rad/s3"/></ScalarVariable>
-    <!-- 41 --><ScalarVariable name="xi_hat1" valueReference="53" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi1 (link angle)"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
-    <!-- 42 --><ScalarVariable name="xi_hat2" valueReference="54" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi2 (link rate)"><Real unit="rad/s"/></ScalarVariable>
-    <!-- 43 --><ScalarVariable name="xi_hat3" valueReference="55" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi3 (link acceleration)"><Real unit="rad/s2"/></ScalarVariable>
-    <!-- 44 --><ScalarVariable name="xi_hat4" valueReference="56" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi4 (link jerk)"><Real unit="rad/s3"/></ScalarVariable>
+    <!-- 41 --><ScalarVariable name="xi_hat1" valueReference="53" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi1 (link angle)"><Real unit="rad" displayUnit="deg" nominal="1"/></ScalarVariable>
+    <!-- 42 --><ScalarVariable name="xi_hat2" valueReference="54" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi2 (link rate)"><Real unit="rad/s" nominal="1"/></ScalarVariable>
+    <!-- 43 --><ScalarVariable name="xi_hat3" valueReference="55" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi3 (link acceleration)"><Real unit="rad/s2" nominal="10"/></ScalarVariable>
+    <!-- 44 --><ScalarVariable name="xi_hat4" valueReference="56" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi4 (link jerk)"><Real unit="rad/s3" nominal="100"/></ScalarVariable>
+    <!-- 45 --><ScalarVariable name="der(xi_hat1)" valueReference="60" causality="local" variability="continuous" initial="calculated" description="xi_hat1' = xi_hat2 + (alpha1/eps)(y - xi_hat1) (eq 35; Model Exchange)"><Real unit="rad/s" derivative="41"/></ScalarVariable>
+    <!-- 46 --><ScalarVariable name="der(xi_hat2)" valueReference="61" causality="local" variability="continuous" initial="calculated" description="xi_hat2' = xi_hat3 + (alpha2/eps^2)(y - xi_hat1) (eq 36; Model Exchange)"><Real unit="rad/s2" derivative="42"/></ScalarVariable>
+    <!-- 47 --><ScalarVariable name="der(xi_hat3)" valueReference="62" causality="local" variability="continuous" initial="calculated" description="xi_hat3' = xi_hat4 + (alpha3/eps^3)(y - xi_hat1) (eq 37; Model Exchange)"><Real unit="rad/s3" derivative="43"/></ScalarVariable>
+    <!-- 48 --><ScalarVariable name="der(xi_hat4)" valueReference="63" causality="local" variability="continuous" initial="calculated" description="xi_hat4' = F(xi_hat) + b u + (alpha4/eps^4)(y - xi_hat1) (eq 38; Model Exchange)"><Real unit="rad/s4" derivative="44"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
+    <!-- Knowns: the inputs y (33), xi1..xi4 (34-37) and, in model exchange, the states 41-44. -->
     <Outputs>
-      <Unknown index="38" dependencies="34 35 36 37"/>
-      <Unknown index="39" dependencies="34 35 36 37"/>
-      <Unknown index="40" dependencies="34 35 36 37"/>
-      <Unknown index="41" dependencies=""/>
-      <Unknown index="42" dependencies=""/>
-      <Unknown index="43" dependencies=""/>
-      <Unknown index="44" dependencies=""/>
+      <Unknown index="38" dependencies="34 35 36 37 41 42 43 44"/>
+      <Unknown index="39" dependencies="34 35 36 37 41 42 43 44"/>
+      <Unknown index="40" dependencies="34 35 36 37 41 42 43 44"/>
+      <Unknown index="41" dependencies="41"/>
+      <Unknown index="42" dependencies="42"/>
+      <Unknown index="43" dependencies="43"/>
+      <Unknown index="44" dependencies="44"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="45" dependencies="33 41 42"/>
+      <Unknown index="46" dependencies="33 41 43"/>
+      <Unknown index="47" dependencies="33 41 44"/>
+      <Unknown index="48" dependencies="33 34 35 36 37 41 42 43 44"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="12"/>
       <Unknown index="13"/>
@@ -119,6 +144,10 @@
       <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -60,8 +60,14 @@ pub struct Inst<M: Model> {
 
 impl<M: Model> Inst<M> {
     pub fn new(name: &str) -> Self {
-        let inst = Instance::<M>::instantiate(name, M::INFO.guid, true, false, Box::new(QuietSink))
-            .unwrap_or_else(|(_, why)| panic!("{why}"));
+        let inst = Instance::<M>::instantiate(
+            name,
+            M::INFO.guid,
+            sfjrm::fmi::state_machine::Interface::CoSimulation,
+            false,
+            Box::new(QuietSink),
+        )
+        .unwrap_or_else(|(_, why)| panic!("{why}"));
         let mut this = Inst { inst, t: 0.0 };
         ok(Call::SetupExperiment, this.inst.setup_experiment(0.0, None));
         this

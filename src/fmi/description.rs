@@ -95,6 +95,17 @@ pub struct ModelInfo {
     pub can_interpolate_inputs: bool,
     /// `maxOutputDerivativeOrder` of the `CoSimulation` element.
     pub max_output_derivative_order: i32,
+    /// `<ModelExchange>` is declared: the binary may be instantiated for model exchange.
+    pub model_exchange: bool,
+    /// Model Exchange: the value references of the continuous states, in the order of
+    /// `ModelStructure/Derivatives` (the order of the state vector of `fmi2GetContinuousStates`).
+    pub states: &'static [ValueRef],
+    /// The value references of their derivatives, in the same order.
+    pub derivatives: &'static [ValueRef],
+    /// The `nominal` attributes of the states (1 where none is given).
+    pub nominals: &'static [f64],
+    /// `numberOfEventIndicators`.
+    pub event_indicators: usize,
     /// Index into `variables` of a value reference, `None` if unknown.
     pub lookup: fn(ValueRef) -> Option<usize>,
 }

@@ -10,12 +10,13 @@
 //! | 4 | format version (u32, [`FORMAT_VERSION`]) |
 //! | 4 | length n of the GUID (u32) |
 //! | n | the model's GUID (UTF-8; 38 bytes for the generated ones) |
-//! | 1 | the instance's state (bit number of [`State`]: 0 instantiated .. 7 error) |
+//! | 1 | the instance's state (bit number of [`State`]: 0 instantiated .. 7 error, 9 event mode, 10 continuous-time mode) |
 //! | 8 | time (f64) |
 //! | 8 | start time (f64) |
 //! | 1 | stop time defined (0 or 1) |
 //! | 8 | stop time (f64; 0 when not defined) |
 //! | 1 | dirty: outputs not recomputed since the last change (0 or 1) |
+//! | 8 | accepted time (f64): model exchange's last accepted time, which `fmi2SetTime` may not go before |
 //! | 8 | length p of the model's payload (u64) |
 //! | p | the model's payload: [`Persist::save`] of the model |
 //! | 4 | CRC-32 (IEEE) of every byte before it |
@@ -31,9 +32,9 @@ use crate::fmi::state_machine::State;
 /// The first bytes of every serialized state.
 pub const MAGIC: [u8; 8] = *b"SFJRMFS\0";
 /// The layout version this binary writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 /// Bytes of a serialized state besides the GUID and the payload.
-pub const FIXED_SIZE: usize = 8 + 4 + 4 + 1 + 8 + 8 + 1 + 8 + 1 + 8 + 4;
+pub const FIXED_SIZE: usize = 8 + 4 + 4 + 1 + 8 + 8 + 1 + 8 + 1 + 8 + 8 + 4;
 
 /// Everything an instance needs to continue from where it was: the model (variables and
 /// internal state), the state machine's state, the time and the experiment's bounds.
@@ -45,6 +46,7 @@ pub struct Snapshot<M: Model> {
     pub(crate) start_time: f64,
     pub(crate) stop_time: Option<f64>,
     pub(crate) dirty: bool,
+    pub(crate) accepted_time: f64,
 }
 
 impl<M: Model> Snapshot<M> {
@@ -216,7 +218,7 @@ impl<'a> Reader<'a> {
     }
 }
 
-const STATES: [State; 9] = [
+const STATES: [State; 11] = [
     State::Instantiated,
     State::InitializationMode,
     State::StepComplete,
@@ -226,6 +228,8 @@ const STATES: [State; 9] = [
     State::Terminated,
     State::Error,
     State::Fatal,
+    State::EventMode,
+    State::ContinuousTimeMode,
 ];
 
 /// The byte of a state: the number of its bit.
@@ -249,6 +253,7 @@ pub fn encode<M: Model>(s: &Snapshot<M>) -> Vec<u8> {
     w.bool(s.stop_time.is_some());
     w.f64(s.stop_time.unwrap_or(0.0));
     w.bool(s.dirty);
+    w.f64(s.accepted_time);
     w.u64(payload.len() as u64);
     w.raw(&payload.into_bytes());
     let crc = crc32fast::hash(&w.bytes);
@@ -287,6 +292,7 @@ pub fn decode<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
             r.u8("the stop time flag")?,
             r.f64("the stop time")?,
             r.u8("the dirty flag")?,
+            r.f64("the accepted time")?,
         );
         let p = r.u64("the payload's length")?;
         Ok((guid, fields, p, r.position()))
@@ -327,7 +333,7 @@ pub fn decode<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
             info.guid
         ));
     }
-    let (code, time, start_time, stop_flag, stop_time, dirty) = fields;
+    let (code, time, start_time, stop_flag, stop_time, dirty, accepted_time) = fields;
     let state = STATES
         .get(usize::from(code))
         .copied()
@@ -340,9 +346,9 @@ pub fn decode<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
     };
     let stop_defined = flag(stop_flag, "stop time flag")?;
     let dirty = flag(dirty, "dirty flag")?;
-    if !(time.is_finite() && start_time.is_finite()) {
+    if !(time.is_finite() && start_time.is_finite() && accepted_time.is_finite()) {
         return Err(format!(
-            "time {time} or start time {start_time} is not finite"
+            "time {time}, start time {start_time} or accepted time {accepted_time} is not finite"
         ));
     }
     if stop_defined && !(stop_time.is_finite() && stop_time >= start_time) {
@@ -374,6 +380,7 @@ pub fn decode<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
         start_time,
         stop_time: stop_defined.then_some(stop_time),
         dirty,
+        accepted_time,
     })
 }
 

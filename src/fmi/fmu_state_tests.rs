@@ -6,7 +6,7 @@ use crate::fmi::fmu_state::{FIXED_SIZE, FORMAT_VERSION, Snapshot, encode};
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Recorder, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state_machine::{Call, State};
+use crate::fmi::state_machine::{Call, Interface, State};
 use crate::models::controller::{self, SmcHgoController};
 use crate::models::plant::{self, FlexibleJointPlant};
 
@@ -16,8 +16,14 @@ const CONTROLLER_H: f64 = 1e-3;
 
 fn instance<M: Model>(name: &str) -> (Instance<M>, Recorder) {
     let log = Recorder::default();
-    let inst = Instance::instantiate(name, M::INFO.guid, true, false, Box::new(log.clone()))
-        .unwrap_or_else(|(_, why)| panic!("{why}"));
+    let inst = Instance::instantiate(
+        name,
+        M::INFO.guid,
+        Interface::CoSimulation,
+        false,
+        Box::new(log.clone()),
+    )
+    .unwrap_or_else(|(_, why)| panic!("{why}"));
     (inst, log)
 }
 
@@ -199,15 +205,15 @@ fn serialized_state_continues_bit_for_bit<M: Master>() -> (Vec<u8>, Recorder) {
 #[test]
 fn plant_serialized_state_round_trips() {
     let (bytes, _) = serialized_state_continues_bit_for_bit::<FlexibleJointPlant>();
-    assert_eq!(bytes.len(), FIXED_SIZE + 38 + 281);
-    assert_eq!(bytes.len(), 374);
+    assert_eq!(bytes.len(), FIXED_SIZE + 38 + 313);
+    assert_eq!(bytes.len(), 414);
 }
 
 #[test]
 fn controller_serialized_state_round_trips_with_its_warned_flag() {
     let (bytes, log) = serialized_state_continues_bit_for_bit::<SmcHgoController>();
-    assert_eq!(bytes.len(), FIXED_SIZE + 38 + 497);
-    assert_eq!(bytes.len(), 590);
+    assert_eq!(bytes.len(), FIXED_SIZE + 38 + 529);
+    assert_eq!(bytes.len(), 630);
     assert_eq!(
         warnings(&log),
         0,
@@ -317,7 +323,7 @@ fn patched(bytes: &[u8], edit: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
 /// Where the payload starts and its declared length.
 fn payload_at(bytes: &[u8]) -> (usize, usize) {
     let guid = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-    let start = 16 + guid + 1 + 8 + 8 + 1 + 8 + 1 + 8;
+    let start = 16 + guid + 1 + 8 + 8 + 1 + 8 + 1 + 8 + 8;
     let len = u64::from_le_bytes(bytes[start - 8..start].try_into().unwrap());
     (start, len as usize)
 }
@@ -375,20 +381,43 @@ fn damaged_states_are_refused<M: Master>() -> (Instance<M>, Recorder, Vec<u8>) {
     refused(&mut inst, &log, &magic, "magic");
     let mut version = bytes.clone();
     version[8..12].copy_from_slice(&(FORMAT_VERSION + 1).to_le_bytes());
-    refused(&mut inst, &log, &version, "unknown format version 2");
+    refused(
+        &mut inst,
+        &log,
+        &version,
+        &format!("unknown format version {}", FORMAT_VERSION + 1),
+    );
     let short = with_payload(&bytes, |p| {
         p.pop();
     });
     refused(&mut inst, &log, &short, "does not hold a state");
     let long = with_payload(&bytes, |p| p.push(0));
     refused(&mut inst, &log, &long, "payload is");
-    // The instance's fields: state, time, start time, stop flag, stop time, dirty, payload length.
-    let in_progress = patched(&bytes, |b| b[start - 35] = 3);
+    // The instance's fields: state, time, start time, stop flag, stop time, dirty, accepted
+    // time, payload length.
+    let in_progress = patched(&bytes, |b| b[start - 43] = 3);
     refused(&mut inst, &log, &in_progress, "instance state 3");
     let nan_time = patched(&bytes, |b| {
-        b[start - 34..start - 26].copy_from_slice(&f64::NAN.to_le_bytes())
+        b[start - 42..start - 34].copy_from_slice(&f64::NAN.to_le_bytes())
     });
     refused(&mut inst, &log, &nan_time, "not finite");
+    let nan_accepted = patched(&bytes, |b| {
+        b[start - 16..start - 8].copy_from_slice(&f64::NAN.to_le_bytes())
+    });
+    refused(
+        &mut inst,
+        &log,
+        &nan_accepted,
+        "accepted time NaN is not finite",
+    );
+    // A co-simulation instance refuses a state taken in event mode (model exchange's).
+    let event_mode = patched(&bytes, |b| b[start - 43] = 9);
+    refused(
+        &mut inst,
+        &log,
+        &event_mode,
+        "instantiated for co-simulation",
+    );
     // The first variable of both models is the mass M (> 0, finite).
     let nan_mass = with_payload(&bytes, |p| p[..8].copy_from_slice(&f64::NAN.to_le_bytes()));
     refused(
@@ -409,8 +438,8 @@ fn damaged_states_are_refused<M: Master>() -> (Instance<M>, Recorder, Vec<u8>) {
 #[test]
 fn damaged_plant_states_are_refused() {
     let (mut inst, log, bytes) = damaged_states_are_refused::<FlexibleJointPlant>();
-    // After the 24 variables (f64) and z's flag: z[2].
-    let at = 24 * 8 + 1 + 2 * 8;
+    // After the 28 variables (f64) and z's flag: z[2].
+    let at = 28 * 8 + 1 + 2 * 8;
     let inf_z = with_payload(&bytes, |p| {
         p[at..at + 8].copy_from_slice(&f64::INFINITY.to_le_bytes())
     });
@@ -420,15 +449,15 @@ fn damaged_plant_states_are_refused() {
         &inf_z,
         "the state z[2] = inf is not finite",
     );
-    let flag = with_payload(&bytes, |p| p[24 * 8] = 2);
+    let flag = with_payload(&bytes, |p| p[28 * 8] = 2);
     refused(&mut inst, &log, &flag, "not a Boolean");
 }
 
 #[test]
 fn damaged_controller_states_are_refused() {
     let (mut inst, log, bytes) = damaged_states_are_refused::<SmcHgoController>();
-    // 40 Real, 1 Integer, 3 Boolean variables, then the observer's flag, d, chain.
-    let vars = 40 * 8 + 4 + 3;
+    // 44 Real, 1 Integer, 3 Boolean variables, then the observer's flag, d, chain.
+    let vars = 44 * 8 + 4 + 3;
     let at = vars + 1 + 8;
     let nan_d = with_payload(&bytes, |p| {
         p[at..at + 8].copy_from_slice(&f64::NAN.to_le_bytes())

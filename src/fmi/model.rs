@@ -70,6 +70,24 @@ pub trait Model: Persist + Clone + Send + Sized + 'static {
         None
     }
 
+    // --- Model Exchange (FMI 2.0, chapter 3), for a model whose XML declares `<ModelExchange>`.
+    // The runtime has checked the state machine, the lengths (the XML's numbers of states and
+    // event indicators) and that set states are finite. States are in the order of the XML's
+    // `ModelStructure/Derivatives`.
+
+    /// The continuous states now (before initialization: the ones it will start from).
+    fn continuous_states(&self, _x: &mut [f64]) {}
+
+    /// Continue from these continuous states.
+    fn set_continuous_states(&mut self, _x: &[f64]) {}
+
+    /// The states' time derivatives at `time` with the current inputs.
+    fn derivatives(&self, _time: f64, _dx: &mut [f64]) {}
+
+    /// The event indicators at `time`: each changes sign where the equations change form (a
+    /// kink of the right-hand side, an event).
+    fn event_indicators(&self, _time: f64, _z: &mut [f64]) {}
+
     /// A value set by the master was stored (lets a model drop derived data, e.g. an input's
     /// derivatives when the input itself is set again).
     fn value_set(&mut self, _vr: ValueRef) {}

@@ -1,5 +1,9 @@
-//! The FMI 2.0 co-simulation state machine: the states and, in one table, the states in which
-//! each API function may be called (FMI 2.0.4, section 4.2.4).
+//! The FMI 2.0 state machine of both interfaces: the states and, in one table, the states in
+//! which each API function may be called (FMI 2.0.4, sections 3.2.3 for Model Exchange and 4.2.4
+//! for Co-Simulation). The two interfaces share instantiated, initialization mode, terminated,
+//! error and fatal; the step states are co-simulation's, event and continuous-time mode model
+//! exchange's. A function of one interface only is refused by an instance of the other
+//! ([`Call::interface`]).
 
 /// An instance's state; each is one bit so that a set of states is a mask.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -14,6 +18,24 @@ pub enum State {
     Terminated = 1 << 6,
     Error = 1 << 7,
     Fatal = 1 << 8,
+    EventMode = 1 << 9,
+    ContinuousTimeMode = 1 << 10,
+}
+
+/// The interface an instance was instantiated for (`fmi2Type`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    ModelExchange,
+    CoSimulation,
+}
+
+impl Interface {
+    pub const fn name(self) -> &'static str {
+        match self {
+            Interface::ModelExchange => "model exchange",
+            Interface::CoSimulation => "co-simulation",
+        }
+    }
 }
 
 impl State {
@@ -28,6 +50,8 @@ impl State {
             State::Terminated => "terminated",
             State::Error => "error",
             State::Fatal => "fatal",
+            State::EventMode => "event mode",
+            State::ContinuousTimeMode => "continuous-time mode",
         }
     }
 }
@@ -40,8 +64,10 @@ const FAILED: u16 = State::StepFailed as u16;
 const CANCELED: u16 = State::StepCanceled as u16;
 const TERMINATED: u16 = State::Terminated as u16;
 const ERROR: u16 = State::Error as u16;
+const EVENT: u16 = State::EventMode as u16;
+const CONTINUOUS: u16 = State::ContinuousTimeMode as u16;
 
-/// Every instance function of the FMI 2.0 co-simulation API.
+/// Every instance function of the FMI 2.0 API (both interfaces).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Call {
     SetDebugLogging,
@@ -75,6 +101,16 @@ pub enum Call {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
 }
 
 impl Call {
@@ -112,27 +148,71 @@ impl Call {
             Call::GetIntegerStatus => "fmi2GetIntegerStatus",
             Call::GetBooleanStatus => "fmi2GetBooleanStatus",
             Call::GetStringStatus => "fmi2GetStringStatus",
+            Call::EnterEventMode => "fmi2EnterEventMode",
+            Call::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Call::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Call::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            Call::SetTime => "fmi2SetTime",
+            Call::SetContinuousStates => "fmi2SetContinuousStates",
+            Call::GetDerivatives => "fmi2GetDerivatives",
+            Call::GetEventIndicators => "fmi2GetEventIndicators",
+            Call::GetContinuousStates => "fmi2GetContinuousStates",
+            Call::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
         }
     }
 
-    /// The states in which the standard allows this call.
+    /// The interface this call belongs to; `None` for the functions both share.
+    pub const fn interface(self) -> Option<Interface> {
+        match self {
+            Call::SetRealInputDerivatives
+            | Call::GetRealOutputDerivatives
+            | Call::DoStep
+            | Call::CancelStep
+            | Call::GetStatus
+            | Call::GetRealStatus
+            | Call::GetIntegerStatus
+            | Call::GetBooleanStatus
+            | Call::GetStringStatus => Some(Interface::CoSimulation),
+            Call::EnterEventMode
+            | Call::NewDiscreteStates
+            | Call::EnterContinuousTimeMode
+            | Call::CompletedIntegratorStep
+            | Call::SetTime
+            | Call::SetContinuousStates
+            | Call::GetDerivatives
+            | Call::GetEventIndicators
+            | Call::GetContinuousStates
+            | Call::GetNominalsOfContinuousStates => Some(Interface::ModelExchange),
+            _ => None,
+        }
+    }
+
+    /// The states in which the standard allows this call (of an instance of its interface).
     pub const fn allowed(self) -> u16 {
-        let any_but_fatal =
-            INSTANTIATED | INIT | COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED | ERROR;
-        let settled = INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR;
-        let readable = INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR;
+        let me = EVENT | CONTINUOUS;
+        let any_but_fatal = INSTANTIATED
+            | INIT
+            | COMPLETE
+            | IN_PROGRESS
+            | FAILED
+            | CANCELED
+            | TERMINATED
+            | ERROR
+            | me;
+        let settled = INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR | me;
+        let readable = INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR | me;
         match self {
             Call::SetDebugLogging => any_but_fatal,
             Call::SetupExperiment | Call::EnterInitializationMode => INSTANTIATED,
             Call::ExitInitializationMode => INIT,
-            Call::Terminate => COMPLETE | FAILED,
+            Call::Terminate => COMPLETE | FAILED | me,
             Call::Reset => settled,
             // Freeing is always possible, so that no state can leak an instance.
             Call::FreeInstance => any_but_fatal | State::Fatal as u16,
             Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => readable,
             Call::GetDirectionalDerivative => readable,
             Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => {
-                INSTANTIATED | INIT | COMPLETE
+                INSTANTIATED | INIT | COMPLETE | me
             }
             Call::GetFmuState
             | Call::SetFmuState
@@ -149,6 +229,13 @@ impl Call {
             | Call::GetIntegerStatus
             | Call::GetBooleanStatus
             | Call::GetStringStatus => COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED,
+            Call::EnterEventMode => me,
+            Call::NewDiscreteStates | Call::EnterContinuousTimeMode => EVENT,
+            Call::CompletedIntegratorStep | Call::SetContinuousStates => CONTINUOUS,
+            Call::SetTime => me,
+            Call::GetDerivatives => me | TERMINATED | ERROR,
+            Call::GetEventIndicators | Call::GetContinuousStates => INIT | me | TERMINATED | ERROR,
+            Call::GetNominalsOfContinuousStates => INSTANTIATED | me | TERMINATED | ERROR,
         }
     }
 
@@ -185,5 +272,18 @@ mod tests {
             assert!(!call.allowed_in(State::Fatal), "{call:?}");
         }
         assert!(Call::FreeInstance.allowed_in(State::Fatal));
+    }
+
+    #[test]
+    fn model_exchange_calls_follow_the_modes() {
+        assert!(Call::SetContinuousStates.allowed_in(State::ContinuousTimeMode));
+        assert!(!Call::SetContinuousStates.allowed_in(State::EventMode));
+        assert!(Call::NewDiscreteStates.allowed_in(State::EventMode));
+        assert!(!Call::NewDiscreteStates.allowed_in(State::ContinuousTimeMode));
+        assert!(Call::GetNominalsOfContinuousStates.allowed_in(State::Instantiated));
+        assert!(!Call::GetDerivatives.allowed_in(State::InitializationMode));
+        assert_eq!(Call::DoStep.interface(), Some(Interface::CoSimulation));
+        assert_eq!(Call::SetTime.interface(), Some(Interface::ModelExchange));
+        assert_eq!(Call::GetReal.interface(), None);
     }
 }

@@ -66,8 +66,13 @@ impl Parameters {
             z[1],
             -self.gravity() * z[0].sin() - self.K / self.I * spring,
             z[3],
-            self.K / self.J * spring + torque / self.J,
+            self.motor_acceleration(z, torque),
         )
+    }
+
+    /// Eq 6: omega2' = (K / J)(theta1 - theta2) + torque / J.
+    pub fn motor_acceleration(&self, z: &Vector4<f64>, torque: f64) -> f64 {
+        self.K / self.J * (z[0] - z[2]) + torque / self.J
     }
 
     /// Eqs 12-15: the normal-form state xi = T(z): link angle, rate, acceleration, jerk.

@@ -16,13 +16,18 @@ use crate::fmi::description::ValueRef;
 use crate::fmi::instance::{Instance, Scalar};
 use crate::fmi::logging::{Sink, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state_machine::Call;
+use crate::fmi::state_machine::{Call, Interface};
+
+pub use super::model_exchange::{
+    completed_integrator_step, mode, new_discrete_states, set_continuous_states, set_time, vector,
+};
 
 /// What an adapter's body gives: the entry point's status, or the status of a refused argument
 /// (already logged).
 type Outcome = Result<Status, Status>;
 
-/// `fmi2CoSimulation` of `fmi2Type`.
+/// `fmi2ModelExchange` and `fmi2CoSimulation` of `fmi2Type`.
+const MODEL_EXCHANGE: c_int = 0;
 const CO_SIMULATION: c_int = 1;
 
 /// `fmi2Instantiate`: NULL when the callbacks, the strings or the instance are refused (logged
@@ -61,9 +66,18 @@ pub unsafe fn instantiate<M: Model>(
         let Some(guid) = guid_text else {
             return fail(&sink, "fmi2Instantiate: fmuGUID is NULL or not UTF-8");
         };
-        let co_simulation = kind == CO_SIMULATION;
+        let interface = match kind {
+            MODEL_EXCHANGE => Interface::ModelExchange,
+            CO_SIMULATION => Interface::CoSimulation,
+            _ => {
+                let why = format!(
+                    "fmi2Instantiate: fmuType {kind} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+                );
+                return fail(&sink, &why);
+            }
+        };
         let sink = Box::new(sink);
-        match Instance::<M>::instantiate(name, guid, co_simulation, logging_on != 0, sink) {
+        match Instance::<M>::instantiate(name, guid, interface, logging_on != 0, sink) {
             Ok(instance) => new_component(instance),
             Err((sink, why)) => fail(&*sink, &why),
         }

@@ -1,7 +1,7 @@
-//! [`export_fmu!`](crate::export_fmu): the complete FMI 2.0 co-simulation C API of one model
-//! type, each exported function a one-line delegation to its adapter in [`calls`](super::calls).
+//! [`export_fmu!`](crate::export_fmu): the complete FMI 2.0 C API (Co-Simulation and Model
+//! Exchange) of one model type, each exported function a one-line delegation to its adapter in [`calls`](super::calls).
 
-/// Exports the complete FMI 2.0 co-simulation C API for one model type. Use it once, in the
+/// Exports the complete FMI 2.0 C API, both interfaces, for one model type. Use it once, in the
 /// FMU's `cdylib` crate: `sfjrm::export_fmu!(sfjrm::models::plant::FlexibleJointPlant);`
 ///
 /// Each exported function carries `#[allow(unsafe_code)]` (it is `#[unsafe(no_mangle)]` and
@@ -11,7 +11,7 @@ macro_rules! export_fmu {
     ($model:ty) => {
         use ::std::ffi::{c_char, c_int, c_void};
         use $crate::fmi::description::ValueRef;
-        use $crate::fmi::ffi::{self, Boolean, CallbackFunctions, Component, FmuState};
+        use $crate::fmi::ffi::{self, Boolean, CallbackFunctions, Component, EventInfo, FmuState};
         use $crate::fmi::state_machine::Call;
 
         #[allow(unsafe_code)]
@@ -124,6 +124,28 @@ macro_rules! export_fmu {
                 -> c_int = boolean_status(c, kind, value);
             fmi2GetStringStatus(c: Component, kind: c_int, value: *mut *const c_char)
                 -> c_int = other_status(c, Call::GetStringStatus, kind, value.cast::<c_void>());
+            fmi2EnterEventMode(c: Component) -> c_int = mode(c, Call::EnterEventMode);
+            fmi2NewDiscreteStates(c: Component, info: *mut EventInfo)
+                -> c_int = new_discrete_states(c, info);
+            fmi2EnterContinuousTimeMode(c: Component)
+                -> c_int = mode(c, Call::EnterContinuousTimeMode);
+            fmi2CompletedIntegratorStep(
+                c: Component,
+                _no_set_prior: Boolean,
+                enter_event_mode: *mut Boolean,
+                terminate: *mut Boolean,
+            ) -> c_int = completed_integrator_step(c, enter_event_mode, terminate);
+            fmi2SetTime(c: Component, time: f64) -> c_int = set_time(c, time);
+            fmi2SetContinuousStates(c: Component, x: *const f64, nx: usize)
+                -> c_int = set_continuous_states(c, x, nx);
+            fmi2GetDerivatives(c: Component, dx: *mut f64, nx: usize)
+                -> c_int = vector(c, Call::GetDerivatives, dx, nx);
+            fmi2GetEventIndicators(c: Component, z: *mut f64, ni: usize)
+                -> c_int = vector(c, Call::GetEventIndicators, z, ni);
+            fmi2GetContinuousStates(c: Component, x: *mut f64, nx: usize)
+                -> c_int = vector(c, Call::GetContinuousStates, x, nx);
+            fmi2GetNominalsOfContinuousStates(c: Component, x: *mut f64, nx: usize)
+                -> c_int = vector(c, Call::GetNominalsOfContinuousStates, x, nx);
         }
     };
 }

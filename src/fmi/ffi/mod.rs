@@ -3,12 +3,13 @@
 //! `unsafe` anywhere else. Here every unsafe operation has its own `unsafe {}` block with its own
 //! `// SAFETY:` comment, checked by the lints below.
 //!
-//! A call from the master goes through four parts, one file each:
+//! A call from the master goes through these parts, one file each:
 //!
 //! - [`export_fmu!`](crate::export_fmu) (`export.rs`): the exported `extern "C"` functions,
 //!   each a one-line delegation to its adapter, generated once for a model type;
 //! - [`calls`]: one adapter per FMI function, which turns the C arguments into Rust values and
-//!   calls the safe [`Instance`](crate::fmi::instance::Instance) entry point;
+//!   calls the safe [`Instance`](crate::fmi::instance::Instance) entry point; those of the
+//!   Model Exchange functions are in [`model_exchange`];
 //! - `boundary.rs`: the plumbing every adapter shares: the instance handle behind
 //!   `fmi2Component` and its check, C arrays and strings as checked slices and `&str`,
 //!   `catch_unwind` (a panic never crosses the boundary: it is logged and the instance becomes
@@ -26,6 +27,7 @@ mod boundary;
 pub mod calls;
 mod export;
 mod fmu_state_box;
+pub mod model_exchange;
 
 use std::ffi::{CStr, c_char, c_int, c_void};
 
@@ -47,6 +49,17 @@ pub struct CallbackFunctions {
     pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
     pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
     pub component_environment: *mut c_void,
+}
+
+/// `fmi2EventInfo`.
+#[repr(C)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: Boolean,
+    pub terminate_simulation: Boolean,
+    pub nominals_of_continuous_states_changed: Boolean,
+    pub values_of_continuous_states_changed: Boolean,
+    pub next_event_time_defined: Boolean,
+    pub next_event_time: f64,
 }
 
 /// What `fmi2GetTypesPlatform` returns.

@@ -5,12 +5,37 @@ use crate::fmi::description::{Causality, Variable};
 use crate::fmi::fmu_state::{self, Snapshot};
 use crate::fmi::logging::Status;
 use crate::fmi::model::Model;
-use crate::fmi::state_machine::Call;
+use crate::fmi::state_machine::{Call, Interface, State};
 
 use super::values::{check_value, value_of};
 use super::{Instance, ToStatus};
 
 impl<M: Model> Instance<M> {
+    /// Refuses a snapshot taken in a state of the other interface (a step state in a model
+    /// exchange instance, an event or continuous-time mode in a co-simulation one).
+    fn check_interface_of(&self, call: Call, state: State) -> Result<(), Status> {
+        let theirs = match state {
+            State::StepComplete
+            | State::StepInProgress
+            | State::StepFailed
+            | State::StepCanceled => Interface::CoSimulation,
+            State::EventMode | State::ContinuousTimeMode => Interface::ModelExchange,
+            _ => return Ok(()),
+        };
+        if theirs == self.interface {
+            return Ok(());
+        }
+        Err(self.error(
+            call,
+            format_args!(
+                "the state was taken in {} (\"{}\"), but this instance was instantiated for {}",
+                theirs.name(),
+                state.name(),
+                self.interface.name()
+            ),
+        ))
+    }
+
     /// `fmi2GetFMUstate`: a copy of everything the instance needs to continue from now.
     pub fn get_fmu_state(&self) -> Result<Snapshot<M>, Status> {
         Self::entry(self, Call::GetFmuState, |inst| {
@@ -21,19 +46,23 @@ impl<M: Model> Instance<M> {
                 start_time: inst.start_time,
                 stop_time: inst.stop_time,
                 dirty: inst.dirty,
+                accepted_time: inst.accepted_time,
             })
         })
     }
 
     /// `fmi2SetFMUstate`: continue from `snapshot` (which stays valid).
     pub fn set_fmu_state(&mut self, snapshot: &Snapshot<M>) -> Status {
-        Self::entry(self, Call::SetFmuState, |inst| {
+        let call = Call::SetFmuState;
+        Self::entry(self, call, |inst| {
+            inst.check_interface_of(call, snapshot.state)?;
             inst.model.clone_from(&snapshot.model);
             inst.state = snapshot.state;
             inst.time = snapshot.time;
             inst.start_time = snapshot.start_time;
             inst.stop_time = snapshot.stop_time;
             inst.dirty = snapshot.dirty;
+            inst.accepted_time = snapshot.accepted_time;
             Ok(())
         })
         .to_status()
@@ -79,6 +108,7 @@ impl<M: Model> Instance<M> {
         let call = Call::DeSerializeFmuState;
         Self::entry(self, call, |inst| {
             let snapshot = fmu_state::decode::<M>(bytes).map_err(|why| inst.error(call, why))?;
+            inst.check_interface_of(call, snapshot.state)?;
             let settable =
                 |v: &&Variable| matches!(v.causality, Causality::Parameter | Causality::Input);
             for v in M::INFO.variables.iter().filter(settable) {

@@ -24,13 +24,15 @@ use std::fmt::Display;
 use crate::fmi::description::{ValueRef, VarType, Variable};
 use crate::fmi::logging::{Category, Filter, Sink, Status};
 use crate::fmi::model::{Model, Report};
-use crate::fmi::state_machine::{Call, State};
+use crate::fmi::state_machine::{Call, Interface, State};
 
 mod fmu_states;
+mod model_exchange;
 #[cfg(test)]
 mod tests;
 mod values;
 
+pub use model_exchange::EventInfo;
 pub use values::Scalar;
 
 /// Orders of input derivatives a model accepts (`fmi2SetRealInputDerivatives`).
@@ -65,9 +67,13 @@ pub struct Instance<M: Model> {
     name: String,
     sink: Box<dyn Sink>,
     filter: Filter,
+    interface: Interface,
     state: State,
     model: M,
     time: f64,
+    /// Model Exchange: the last time the master accepted (the end of initialization, an event,
+    /// a completed integrator step); `fmi2SetTime` may not go back before it.
+    accepted_time: f64,
     start_time: f64,
     stop_time: Option<f64>,
     /// Values were set or time advanced since the model last computed its outputs.
@@ -122,7 +128,7 @@ impl<M: Model> Instance<M> {
     pub fn instantiate(
         name: &str,
         guid: &str,
-        co_simulation: bool,
+        interface: Interface,
         logging_on: bool,
         sink: Box<dyn Sink>,
     ) -> Result<Self, (Box<dyn Sink>, String)> {
@@ -131,7 +137,7 @@ impl<M: Model> Instance<M> {
         if name.is_empty() {
             return refuse(sink, "the instance name is empty".into());
         }
-        if !co_simulation {
+        if interface == Interface::ModelExchange && !info.model_exchange {
             return refuse(
                 sink,
                 format!(
@@ -153,9 +159,11 @@ impl<M: Model> Instance<M> {
             name: name.to_owned(),
             sink,
             filter: Filter::new(logging_on),
+            interface,
             state: State::Instantiated,
             model: M::new(M::Variables::default()),
             time: 0.0,
+            accepted_time: 0.0,
             start_time: 0.0,
             stop_time: None,
             dirty: true,
@@ -168,6 +176,10 @@ impl<M: Model> Instance<M> {
 
     pub fn state(&self) -> State {
         self.state
+    }
+
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     pub fn model(&self) -> &M {
@@ -198,15 +210,25 @@ impl<M: Model> Instance<M> {
     }
 
     /// The gate every entry point goes through (the Reference FMUs' `BEGIN_FUNCTION` with its
-    /// state masks): the state machine's check of `call` (a call in the wrong state is logged and
-    /// refused), then `body`. `inst` is `&self` or `&mut self`, as the entry needs. A refusal is
+    /// state masks): the state machine's check of `call` (a function of the other interface, or
+    /// a call in the wrong state, is logged and refused), then `body`. `inst` is `&self` or `&mut self`, as the entry needs. A refusal is
     /// `Err(status)` whose message is already logged, so that `?` carries it out of the body.
     fn entry<I: Borrow<Self>, T>(
         inst: I,
         call: Call,
         body: impl FnOnce(I) -> Result<T, Status>,
     ) -> Result<T, Status> {
-        let state = inst.borrow().state;
+        let (state, interface) = (inst.borrow().state, inst.borrow().interface);
+        if let Some(only) = call.interface()
+            && only != interface
+        {
+            let why = format!(
+                "a {} function; this instance was instantiated for {}",
+                only.name(),
+                interface.name()
+            );
+            return Err(inst.borrow().error(call, why));
+        }
         if !call.allowed_in(state) {
             let why = format!("not allowed in state \"{}\"", state.name());
             return Err(inst.borrow().error(call, why));
@@ -290,6 +312,7 @@ impl<M: Model> Instance<M> {
             inst.start_time = start;
             inst.stop_time = stop;
             inst.time = start;
+            inst.accepted_time = start;
             inst.dirty = true;
             Ok(())
         })
@@ -316,11 +339,15 @@ impl<M: Model> Instance<M> {
             let (result, status) =
                 inst.computing(call, |model, report| model.initialize(start_time, report));
             inst.time = inst.start_time;
+            inst.accepted_time = inst.start_time;
             inst.dirty = true;
             // The model refuses inconsistent parameters before it changes anything: stay in
             // initialization mode, so that the master can correct them and call again.
             result.map_err(|why| inst.error(call, why))?;
-            inst.state = State::StepComplete;
+            inst.state = match inst.interface {
+                Interface::CoSimulation => State::StepComplete,
+                Interface::ModelExchange => State::EventMode,
+            };
             Ok(status)
         })
         .to_status()
@@ -336,6 +363,7 @@ impl<M: Model> Instance<M> {
             inst.model = M::new(M::Variables::default());
             inst.state = State::Instantiated;
             inst.time = 0.0;
+            inst.accepted_time = 0.0;
             inst.start_time = 0.0;
             inst.stop_time = None;
             inst.dirty = true;

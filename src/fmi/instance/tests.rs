@@ -4,13 +4,19 @@
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Recorder, Sink, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state_machine::{Call, State};
+use crate::fmi::state_machine::{Call, Interface, State};
 use crate::models::plant::{FlexibleJointPlant, GUID, vr};
 
 fn instance() -> (Instance<FlexibleJointPlant>, Recorder) {
     let log = Recorder::default();
-    let inst = Instance::instantiate("plant", GUID, true, false, Box::new(log.clone()))
-        .unwrap_or_else(|(_, why)| panic!("{why}"));
+    let inst = Instance::instantiate(
+        "plant",
+        GUID,
+        Interface::CoSimulation,
+        false,
+        Box::new(log.clone()),
+    )
+    .unwrap_or_else(|(_, why)| panic!("{why}"));
     (inst, log)
 }
 
@@ -29,12 +35,16 @@ fn get(inst: &mut Instance<FlexibleJointPlant>, v: u32) -> f64 {
 }
 
 #[test]
-fn wrong_guid_model_exchange_and_empty_name_are_refused() {
+fn wrong_guid_and_empty_name_are_refused_both_interfaces_accepted() {
     let sink = || Box::new(Recorder::default()) as Box<dyn Sink>;
     let why = |r: Result<Instance<FlexibleJointPlant>, (Box<dyn Sink>, String)>| r.err().unwrap().1;
-    assert!(why(Instance::instantiate("p", "{0}", true, false, sink())).contains("GUID"));
-    assert!(why(Instance::instantiate("p", GUID, false, false, sink())).contains("model exchange"));
-    assert!(why(Instance::instantiate("", GUID, true, false, sink())).contains("name"));
+    let cs = Interface::CoSimulation;
+    assert!(why(Instance::instantiate("p", "{0}", cs, false, sink())).contains("GUID"));
+    assert!(why(Instance::instantiate("", GUID, cs, false, sink())).contains("name"));
+    for interface in [cs, Interface::ModelExchange] {
+        let inst = Instance::<FlexibleJointPlant>::instantiate("p", GUID, interface, false, sink());
+        assert_eq!(inst.map(|i| i.interface()).ok(), Some(interface));
+    }
 }
 
 #[test]

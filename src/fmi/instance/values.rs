@@ -58,7 +58,8 @@ impl Scalar for bool {
     }
 }
 
-/// May a variable be set in this state? (FMI 2.0, section 4.2.4 and the table in 2.2.7.)
+/// May a variable be set in this state? (FMI 2.0, sections 3.2.3 and 4.2.4, and the table in
+/// 2.2.7.)
 fn settable(v: &Variable, state: State) -> Result<(), &'static str> {
     match v.causality {
         Causality::Output | Causality::CalculatedParameter | Causality::Independent => {
@@ -78,6 +79,16 @@ fn settable(v: &Variable, state: State) -> Result<(), &'static str> {
             Ok(())
         }
         State::InitializationMode => Err("cannot be set in initialization mode"),
+        // Model Exchange: in continuous-time mode only the continuous inputs change (FMI 2.0,
+        // section 3.2.3); tunable parameters wait for event mode.
+        State::ContinuousTimeMode
+            if v.causality == Causality::Input && v.variability == Variability::Continuous =>
+        {
+            Ok(())
+        }
+        State::ContinuousTimeMode => Err(
+            "cannot be set in continuous-time mode (only continuous inputs can; use event mode)",
+        ),
         _ if v.causality == Causality::Input => Ok(()),
         _ if v.variability == Variability::Tunable => Ok(()),
         _ => Err("cannot be set after initialization (set it before fmi2ExitInitializationMode)"),

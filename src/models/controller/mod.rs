@@ -1,6 +1,8 @@
 //! `SmcHgoController`: sliding-mode control (eqs 25-29) on the measured normal-form state (state
 //! feedback) or on the estimate of a high-gain observer driven by the measured link angle only
-//! (output feedback, eqs 35-39). u is computed at the communication point and held over the step.
+//! (output feedback, eqs 35-39). In co-simulation u is computed at the communication point and
+//! held over the step; in model exchange u is a continuous function of the states xi_hat (the
+//! observer, eqs 35-38) and the inputs, and the event indicators mark the kinks of the law.
 
 mod generated {
     include!(concat!(env!("OUT_DIR"), "/SmcHgoController.rs"));
@@ -121,6 +123,18 @@ impl SmcHgoController {
             .command(&self.parameters(), &self.feedback_state())
     }
 
+    /// The observer's vector field now (model exchange), driven by y and the applied u.
+    fn observer_rate(&self) -> Vector4<f64> {
+        let u = self.command().u;
+        observer::rate(
+            &self.gains(),
+            &self.parameters(),
+            &self.xi_hat(),
+            self.v.y,
+            u,
+        )
+    }
+
     /// y over the next step, and the order of the reconstruction used for it.
     fn y_polynomial(&self) -> ([f64; 4], usize) {
         if self.y_derivative_order > 0 {
@@ -234,6 +248,10 @@ impl Model for SmcHgoController {
         v.beta = design.beta;
         (v.u, v.u_smc, v.s) = (cmd.u, cmd.u_smc, cmd.s);
         (v.xi_hat1, v.xi_hat2, v.xi_hat3, v.xi_hat4) = (xi_hat[0], xi_hat[1], xi_hat[2], xi_hat[3]);
+        let rate = self.observer_rate();
+        let v = &mut self.v;
+        (v.der_xi_hat1, v.der_xi_hat2, v.der_xi_hat3, v.der_xi_hat4) =
+            (rate[0], rate[1], rate[2], rate[3]);
     }
 
     fn initialize(&mut self, start_time: f64, report: &mut dyn Report) -> Result<(), String> {
@@ -313,6 +331,55 @@ impl Model for SmcHgoController {
         self.y_derivative_order = 0;
         self.y_derivatives = [0.0; 3];
         Ok(())
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(self.xi_hat().as_slice());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        let xi_hat = Vector4::from_column_slice(x);
+        match self.observer.as_mut() {
+            Some(observer) => observer.set_xi_hat(xi_hat),
+            None => {
+                self.observer = Some(Observer::new(self.gains(), self.parameters(), xi_hat));
+            }
+        }
+    }
+
+    fn derivatives(&self, _time: f64, dx: &mut [f64]) {
+        dx.copy_from_slice(self.observer_rate().as_slice());
+    }
+
+    /// The kinks of the law, in the XML's order: |s| = boundary_layer (s = 0 for sgn),
+    /// |u_smc| = u_max, |xi_hat_i| = xi_hat_limit_i; 1 for a kink not in use.
+    fn event_indicators(&self, _time: f64, z: &mut [f64]) {
+        let v = &self.v;
+        let cmd = self.command();
+        z[0] = if v.boundary_layer > 0.0 {
+            cmd.s.abs() - v.boundary_layer
+        } else {
+            cmd.s
+        };
+        z[1] = if v.saturate {
+            cmd.u_smc.abs() - v.u_max
+        } else {
+            1.0
+        };
+        let limits = [
+            v.xi_hat_limit1,
+            v.xi_hat_limit2,
+            v.xi_hat_limit3,
+            v.xi_hat_limit4,
+        ];
+        let xi_hat = self.xi_hat();
+        for (i, limit) in limits.into_iter().enumerate() {
+            z[2 + i] = if v.output_feedback && limit > 0.0 {
+                xi_hat[i].abs() - limit
+            } else {
+                1.0
+            };
+        }
     }
 
     fn set_input_derivative(&mut self, vr: ValueRef, order: i32, value: f64) {

@@ -37,6 +37,21 @@ pub struct Gains {
     pub alpha: [f64; 4],
 }
 
+/// The observer's vector field (eqs 35-38), for model exchange:
+/// xi_hat' = A xi_hat + B (F(xi_hat) + b u) + H (y - xi_hat1),  H_i = alpha_i / eps^i.
+pub fn rate(gains: &Gains, p: &Parameters, xi_hat: &Vector4<f64>, y: f64, u: f64) -> Vector4<f64> {
+    let innovation = y - xi_hat[0];
+    let [a1, a2, a3, a4] = gains.alpha;
+    let eps = gains.eps;
+    let (e2, e3, e4) = (eps * eps, eps * eps * eps, eps * eps * eps * eps);
+    Vector4::new(
+        xi_hat[1] + a1 / eps * innovation,
+        xi_hat[2] + a2 / e2 * innovation,
+        xi_hat[3] + a3 / e3 * innovation,
+        p.f(xi_hat) + p.b() * u + a4 / e4 * innovation,
+    )
+}
+
 /// Longest substep: the observer's time constant eps, and at most 1 ms for the remainder R.
 pub fn max_substep(eps: f64) -> f64 {
     eps.min(1e-3)
@@ -140,6 +155,12 @@ impl Observer {
     pub fn set_parts(&mut self, (d, chain): (Vector4<f64>, Vector4<f64>)) {
         self.d = d;
         self.chain = chain;
+    }
+
+    /// Continue from the estimate `xi_hat` (model exchange: no chain, the deviation is all).
+    pub fn set_xi_hat(&mut self, xi_hat: Vector4<f64>) {
+        self.d = xi_hat;
+        self.chain = Vector4::zeros();
     }
 
     /// The estimate xi_hat now.

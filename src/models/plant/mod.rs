@@ -1,5 +1,6 @@
 //! `FlexibleJointPlant`: the nonlinear SFJRM (eqs 3-6) with a matched torque disturbance,
-//! integrated by RK4 in substeps no longer than `max_step`.
+//! integrated by RK4 in substeps no longer than `max_step` (co-simulation), or its right-hand
+//! side given to the importer's solver (model exchange; states theta1, omega1, theta2, omega2).
 
 mod generated {
     include!(concat!(env!("OUT_DIR"), "/FlexibleJointPlant.rs"));
@@ -123,6 +124,11 @@ impl Model for FlexibleJointPlant {
         (v.theta1, v.omega1, v.theta2, v.omega2) = (z[0], z[1], z[2], z[3]);
         (v.xi1, v.xi2, v.xi3, v.xi4) = (xi[0], xi[1], xi[2], xi[3]);
         v.d = self.torque.disturbance(v, time, 0.0);
+        // The derivatives of the states, as `derivatives` gives them (omega1' is xi3, eq 14).
+        let torque = self.torque.total(&self.v, time, 0.0);
+        let motor = self.parameters().motor_acceleration(&z, torque);
+        let v = &mut self.v;
+        (v.der_theta1, v.der_omega1, v.der_theta2, v.der_omega2) = (z[1], xi[2], z[3], motor);
     }
 
     fn initialize(&mut self, _start_time: f64, _report: &mut dyn Report) -> Result<(), String> {
@@ -161,6 +167,21 @@ impl Model for FlexibleJointPlant {
 
     fn set_input_derivative(&mut self, vr: ValueRef, order: i32, value: f64) {
         self.torque.set_derivative(vr, order, value);
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(self.state().as_slice());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.z = Some(Vector4::from_column_slice(x));
+    }
+
+    /// Eqs 3-6 with the inputs now and the disturbance at `time`.
+    fn derivatives(&self, time: f64, dx: &mut [f64]) {
+        let torque = self.torque.total(&self.v, time, 0.0);
+        let rate = self.parameters().rhs(&self.state(), torque);
+        dx.copy_from_slice(rate.as_slice());
     }
 
     fn output_derivative(&self, vr: ValueRef, order: i32) -> Option<f64> {

@@ -1,0 +1,172 @@
+//! The Model Exchange entry points of the instance (FMI 2.0, chapter 3): the modes, the time, the
+//! continuous states, their derivatives, nominals and the event indicators.
+//!
+//! The models have no discrete states and no time events: an event (a state event located by the
+//! importer's solver at a sign change of an event indicator, which marks a kink of the
+//! right-hand side) changes nothing, so `fmi2NewDiscreteStates` always reports that no further
+//! iteration is needed and no value changed. The time may go back (a solver's rejected step) but
+//! not before the last time the master accepted: the end of initialization, an event, or a
+//! completed integrator step.
+
+use crate::fmi::logging::Status;
+use crate::fmi::model::Model;
+use crate::fmi::state_machine::{Call, State};
+
+use super::{Instance, TIME_TOLERANCE, ToStatus};
+
+/// `fmi2EventInfo` as the instance fills it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: bool,
+    pub terminate_simulation: bool,
+    pub nominals_of_continuous_states_changed: bool,
+    pub values_of_continuous_states_changed: bool,
+    pub next_event_time: Option<f64>,
+}
+
+impl<M: Model> Instance<M> {
+    /// The master's array length against the model's: `Err` (logged) when they differ.
+    fn check_length(
+        &self,
+        call: Call,
+        what: &str,
+        given: usize,
+        model: usize,
+    ) -> Result<(), Status> {
+        if given == model {
+            return Ok(());
+        }
+        Err(self.error(
+            call,
+            format_args!(
+                "{what} = {given}, but {} has {model}",
+                M::INFO.model_identifier
+            ),
+        ))
+    }
+
+    /// `fmi2EnterEventMode`.
+    pub fn enter_event_mode(&mut self) -> Status {
+        Self::entry(self, Call::EnterEventMode, |inst| {
+            inst.state = State::EventMode;
+            inst.accepted_time = inst.time;
+            Ok(())
+        })
+        .to_status()
+    }
+
+    /// `fmi2NewDiscreteStates`: nothing discrete changes at an event of these models.
+    pub fn new_discrete_states(&mut self) -> Result<EventInfo, Status> {
+        Self::entry(self, Call::NewDiscreteStates, |_| Ok(EventInfo::default()))
+    }
+
+    /// `fmi2EnterContinuousTimeMode`.
+    pub fn enter_continuous_time_mode(&mut self) -> Status {
+        Self::entry(self, Call::EnterContinuousTimeMode, |inst| {
+            inst.state = State::ContinuousTimeMode;
+            inst.accepted_time = inst.time;
+            Ok(())
+        })
+        .to_status()
+    }
+
+    /// `fmi2CompletedIntegratorStep`: (enterEventMode, terminateSimulation), both false: no
+    /// step event.
+    pub fn completed_integrator_step(&mut self) -> Result<(bool, bool), Status> {
+        Self::entry(self, Call::CompletedIntegratorStep, |inst| {
+            inst.accepted_time = inst.time;
+            Ok((false, false))
+        })
+    }
+
+    /// `fmi2SetTime`: a finite time, not before the last accepted one.
+    pub fn set_time(&mut self, t: f64) -> Status {
+        let call = Call::SetTime;
+        Self::entry(self, call, |inst| {
+            if !t.is_finite() {
+                return Err(inst.error(call, format_args!("time {t} is not finite")));
+            }
+            let floor = inst.accepted_time;
+            if t < floor - TIME_TOLERANCE * floor.abs().max(1.0) {
+                return Err(inst.error(
+                    call,
+                    format_args!(
+                        "time {t} is before {floor}, the last time accepted (initialization, an event or fmi2CompletedIntegratorStep)"
+                    ),
+                ));
+            }
+            if t != inst.time {
+                inst.time = t;
+                inst.dirty = true;
+            }
+            Ok(())
+        })
+        .to_status()
+    }
+
+    /// `fmi2SetContinuousStates`: `x` must have the model's length and finite values; a refused
+    /// vector changes nothing.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        let call = Call::SetContinuousStates;
+        Self::entry(self, call, |inst| {
+            let states = M::INFO.states;
+            inst.check_length(call, "nx", x.len(), states.len())?;
+            if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+                let name = M::INFO.variable(states[i]).map_or("?", |v| v.name);
+                return Err(inst.error(
+                    call,
+                    format_args!("x[{i}] (state \"{name}\") = {} is not finite", x[i]),
+                ));
+            }
+            inst.model.set_continuous_states(x);
+            inst.dirty = true;
+            Ok(())
+        })
+        .to_status()
+    }
+
+    /// `fmi2GetDerivatives`.
+    pub fn get_derivatives(&self, dx: &mut [f64]) -> Status {
+        let call = Call::GetDerivatives;
+        Self::entry(self, call, |inst| {
+            inst.check_length(call, "nx", dx.len(), M::INFO.states.len())?;
+            inst.model.derivatives(inst.time, dx);
+            Ok(())
+        })
+        .to_status()
+    }
+
+    /// `fmi2GetEventIndicators`.
+    pub fn get_event_indicators(&self, z: &mut [f64]) -> Status {
+        let call = Call::GetEventIndicators;
+        Self::entry(self, call, |inst| {
+            inst.check_length(call, "ni", z.len(), M::INFO.event_indicators)?;
+            inst.model.event_indicators(inst.time, z);
+            Ok(())
+        })
+        .to_status()
+    }
+
+    /// `fmi2GetContinuousStates`.
+    pub fn get_continuous_states(&self, x: &mut [f64]) -> Status {
+        let call = Call::GetContinuousStates;
+        Self::entry(self, call, |inst| {
+            inst.check_length(call, "nx", x.len(), M::INFO.states.len())?;
+            inst.model.continuous_states(x);
+            Ok(())
+        })
+        .to_status()
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates`: the XML's `nominal` of each state.
+    pub fn get_nominals_of_continuous_states(&self, x: &mut [f64]) -> Status {
+        let call = Call::GetNominalsOfContinuousStates;
+        Self::entry(self, call, |inst| {
+            let nominals = M::INFO.nominals;
+            inst.check_length(call, "nx", x.len(), nominals.len())?;
+            x.copy_from_slice(nominals);
+            Ok(())
+        })
+        .to_status()
+    }
+}
