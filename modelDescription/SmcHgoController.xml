@@ -15,7 +15,9 @@
   <!-- Model Exchange: the event indicators mark the kinks of the law, in this order:
        |s| - boundary_layer (s itself when boundary_layer = 0, sgn), |u_smc| - u_max (when
        saturate), |xi_hat_i| - xi_hat_limit_i for i = 1..4 (when the limit is in use, with output
-       feedback); an indicator not in use is 1. -->
+       feedback); an indicator not in use is 1. The states are xi_hat1..xi_hat4; their nominals
+       (fmi2GetNominalsOfContinuousStates) are eps^-(i-1), the scale of the observer's transient:
+       the nominal attributes below are those at the default eps = 0.01. -->
   <ModelExchange
     modelIdentifier="SmcHgoController"
     needsExecutionTool="false"
@@ -108,9 +110,9 @@
     <!-- 39 --><ScalarVariable name="u_smc" valueReference="51" causality="output" variability="continuous" initial="calculated" description="Eq 28 before the clamp"><Real unit="N.m"/></ScalarVariable>
     <!-- 40 --><ScalarVariable name="s" valueReference="52" causality="output" variability="continuous" initial="calculated" description="Sliding variable (eq 25) on the state the SMC uses"><Real unit="rad/s3"/></ScalarVariable>
     <!-- 41 --><ScalarVariable name="xi_hat1" valueReference="53" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi1 (link angle)"><Real unit="rad" displayUnit="deg" nominal="1"/></ScalarVariable>
-    <!-- 42 --><ScalarVariable name="xi_hat2" valueReference="54" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi2 (link rate)"><Real unit="rad/s" nominal="1"/></ScalarVariable>
-    <!-- 43 --><ScalarVariable name="xi_hat3" valueReference="55" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi3 (link acceleration)"><Real unit="rad/s2" nominal="10"/></ScalarVariable>
-    <!-- 44 --><ScalarVariable name="xi_hat4" valueReference="56" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi4 (link jerk)"><Real unit="rad/s3" nominal="100"/></ScalarVariable>
+    <!-- 42 --><ScalarVariable name="xi_hat2" valueReference="54" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi2 (link rate)"><Real unit="rad/s" nominal="100"/></ScalarVariable>
+    <!-- 43 --><ScalarVariable name="xi_hat3" valueReference="55" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi3 (link acceleration)"><Real unit="rad/s2" nominal="10000"/></ScalarVariable>
+    <!-- 44 --><ScalarVariable name="xi_hat4" valueReference="56" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi4 (link jerk)"><Real unit="rad/s3" nominal="1000000"/></ScalarVariable>
     <!-- 45 --><ScalarVariable name="der(xi_hat1)" valueReference="60" causality="local" variability="continuous" initial="calculated" description="xi_hat1' = xi_hat2 + (alpha1/eps)(y - xi_hat1) (eq 35; Model Exchange)"><Real unit="rad/s" derivative="41"/></ScalarVariable>
     <!-- 46 --><ScalarVariable name="der(xi_hat2)" valueReference="61" causality="local" variability="continuous" initial="calculated" description="xi_hat2' = xi_hat3 + (alpha2/eps^2)(y - xi_hat1) (eq 36; Model Exchange)"><Real unit="rad/s2" derivative="42"/></ScalarVariable>
     <!-- 47 --><ScalarVariable name="der(xi_hat3)" valueReference="62" causality="local" variability="continuous" initial="calculated" description="xi_hat3' = xi_hat4 + (alpha3/eps^3)(y - xi_hat1) (eq 37; Model Exchange)"><Real unit="rad/s3" derivative="43"/></ScalarVariable>

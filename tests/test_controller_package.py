@@ -50,6 +50,9 @@ SPEC = {
     "u_smc": ("Real", OUT, CONT, None, "N.m", None, None),
     "s": ("Real", OUT, CONT, None, "rad/s3", None, None),
     **{f"xi_hat{k}": ("Real", OUT, CONT, None, XI_UNITS[k - 1], None, None) for k in range(1, 5)},
+    # Model exchange: the derivatives of the states xi_hat1..xi_hat4 (spec, section Model Exchange).
+    **{f"der(xi_hat{k})": ("Real", "local", CONT, None, (XI_UNITS[1:] + ("rad/s4",))[k - 1], None, None)
+       for k in range(1, 5)},
 }
 
 # SI base-unit exponents of every unit the table uses, worked out by hand (N = kg m s-2).
@@ -167,26 +170,46 @@ def test_display_units_are_declared_degrees(xml_root):
     assert with_display > 0, "no angle carries displayUnit deg"
 
 
-def dependencies(md):
-    return {u.variable.name: sorted(d.name for d in u.dependencies) for u in md.outputs}
+def dependencies(md, unknowns="outputs"):
+    return {u.variable.name: sorted(d.name for d in u.dependencies) for u in getattr(md, unknowns)}
+
+
+def inputs_of(md, deps):
+    """The inputs among dependencies (the knowns also hold the continuous states, for model exchange)."""
+    inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+    return {name: [d for d in ds if d in inputs] for name, ds in deps.items()}
 
 
 def test_controller_model_structure(controller_md):
     deps = dependencies(controller_md)
     assert sorted(deps) == sorted(("u", "u_smc", "s") + XI_HAT), "ModelStructure/Outputs are not the outputs"
     for name in ("u", "u_smc", "s"):
-        assert deps[name] == sorted(XI), f"{name} depends on {deps[name]}"
+        # the inputs xi (state feedback) or the states xi_hat (output feedback), never y
+        assert deps[name] == sorted(XI + XI_HAT), f"{name} depends on {deps[name]}"
     for name in XI_HAT:
-        assert deps[name] == [], f"{name} depends on {deps[name]}"
+        assert deps[name] == [name], f"{name} depends on {deps[name]}"
+    der = dependencies(controller_md, "derivatives")
+    # eqs 35-38: xi_hat_i' = xi_hat_(i+1) + H_i (y - xi_hat1); xi_hat4' also F(xi_hat) + b u
+    for i in range(1, 4):
+        assert der[f"der(xi_hat{i})"] == sorted(["y", "xi_hat1", f"xi_hat{i + 1}"])
+    assert der["der(xi_hat4)"] == sorted(["y", *XI, *XI_HAT])
 
 
 def test_plant_model_structure(plant_md):
     deps = dependencies(plant_md)
-    states = ("theta1", "omega1", "theta2", "omega2") + XI
-    assert sorted(deps) == sorted(states + ("d",))
+    states = ("theta1", "omega1", "theta2", "omega2")
+    assert sorted(deps) == sorted(states + XI + ("d",))
+    for name, inputs in inputs_of(plant_md, deps).items():
+        want = ["tau_d"] if name == "d" else []
+        assert inputs == want, f"{name} depends on the inputs {inputs} (the plant has no direct feedthrough)"
+    # On the states: each state itself, and xi = T(z) as eqs 12-15 say.
     for name in states:
-        assert deps[name] == [], f"{name} depends on {deps[name]} (the plant has no direct feedthrough)"
-    assert deps["d"] == ["tau_d"]
+        assert deps[name] == [name]
+    assert deps["xi1"] == ["theta1"] and deps["xi2"] == ["omega1"]
+    assert deps["xi3"] == ["theta1", "theta2"] and deps["xi4"] == sorted(["theta1", "omega1", "omega2"])
+    der = dependencies(plant_md, "derivatives")
+    assert der == {"der(theta1)": ["omega1"], "der(omega1)": ["theta1", "theta2"], "der(theta2)": ["omega2"],
+                   "der(omega2)": sorted(["tau", "tau_d", "theta1", "theta2"])}
 
 
 # --- the claims, observed ---------------------------------------------------------------------
@@ -261,10 +284,11 @@ def knowns(md):
             if v.causality == "input" or (v.causality == "parameter" and v.initial in (None, "exact"))}
 
 
-def test_initial_unknowns_are_the_outputs_and_calculated_parameters(request, model):
+def test_initial_unknowns_are_the_outputs_calculated_parameters_and_derivatives(request, model):
     md = request.getfixturevalue(f"{model}_md")
     unknowns = {u.variable.name for u in md.initialUnknowns}
-    computed = {v.name for v in md.modelVariables if v.causality in ("output", "calculatedParameter")}
+    computed = {v.name for v in md.modelVariables
+                if v.causality in ("output", "calculatedParameter") or v.derivative is not None}
     assert unknowns == computed
     allowed = knowns(md)
     for u in md.initialUnknowns:

@@ -204,13 +204,16 @@ def patched(data, at, value):
 def damaged(data):
     """(what, bytes) pairs of damaged copies of data."""
     guid_len = int.from_bytes(data[12:16], "little")
-    payload = 16 + guid_len + 35
+    # magic 8, version 4, GUID length 4, GUID, state 1, time 8, start 8, stop flag 1, stop 8,
+    # dirty 1, accepted time 8, payload length 8: the payload starts 43 bytes after the GUID.
+    payload = 16 + guid_len + 43
+    version = int.from_bytes(data[8:12], "little")
     return [
         ("truncated", data[:-1]),
         ("truncated", data[:5]),
         ("checksum", patched(data, payload + 3, data[payload + 3] ^ 0x01)),
         ("checksum", patched(data, len(data) - 10, data[len(data) - 10] ^ 0x80)),
-        ("version", data[:8] + (2).to_bytes(4, "little") + data[12:]),
+        ("version", data[:8] + (version + 1).to_bytes(4, "little") + data[12:]),
         ("magic", b"X" + data[1:]),
         ("more than", data + b"\0"),
     ]

@@ -38,12 +38,15 @@ def python_md(python_fmu):
 
 
 def test_variables_are_those_of_our_plant(python_md, repo_root):
-    """Every variable of modelDescription/FlexibleJointPlant.xml the master or a user sets or reads:
-    same name, causality, variability and start value."""
+    """Every variable of modelDescription/FlexibleJointPlant.xml the master or a user sets or reads
+    in co-simulation (the PythonFMU is co-simulation only, so without the model-exchange derivatives
+    der(...)): same name, causality, variability and start value."""
     ours = ET.parse(repo_root / "modelDescription" / "FlexibleJointPlant.xml").getroot()
     theirs = {v.name: v for v in python_md.modelVariables}
-    assert len(ours.findall("ModelVariables/ScalarVariable")) == len(theirs)
-    for sv in ours.iter("ScalarVariable"):
+    variables = [sv for sv in ours.iter("ScalarVariable") if sv.find("Real") is None
+                 or sv.find("Real").get("derivative") is None]
+    assert len(variables) == len(theirs) == 24
+    for sv in variables:
         name = sv.get("name")
         assert name in theirs, f"{name} missing from the PythonFMU"
         v = theirs[name]

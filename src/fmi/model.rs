@@ -84,6 +84,12 @@ pub trait Model: Persist + Clone + Send + Sized + 'static {
     /// The states' time derivatives at `time` with the current inputs.
     fn derivatives(&self, _time: f64, _dx: &mut [f64]) {}
 
+    /// The nominal values of the states (the scale a solver's tolerances use): the XML's
+    /// `nominal` attributes unless the model knows better from its parameters.
+    fn nominals(&self, x: &mut [f64]) {
+        x.copy_from_slice(Self::INFO.nominals);
+    }
+
     /// The event indicators at `time`: each changes sign where the equations change form (a
     /// kink of the right-hand side, an event).
     fn event_indicators(&self, _time: f64, _z: &mut [f64]) {}

@@ -158,13 +158,12 @@ impl<M: Model> Instance<M> {
         .to_status()
     }
 
-    /// `fmi2GetNominalsOfContinuousStates`: the XML's `nominal` of each state.
+    /// `fmi2GetNominalsOfContinuousStates`: the model's nominals (by default the XML's).
     pub fn get_nominals_of_continuous_states(&self, x: &mut [f64]) -> Status {
         let call = Call::GetNominalsOfContinuousStates;
         Self::entry(self, call, |inst| {
-            let nominals = M::INFO.nominals;
-            inst.check_length(call, "nx", x.len(), nominals.len())?;
-            x.copy_from_slice(nominals);
+            inst.check_length(call, "nx", x.len(), M::INFO.states.len())?;
+            inst.model.nominals(x);
             Ok(())
         })
         .to_status()

@@ -347,6 +347,17 @@ impl Model for SmcHgoController {
         }
     }
 
+    /// eps^-(i-1) for xi_hat_i: the scale of the observer's transient (its peaking), which is
+    /// also the scaling that makes its dynamics O(1/eps) in every row. With these, a solver's
+    /// error control and Newton iteration see well-scaled states for any eps (the XML's nominal
+    /// attributes are these at the default eps = 0.01).
+    fn nominals(&self, x: &mut [f64]) {
+        let eps = self.v.eps;
+        for (i, nominal) in x.iter_mut().enumerate() {
+            *nominal = eps.powi(-(i as i32));
+        }
+    }
+
     fn derivatives(&self, _time: f64, dx: &mut [f64]) {
         dx.copy_from_slice(self.observer_rate().as_slice());
     }
