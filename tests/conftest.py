@@ -175,7 +175,13 @@ def model(request):
 
 
 def pytest_terminal_summary(terminalreporter):
-    """Timings of the closed-loop reference solutions computed in this session (if any)."""
+    """Costs of the Model Exchange loops and timings of the closed-loop reference solutions computed
+    in this session (if any)."""
+    me = sys.modules.get("test_closed_loop_me")
+    if me is not None and me.COSTS:
+        terminalreporter.section("model exchange loops (sfjrm_cosim.me_master)")
+        for name, line in me.COSTS:
+            terminalreporter.write_line(f"{name}: {line}")
     ref = sys.modules.get("sfjrm_cosim.closed_loop_reference")
     if ref is None or not ref.SOLVED:
         return

@@ -5,7 +5,8 @@ line and wall time (sfjrm_cosim.provenance).
 
     python -m sfjrm_cosim closed-loop [--step H] [--stop-time T]   the main job (results/closed_loop.*)
     python -m sfjrm_cosim run [--step H[,H2,...]] [--stop-time T] [--scenario ofc|sfc] [--derivatives]
-                              [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...] [--out FILE.csv]
+                              [--interface cs|me] [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...]
+                              [--out FILE.csv]      one loop; --interface me: Model Exchange, no step
     python -m sfjrm_cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
     python -m sfjrm_cosim plant [--step H] [--stop-time T]         the plant alone, open loop
     python -m sfjrm_cosim bench [--native FILE.json] [--out-dir DIR] [--runs N] [--steps N]
@@ -69,6 +70,9 @@ def main(argv=None):
     run.add_argument("--stop-time", type=float, default=10.0)
     run.add_argument("--scenario", choices=["ofc", "sfc"], default="ofc", help="output or state feedback")
     run.add_argument("--derivatives", action="store_true", help="pass the plant's derivatives of theta1 to the controller")
+    run.add_argument("--interface", choices=["cs", "me"], default="cs",
+                     help="cs: co-simulation at --step (default); me: both FMUs as Model Exchange, one ODE "
+                          "solved by scipy's Radau (the continuous-time loop; --step and --derivatives do not apply)")
     run.add_argument("--plant", action="append", metavar="NAME=VALUE", help="plant start value (repeatable)")
     run.add_argument("--ctrl", action="append", metavar="NAME=VALUE", help="controller start value (repeatable)")
     run.add_argument("--out", type=Path, default=ROOT / "results" / "run.csv")
@@ -137,12 +141,19 @@ def main(argv=None):
         paper_job.run(args.out_dir, args.dist, quick=args.quick, workers=args.workers, replot=args.replot,
                        save_runs=args.save_runs, origin=origin, sweep_summary=args.sweep_summary)
     elif args.job == "run":
-        case = Case(step=args.step, stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
-                    derivatives=args.derivatives, plant=assignments(args.plant), ctrl=assignments(args.ctrl),
-                    plant_fmu=args.dist / "FlexibleJointPlant.fmu", controller_fmu=args.dist / "SmcHgoController.fmu")
-        result = cosimulate(case)
+        fmus = dict(plant_fmu=args.dist / "FlexibleJointPlant.fmu", controller_fmu=args.dist / "SmcHgoController.fmu")
+        common = dict(stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
+                      plant=assignments(args.plant), ctrl=assignments(args.ctrl), **fmus)
+        cost = ""
+        if args.interface == "me":
+            from sfjrm_cosim.me_master import MECase, simulate
+
+            result, stats = simulate(MECase(**common))
+            cost = f" (model exchange: {stats.line()})"
+        else:
+            result = cosimulate(Case(step=args.step, derivatives=args.derivatives, **common))
         write_csv(args.out, result)
-        print(f"{args.scenario}: {len(result)} points to t = {result.time[-1]:g} s; "
+        print(f"{args.scenario}{cost}: {len(result)} points to t = {result.time[-1]:g} s; "
               f"theta1(end) = {result.theta1[-1]:.4e} rad, max |theta1| = {abs(result.theta1).max():.4f} rad, "
               f"max |u| = {abs(result.u).max():.3f} N.m; wrote {args.out}")
     elif args.job == "bench":

@@ -1,9 +1,10 @@
 """The main job: the paper's default closed loop (eps = 0.01, clamp +-10, 10 s) co-simulated through
 the two FMUs: state feedback, output feedback as the paper specifies it (observer started at 0), and
 output feedback with the standard remedies for peaking (observer started at the first measurement,
-estimates saturated to twice the state-feedback run's peaks). Writes results/closed_loop.csv (every
-variable of each run, prefixed by its name, every output_interval) and results/closed_loop.png, and
-prints one line each; results/closed_loop.txt holds the lines it prints, the same text, under a line
+estimates saturated to twice the state-feedback run's peaks); and the same three as the continuous-time
+loop of the paper, through both FMUs as Model Exchange FMUs (sfjrm_cosim.me_master: no hold of u, no
+reconstruction of y). Writes results/closed_loop.csv (every variable of each run, prefixed by its
+name, every output_interval) and results/closed_loop.png, and prints one line each; results/closed_loop.txt holds the lines it prints, the same text, under a line
 with the command and its wall time."""
 
 from pathlib import Path
@@ -15,6 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from sfjrm_cosim.master import Case, cosimulate  # noqa: E402
+from sfjrm_cosim.me_master import MECase, simulate  # noqa: E402
 from sfjrm_cosim.metrics import settling_time  # noqa: E402
 from sfjrm_cosim.provenance import Origin  # noqa: E402
 
@@ -48,16 +50,26 @@ def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3,
     out.mkdir(parents=True, exist_ok=True)
     sfc = cosimulate(Case(step=step, stop_time=stop_time, output_feedback=False))
     limits = estimate_limits(sfc)
+    remedies = {"observer_init_from_y": True, **limits}
     runs = {
         "sfc": sfc,
         "ofc_paper": cosimulate(Case(step=step, stop_time=stop_time)),
-        "ofc_remedies": cosimulate(Case(step=step, stop_time=stop_time, ctrl={"observer_init_from_y": True, **limits})),
+        "ofc_remedies": cosimulate(Case(step=step, stop_time=stop_time, ctrl=remedies)),
+    }
+    me = dict(stop_time=stop_time, output_interval=output_interval)
+    continuous = {
+        "sfc_me": simulate(MECase(output_feedback=False, **me)),
+        "ofc_paper_me": simulate(MECase(**me)),
+        "ofc_remedies_me": simulate(MECase(ctrl=remedies, **me)),
     }
 
     columns = ["time"] + [f"{name}_{c}" for name, r in runs.items() for c in r.dtype.names if c != "time"]
     data = np.column_stack([sfc.time] + [r[c] for r in runs.values() for c in r.dtype.names if c != "time"])
     every = max(1, int(round(output_interval / step)))
     data = data[::every]
+    for name, (r, _) in continuous.items():
+        columns += [f"{name}_{c}" for c in r.dtype.names if c != "time"]
+        data = np.column_stack([data] + [r[c] for c in r.dtype.names if c != "time"])
     csv = out / "closed_loop.csv"
     np.savetxt(csv, data, delimiter=",", header=",".join(columns), comments="", fmt="%.10g")
 
@@ -69,6 +81,11 @@ def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3,
     for name, r in runs.items():
         axes[0, 0].plot(r.time, r.theta1, label=labels[name], **styles[name])
         axes[0, 1].plot(r.time, r.u, label=labels[name], **styles[name])
+    for name, (r, _) in continuous.items():
+        style = dict(styles[name[:-3]], lw=2.4, alpha=0.35, ls="-")
+        label = f"{labels[name[:-3]]}, continuous time (ME)"
+        axes[0, 0].plot(r.time, r.theta1, label=label, **style)
+        axes[0, 1].plot(r.time, r.u, label=label, **style)
     axes[0, 0].set_ylabel(r"$\theta_1$ [rad]")
     axes[0, 1].set_ylabel("u [N.m]")
     for i, (x, unit) in enumerate(zip(XI, UNITS)):
@@ -87,7 +104,7 @@ def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3,
     axes[0, 0].legend(loc="upper right", fontsize=8)
     axes[1, 0].legend(loc="upper right", fontsize=8)
     fig.suptitle(f"SFJRM closed loop, eps = 0.01, |u| <= 10 N.m, co-simulated at h = {step:g} s "
-                 f"(y extrapolated with order 3)")
+                 f"(y extrapolated with order 3)\nwide pale lines: the same loops in continuous time (both FMUs as Model Exchange)")
     fig.tight_layout()
     png = out / "closed_loop.png"
     fig.savefig(png, dpi=110)
@@ -95,6 +112,13 @@ def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3,
 
     txt = out / "closed_loop.txt"
     lines = [summary(name, r, sfc) for name, r in runs.items()]
+    sfc_me = continuous["sfc_me"][0]
+    for name, (r, stats) in continuous.items():
+        cs = runs[name[:-3]]
+        gap = np.abs(r.theta1 - cs.theta1[::every]).max()
+        lines.append(f"{summary(name, r, sfc_me)}; max |theta1 - theta1_CS| {gap:.2e} rad; "
+                     f"{stats.steps} solver steps, {stats.rhs} right-hand sides, {stats.events} event"
+                     + ("" if stats.events == 1 else "s"))
     lines.append("estimate limits (2x the state-feedback peaks): "
                  + ", ".join(f"{k} = {v:.3g}" for k, v in limits.items()))
     lines.append(f"wrote {shown(csv)}, {shown(png)} and {shown(txt)}")

@@ -83,8 +83,8 @@ class Stats:
     seconds: float = 0.0
 
     def line(self):
-        return (f"{self.steps} solver steps, {self.rhs} right-hand sides, {self.events} events, "
-                f"{self.seconds:.2f} s")
+        events = f"{self.events} event" + ("" if self.events == 1 else "s")
+        return f"{self.steps} solver steps, {self.rhs} right-hand sides, {events}, {self.seconds:.2f} s"
 
 
 class MEUnit:

@@ -29,6 +29,8 @@ use crate::fmi::state_machine::{Call, Interface, State};
 mod fmu_states;
 mod model_exchange;
 #[cfg(test)]
+mod model_exchange_tests;
+#[cfg(test)]
 mod tests;
 mod values;
 
