@@ -83,3 +83,57 @@ pub fn callbacks() -> CallbackFunctions {
         component_environment: std::ptr::null_mut(),
     }
 }
+
+/// The exported model-exchange functions of one FMU, as the allocation tests call them.
+pub struct ModelExchange {
+    pub set_time: unsafe extern "C" fn(*mut c_void, f64) -> c_int,
+    pub set_continuous_states: unsafe extern "C" fn(*mut c_void, *const f64, usize) -> c_int,
+    pub get_derivatives: unsafe extern "C" fn(*mut c_void, *mut f64, usize) -> c_int,
+    pub get_event_indicators: unsafe extern "C" fn(*mut c_void, *mut f64, usize) -> c_int,
+    pub completed_integrator_step:
+        unsafe extern "C" fn(*mut c_void, c_int, *mut c_int, *mut c_int) -> c_int,
+}
+
+/// The heap allocations of 2000 right-hand-side evaluations of an instance `c` in
+/// continuous-time mode (fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives, with the
+/// event indicators and an accepted step every 10th), from `x0` with an explicit Euler step
+/// (states and time change at every evaluation), after one warm-up evaluation; and whether the
+/// states moved.
+///
+/// # Safety
+/// `c` is a live model-exchange instance in continuous-time mode of the library `me` belongs to,
+/// with 4 states and `ni` event indicators (at most 8).
+pub unsafe fn model_exchange_allocations(
+    me: &ModelExchange,
+    c: *mut c_void,
+    x0: [f64; 4],
+    ni: usize,
+) -> (usize, bool) {
+    let mut x = x0;
+    let mut dx = [0.0; 4];
+    let mut z = [0.0; 8];
+    let (mut event, mut stop) = (0, 0);
+    let h = 1e-5;
+    let mut t = 0.0;
+    // SAFETY (every call): the contract above; arrays of the given lengths.
+    let mut evaluate = |k: usize| unsafe {
+        assert_eq!((me.set_time)(c, t), 0);
+        assert_eq!((me.set_continuous_states)(c, x.as_ptr(), 4), 0);
+        assert_eq!((me.get_derivatives)(c, dx.as_mut_ptr(), 4), 0);
+        if k % 10 == 0 {
+            assert_eq!((me.get_event_indicators)(c, z.as_mut_ptr(), ni), 0);
+            assert_eq!((me.completed_integrator_step)(c, 1, &mut event, &mut stop), 0);
+        }
+        for (xi, di) in x.iter_mut().zip(&dx) {
+            *xi += h * di;
+        }
+        t += h;
+    };
+    evaluate(0);
+    let n = allocations(|| {
+        for k in 1..2000 {
+            evaluate(k);
+        }
+    });
+    (n, x != x0)
+}

@@ -66,9 +66,46 @@ def test_each_verdict_follows_from_its_number(native, python_part):
     assert [r["measured"] for r in ratios] == [10.0, 29.8, 52.0]  # the smallest ratio
     assert [r["verdict"] for r in ratios] == ["not met", "not met", "met"]
     assert "through the C ABI" in ratios[2]["target"] and "2e-14" in ratios[2]["note"]
-    allocations = verdict_of(rows, "heap allocations")
+    allocations = verdict_of(rows, "heap allocations on the doStep")
     assert allocations["measured"] == 0 and allocations["verdict"] == "met"
-    assert "doStep: 0 in 1000 calls" in allocations["note"]
+    assert "doStep: 0 in 1000 calls" in allocations["note"] and "modelExchange" not in allocations["note"]
+    rhs_allocations = verdict_of(rows, "heap allocations on the Model Exchange")
+    assert rhs_allocations["measured"] == 0 and rhs_allocations["verdict"] == "met"
+    assert rhs_allocations["note"].startswith("modelExchange: 0 in 4000 calls")
+
+
+def test_model_exchange_rows_follow_from_their_entries(native, python_part):
+    """One right-hand-side evaluation per FMU through the C ABI (<= 40 ns) and the worst FMU's overhead
+    over the model alone (<= 10 %); the controller's output-feedback entry decides, not its state-feedback
+    one (ratio 2 in the fixture); the model-exchange entries are not get/set entries."""
+    rows = bench_report.targets(native, python_part)
+    plant = verdict_of(rows, "Model Exchange, one right-hand-side evaluation (fmi2SetTime + "
+                             "fmi2SetContinuousStates + fmi2GetDerivatives) through the C ABI, FlexibleJointPlant")
+    assert plant["measured"] == 30.0 and plant["limit"] == 40.0 and plant["verdict"] == "met"
+    ctrl = verdict_of(rows, "Model Exchange, one right-hand-side evaluation (fmi2SetTime + "
+                            "fmi2SetContinuousStates + fmi2GetDerivatives) through the C ABI, SmcHgoController")
+    assert ctrl["measured"] == 36.0 and ctrl["note"].startswith("RHS OFC eps=0.01")
+    overhead = verdict_of(rows, "FFI overhead over the direct call, Model Exchange")
+    assert overhead["measured"] == pytest.approx(100 * (1.0714 - 1)) and overhead["verdict"] == "met"
+    assert "FlexibleJointPlant RHS: 30 ns against 28 ns" in overhead["note"]
+    assert "modelExchange" not in verdict_of(rows, "FFI overhead over the direct call, get/set")["note"]
+    slow = copy.deepcopy(native)
+    for e in slow["entries"]:
+        if e["group"] == "modelExchange" and e.get("output_feedback") is True:
+            e["ffi_ns"], e["direct_ns"], e["ratio"] = 45.0, 30.0, 1.5
+    slow["allocations"]["modelExchange"] = 2
+    rows = bench_report.targets(slow, python_part)
+    assert verdict_of(rows, "Model Exchange, one right-hand-side evaluation (fmi2SetTime + fmi2SetContinuousStates + "
+                            "fmi2GetDerivatives) through the C ABI, SmcHgoController")["verdict"] == "not met"
+    overhead = verdict_of(rows, "FFI overhead over the direct call, Model Exchange")
+    assert overhead["measured"] == pytest.approx(50.0) and overhead["verdict"] == "not met"
+    assert verdict_of(rows, "heap allocations on the Model Exchange")["measured"] == 2
+    assert verdict_of(rows, "heap allocations on the doStep")["measured"] == 0
+    bare = copy.deepcopy(native)
+    bare["entries"] = [e for e in bare["entries"] if e["group"] != "modelExchange"]
+    rows = bench_report.targets(bare, python_part)
+    assert verdict_of(rows, "FFI overhead over the direct call, Model Exchange")["verdict"] == "not measured"
+    assert {r["verdict"] for r in rows if r["target"].startswith("Model Exchange")} == {"not measured"}
 
 
 def test_verdicts_flip_with_the_numbers(native, python_part):
@@ -100,8 +137,8 @@ def test_verdicts_flip_with_the_numbers(native, python_part):
                and "C ABI" not in r["target"])
     c_abi = verdict_of(rows, "faster than the PythonFMU plant per doStep, through the C ABI")
     assert c_abi["measured"] == 49.0 and c_abi["verdict"] == "not met"
-    assert verdict_of(rows, "heap allocations")["measured"] == 1
-    assert verdict_of(rows, "heap allocations")["verdict"] == "not met"
+    assert verdict_of(rows, "heap allocations on the doStep")["measured"] == 1
+    assert verdict_of(rows, "heap allocations on the doStep")["verdict"] == "not met"
 
 
 def test_native_entries_are_found_by_what_they_measured(native):
@@ -156,10 +193,10 @@ def test_absent_python_plant_and_allocations_are_not_measured_with_the_reason(na
     rows = bench_report.targets(bare, python_part)
     row = verdict_of(rows, "faster than the PythonFMU plant per doStep, through")
     assert row["verdict"] == "not measured" and row["note"] == "dlopen libpython3.11.so failed"
-    assert verdict_of(rows, "heap allocations")["verdict"] == "not measured"
+    assert verdict_of(rows, "heap allocations on the doStep")["verdict"] == "not measured"
     broken = copy.deepcopy(native)
     broken["allocation_counter_works"] = False
-    assert verdict_of(bench_report.targets(broken, python_part), "heap allocations")["verdict"] == "not measured"
+    assert verdict_of(bench_report.targets(broken, python_part), "heap allocations on the doStep")["verdict"] == "not measured"
 
 
 def test_markdown_shows_the_python_plant_table(tmp_path, native, python_part):

@@ -6,9 +6,10 @@ use std::ffi::{CString, c_char, c_int, c_void};
 use std::path::Path;
 
 use sfjrm::fmi::ValueRef;
-use sfjrm::fmi::ffi::{CallbackFunctions, Component, LoggerFn};
+use sfjrm::fmi::ffi::{CallbackFunctions, Component, EventInfo, LoggerFn};
 
 use crate::drivers::Fmu;
+use crate::me::{Rhs, STATES};
 
 type Instantiate = unsafe extern "C" fn(
     *const c_char,
@@ -30,6 +31,10 @@ type Derivatives =
 type OutputDerivatives =
     unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int, *mut f64) -> c_int;
 type DoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> c_int;
+type SetTime = unsafe extern "C" fn(Component, f64) -> c_int;
+type SetStates = unsafe extern "C" fn(Component, *const f64, usize) -> c_int;
+type GetVector = unsafe extern "C" fn(Component, *mut f64, usize) -> c_int;
+type NewDiscreteStates = unsafe extern "C" fn(Component, *mut EventInfo) -> c_int;
 
 /// The functions of one loaded FMU library.
 #[derive(Clone, Copy)]
@@ -46,6 +51,11 @@ pub struct Library {
     set_real_input_derivatives: Derivatives,
     get_real_output_derivatives: OutputDerivatives,
     do_step: DoStep,
+    new_discrete_states: NewDiscreteStates,
+    enter_continuous_time_mode: Simple,
+    set_time: SetTime,
+    set_continuous_states: SetStates,
+    get_derivatives: GetVector,
 }
 
 /// The messages are not needed here; a warning is expected for large steps (see the README).
@@ -118,6 +128,19 @@ impl Library {
                     symbol("fmi2GetRealOutputDerivatives")?,
                 ),
                 do_step: std::mem::transmute::<*mut c_void, DoStep>(symbol("fmi2DoStep")?),
+                new_discrete_states: std::mem::transmute::<*mut c_void, NewDiscreteStates>(symbol(
+                    "fmi2NewDiscreteStates",
+                )?),
+                enter_continuous_time_mode: std::mem::transmute::<*mut c_void, Simple>(symbol(
+                    "fmi2EnterContinuousTimeMode",
+                )?),
+                set_time: std::mem::transmute::<*mut c_void, SetTime>(symbol("fmi2SetTime")?),
+                set_continuous_states: std::mem::transmute::<*mut c_void, SetStates>(symbol(
+                    "fmi2SetContinuousStates",
+                )?),
+                get_derivatives: std::mem::transmute::<*mut c_void, GetVector>(symbol(
+                    "fmi2GetDerivatives",
+                )?),
             })
         }
     }
@@ -132,6 +155,10 @@ pub struct Ffi {
     t: f64,
 }
 
+/// `fmi2Type`.
+const MODEL_EXCHANGE: c_int = 0;
+const CO_SIMULATION: c_int = 1;
+
 /// fmi2OK or fmi2Warning (the step-size warning), else the benchmark is broken.
 fn ok(call: &str, status: c_int) {
     assert!(status <= 1, "{call} returned status {status}");
@@ -143,10 +170,25 @@ impl Ffi {
         Ffi::with_resources(lib, name, guid, "").unwrap_or_else(|why| panic!("{why}"))
     }
 
+    /// The same for model exchange (`fmi2Instantiate` with `fmi2ModelExchange`).
+    pub fn model_exchange(lib: Library, name: &str, guid: &str) -> Ffi {
+        Ffi::instantiate(lib, name, MODEL_EXCHANGE, guid, "").unwrap_or_else(|why| panic!("{why}"))
+    }
+
     /// The same with `fmuResourceLocation` = `resources` (a `file://` URI), or why it failed.
     pub fn with_resources(
         lib: Library,
         name: &str,
+        guid: &str,
+        resources: &str,
+    ) -> Result<Ffi, String> {
+        Ffi::instantiate(lib, name, CO_SIMULATION, guid, resources)
+    }
+
+    fn instantiate(
+        lib: Library,
+        name: &str,
+        kind: c_int,
         guid: &str,
         resources: &str,
     ) -> Result<Ffi, String> {
@@ -164,7 +206,7 @@ impl Ffi {
         let c = unsafe {
             (lib.instantiate)(
                 c_name.as_ptr(),
-                1,
+                kind,
                 c_guid.as_ptr(),
                 c_resources.as_ptr(),
                 &*functions,
@@ -273,5 +315,36 @@ impl Fmu for Ffi {
 
     fn time(&self) -> f64 {
         self.t
+    }
+}
+
+// SAFETY (every call below): `self.c` is a live instance and the arrays have `STATES` values.
+impl Rhs for Ffi {
+    fn enter_continuous_time_mode(&mut self) {
+        let mut info = EventInfo {
+            new_discrete_states_needed: 0,
+            terminate_simulation: 0,
+            nominals_of_continuous_states_changed: 0,
+            values_of_continuous_states_changed: 0,
+            next_event_time_defined: 0,
+            next_event_time: 0.0,
+        };
+        ok("fmi2NewDiscreteStates", unsafe {
+            (self.lib.new_discrete_states)(self.c, &mut info)
+        });
+        ok("fmi2EnterContinuousTimeMode", unsafe {
+            (self.lib.enter_continuous_time_mode)(self.c)
+        });
+    }
+
+    #[inline(always)]
+    fn rhs(&mut self, t: f64, x: &[f64; STATES], dx: &mut [f64; STATES]) {
+        ok("fmi2SetTime", unsafe { (self.lib.set_time)(self.c, t) });
+        ok("fmi2SetContinuousStates", unsafe {
+            (self.lib.set_continuous_states)(self.c, x.as_ptr(), STATES)
+        });
+        ok("fmi2GetDerivatives", unsafe {
+            (self.lib.get_derivatives)(self.c, dx.as_mut_ptr(), STATES)
+        });
     }
 }

@@ -6,10 +6,12 @@
 
 use sfjrm::fmi::description::VariableStore;
 use sfjrm::fmi::logging::{Sink, Status};
-use sfjrm::fmi::state_machine::Call;
+use sfjrm::fmi::state_machine::{Call, Interface};
 use sfjrm::fmi::{Instance, Model, Report, ValueRef};
 use sfjrm::models::controller::vr as cvr;
 use sfjrm::models::plant::vr as pvr;
+
+use crate::me::{Rhs, STATES};
 
 /// What a master does with an FMU, as far as the benchmark needs it.
 pub trait Fmu {
@@ -60,14 +62,13 @@ pub struct Inst<M: Model> {
 
 impl<M: Model> Inst<M> {
     pub fn new(name: &str) -> Self {
-        let inst = Instance::<M>::instantiate(
-            name,
-            M::INFO.guid,
-            sfjrm::fmi::state_machine::Interface::CoSimulation,
-            false,
-            Box::new(QuietSink),
-        )
-        .unwrap_or_else(|(_, why)| panic!("{why}"));
+        Self::with_interface(name, Interface::CoSimulation)
+    }
+
+    pub fn with_interface(name: &str, interface: Interface) -> Self {
+        let inst =
+            Instance::<M>::instantiate(name, M::INFO.guid, interface, false, Box::new(QuietSink))
+                .unwrap_or_else(|(_, why)| panic!("{why}"));
         let mut this = Inst { inst, t: 0.0 };
         ok(Call::SetupExperiment, this.inst.setup_experiment(0.0, None));
         this
@@ -143,6 +144,27 @@ impl<M: Model> Fmu for Inst<M> {
 
     fn time(&self) -> f64 {
         self.t
+    }
+}
+
+impl<M: Model> Rhs for Inst<M> {
+    fn enter_continuous_time_mode(&mut self) {
+        let event = self.inst.new_discrete_states();
+        assert!(event.is_ok(), "fmi2NewDiscreteStates returned {event:?}");
+        ok(
+            Call::EnterContinuousTimeMode,
+            self.inst.enter_continuous_time_mode(),
+        );
+    }
+
+    #[inline(always)]
+    fn rhs(&mut self, t: f64, x: &[f64; STATES], dx: &mut [f64; STATES]) {
+        ok(Call::SetTime, self.inst.set_time(t));
+        ok(
+            Call::SetContinuousStates,
+            self.inst.set_continuous_states(x),
+        );
+        ok(Call::GetDerivatives, self.inst.get_derivatives(dx));
     }
 }
 
@@ -233,6 +255,17 @@ impl<M: Model> Fmu for Direct<M> {
 
     fn time(&self) -> f64 {
         self.t
+    }
+}
+
+/// The model's own arithmetic of one evaluation: the states set, the derivatives at `t`.
+impl<M: Model> Rhs for Direct<M> {
+    fn enter_continuous_time_mode(&mut self) {}
+
+    #[inline(always)]
+    fn rhs(&mut self, t: f64, x: &[f64; STATES], dx: &mut [f64; STATES]) {
+        self.m.set_continuous_states(x);
+        self.m.derivatives(t, dx);
     }
 }
 

@@ -10,6 +10,7 @@
 
 mod api;
 mod drivers;
+mod me;
 mod measure;
 #[path = "../../fmus/no_alloc.rs"]
 #[allow(dead_code)] // the allocator and `allocations` are used; the logger helpers are not
@@ -520,6 +521,8 @@ struct Args {
     filter: Option<String>,
     only: Option<String>,
     callgrind: Option<u64>,
+    /// `--callgrind-side model`: the model-exchange cases on the model alone instead of the C ABI.
+    callgrind_model: bool,
     /// The extracted PythonFMU plant and the libpython it needs, or why there is none.
     pyfmu: Option<PathBuf>,
     libpython: Option<PathBuf>,
@@ -529,11 +532,13 @@ struct Args {
 fn usage() -> ! {
     eprintln!(
         "usage: native --plant LIB.so --controller LIB.so [--out FILE.json] [--runs N] \
-         [--batch-ms MS] [--filter TEXT] [--only 'GROUP FMU CASE'] [--callgrind N]\n\
+         [--batch-ms MS] [--filter TEXT] [--only 'GROUP FMU CASE'] [--callgrind N [--callgrind-side ffi|model]]\n\
          [--pyfmu DIR --libpython LIB.so | --pyfmu-skip REASON]\n\
          --pyfmu DIR: the PythonFMU plant's extracted .fmu, measured against ours (doStep)\n\
          --callgrind N: run N calls of each selected case through the C ABI only, inside\n\
-         `profiled`, for valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*profiled*'"
+         `profiled`, for valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*profiled*';\n\
+         --callgrind-side model: the modelExchange cases on the model alone (the floor) instead\n\
+         of through the C ABI"
     );
     std::process::exit(2)
 }
@@ -548,6 +553,7 @@ fn parse_args() -> Args {
         filter: None,
         only: None,
         callgrind: None,
+        callgrind_model: false,
         pyfmu: None,
         libpython: None,
         pyfmu_skip: None,
@@ -577,6 +583,14 @@ fn parse_args() -> Args {
             "--filter" => args.filter = Some(value),
             "--only" => args.only = Some(value),
             "--callgrind" => args.callgrind = Some(number(&value) as u64),
+            "--callgrind-side" => match value.as_str() {
+                "ffi" => args.callgrind_model = false,
+                "model" => args.callgrind_model = true,
+                _ => {
+                    eprintln!("native: --callgrind-side is ffi or model, not {value}");
+                    usage()
+                }
+            },
             "--pyfmu" => args.pyfmu = Some(value.into()),
             "--libpython" => args.libpython = Some(value.into()),
             "--pyfmu-skip" => args.pyfmu_skip = Some(value),
@@ -668,6 +682,19 @@ fn main() {
         }
         prepared.push(Prepared::new(case, plant_lib, ctrl_lib, args.target));
     }
+    let mut me_prepared = Vec::new();
+    for case in me::cases() {
+        let key = case.key();
+        if !selected(&key) {
+            continue;
+        }
+        if let Some(n) = args.callgrind {
+            me::callgrind(&case, plant_lib, ctrl_lib, args.callgrind_model, n);
+            println!("{key}: {n} evaluations profiled");
+            continue;
+        }
+        me_prepared.push(me::MePrepared::new(case, plant_lib, ctrl_lib, args.target));
+    }
     let mut py_prepared = Vec::new();
     if let (Ok(py), None) = (&py_plant, args.callgrind) {
         for h in PY_STEPS {
@@ -682,6 +709,12 @@ fn main() {
     let per_pass = args.runs.div_ceil(PASSES);
     for _ in 0..PASSES {
         for p in prepared.iter_mut() {
+            let batch = p.batch;
+            let mut samples = std::mem::take(&mut p.samples);
+            measure::sample(p, batch, per_pass, &mut samples);
+            p.samples = samples;
+        }
+        for p in me_prepared.iter_mut() {
             let batch = p.batch;
             let mut samples = std::mem::take(&mut p.samples);
             measure::sample(p, batch, per_pass, &mut samples);
@@ -742,6 +775,16 @@ fn main() {
         ] {
             let slot = map.entry(case.group).or_insert(json!(0));
             *slot = json!(slot.as_u64().unwrap_or(0) + n as u64);
+        }
+    }
+    for mut p in me_prepared {
+        let (entry, line) = p.entry();
+        println!("{line}");
+        entries.push(entry);
+        let (n, calls) = p.counted();
+        for (map, n) in [(&mut allocations, n as u64), (&mut allocation_calls, calls)] {
+            let slot = map.entry("modelExchange").or_insert(json!(0));
+            *slot = json!(slot.as_u64().unwrap_or(0) + n);
         }
     }
     for mut p in py_prepared {

@@ -231,6 +231,11 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
             "and the interpreter; ratio = PythonFMU ns / our ns, medians over the runs. Less ctypes alone: "
             "the empty doStep's time through ctypes taken off both sides, (PythonFMU - empty) / (ours - empty): "
             "about the ratio a C importer would see.",
+            "Model Exchange (native group modelExchange): one right-hand-side evaluation, fmi2SetTime + "
+            "fmi2SetContinuousStates + fmi2GetDerivatives through the C ABI of an instance in continuous-time mode, "
+            "against the model's own set_continuous_states + derivatives (no runtime); the states cycle through 16 "
+            "points of the closed loop and the time advances at every evaluation; `cargo xtask bench --callgrind` "
+            "counts the instructions of both.",
         ],
     }
     report = {

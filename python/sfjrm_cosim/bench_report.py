@@ -16,6 +16,8 @@ from sfjrm_cosim import bench_rust_results
 
 PLANT, CONTROLLER = "FlexibleJointPlant", "SmcHgoController"
 PYTHON_PLANT = "FlexibleJointPlantPy"  # the PythonFMU plant's entries in the native file
+MODEL_EXCHANGE = "modelExchange"  # the native group of one right-hand-side evaluation
+RHS = "fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives"
 
 
 def _row(target, limit, measured, unit, source, at_most=True, note=""):
@@ -42,7 +44,8 @@ def targets(native: dict | None, python: dict | None) -> list[dict]:
     # The overhead of the C ABI over the model alone: doStep (median and worst case) and get/set apart,
     # since the floor of a get/set is a bare field access, the floor of a doStep the model's arithmetic.
     steps = [e for e in entries if e.get("ratio") is not None and e["group"] == "doStep"]
-    accessors = [e for e in entries if e.get("ratio") is not None and e["group"] not in ("doStep", "closedLoop")]
+    accessors = [e for e in entries if e.get("ratio") is not None
+                 and e["group"] not in ("doStep", "closedLoop", MODEL_EXCHANGE)]
     median = None if not steps else 100.0 * (float(np.median([e["ratio"] for e in steps])) - 1.0)
     rows.append(_row("FFI overhead over the direct call, doStep (median over the cases)", 10.0, median, "%",
                      "native", note=f"{len(steps)} doStep cases" if steps else ""))
@@ -72,6 +75,8 @@ def targets(native: dict | None, python: dict | None) -> list[dict]:
     rows.append(_row("controller doStep, output feedback, eps = 0.001, h = 1e-3", 500.0,
                      ctrl and ctrl["ffi_ns"], "ns", "native", note=ctrl["case"] if ctrl else why))
 
+    rows += _model_exchange(entries)
+
     comparisons = (python or {}).get("pythonfmu", [])
     for key, how in (("ratio", "in the fmpy master, both timed around ctypes"),
                      ("ratio_without_ctypes", "less ctypes' own cost of the call (empty C function) on both sides")):
@@ -90,18 +95,49 @@ def targets(native: dict | None, python: dict | None) -> list[dict]:
                          None if not shares else 100.0 * max(shares), "%", "python"))
 
     alloc = (native or {}).get("allocations")
-    if isinstance(alloc, dict) and alloc and native.get("allocation_counter_works") is False:
-        rows.append(_row("heap allocations on the doStep / get / set path", 0, None, "allocations", "native",
-                         note="the benchmark's counting allocator did not count its own test allocation"))
-    elif isinstance(alloc, dict) and alloc:
-        total = sum(int(v) for v in alloc.values())
-        calls = native.get("allocations_calls", {})
-        note = ", ".join(f"{k}: {v}" + (f" in {calls[k]} calls" if k in calls else "") for k, v in alloc.items())
-        rows.append(_row("heap allocations on the doStep / get / set path", 0, total, "allocations", "native",
-                         note=note + " (runtime and model drivers in the benchmark binary; the C ABI: Rust test)"))
-    else:
-        rows.append(_row("heap allocations on the doStep / get / set path", 0, None, "allocations", "native",
-                         note="not in the native file: checked by the Rust test with a counting allocator"))
+    calls = (native or {}).get("allocations_calls", {})
+    for label, groups in (("the doStep / get / set path", lambda k: k != MODEL_EXCHANGE),
+                          (f"the Model Exchange right-hand side ({RHS})", lambda k: k == MODEL_EXCHANGE)):
+        target = f"heap allocations on {label}"
+        counted = {k: v for k, v in alloc.items() if groups(k)} if isinstance(alloc, dict) else {}
+        if counted and native.get("allocation_counter_works") is False:
+            rows.append(_row(target, 0, None, "allocations", "native",
+                             note="the benchmark's counting allocator did not count its own test allocation"))
+        elif counted:
+            total = sum(int(v) for v in counted.values())
+            note = ", ".join(f"{k}: {v}" + (f" in {calls[k]} calls" if k in calls else "") for k, v in counted.items())
+            rows.append(_row(target, 0, total, "allocations", "native",
+                             note=note + " (runtime and model drivers in the benchmark binary; the C ABI: Rust test)"))
+        else:
+            rows.append(_row(target, 0, None, "allocations", "native",
+                             note="not in the native file: checked by the Rust test with a counting allocator"))
+    return rows
+
+
+def _model_exchange(entries):
+    """One evaluation of the right-hand side per FMU through the C ABI (<= 40 ns each) and its overhead
+    over the model alone (<= 10 %, the worst FMU); the controller in output feedback (its default)
+    decides, its state-feedback entry is shown in the native table."""
+    rhs = [e for e in entries if e["group"] == MODEL_EXCHANGE]
+    rows = []
+    chosen = []
+    for fmu, wanted in ((PLANT, {}), (CONTROLLER, {"output_feedback": True})):
+        entry, unmatched = bench_rust_results.find(rhs, MODEL_EXCHANGE, fmu, **wanted)
+        entry = None if unmatched else entry
+        if entry is not None:
+            chosen.append(entry)
+        what = "" if fmu == PLANT else ", output feedback"
+        rows.append(_row(f"Model Exchange, one right-hand-side evaluation ({RHS}) through the C ABI, {fmu}{what}",
+                         40.0, entry and entry["ffi_ns"], "ns", "native",
+                         note=f"{entry['case']}; the model alone {fmt(entry.get('direct_ns'))} ns"
+                         if entry else (unmatched[0] if unmatched else f"no {MODEL_EXCHANGE} entry")))
+    with_floor = [e for e in chosen if e.get("ratio") is not None]
+    worst = max(with_floor, key=lambda e: e["ratio"], default=None)
+    rows.append(_row("FFI overhead over the direct call, Model Exchange right-hand side (worst FMU)", 10.0,
+                     None if worst is None else 100.0 * (worst["ratio"] - 1.0), "%", "native",
+                     note="" if worst is None else (
+                         f"{worst['fmu']} {worst['case']}: {fmt(worst['ffi_ns'])} ns against "
+                         f"{fmt(worst['direct_ns'])} ns (model set_continuous_states + derivatives)")))
     return rows
 
 

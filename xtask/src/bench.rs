@@ -9,7 +9,7 @@
 //! benchmark runs without it and its file says why.
 //!
 //! `cargo xtask bench --callgrind [--dist DIR] [--out FILE]`: instructions per call of the key
-//! cases through the C ABI, counted by valgrind's callgrind (independent of the machine's load),
+//! cases through the C ABI (the model-exchange right-hand side also on the model alone), counted by valgrind's callgrind (independent of the machine's load),
 //! written to `results/bench_callgrind.json` (or FILE). `--dist DIR` takes the FMUs packed in DIR
 //! instead of building them (e.g. those of an older commit, for a before/after comparison).
 
@@ -32,6 +32,14 @@ const CALLGRIND_CASES: [&str; 10] = [
     "setReal SmcHgoController all 5 inputs",
     "getRealOutputDerivatives FlexibleJointPlant theta1 orders 1..3",
     "closedLoop both OFC eps=0.01 order 3 h=1e-4",
+];
+/// The model-exchange cases, counted twice: through the C ABI and on the model alone (the
+/// floor), instructions per right-hand-side evaluation (`fmi2SetTime` +
+/// `fmi2SetContinuousStates` + `fmi2GetDerivatives`).
+const CALLGRIND_ME_CASES: [&str; 3] = [
+    "modelExchange FlexibleJointPlant RHS",
+    "modelExchange SmcHgoController RHS OFC eps=0.01",
+    "modelExchange SmcHgoController RHS SFC",
 ];
 const CALLGRIND_CALLS: u64 = 2000;
 
@@ -209,9 +217,18 @@ fn callgrind(o: &Options) -> Result {
     let runner = "valgrind --tool=callgrind --callgrind-out-file=/dev/null \
                   --collect-atstart=no --toggle-collect=*profiled*";
     let mut rows = Vec::new();
-    for case in CALLGRIND_CASES {
+    let runs = CALLGRIND_CASES
+        .iter()
+        .map(|c| (*c, "ffi"))
+        .chain(
+            CALLGRIND_ME_CASES
+                .iter()
+                .flat_map(|c| [(*c, "ffi"), (*c, "model")]),
+        );
+    for (case, side) in runs {
         let mut cmd = native_bench(&plant, &controller);
         cmd.args(["--only", case, "--callgrind", &CALLGRIND_CALLS.to_string()])
+            .args(["--callgrind-side", side])
             .env("CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER", runner);
         let out = cmd.output().map_err(|e| format!("valgrind: {e}"))?;
         let stderr = String::from_utf8_lossy(&out.stderr);
@@ -222,9 +239,9 @@ fn callgrind(o: &Options) -> Result {
             .filter(|_| out.status.success())
             .ok_or_else(|| format!("callgrind of \"{case}\" failed:\n{stderr}"))?;
         let per_call = collected as f64 / CALLGRIND_CALLS as f64;
-        println!("{per_call:>10.0} instructions per call  {case}");
+        println!("{per_call:>10.0} instructions per call  {case} ({side})");
         rows.push(format!(
-            "  {{\"case\": \"{case}\", \"instructions_per_call\": {per_call:.1}, \"calls\": {CALLGRIND_CALLS}}}"
+            "  {{\"case\": \"{case}\", \"side\": \"{side}\", \"instructions_per_call\": {per_call:.1}, \"calls\": {CALLGRIND_CALLS}}}"
         ));
     }
     let path = o

@@ -104,3 +104,46 @@ fn stepping_getting_and_setting_allocate_nothing() {
         fmu::fmi2FreeInstance(c);
     }
 }
+
+/// Model exchange: the right-hand side an importer's solver evaluates (fmi2SetTime,
+/// fmi2SetContinuousStates, fmi2GetDerivatives; the event indicators and accepted steps now and
+/// then) allocates nothing, with the disturbance on (it depends on the time set).
+#[test]
+fn model_exchange_evaluations_allocate_nothing() {
+    let me = no_alloc::ModelExchange {
+        set_time: fmu::fmi2SetTime,
+        set_continuous_states: fmu::fmi2SetContinuousStates,
+        get_derivatives: fmu::fmi2GetDerivatives,
+        get_event_indicators: fmu::fmi2GetEventIndicators,
+        completed_integrator_step: fmu::fmi2CompletedIntegratorStep,
+    };
+    let callbacks = no_alloc::callbacks();
+    // SAFETY (every call): valid strings, arrays of the given lengths, a live instance.
+    unsafe {
+        let guid = std::ffi::CString::new(GUID).unwrap();
+        let c = fmu::fmi2Instantiate(
+            c"plant".as_ptr(),
+            0,
+            guid.as_ptr(),
+            c"".as_ptr(),
+            &callbacks,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
+        let (start, values) = ([vr::theta1_start, vr::d_amplitude], [0.1, 0.05]);
+        assert_eq!(fmu::fmi2SetReal(c, start.as_ptr(), 2, values.as_ptr()), 0);
+        assert_eq!(fmu::fmi2EnterInitializationMode(c), 0);
+        assert_eq!(fmu::fmi2ExitInitializationMode(c), 0);
+        assert_eq!(fmu::fmi2SetReal(c, &vr::tau, 1, &0.3), 0);
+        let mut info = std::mem::zeroed();
+        assert_eq!(fmu::fmi2NewDiscreteStates(c, &mut info), 0);
+        assert_eq!(fmu::fmi2EnterContinuousTimeMode(c), 0);
+        let (n, moved) = no_alloc::model_exchange_allocations(&me, c, [0.1, 0.0, 0.0, 0.0], 0);
+        assert_eq!(n, 0, "{n} heap allocations in 2000 evaluations");
+        assert!(moved, "the states moved");
+        fmu::fmi2FreeInstance(c);
+    }
+    assert_eq!(no_alloc::messages(), 0);
+}
