@@ -120,9 +120,12 @@ pub unsafe fn model_exchange_allocations(
         assert_eq!((me.set_time)(c, t), 0);
         assert_eq!((me.set_continuous_states)(c, x.as_ptr(), 4), 0);
         assert_eq!((me.get_derivatives)(c, dx.as_mut_ptr(), 4), 0);
-        if k % 10 == 0 {
+        if k.is_multiple_of(10) {
             assert_eq!((me.get_event_indicators)(c, z.as_mut_ptr(), ni), 0);
-            assert_eq!((me.completed_integrator_step)(c, 1, &mut event, &mut stop), 0);
+            assert_eq!(
+                (me.completed_integrator_step)(c, 1, &mut event, &mut stop),
+                0
+            );
         }
         for (xi, di) in x.iter_mut().zip(&dx) {
             *xi += h * di;

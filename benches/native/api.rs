@@ -51,6 +51,12 @@ pub struct Library {
     set_real_input_derivatives: Derivatives,
     get_real_output_derivatives: OutputDerivatives,
     do_step: DoStep,
+    /// The model-exchange functions, when the library has them (the PythonFMU plant has not).
+    me: Option<MeFunctions>,
+}
+
+#[derive(Clone, Copy)]
+struct MeFunctions {
     new_discrete_states: NewDiscreteStates,
     enter_continuous_time_mode: Simple,
     set_time: SetTime,
@@ -79,6 +85,32 @@ fn logger() -> LoggerFn {
 }
 
 impl Library {
+    /// # Safety
+    /// `symbol` resolves names in an FMI 2.0 library, whose functions have the signatures of
+    /// fmi2Functions.h.
+    unsafe fn model_exchange_functions(
+        symbol: &dyn Fn(&str) -> Result<*mut c_void, String>,
+    ) -> Result<MeFunctions, String> {
+        // SAFETY: each symbol is the FMI 2.0 function of that name (the contract above).
+        unsafe {
+            Ok(MeFunctions {
+                new_discrete_states: std::mem::transmute::<*mut c_void, NewDiscreteStates>(symbol(
+                    "fmi2NewDiscreteStates",
+                )?),
+                enter_continuous_time_mode: std::mem::transmute::<*mut c_void, Simple>(symbol(
+                    "fmi2EnterContinuousTimeMode",
+                )?),
+                set_time: std::mem::transmute::<*mut c_void, SetTime>(symbol("fmi2SetTime")?),
+                set_continuous_states: std::mem::transmute::<*mut c_void, SetStates>(symbol(
+                    "fmi2SetContinuousStates",
+                )?),
+                get_derivatives: std::mem::transmute::<*mut c_void, GetVector>(symbol(
+                    "fmi2GetDerivatives",
+                )?),
+            })
+        }
+    }
+
     /// `dlopen` the library at `path` and resolve the functions the benchmark calls.
     pub fn open(path: &Path) -> Result<Library, String> {
         let c_path = CString::new(path.as_os_str().as_encoded_bytes())
@@ -128,19 +160,7 @@ impl Library {
                     symbol("fmi2GetRealOutputDerivatives")?,
                 ),
                 do_step: std::mem::transmute::<*mut c_void, DoStep>(symbol("fmi2DoStep")?),
-                new_discrete_states: std::mem::transmute::<*mut c_void, NewDiscreteStates>(symbol(
-                    "fmi2NewDiscreteStates",
-                )?),
-                enter_continuous_time_mode: std::mem::transmute::<*mut c_void, Simple>(symbol(
-                    "fmi2EnterContinuousTimeMode",
-                )?),
-                set_time: std::mem::transmute::<*mut c_void, SetTime>(symbol("fmi2SetTime")?),
-                set_continuous_states: std::mem::transmute::<*mut c_void, SetStates>(symbol(
-                    "fmi2SetContinuousStates",
-                )?),
-                get_derivatives: std::mem::transmute::<*mut c_void, GetVector>(symbol(
-                    "fmi2GetDerivatives",
-                )?),
+                me: Library::model_exchange_functions(&symbol).ok(),
             })
         }
     }
@@ -172,6 +192,7 @@ impl Ffi {
 
     /// The same for model exchange (`fmi2Instantiate` with `fmi2ModelExchange`).
     pub fn model_exchange(lib: Library, name: &str, guid: &str) -> Ffi {
+        assert!(lib.me.is_some(), "{name}: no model-exchange functions");
         Ffi::instantiate(lib, name, MODEL_EXCHANGE, guid, "").unwrap_or_else(|why| panic!("{why}"))
     }
 
@@ -318,6 +339,14 @@ impl Fmu for Ffi {
     }
 }
 
+impl Ffi {
+    /// The model-exchange functions (`Ffi::model_exchange` checked that there are).
+    #[inline(always)]
+    fn me(&self) -> &MeFunctions {
+        self.lib.me.as_ref().expect("a model-exchange library")
+    }
+}
+
 // SAFETY (every call below): `self.c` is a live instance and the arrays have `STATES` values.
 impl Rhs for Ffi {
     fn enter_continuous_time_mode(&mut self) {
@@ -330,21 +359,22 @@ impl Rhs for Ffi {
             next_event_time: 0.0,
         };
         ok("fmi2NewDiscreteStates", unsafe {
-            (self.lib.new_discrete_states)(self.c, &mut info)
+            (self.me().new_discrete_states)(self.c, &mut info)
         });
         ok("fmi2EnterContinuousTimeMode", unsafe {
-            (self.lib.enter_continuous_time_mode)(self.c)
+            (self.me().enter_continuous_time_mode)(self.c)
         });
     }
 
     #[inline(always)]
     fn rhs(&mut self, t: f64, x: &[f64; STATES], dx: &mut [f64; STATES]) {
-        ok("fmi2SetTime", unsafe { (self.lib.set_time)(self.c, t) });
+        let me = self.me();
+        ok("fmi2SetTime", unsafe { (me.set_time)(self.c, t) });
         ok("fmi2SetContinuousStates", unsafe {
-            (self.lib.set_continuous_states)(self.c, x.as_ptr(), STATES)
+            (me.set_continuous_states)(self.c, x.as_ptr(), STATES)
         });
         ok("fmi2GetDerivatives", unsafe {
-            (self.lib.get_derivatives)(self.c, dx.as_mut_ptr(), STATES)
+            (me.get_derivatives)(self.c, dx.as_mut_ptr(), STATES)
         });
     }
 }

@@ -217,14 +217,11 @@ fn callgrind(o: &Options) -> Result {
     let runner = "valgrind --tool=callgrind --callgrind-out-file=/dev/null \
                   --collect-atstart=no --toggle-collect=*profiled*";
     let mut rows = Vec::new();
-    let runs = CALLGRIND_CASES
-        .iter()
-        .map(|c| (*c, "ffi"))
-        .chain(
-            CALLGRIND_ME_CASES
-                .iter()
-                .flat_map(|c| [(*c, "ffi"), (*c, "model")]),
-        );
+    let runs = CALLGRIND_CASES.iter().map(|c| (*c, "ffi")).chain(
+        CALLGRIND_ME_CASES
+            .iter()
+            .flat_map(|c| [(*c, "ffi"), (*c, "model")]),
+    );
     for (case, side) in runs {
         let mut cmd = native_bench(&plant, &controller);
         cmd.args(["--only", case, "--callgrind", &CALLGRIND_CALLS.to_string()])

@@ -170,16 +170,12 @@ fn model_exchange_evaluations_allocate_nothing() {
             );
             assert_eq!(fmu::fmi2EnterInitializationMode(c), 0);
             let inputs = [0.1, 0.1, 0.0, -0.1, 0.0];
-            assert_eq!(
-                fmu::fmi2SetReal(c, INPUTS.as_ptr(), 5, inputs.as_ptr()),
-                0
-            );
+            assert_eq!(fmu::fmi2SetReal(c, INPUTS.as_ptr(), 5, inputs.as_ptr()), 0);
             assert_eq!(fmu::fmi2ExitInitializationMode(c), 0);
             let mut info = std::mem::zeroed();
             assert_eq!(fmu::fmi2NewDiscreteStates(c, &mut info), 0);
             assert_eq!(fmu::fmi2EnterContinuousTimeMode(c), 0);
-            let (n, moved) =
-                no_alloc::model_exchange_allocations(&me, c, [0.1, 0.0, 0.0, 0.0], 6);
+            let (n, moved) = no_alloc::model_exchange_allocations(&me, c, [0.1, 0.0, 0.0, 0.0], 6);
             assert_eq!(
                 n, 0,
                 "{n} heap allocations in 2000 evaluations (output_feedback = {output_feedback})"
