@@ -6,9 +6,10 @@ use std::ffi::{CString, c_char, c_int, c_void};
 use std::path::Path;
 
 use sfjrm::fmi::ValueRef;
-use sfjrm::fmi::ffi::{CallbackFunctions, Component, LoggerFn};
+use sfjrm::fmi::ffi::{CallbackFunctions, Component, EventInfo, LoggerFn};
 
 use crate::drivers::Fmu;
+use crate::me::{Rhs, STATES};
 
 type Instantiate = unsafe extern "C" fn(
     *const c_char,
@@ -30,6 +31,10 @@ type Derivatives =
 type OutputDerivatives =
     unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int, *mut f64) -> c_int;
 type DoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> c_int;
+type SetTime = unsafe extern "C" fn(Component, f64) -> c_int;
+type SetStates = unsafe extern "C" fn(Component, *const f64, usize) -> c_int;
+type GetVector = unsafe extern "C" fn(Component, *mut f64, usize) -> c_int;
+type NewDiscreteStates = unsafe extern "C" fn(Component, *mut EventInfo) -> c_int;
 
 /// The functions of one loaded FMU library.
 #[derive(Clone, Copy)]
@@ -46,6 +51,17 @@ pub struct Library {
     set_real_input_derivatives: Derivatives,
     get_real_output_derivatives: OutputDerivatives,
     do_step: DoStep,
+    /// The model-exchange functions, when the library has them (the PythonFMU plant has not).
+    me: Option<MeFunctions>,
+}
+
+#[derive(Clone, Copy)]
+struct MeFunctions {
+    new_discrete_states: NewDiscreteStates,
+    enter_continuous_time_mode: Simple,
+    set_time: SetTime,
+    set_continuous_states: SetStates,
+    get_derivatives: GetVector,
 }
 
 /// The messages are not needed here; a warning is expected for large steps (see the README).
@@ -69,6 +85,32 @@ fn logger() -> LoggerFn {
 }
 
 impl Library {
+    /// # Safety
+    /// `symbol` resolves names in an FMI 2.0 library, whose functions have the signatures of
+    /// fmi2Functions.h.
+    unsafe fn model_exchange_functions(
+        symbol: &dyn Fn(&str) -> Result<*mut c_void, String>,
+    ) -> Result<MeFunctions, String> {
+        // SAFETY: each symbol is the FMI 2.0 function of that name (the contract above).
+        unsafe {
+            Ok(MeFunctions {
+                new_discrete_states: std::mem::transmute::<*mut c_void, NewDiscreteStates>(symbol(
+                    "fmi2NewDiscreteStates",
+                )?),
+                enter_continuous_time_mode: std::mem::transmute::<*mut c_void, Simple>(symbol(
+                    "fmi2EnterContinuousTimeMode",
+                )?),
+                set_time: std::mem::transmute::<*mut c_void, SetTime>(symbol("fmi2SetTime")?),
+                set_continuous_states: std::mem::transmute::<*mut c_void, SetStates>(symbol(
+                    "fmi2SetContinuousStates",
+                )?),
+                get_derivatives: std::mem::transmute::<*mut c_void, GetVector>(symbol(
+                    "fmi2GetDerivatives",
+                )?),
+            })
+        }
+    }
+
     /// `dlopen` the library at `path` and resolve the functions the benchmark calls.
     pub fn open(path: &Path) -> Result<Library, String> {
         let c_path = CString::new(path.as_os_str().as_encoded_bytes())
@@ -118,6 +160,7 @@ impl Library {
                     symbol("fmi2GetRealOutputDerivatives")?,
                 ),
                 do_step: std::mem::transmute::<*mut c_void, DoStep>(symbol("fmi2DoStep")?),
+                me: Library::model_exchange_functions(&symbol).ok(),
             })
         }
     }
@@ -132,6 +175,10 @@ pub struct Ffi {
     t: f64,
 }
 
+/// `fmi2Type`.
+const MODEL_EXCHANGE: c_int = 0;
+const CO_SIMULATION: c_int = 1;
+
 /// fmi2OK or fmi2Warning (the step-size warning), else the benchmark is broken.
 fn ok(call: &str, status: c_int) {
     assert!(status <= 1, "{call} returned status {status}");
@@ -143,10 +190,26 @@ impl Ffi {
         Ffi::with_resources(lib, name, guid, "").unwrap_or_else(|why| panic!("{why}"))
     }
 
+    /// The same for model exchange (`fmi2Instantiate` with `fmi2ModelExchange`).
+    pub fn model_exchange(lib: Library, name: &str, guid: &str) -> Ffi {
+        assert!(lib.me.is_some(), "{name}: no model-exchange functions");
+        Ffi::instantiate(lib, name, MODEL_EXCHANGE, guid, "").unwrap_or_else(|why| panic!("{why}"))
+    }
+
     /// The same with `fmuResourceLocation` = `resources` (a `file://` URI), or why it failed.
     pub fn with_resources(
         lib: Library,
         name: &str,
+        guid: &str,
+        resources: &str,
+    ) -> Result<Ffi, String> {
+        Ffi::instantiate(lib, name, CO_SIMULATION, guid, resources)
+    }
+
+    fn instantiate(
+        lib: Library,
+        name: &str,
+        kind: c_int,
         guid: &str,
         resources: &str,
     ) -> Result<Ffi, String> {
@@ -164,7 +227,7 @@ impl Ffi {
         let c = unsafe {
             (lib.instantiate)(
                 c_name.as_ptr(),
-                1,
+                kind,
                 c_guid.as_ptr(),
                 c_resources.as_ptr(),
                 &*functions,
@@ -273,5 +336,45 @@ impl Fmu for Ffi {
 
     fn time(&self) -> f64 {
         self.t
+    }
+}
+
+impl Ffi {
+    /// The model-exchange functions (`Ffi::model_exchange` checked that there are).
+    #[inline(always)]
+    fn me(&self) -> &MeFunctions {
+        self.lib.me.as_ref().expect("a model-exchange library")
+    }
+}
+
+// SAFETY (every call below): `self.c` is a live instance and the arrays have `STATES` values.
+impl Rhs for Ffi {
+    fn enter_continuous_time_mode(&mut self) {
+        let mut info = EventInfo {
+            new_discrete_states_needed: 0,
+            terminate_simulation: 0,
+            nominals_of_continuous_states_changed: 0,
+            values_of_continuous_states_changed: 0,
+            next_event_time_defined: 0,
+            next_event_time: 0.0,
+        };
+        ok("fmi2NewDiscreteStates", unsafe {
+            (self.me().new_discrete_states)(self.c, &mut info)
+        });
+        ok("fmi2EnterContinuousTimeMode", unsafe {
+            (self.me().enter_continuous_time_mode)(self.c)
+        });
+    }
+
+    #[inline(always)]
+    fn rhs(&mut self, t: f64, x: &[f64; STATES], dx: &mut [f64; STATES]) {
+        let me = self.me();
+        ok("fmi2SetTime", unsafe { (me.set_time)(self.c, t) });
+        ok("fmi2SetContinuousStates", unsafe {
+            (me.set_continuous_states)(self.c, x.as_ptr(), STATES)
+        });
+        ok("fmi2GetDerivatives", unsafe {
+            (me.get_derivatives)(self.c, dx.as_mut_ptr(), STATES)
+        });
     }
 }
