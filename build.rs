@@ -25,6 +25,8 @@ const LOG_CATEGORIES: [&str; 6] = [
 /// Namespace of the GUIDs: UUID v5 of the DNS name below.
 const GUID_NAMESPACE_NAME: &str = "sfjrm.fmu.models";
 const GUID_PLACEHOLDER: &str = "guid=\"@GUID@\"";
+/// Filled in with the crate's version (`version` in Cargo.toml, the one source of it).
+const VERSION_PLACEHOLDER: &str = "version=\"@VERSION@\"";
 
 struct Var {
     name: String,
@@ -258,6 +260,15 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
             "the root element must carry {GUID_PLACEHOLDER} exactly once"
         ));
     }
+    if text.matches(VERSION_PLACEHOLDER).count() != 1 {
+        return Err(format!(
+            "the root element must carry {VERSION_PLACEHOLDER} exactly once"
+        ));
+    }
+    let text = &text.replace(
+        VERSION_PLACEHOLDER,
+        &format!("version=\"{}\"", env!("CARGO_PKG_VERSION")),
+    );
     let ns = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_DNS, GUID_NAMESPACE_NAME.as_bytes());
     let guid = format!("{{{}}}", uuid::Uuid::new_v5(&ns, text.as_bytes()));
     let xml = text.replace(GUID_PLACEHOLDER, &format!("guid=\"{guid}\""));

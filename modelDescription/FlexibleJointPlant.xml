@@ -2,13 +2,17 @@
 <!--
   Single source of truth for the variables of FlexibleJointPlant.
   build.rs reads this file, generates the value references and variable tables the Rust code uses,
-  derives the GUID from the rest of the description (the "@GUID@" placeholder is replaced by it) and
-  embeds the result; `cargo xtask dist` packs exactly that embedded text as modelDescription.xml.
+  fills in the crate's version at "@VERSION@", derives the GUID from the rest of the description
+  (the "@GUID@" placeholder is replaced by it) and embeds the result; `cargo xtask dist` packs exactly that embedded text as modelDescription.xml.
 -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="FlexibleJointPlant"
   guid="@GUID@"
+  version="@VERSION@"
+  author="the sfjrm maintainers"
+  copyright="Copyright (c) the sfjrm maintainers"
+  license="MIT"
   description="Single-link flexible-joint robot manipulator (Ullah et al., Sensors 2021, 21, 3252, eqs 3-6) with a matched torque disturbance at the motor shaft"
   generationTool="sfjrm build.rs"
   variableNamingConvention="flat"

@@ -95,7 +95,7 @@ fn libraries(dist: Option<&Path>, tag: &str) -> Result<(PathBuf, PathBuf)> {
         Some(d) => d.to_path_buf(),
         None => {
             let d = root.join("dist");
-            crate::dist::dist(&d)?;
+            crate::default_dist()?;
             d
         }
     };

@@ -1,11 +1,18 @@
-//! `cargo xtask dist`: release build of every FMU crate and a reproducible `.fmu` zip each
-//! (sorted entries, fixed timestamps and permissions), holding the model description embedded
-//! in the binary's crate, the shared library and the documentation; then the SSP of the closed
-//! loop holding both (`ssp.rs`).
+//! `cargo xtask dist`: release build of every FMU crate for each platform and a reproducible
+//! `.fmu` zip each (sorted entries, fixed timestamps and permissions), holding the model
+//! description embedded in the binary's crate, one shared library per platform, the
+//! documentation and the icon `model.png`; then the SSP of the closed loop holding both
+//! (`ssp.rs`).
+//!
+//! Platforms (`--platform linux64|win64|all`, default `all`): the host's, built by a plain
+//! `cargo build` (`linux64`, `.so`; on a macOS host `darwin64`, `.dylib`, untested), and `win64`,
+//! cross-built for `x86_64-pc-windows-gnu` with mingw-w64 (the linker and its flags are in
+//! `.cargo/config.toml`).
 
 use std::fs;
 use std::io::{Cursor, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
 use sfjrm::fmi::ModelInfo;
 use zip::write::SimpleFileOptions;
@@ -25,18 +32,134 @@ pub fn package_name(model_identifier: &str) -> String {
     name
 }
 
-pub fn dist(out_dir: &Path) -> Result {
-    let models = sfjrm::fmus();
-    let mut build = cargo();
-    build.args(["build", "--release"]);
-    for m in &models {
-        build.args(["--package", &package_name(m.model_identifier)]);
+/// A platform an FMU carries a library for.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub struct Platform {
+    /// The folder under `binaries/` (FMI 2.0, section 2.2.4).
+    pub folder: &'static str,
+    /// The cargo target to cross-build for; `None`: the host's (`target/release`).
+    target: Option<&'static str>,
+    /// The library's file name is `{prefix}{package}.{extension}` as cargo writes it.
+    prefix: &'static str,
+    pub extension: &'static str,
+}
+
+pub const WIN64: Platform = Platform {
+    folder: "win64",
+    target: Some("x86_64-pc-windows-gnu"),
+    prefix: "",
+    extension: "dll",
+};
+
+/// The host's platform, built without `--target`.
+pub fn host() -> Platform {
+    if cfg!(target_os = "macos") {
+        Platform {
+            folder: "darwin64",
+            target: None,
+            prefix: "lib",
+            extension: "dylib",
+        }
+    } else if cfg!(windows) {
+        Platform {
+            target: None,
+            ..WIN64
+        }
+    } else {
+        Platform {
+            folder: "linux64",
+            target: None,
+            prefix: "lib",
+            extension: "so",
+        }
     }
-    run(&mut build)?;
+}
+
+/// The platforms named by `--platform`: `all` (the default) is the host's and win64.
+pub fn platforms(name: &str) -> Result<Vec<Platform>> {
+    let host = host();
+    match name {
+        "all" if host.folder == WIN64.folder => Ok(vec![host]),
+        "all" => Ok(vec![host, WIN64]),
+        _ if name == host.folder => Ok(vec![host]),
+        "win64" => Ok(vec![WIN64]),
+        _ => Err(format!(
+            "unknown platform {name:?}: one of {}, win64, all",
+            host.folder
+        )),
+    }
+}
+
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root().join("target"), PathBuf::from)
+}
+
+impl Platform {
+    fn library(&self, model_identifier: &str) -> PathBuf {
+        let mut dir = target_dir();
+        if let Some(target) = self.target {
+            dir.push(target);
+        }
+        dir.join("release").join(format!(
+            "{}{}.{}",
+            self.prefix,
+            package_name(model_identifier),
+            self.extension
+        ))
+    }
+
+    /// A cross build needs the target's standard library and the mingw-w64 linker: say how to get
+    /// them rather than let cargo fail deep inside the build.
+    fn check_tools(&self) -> Result {
+        let Some(target) = self.target else {
+            return Ok(());
+        };
+        let sysroot = Command::new("rustc")
+            .args(["--print", "sysroot"])
+            .output()
+            .map_err(|e| format!("rustc --print sysroot: {e}"))?;
+        let sysroot = String::from_utf8_lossy(&sysroot.stdout).trim().to_string();
+        if !Path::new(&sysroot)
+            .join("lib/rustlib")
+            .join(target)
+            .is_dir()
+        {
+            return Err(format!(
+                "the standard library for {target} is not installed: `rustup target add {target}` \
+                 (or `cargo xtask dist --platform {}`)",
+                host().folder
+            ));
+        }
+        let linker = "x86_64-w64-mingw32-gcc";
+        if Command::new(linker).arg("--version").output().is_err() {
+            return Err(format!(
+                "{linker} not found: install mingw-w64 (Debian: `apt-get install \
+                 gcc-mingw-w64-x86-64`), or `cargo xtask dist --platform {}`",
+                host().folder
+            ));
+        }
+        Ok(())
+    }
+}
+
+pub fn dist(out_dir: &Path, platforms: &[Platform]) -> Result {
+    let models = sfjrm::fmus();
+    for p in platforms {
+        p.check_tools()?;
+        let mut build = cargo();
+        build.args(["build", "--release"]);
+        if let Some(target) = p.target {
+            build.args(["--target", target]);
+        }
+        for m in &models {
+            build.args(["--package", &package_name(m.model_identifier)]);
+        }
+        run(&mut build)?;
+    }
     fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let mut fmus = Vec::new();
     for m in &models {
-        let bytes = pack(m)?;
+        let bytes = pack(m, platforms)?;
         write(&out_dir.join(format!("{}.fmu", m.model_identifier)), &bytes)?;
         fmus.push((m.model_identifier.to_string(), bytes));
     }
@@ -50,26 +173,38 @@ fn write(path: &Path, bytes: &[u8]) -> Result {
     Ok(())
 }
 
-fn pack(m: &ModelInfo) -> Result<Vec<u8>> {
-    let library = root().join(format!(
-        "target/release/lib{}.so",
-        package_name(m.model_identifier)
-    ));
-    let binary = fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
-    let entries: Vec<(String, Vec<u8>)> = vec![
+/// The model's icon, drawn by `python -m sfjrm_cosim.icons` and committed beside its description.
+pub fn icon_path(model_identifier: &str) -> PathBuf {
+    root()
+        .join("modelDescription/icon")
+        .join(format!("{model_identifier}.png"))
+}
+
+fn read(path: &Path) -> Result<Vec<u8>> {
+    fs::read(path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn pack(m: &ModelInfo, platforms: &[Platform]) -> Result<Vec<u8>> {
+    let mut entries: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".into(),
             m.model_description.as_bytes().to_vec(),
         ),
         (
-            format!("binaries/linux64/{}.so", m.model_identifier),
-            binary,
-        ),
-        (
             "documentation/index.html".into(),
             doc::index_html(m)?.into_bytes(),
         ),
+        ("model.png".into(), read(&icon_path(m.model_identifier))?),
     ];
+    for p in platforms {
+        entries.push((
+            format!(
+                "binaries/{}/{}.{}",
+                p.folder, m.model_identifier, p.extension
+            ),
+            read(&p.library(m.model_identifier))?,
+        ));
+    }
     zip(entries)
 }
 

@@ -1,6 +1,7 @@
 //! Project tasks: `cargo xtask <command>`.
 //!
-//! - `dist [--out-dir DIR]`: build the FMU libraries in release mode and pack `DIR/<Model>.fmu`
+//! - `dist [--out-dir DIR] [--platform linux64|win64|all]`: build the FMU libraries in release
+//!   mode for each platform (default `all`: the host's and win64) and pack `DIR/<Model>.fmu`
 //!   (default `dist/`), and `DIR/SfjrmClosedLoop.ssp`, the closed loop as an SSP holding both.
 //! - `run [ARGS]`: the main job: `dist`, the Python venv, then the co-simulation job
 //!   (`python -m sfjrm_cosim ARGS`, default `closed-loop`), writing into `results/`.
@@ -65,7 +66,7 @@ fn test(pytest_args: &[String]) -> Result {
         "warnings",
     ]))?;
     run(cargo().args(["test", "--workspace"]))?;
-    dist::dist(&root().join("dist"))?;
+    default_dist()?;
     let python = python::venv()?;
     let mut pytest = Command::new(python);
     pytest.args(["-m", "pytest", "tests"]).args(pytest_args);
@@ -85,7 +86,7 @@ pub fn launcher(job: &mut Command, task: &str, args: &[String]) {
 /// `dist`, the venv, then `python -m sfjrm_cosim <default> ARGS` (with `prepend`), or
 /// `python -m sfjrm_cosim ARGS` (`default` alone when there are none).
 fn cosim_job(task: &str, default: &str, args: &[String], prepend: bool) -> Result {
-    dist::dist(&root().join("dist"))?;
+    default_dist()?;
     let python = python::venv()?;
     let mut job = Command::new(python);
     job.args(["-m", "sfjrm_cosim"]);
@@ -97,15 +98,32 @@ fn cosim_job(task: &str, default: &str, args: &[String], prepend: bool) -> Resul
     run(&mut job)
 }
 
+/// `cargo xtask dist` with its defaults: every platform, into `dist/`.
+pub fn default_dist() -> Result {
+    dist::dist(&root().join("dist"), &dist::platforms("all")?)
+}
+
+/// `dist [--out-dir DIR] [--platform NAME]`.
+fn dist_command(args: &[String]) -> Result {
+    let usage = "usage: cargo xtask dist [--out-dir DIR] [--platform linux64|win64|all]";
+    let (mut out_dir, mut platform) = (root().join("dist"), "all".to_string());
+    let mut rest = args.iter();
+    while let Some(flag) = rest.next() {
+        let value = rest.next().ok_or(usage)?;
+        match flag.as_str() {
+            "--out-dir" => out_dir = PathBuf::from(value),
+            "--platform" => platform.clone_from(value),
+            _ => return Err(usage.into()),
+        }
+    }
+    dist::dist(&out_dir, &dist::platforms(&platform)?)
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let rest = args.get(1..).unwrap_or_default();
     let result = match args.first().map(String::as_str) {
-        Some("dist") => match rest {
-            [] => dist::dist(&root().join("dist")),
-            [flag, dir] if flag == "--out-dir" => dist::dist(Path::new(dir)),
-            _ => Err("usage: cargo xtask dist [--out-dir DIR]".into()),
-        },
+        Some("dist") => dist_command(rest),
         Some("run") => cosim_job("run", "closed-loop", rest, false),
         Some("paper") => cosim_job("paper", "paper", rest, true),
         Some("campaign") => cosim_job("campaign", "campaign", rest, true),
@@ -114,7 +132,7 @@ fn main() -> ExitCode {
         Some("venv") => python::venv().map(|_| ()),
         Some("publish") => publish::publish(),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | paper [ARGS] | campaign [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish>"
+            "usage: cargo xtask <dist [--out-dir DIR] [--platform linux64|win64|all] | run [ARGS] | paper [ARGS] | campaign [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish>"
                 .into(),
         ),
     };

@@ -1,0 +1,47 @@
+"""The FMUs' icons: the committed modelDescription/icon/<model>.png, which `cargo xtask dist` packs as
+model.png, are what python/sfjrm_cosim/icons.py draws now (pixel for pixel), and every FMU in dist/
+carries its own."""
+
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib import image
+
+from sfjrm_cosim import icons
+
+FMUS = ("FlexibleJointPlant", "SmcHgoController")
+
+
+@pytest.fixture(scope="module")
+def drawn(tmp_path_factory):
+    out = tmp_path_factory.mktemp("icons")
+    icons.main([str(out)])
+    return out
+
+
+@pytest.mark.parametrize("model", FMUS)
+def test_the_committed_icon_is_what_the_script_draws(model, drawn):
+    committed = image.imread(icons.ICON_DIR / f"{model}.png")
+    now = image.imread(drawn / f"{model}.png")
+    assert committed.shape == now.shape == (128, 128, 4), (committed.shape, now.shape)
+    differing = int(np.count_nonzero(np.any(committed != now, axis=-1)))
+    assert differing == 0, (f"{differing} pixels of {model}.png differ from what the script draws: "
+                            "run `.venv/bin/python -m sfjrm_cosim.icons` and commit the result")
+
+
+@pytest.mark.parametrize("model", FMUS)
+def test_the_icon_is_a_drawing_not_a_blank(model, drawn):
+    pixels = image.imread(drawn / f"{model}.png")
+    ink = np.count_nonzero(pixels[..., :3].mean(axis=-1) < 0.5)
+    assert 200 < ink < 0.5 * 128 * 128, ink
+
+
+@pytest.mark.parametrize("model", FMUS)
+def test_each_fmu_packs_its_icon(model, request):
+    fmu = Path(request.config.getoption("--dist-dir")).resolve() / f"{model}.fmu"
+    if not fmu.is_file():
+        pytest.fail(f"{fmu} does not exist: run `cargo xtask dist` first", pytrace=False)
+    with zipfile.ZipFile(fmu) as z:
+        assert z.read("model.png") == (icons.ICON_DIR / f"{model}.png").read_bytes()
