@@ -1,5 +1,6 @@
 /* A small FMI 2.0 co-simulation master in C for FlexibleJointPlant and SmcHgoController, used by
- * tests/test_memory.py (natively and under valgrind).
+ * tests/test_memory.py (natively and under valgrind) and, built with mingw-w64 against the win64
+ * DLLs, by tests/test_win64.py (under Wine).
  *
  * Every argument is KEY=VALUE:
  *   mode=closed-loop|cycles
@@ -11,12 +12,27 @@
  * closed-loop prints "theta1 %.17g %a" and "u %.17g %a" at the stop time, plus "refused K" and
  * "state-restore ok"; any unexpected status makes the driver exit with status 1.
  */
-#include <dlfcn.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _WIN32
+#include <windows.h>
+/* What this master uses of dlfcn.h, on LoadLibrary and GetProcAddress. */
+#define RTLD_NOW 0
+#define RTLD_LOCAL 0
+static void *dlopen(const char *path, int flags) { (void)flags; return (void *)LoadLibraryA(path); }
+static void *dlsym(void *lib, const char *name) { return (void *)GetProcAddress((HMODULE)lib, name); }
+static int dlclose(void *lib) { return !FreeLibrary((HMODULE)lib); }
+static const char *dlerror(void) {
+    static char text[32];
+    snprintf(text, sizeof text, "LoadLibrary error %lu", (unsigned long)GetLastError());
+    return text;
+}
+#else
+#include <dlfcn.h>
+#endif
 
 typedef void *fmi2Component;
 typedef void *fmi2FMUstate;
