@@ -3,6 +3,7 @@ source with the GUID filled in, the GUID, and the binary's version and GUID chec
 has is in test_plant_package.py and test_controller_package.py."""
 
 import re
+import tomllib
 import uuid
 import zipfile
 
@@ -45,13 +46,19 @@ def test_zip_layout(fmu, model):
 
 
 def test_packed_description_is_the_source_with_its_guid(fmu, md, model, repo_root):
-    """modelDescription/<Model>.xml is the single source: packed = source with its GUID filled in."""
+    """modelDescription/<Model>.xml is the single source: packed = source with its GUID and the
+    crate's version (Cargo.toml) filled in."""
     source = (repo_root / "modelDescription" / f"{MODELS[model]}.xml").read_text(encoding="utf-8")
+    version = tomllib.loads((repo_root / "Cargo.toml").read_text())["workspace"]["package"]["version"]
     with zipfile.ZipFile(fmu) as z:
         packed = z.read("modelDescription.xml").decode("utf-8")
     assert source.count('guid="@GUID@"') == 1
+    assert source.count('version="@VERSION@"') == 1
     assert md.guid != "@GUID@"
-    assert packed == source.replace('guid="@GUID@"', f'guid="{md.guid}"')
+    assert packed == source.replace('guid="@GUID@"', f'guid="{md.guid}"').replace(
+        'version="@VERSION@"', f'version="{version}"')
+    assert md.version == version
+    assert md.author and md.copyright and md.license
 
 
 def test_guid_is_a_braced_uuid(md):
