@@ -39,6 +39,7 @@ const FILES: &[(&str, &str, &str)] = &[
         "convergence_orders.md",
         "cargo xtask test",
     ),
+    ("win64.md", "win64.md", "cargo xtask test"),
 ];
 
 pub fn publish() -> Result {
