@@ -1,5 +1,6 @@
 """The Model Exchange master: FlexibleJointPlant and SmcHgoController as Model Exchange FMUs, their
-8 continuous states integrated as one ODE by a stiff solver of scipy, with event location at the
+8 continuous states integrated as one ODE by a stiff solver of scipy (LSODA by default, which
+switches to BDF where the problem is stiff; Radau or BDF on request), with event location at the
 controller's event indicators. This is the paper's continuous-time loop: u is a continuous function
 of the states (no hold) and the observer sees y = theta1 itself (no reconstruction).
 
@@ -51,17 +52,22 @@ class MECase:
     ``plant`` and ``ctrl`` are start values by name; ``output_feedback`` False connects xi1..xi4.
     ``rtol`` and ``atol`` are the solver's; the solver works on each state divided by its nominal
     (fmi2GetNominalsOfContinuousStates: 1 for the plant, eps^-(i-1) for xi_hat_i), to which atol
-    applies. rtol 1e-9 is about the finest the observer's states allow at eps = 0.001: y - xi_hat1
-    is multiplied by alpha4 / eps^4 = 1e12, so the rounding of xi_hat1 (1e-17) puts a noise of 1e-5
-    on xi_hat4', which a finer rtol chases with ever smaller steps (at rtol 1e-10 a 2 s run takes
-    30 times the steps).
+    applies.
+
+    Why LSODA. The observer's states carry its estimation error only as a difference: y - xi_hat1,
+    multiplied by alpha4 / eps^4 = 1e12 at eps = 0.001, so the rounding of xi_hat1 (about 5e-17 at
+    |y| ~ 0.3 rad) is a noise of about 5e-5 rad/s4 on xi_hat4'. It is physically nothing, but Radau's
+    Newton iteration cannot converge below it: once the observer has converged, Radau at rtol 1e-9
+    crawled at steps of about 1e-5 s (the remedies case at eps = 0.001 had not passed t = 0.86 s
+    after a minute), BDF took 16 s for the 10 s, LSODA 0.6 s with theta1 within 2.3e-9 rad of the
+    reference.
     """
 
     stop_time: float = 10.0
     output_feedback: bool = True
     plant: dict[str, float] = field(default_factory=dict)
     ctrl: dict[str, float | bool | int] = field(default_factory=dict)
-    method: str = "Radau"
+    method: str = "LSODA"
     rtol: float = 1e-9
     atol: float = 1e-11
     output_interval: float = 1e-3

@@ -125,14 +125,19 @@ impl SmcHgoController {
 
     /// The observer's vector field now (model exchange), driven by y and the applied u.
     fn observer_rate(&self) -> Vector4<f64> {
-        let u = self.command().u;
-        observer::rate(
-            &self.gains(),
-            &self.parameters(),
-            &self.xi_hat(),
-            self.v.y,
-            u,
-        )
+        let p = self.parameters();
+        let xi_hat = self.xi_hat();
+        let feedback = self.feedback_state();
+        // F(xi_hat) drives the observer, F of the feedback state the law: one evaluation when
+        // they are the same state (output feedback inside the estimate limits).
+        let f_hat = p.f(&xi_hat);
+        let f = if feedback == xi_hat {
+            f_hat
+        } else {
+            p.f(&feedback)
+        };
+        let u = self.design().command_with_f(&p, &feedback, f).u;
+        observer::rate(&self.gains(), &p, &xi_hat, f_hat, self.v.y, u)
     }
 
     /// y over the next step, and the order of the reconstruction used for it.

@@ -39,7 +39,15 @@ pub struct Gains {
 
 /// The observer's vector field (eqs 35-38), for model exchange:
 /// xi_hat' = A xi_hat + B (F(xi_hat) + b u) + H (y - xi_hat1),  H_i = alpha_i / eps^i.
-pub fn rate(gains: &Gains, p: &Parameters, xi_hat: &Vector4<f64>, y: f64, u: f64) -> Vector4<f64> {
+/// `f` is F(xi_hat) with the nominal parameters `p`.
+pub fn rate(
+    gains: &Gains,
+    p: &Parameters,
+    xi_hat: &Vector4<f64>,
+    f: f64,
+    y: f64,
+    u: f64,
+) -> Vector4<f64> {
     let innovation = y - xi_hat[0];
     let [a1, a2, a3, a4] = gains.alpha;
     let eps = gains.eps;
@@ -48,7 +56,7 @@ pub fn rate(gains: &Gains, p: &Parameters, xi_hat: &Vector4<f64>, y: f64, u: f64
         xi_hat[1] + a1 / eps * innovation,
         xi_hat[2] + a2 / e2 * innovation,
         xi_hat[3] + a3 / e3 * innovation,
-        p.f(xi_hat) + p.b() * u + a4 / e4 * innovation,
+        f + p.b() * u + a4 / e4 * innovation,
     )
 }
 

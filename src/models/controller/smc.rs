@@ -50,12 +50,17 @@ impl Design {
     /// u = (-c1 xi2 - c2 xi3 - c3 xi4 - F(xi) - beta sw(s)) / b (eq 28), then the clamp,
     /// with F and b from the nominal parameters `p`.
     pub fn command(&self, p: &Parameters, xi: &Vector4<f64>) -> Command {
+        self.command_with_f(p, xi, p.f(xi))
+    }
+
+    /// [`command`](Self::command) with F(xi) already computed (`f` = `p.f(xi)`).
+    pub fn command_with_f(&self, p: &Parameters, xi: &Vector4<f64>, f: f64) -> Command {
         let s = self.sliding_variable(xi);
         let [c1, c2, c3] = self.c;
         let u_smc = (-c1 * xi[1]
             - c2 * xi[2]
             - c3 * xi[3]
-            - p.f(xi)
+            - f
             - self.beta * switching(s, self.boundary_layer))
             / p.b();
         let u = match self.u_max {
