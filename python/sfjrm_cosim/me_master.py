@@ -65,9 +65,19 @@ class MECase:
     rtol: float = 1e-9
     atol: float = 1e-11
     output_interval: float = 1e-3
+    output_times: tuple[float, ...] | np.ndarray | None = None  # increasing, from 0 to stop_time; replaces output_interval
     max_events: int = 20000
+    max_rhs: int = 0  # > 0: stop with BudgetExceeded after that many right-hand sides
     plant_fmu: Path = DIST / "FlexibleJointPlant.fmu"
     controller_fmu: Path = DIST / "SmcHgoController.fmu"
+
+
+class BudgetExceeded(RuntimeError):
+    """More right-hand sides than MECase.max_rhs; ``t``: how far the integration got."""
+
+    def __init__(self, rhs: int, t: float):
+        super().__init__(f"more than {rhs} right-hand sides by t = {t:.4g} s")
+        self.rhs, self.t = rhs, t
 
 
 @dataclass
@@ -258,9 +268,15 @@ def integrate(case: MECase, loop: Loop) -> tuple[np.ndarray, Stats]:
     start = clock.perf_counter()
     stats = Stats()
     x = np.concatenate([loop.plant.states(), loop.ctrl.states()])
-    n_out = int(round(case.stop_time / case.output_interval))
-    t_out = np.arange(n_out + 1) * case.output_interval
-    t_out[-1] = case.stop_time
+    if case.output_times is not None:
+        t_out = np.array(case.output_times, dtype=float)
+        if t_out.size < 2 or t_out[0] != 0.0 or np.any(np.diff(t_out) <= 0):
+            raise ValueError("output_times: increasing from 0")
+        t_out[-1] = case.stop_time
+    else:
+        n_out = int(round(case.stop_time / case.output_interval))
+        t_out = np.arange(n_out + 1) * case.output_interval
+        t_out[-1] = case.stop_time
     rows = np.empty((t_out.size, len(COLUMNS)))
     written = 0
     crossed = np.zeros(loop.ctrl.nz)  # the direction each indicator last crossed in (0: never)
@@ -278,6 +294,8 @@ def integrate(case: MECase, loop: Loop) -> tuple[np.ndarray, Stats]:
     x = x / nominal
 
     def rhs(t, w):
+        if case.max_rhs and loop.evaluations >= case.max_rhs:
+            raise BudgetExceeded(case.max_rhs, t)
         return loop.rhs(t, w * nominal) / nominal
 
     def at(t, w):
@@ -310,9 +328,12 @@ def integrate(case: MECase, loop: Loop) -> tuple[np.ndarray, Stats]:
         # The output points of this piece, from its dense output (the end point exactly).
         last = t_end >= case.stop_time
         k_end = t_out.size if last else int(np.searchsorted(t_out, t_end, side="left"))
-        for k in range(written, k_end):
-            xk = x_ev if (last and k == t_out.size - 1) else r.sol(t_out[k])
-            rows[k] = loop.outputs(float(t_out[k]), at(t_out[k], xk))
+        if k_end > written:
+            xs = r.sol(t_out[written:k_end]).T  # the dense output, evaluated for all points at once
+            if last:
+                xs[-1] = x_ev
+            for k, xk in zip(range(written, k_end), xs):
+                rows[k] = loop.outputs(float(t_out[k]), at(t_out[k], xk))
         written = k_end
         if last:
             break

@@ -1,7 +1,8 @@
-"""The paper's claims of section 5, each measured on the co-simulations, and the verdict logic.
+"""The paper's claims of section 5, each measured on the runs of one interface, and the verdict logic.
 
-`Analysis` gives the measures (on the runs at their chosen step h); the claim functions return a
-Claim with the numbers and whether it holds; `verdict` words it, naming the changes under which a
+`Analysis` gives the measures (on the co-simulations at their chosen step h, at h / 10, or on the
+Model Exchange runs: the continuous-time loop); the claim functions return a Claim with the numbers,
+the runs they come from and whether it holds; `verdict` words it, naming the changes under which a
 failing claim holds."""
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sfjrm_cosim import metrics
+from sfjrm_cosim.paper.runner import ME, SGN_NA
 from sfjrm_cosim.paper.scenarios import EPS_CLAMP, EPS_NO_CLAMP
 
 SETTLE_BAND = 1e-3  # rad: |theta1| within 1 % of theta1(0)
@@ -20,8 +22,11 @@ INDISTINGUISHABLE = 5e-3  # rad: 5 % of theta1(0), about a line width on the pap
 CHATTER_RATIO = 10.0  # sat removes chattering: its high-pass RMS of u (step-independent) is 10x lower than sgn's
 
 
-def verdict(holds: bool, restored_by=()) -> str:
-    """'holds', 'does not hold; holds with <changes>' or 'does not hold'."""
+def verdict(holds: bool | None, restored_by=(), na: str | None = None) -> str:
+    """'holds', 'does not hold; holds with <changes>' or 'does not hold'; ``na`` (why the claim could
+    not be judged on these runs) when given."""
+    if na:
+        return na
     if holds:
         return "holds"
     restored_by = list(restored_by)
@@ -58,21 +63,37 @@ class Claim:
     name: str
     figure: str
     measured: str
-    holds: bool
+    holds: bool | None
+    keys: tuple = ()  # the scenarios measured
+    na: str | None = None  # not judged on these runs, and why
+
+
+def not_applicable(a: "Analysis", keys) -> str | None:
+    """Why a claim cannot be judged on a's runs of ``keys`` (sgn in Model Exchange), else None."""
+    nas = {a.outcome(k).na for k in keys if (k, a.refine) in a.results and a.outcome(k).na}
+    return "; ".join(sorted(nas)) or None
 
 
 class Analysis:
-    """Measures on the runs at their chosen step h (refine 1; refine 10: the same at h / 10), keyed
-    by scenario key."""
+    """Measures on the runs of one interface, keyed by scenario key: refine 1, the co-simulations at
+    their chosen step h; refine 10, the same at h / 10; refine ME, the Model Exchange runs."""
 
-    def __init__(self, results: dict, stop_time: float, refine: int = 1):
+    def __init__(self, results: dict, stop_time: float, refine: int | str = 1):
         self.results = results
         self.stop_time = stop_time
         self.refine = refine
 
+    def on(self, refine) -> "Analysis":
+        """The same measures on the runs ``refine``."""
+        return Analysis(self.results, self.stop_time, refine)
+
+    @property
+    def me(self) -> bool:
+        return self.refine == ME
+
     def ok(self, key, refine=None) -> bool:
         o = self.results.get((key, refine or self.refine))
-        return o is not None and o.error is None
+        return o is not None and o.ok
 
     def trace(self, key, refine=None):
         return self.results[(key, refine or self.refine)].trace
@@ -115,15 +136,20 @@ def sfc_settles(a: Analysis, key="sfc") -> Claim:
     measured = (f"theta1 within {SETTLE_BAND:g} rad from {fmt_time(times[0])}; x2, x3, x4 within 1 % of their "
                 f"peaks from " + ", ".join(fmt_time(t) for t in times[1:]))
     return Claim(f"SFC stabilizes the output and the states after a few seconds (criterion: within {FEW_SECONDS:g} s)",
-                 "4, 5", measured, all(t <= FEW_SECONDS for t in times))
+                 "4, 5", measured, all(t <= FEW_SECONDS for t in times), (key,))
 
 
 def sat_removes_chattering(a: Analysis) -> Claim:
     """The verdict uses the high-pass RMS of u, which does not depend on the step (the total variation
-    rate of sgn's u grows as 1/h: reported, not judged)."""
+    rate of sgn's u grows as 1/h: reported, not judged). Judged on the co-simulations (at h and h / 10
+    both); not on Model Exchange (sgn does not run there)."""
     name = "sgn makes u chatter; sat removes the chattering"
-    if not all(a.ok(k, r) for k in ("sfc", "sfc_sgn") for r in (1, 10)):
-        return Claim(name, "6, 7", "a run failed: nothing measured", False)
+    keys = ("sfc", "sfc_sgn")
+    if a.me:
+        na = not_applicable(a, keys) or SGN_NA
+        return Claim(name, "6, 7", f"{na}: sgn is not run as the continuous loop", None, keys, na)
+    if not all(a.ok(k, r) for k in keys for r in (1, 10)):
+        return Claim(name, "6, 7", "a run failed: nothing measured", False, keys)
     sgn = [a.outcome("sfc_sgn", k).chatter for k in (1, 10)]
     sat = [a.outcome("sfc", k).chatter for k in (1, 10)]
     hs = [a.outcome("sfc", k).step for k in (1, 10)]
@@ -133,7 +159,7 @@ def sat_removes_chattering(a: Analysis) -> Claim:
                 + "; total variation of u per second, sgn: " + ", ".join(f"{c['tv_rate']:.4g}" for c in sgn)
                 + " N.m/s (it grows as 1/h), sat: " + ", ".join(f"{c['tv_rate']:.3g}" for c in sat) + " N.m/s")
     holds = all(g["hp_rms"] >= CHATTER_RATIO * s["hp_rms"] for g, s in zip(sgn, sat))
-    return Claim(name, "6, 7", measured, holds)
+    return Claim(name, "6, 7", measured, holds, keys)
 
 
 def _keys(family, eps_values):
@@ -148,29 +174,32 @@ def peaking_grows(a: Analysis) -> Claim:
                 + " / ".join(f"{v:.3g}" for v in u) + " N.m, peak |xi_hat4| "
                 + " / ".join(f"{v:.3g}" for v in x4) + " rad/s3")
     return Claim("without the clamp, peaking grows as eps shrinks", "8", measured,
-                 strictly_increasing(u) and strictly_increasing(x4))
+                 strictly_increasing(u) and strictly_increasing(x4), tuple(keys))
 
 
 def deviation_grows(a: Analysis) -> Claim:
-    d = [a.delta(k) for k in _keys("no_clamp", EPS_NO_CLAMP)]
+    keys = _keys("no_clamp", EPS_NO_CLAMP)
+    d = [a.delta(k) for k in keys]
     measured = "max |theta1_OFC - theta1_SFC|, eps " + " / ".join(f"{e:g}" for e in EPS_NO_CLAMP) + ": " + \
         " / ".join(f"{v:.3g}" for v in d) + " rad"
     return Claim("without the clamp, OFC deviates more from SFC as eps shrinks", "8", measured,
-                 strictly_increasing(d))
+                 strictly_increasing(d), ("sfc", *keys))
 
 
 def approaches(a: Analysis, family="clamp10") -> Claim:
-    d = [a.delta(k) for k in _keys(family, EPS_CLAMP)]
+    keys = _keys(family, EPS_CLAMP)
+    d = [a.delta(k) for k in keys]
     measured = "max |theta1_OFC - theta1_SFC|, eps " + " / ".join(f"{e:g}" for e in EPS_CLAMP) + ": " + \
         " / ".join(f"{v:.3g}" for v in d) + " rad"
-    return Claim("with the clamp, OFC approaches SFC as eps shrinks", "9", measured, strictly_decreasing(d))
+    return Claim("with the clamp, OFC approaches SFC as eps shrinks", "9", measured, strictly_decreasing(d),
+                 ("sfc", *keys))
 
 
 def indistinguishable(a: Analysis, family="clamp10") -> Claim:
     d = a.delta(f"{family}_eps0.001")
     return Claim("with the clamp, OFC is nearly indistinguishable from SFC at eps = 0.001", "9",
                  f"max |theta1_OFC - theta1_SFC| = {d:.3g} rad (criterion <= {INDISTINGUISHABLE:g} rad)",
-                 d <= INDISTINGUISHABLE)
+                 d <= INDISTINGUISHABLE, ("sfc", f"{family}_eps0.001"))
 
 
 def states_approach(a: Analysis, family="clamp10") -> Claim:
@@ -182,7 +211,7 @@ def states_approach(a: Analysis, family="clamp10") -> Claim:
         parts.append(f"x{i}: " + " / ".join(f"{v:.3g}" for v in d) + f" {unit}")
     return Claim("with the clamp, the states x2..x4 under OFC approach those under SFC as eps shrinks", "10-12",
                  "max |x_i,OFC - x_i,SFC|, eps " + " / ".join(f"{e:g}" for e in EPS_CLAMP) + ": " + "; ".join(parts),
-                 holds)
+                 holds, ("sfc", *keys))
 
 
 def errors_converge_faster(a: Analysis, family="clamp10") -> Claim:
@@ -194,12 +223,21 @@ def errors_converge_faster(a: Analysis, family="clamp10") -> Claim:
         parts.append(f"e{i}: " + " / ".join(fmt_time(v) for v in t))
     return Claim("the estimation errors e1..e4 converge faster for smaller eps", "13-16",
                  "time after which |e_i| stays within 1 % of the SFC peak of x_i (0: within it from the start), eps "
-                 + " / ".join(f"{e:g}" for e in EPS_CLAMP) + ": " + "; ".join(parts), holds)
+                 + " / ".join(f"{e:g}" for e in EPS_CLAMP) + ": " + "; ".join(parts), holds, ("sfc", *keys))
 
 
 CLAMP_CLAIMS = [approaches, indistinguishable, states_approach, errors_converge_faster]
 
 
+def judged(fn, a: Analysis, *args) -> Claim:
+    """fn(a, *args), or, when one of its runs was not made on these runs' interface, that claim as n/a."""
+    c = fn(a, *args)
+    na = not_applicable(a, c.keys)
+    if na and not c.na:
+        return Claim(c.name, c.figure, f"{na}: not measured", None, c.keys, na)
+    return c
+
+
 def all_claims(a: Analysis) -> list[Claim]:
-    return [sfc_settles(a), sat_removes_chattering(a), peaking_grows(a), deviation_grows(a)] + \
-        [c(a) for c in CLAMP_CLAIMS]
+    return [judged(f, a) for f in (sfc_settles, sat_removes_chattering, peaking_grows, deviation_grows,
+                                   *CLAMP_CLAIMS)]

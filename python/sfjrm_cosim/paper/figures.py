@@ -1,5 +1,6 @@
 """The figures, laid out like the paper's: one signal against time, state feedback in black and the
-output-feedback runs for each eps in colour, a zoom on the transient where it matters."""
+output-feedback runs for each eps in colour (co-simulated at h, dashed), each with its continuous-time
+loop (Model Exchange, dotted, same colour), a zoom on the transient where it matters."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from sfjrm_cosim.paper.claims import Analysis  # noqa: E402
+from sfjrm_cosim.paper.runner import ME  # noqa: E402
 from sfjrm_cosim.paper.scenarios import EPS_CLAMP, EPS_NO_CLAMP, CLAMPED, REMEDIES  # noqa: E402
 
 UNITS = {"theta1": "rad", "xi1": "rad", "xi2": "rad/s", "xi3": "rad/s$^2$", "xi4": "rad/s$^3$", "u": "N.m",
@@ -27,7 +29,7 @@ class Line:
     key: str
     label: str
     style: dict = field(default_factory=dict)
-    refine: int = 1
+    refine: int | str = 1  # 1, 10 (h / 10) or ME
 
 
 @dataclass
@@ -56,7 +58,7 @@ def ylabel(signal):
 
 def _draw(ax, a: Analysis, panel: Panel, lines):
     for ln in lines:
-        if not a.ok(ln.key):
+        if not a.ok(ln.key, ln.refine):
             continue
         r = a.trace(ln.key, ln.refine)
         ax.plot(r.time, values(r, panel.signal), label=ln.label, **{"lw": 1.0, **ln.style})
@@ -84,7 +86,7 @@ def figure(path: Path, a: Analysis, title: str, panels: list, ncols: int = 1):
             ins.set_xlim(t0, t1)
             ys = [values(a.trace(ln.key, ln.refine), panel.signal)[
                 (a.trace(ln.key, ln.refine).time >= t0) & (a.trace(ln.key, ln.refine).time <= t1)]
-                for ln in panel.lines if a.ok(ln.key)]
+                for ln in panel.lines if a.ok(ln.key, ln.refine)]
             ys = np.concatenate([y for y in ys if len(y)]) if ys else np.array([0.0])
             lo, hi = float(np.nanmin(ys)), float(np.nanmax(ys))
             pad = 0.05 * (hi - lo or 1.0)
@@ -102,11 +104,19 @@ def figure(path: Path, a: Analysis, title: str, panels: list, ncols: int = 1):
 
 
 SFC = Line("sfc", "SFC", dict(color="k", lw=1.6))
+SFC_ME = Line("sfc", "SFC, ME", dict(color="0.6", ls=":", lw=1.4), ME)
 
 
-def ofc_lines(family, eps_values, sfc=SFC):
-    return [sfc] + [Line(f"{family}_eps{e:g}", f"OFC, eps = {e:g}", dict(color=EPS_COLOURS[e], ls="--"))
-                    for e in eps_values]
+def me_line(ln: Line) -> Line:
+    """The continuous-time loop (Model Exchange) of a co-simulated line: dotted, same colour."""
+    return Line(ln.key, f"{ln.label}, ME", {**ln.style, "ls": ":", "lw": 1.2}, ME)
+
+
+def ofc_lines(family, eps_values, sfc=SFC, me=True):
+    """SFC and the OFC runs of a family, co-simulated at h (dashed) and, with me, as the continuous
+    loop (dotted)."""
+    cs = [Line(f"{family}_eps{e:g}", f"OFC, eps = {e:g}", dict(color=EPS_COLOURS[e], ls="--")) for e in eps_values]
+    return [sfc] + cs + ([me_line(ln) for ln in cs] if me else [])
 
 
 def all_figures(out: Path, a: Analysis, stop: float) -> list[Path]:
@@ -116,9 +126,9 @@ def all_figures(out: Path, a: Analysis, stop: float) -> list[Path]:
     tv = {k: [a.outcome(k, r).chatter["tv_rate"] for r in (1, 10)] for k in ("sfc", "sfc_sgn")}
     made = [
         figure(out / "fig04_sfc_output.png", a, "Fig. 4: SMC output under state feedback (sat, boundary layer 0.05)",
-               [Panel("theta1", [SFC], zoom=(0.5 * stop, stop))]),
+               [Panel("theta1", [SFC, SFC_ME], zoom=(0.5 * stop, stop))]),
         figure(out / "fig05_sfc_states.png", a, "Fig. 5: states x2, x3, x4 (normal form) under state feedback",
-               [Panel(s, [SFC]) for s in ("xi2", "xi3", "xi4")], ncols=3),
+               [Panel(s, [SFC, SFC_ME]) for s in ("xi2", "xi3", "xi4")], ncols=3),
         figure(out / "fig06_u_sgn.png", a, "Fig. 6: control input with sgn (state feedback, boundary_layer = 0)",
                [Panel("u", [Line("sfc_sgn", f"sgn, h = {h['sfc_sgn']:g} s", dict(color="tab:red", lw=0.6))],
                       zoom=z_sl, title=f"total variation of u, sliding phase: {tv['sfc_sgn'][0]:.3g} N.m/s (h = {h['sfc_sgn']:g} s), "
@@ -141,7 +151,7 @@ def all_figures(out: Path, a: Analysis, stop: float) -> list[Path]:
         made.append(figure(out / f"fig{n}_x{s[-1]}.png", a, f"Fig. {n}: state x{s[-1]} under SFC and OFC, clamp +-10",
                            [Panel(s, ofc_lines("clamp10", EPS_CLAMP), zoom=(0, 0.1 * stop))]))
     for n, i in ((13, 1), (14, 2), (15, 3), (16, 4)):
-        lines = ofc_lines("clamp10", EPS_CLAMP)[1:]
+        lines = [ln for ln in ofc_lines("clamp10", EPS_CLAMP) if ln.key != "sfc"]
         made.append(figure(out / f"fig{n}_e{i}.png", a, f"Fig. {n}: estimation error e{i}, clamp +-10",
                            [Panel(f"e{i}", lines, zoom=(0.5 * stop, stop)),
                             Panel(f"e{i}", lines, xlim=(0, 0.05 * stop), symlog=10.0 ** (i - 4),
@@ -181,8 +191,10 @@ def all_figures(out: Path, a: Analysis, stop: float) -> list[Path]:
             if a.ok(k):
                 hk = a.outcome(k).step
                 lines += [Line(k, f"eps = {e:g}, h = {hk:g} s", dict(color=EPS_COLOURS[e])),
-                          Line(k, f"eps = {e:g}, h = {hk / 10:g} s", dict(color="k", ls=":", lw=1.4), 10)]
-        conv.append(Panel("theta1", lines, zoom=(0, 0.1 * stop), title=f"{fam}: each run at h and h / 10"))
-    made.append(figure(out / "figA_convergence.png", a, "Convergence: Figs. 8 and 9 at h and at h / 10", conv,
+                          Line(k, f"eps = {e:g}, continuous (ME)", dict(color="k", ls=":", lw=1.4), ME)]
+        conv.append(Panel("theta1", lines, zoom=(0, 0.1 * stop),
+                          title=f"{fam}: each run co-simulated at h and as the continuous loop (ME)"))
+    made.append(figure(out / "figA_convergence.png", a,
+                       "Co-simulation at h against the continuous-time loop (Model Exchange): Figs. 8 and 9", conv,
                        ncols=2))
     return made

@@ -1,5 +1,6 @@
 """`python -m sfjrm_cosim paper`: every scenario of the paper's section 5 and the alternatives, co-simulated
-at h and h / 10 in a pool of (at most) 2 processes; writes results/paper/fig*.png and summary.md."""
+at h (Figs. 6-7's state-feedback runs also at h / 10) and run as the continuous-time loop through the
+Model Exchange FMUs, in a pool of (at most) 2 processes; writes results/paper/fig*.png and summary.md."""
 
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ RUNS = "runs.pkl"  # every run's trace and measures (about 0.9 GB for the full j
 
 def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, replot: bool = False,
         save_runs: bool = False, origin: Origin | None = None, sweep_summary: Path = robustness.SWEEP_SUMMARY):
-    """Co-simulate everything (or, with replot, reload the runs a job with save_runs left in out) and
+    """Run everything (or, with replot, reload the runs a job with save_runs left in out) and
     write the figures and the summary (the robustness claim from the sweep's ``sweep_summary``)."""
     origin = Origin.of(origin, "paper" + (" --quick" if quick else ""))
     if not 1 <= workers <= 2:
@@ -44,5 +45,5 @@ def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, replot: bo
     a = Analysis(results, stop)
     paths = figures.all_figures(out, a, stop)
     md = summary.write(out / "summary.md", a, limits, origin.line(), wall, workers, quick, sweep_summary)
-    print(f"wrote {len(paths)} figures and {md}; co-simulations took {wall:.0f} s")
+    print(f"wrote {len(paths)} figures and {md}; the runs took {wall:.0f} s")
     return md

@@ -1,6 +1,7 @@
 """The co-simulations behind the paper's section 5 and the alternatives and remedies around it.
 
-A scenario is one closed loop at its chosen communication step h. Each family is a set of scenarios
+A scenario is one closed loop at its chosen communication step h. Each scenario also runs as the continuous-time
+loop through the Model Exchange FMUs (me_master), except sgn. Each family is a set of scenarios
 plotted together (one figure); `needs_limits` marks those whose controller saturates its estimates
 at twice the peaks of the state-feedback run (known only once that run is done)."""
 
@@ -29,10 +30,18 @@ class Scenario:
     needs_limits: bool = False
     reference: bool = False  # cross-check against the continuous-time reference (not for sgn)
     eps: float | None = None
+    fine: bool = False  # co-simulated at h / 10 too: what the sampled loop does as h shrinks (sgn's chattering)
+
+    @property
+    def sgn(self) -> bool:
+        """boundary_layer = 0: no Model Exchange run (the continuous loop slides on s = 0, a Filippov
+        solution that an event-locating solver follows only by an event at every crossing)."""
+        return self.ctrl.get("boundary_layer", None) == 0.0
 
 
 # Communication steps: as published (observer from 0, peaking) the trajectory is sensitive and needs
-# a small step; with the remedies the step table's steps suffice. Both are checked against h / 10.
+# a small step; with the remedies the step table's steps suffice. Both are checked against the
+# continuous-time loop (Model Exchange).
 STEP_SFC = 1e-4
 STEP_PUBLISHED = {0.1: 1e-4, 0.01: 5e-5, 0.005: 2e-5, 0.001: 2e-5}
 STEP_REMEDY = {0.1: 1e-4, 0.01: 1e-4, 0.001: 5e-5}
@@ -51,9 +60,9 @@ CLAMPED = {
 REMEDIES = ["init_y", "limits", "init_y_limits", "tight_clamp"]
 
 
-def sfc(key="sfc", label="state feedback", ctrl=None, plant=None, reference=True):
+def sfc(key="sfc", label="state feedback", ctrl=None, plant=None, reference=True, fine=False):
     return Scenario(key, label, STEP_SFC, output_feedback=False, ctrl=ctrl or {}, plant=plant or {},
-                    reference=reference)
+                    reference=reference, fine=fine)
 
 
 def families(quick: bool = False) -> dict[str, list[Scenario]]:
@@ -67,11 +76,12 @@ def families(quick: bool = False) -> dict[str, list[Scenario]]:
 
     def scaled(s: Scenario) -> Scenario:
         return Scenario(s.key, s.label, s.step * scale, s.output_feedback, s.ctrl, s.plant, s.needs_limits,
-                        s.reference, s.eps)
+                        s.reference, s.eps, s.fine)
 
-    fam["sfc"] = [scaled(sfc())]
+    # sgn's chattering against sat's is a property of the sampled loop: both at h and h / 10.
+    fam["sfc"] = [scaled(sfc(fine=True))]
     fam["sfc_sgn"] = [scaled(sfc("sfc_sgn", "state feedback, sgn (boundary_layer = 0)", {"boundary_layer": 0.0},
-                                 reference=False))]
+                                 reference=False, fine=True))]
     fam["boundary_layer"] = [scaled(sfc(f"sfc_bl{phi:g}", f"state feedback, boundary layer {phi:g}",
                                         {"boundary_layer": phi})) for phi in (0.005, 0.5)]
     fam["no_clamp"] = [ofc(f"no_clamp_eps{e:g}", f"OFC, no clamp, eps = {e:g}", e, STEP_PUBLISHED[e],
