@@ -42,10 +42,15 @@ def judged(entries: list[dict]) -> str:
     return f"{head}{tail}" if low == DEFAULT_L else f"{head}; holds with L >= {low:g}{tail}"
 
 
+ME_NOT_RUN = ["not run: the sweep co-simulates", "n/a (the sweep co-simulates)",
+              "the campaign's sweep runs co-simulations only"]
+
+
 def row(path: Path) -> list[str]:
-    """The claims table's row: claim, figure, measured, verdict, at h / 10."""
+    """The claims table's row: claim, figure, measured, verdict (co-simulation), and the Model Exchange
+    columns (the sweep is not run there)."""
     if not path.is_file():
-        return [NAME, FIGURE, f"not measured: run `{COMMAND}`", f"not measured: run `{COMMAND}`", "not measured"]
+        return [NAME, FIGURE, f"not measured: run `{COMMAND}`", f"not measured: run `{COMMAND}`", *ME_NOT_RUN]
     s = json.loads(path.read_text())
     measured, verdicts = [], []
     for controller, c in s["controllers"].items():
@@ -56,4 +61,4 @@ def row(path: Path) -> list[str]:
     return [NAME, FIGURE,
             f"{s['n']} sets within +-20 % (the campaign's), L = {values}: " + "; ".join(measured)
             + f"; the theory asks L >= {s['theory']['sup']:.3g} ({path.name} of the sweep)",
-            "; ".join(verdicts), "n/a (the campaign's steps: `campaign --check-convergence`)"]
+            "; ".join(verdicts), *ME_NOT_RUN]
