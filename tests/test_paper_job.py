@@ -1,20 +1,24 @@
 """Smoke test of the paper reproduction (`python -m sfjrm_cosim paper --quick`: 1 s, 20x larger steps):
-it runs through the FMUs, writes every figure and a summary with one row per claim of the paper.
-The reproduction itself (`cargo xtask paper`, ~10 min) is not part of the default run."""
+it runs through both interfaces of the FMUs, writes every figure and a summary with one row per claim of
+the paper and a verdict per interface, computed from that interface's runs. The reproduction itself
+(`cargo xtask paper`, a few minutes) is not part of the default run."""
 
 import json
+import pickle
 import re
 from pathlib import Path
 
 import pytest
 
-from sfjrm_cosim.paper import claims, job, robustness
+from sfjrm_cosim.paper import claims, job, robustness, runner, summary
+from sfjrm_cosim.paper.claims import Analysis
+from sfjrm_cosim.paper.scenarios import families
 
 FIGURES = ["fig04_sfc_output", "fig05_sfc_states", "fig06_u_sgn", "fig07_u_sat", "fig08_ofc_no_clamp",
            "fig09_ofc_clamp", "fig10_x2", "fig11_x3", "fig12_x4", "fig13_e1", "fig14_e2", "fig15_e3", "fig16_e4",
            "fig09b_ofc_clamp_remedies", "figA_clamp100", "figA_x0_normal_form", "figA_boundary_layer",
            "figA_disturbance", "figA_convergence"]
-VERDICT = re.compile(r"^(holds|does not hold|does not hold; holds with .+)$")
+VERDICT = re.compile(r"^(holds|does not hold|does not hold; holds with .+|n/a \(.+\))$")
 
 
 @pytest.fixture(scope="module")
@@ -62,9 +66,11 @@ def test_one_row_per_claim_with_a_verdict(quick_run):
     assert len(rows) == len(expected) + 1
     assert rows[-1][0] == robustness.NAME and rows[-1][3] == f"not measured: run `{robustness.COMMAND}`"
     for row in rows[:-1]:
-        assert len(row) == 5 and VERDICT.match(row[3]), row
-        assert row[4] == "same" or VERDICT.match(row[4]), row  # the verdict from the h / 10 runs
+        assert len(row) == 7 and VERDICT.match(row[3]) and VERDICT.match(row[5]), row  # co-simulation, ME
         assert re.search(r"\d", row[2]), row  # a measured number behind every claim
+        assert bool(row[6]) == (row[3] != row[5]), row  # a reason exactly where the verdicts differ
+    sgn = rows[1]
+    assert sgn[5] == runner.SGN_NA and sgn[3] != sgn[5] and "Filippov" in sgn[6]
 
 
 def test_summary_names_the_choices_and_checks_convergence(quick_run):
@@ -73,8 +79,14 @@ def test_summary_names_the_choices_and_checks_convergence(quick_run):
     assert text.splitlines()[2].startswith("Written by `python -m sfjrm_cosim paper --quick` in ")
     choices = {row[0] for row in section(text, "Choices the paper leaves open")}
     assert {"boundary-layer width phi of sat(s/phi)", "clamp level", "x(0)", "disturbance"} <= choices
-    conv = section(text, "Convergence: each run at h and at h / 10")
-    assert len(conv) >= 30 and all(float(r[2]) == pytest.approx(float(r[1]) / 10) for r in conv)
+    conv = section(text, "Each co-simulation at h against the continuous-time loop (Model Exchange)")
+    assert len(conv) >= 30
+    assert {r[0] for r in conv if r[2] == runner.SGN_NA} == {"sfc_sgn"}
+    assert all(r[8] in ("agrees", "does NOT agree") or r[8].startswith("theta1, x2..x4 agree") for r in conv
+               if not r[2].startswith("n/a"))
+    fine = section(text, "The sampled loop at h / 10 (Figs. 6-7: sgn and sat)")
+    assert {r[0] for r in fine} == {"sfc", "sfc_sgn"}
+    assert all(float(r[2]) == pytest.approx(float(r[1]) / 10) for r in fine)
 
 
 def test_replot_reuses_the_saved_runs(quick_run):
@@ -117,3 +129,39 @@ def test_a_claim_that_fails_again_at_a_larger_bound_says_where():
     assert robustness.judged([e(5, 0.41, 0.36), e(50, 1.0, 0.988), e(100, 1.0, 0.988), e(200, 0.93, 0.9)]) == (
         "does not hold with L = 5; holds with L >= 50 (cost: median peak |u| 1.45 N.m (max 3.94), time in the clamp "
         "0 %, chattering 0.0062 N.m); holds up to L = 100, not at L = 200")
+
+
+def test_the_model_exchange_column_is_computed_from_the_model_exchange_runs(quick_run):
+    """The ME verdicts are those of the claims on the ME runs; with the ME runs replaced by the
+    co-simulations at h, the two columns agree and no reason is given."""
+    out, text = quick_run
+    saved = pickle.loads((out / job.RUNS).read_bytes())
+    a = Analysis(saved["results"], saved["stop"])
+    me = a.on(runner.ME)
+    rows = section(text, "Claims")[:-1]
+    for row, claim in zip(rows, claims.all_claims(me)):
+        assert row[0] == claim.name and row[4] == claim.measured.replace("|", "\\|")
+        assert row[5] == summary.decided(claim, me)
+    swapped = dict(saved["results"])
+    for (key, refine), o in saved["results"].items():
+        if refine == runner.ME and not o.na:
+            swapped[(key, runner.ME)] = saved["results"][(key, 1)]
+    for row in summary.claims_rows(Analysis(swapped, saved["stop"])):
+        if row[5] != runner.SGN_NA:
+            assert row[5] == row[3] and row[6] == "", row
+
+
+@pytest.mark.parametrize("key", ["sfc", "no_clamp_eps0.01", "clamp10_eps0.01", "clamp10_eps0.001"])
+def test_model_exchange_agrees_with_the_continuous_time_reference(request, key):
+    """As published (and state feedback): the ME loop and the independent reference, 1 s, within 1e-4 rad."""
+    dist = Path(request.config.getoption("--dist-dir")).resolve()
+    s = next(s for fam in families(quick=True).values() for s in fam if s.key == key)
+    o = runner.simulate_me(s, 1.0, None, dist, reference=True)
+    assert o.ok and o.reference_error is not None and o.reference_error <= 1e-4, (o.error, o.reference_error)
+
+
+def test_sgn_is_not_run_in_model_exchange(request):
+    dist = Path(request.config.getoption("--dist-dir")).resolve()
+    s = next(s for s in families(quick=True)["sfc_sgn"])
+    o = runner.simulate_me(s, 1.0, None, dist, reference=False)
+    assert o.na == runner.SGN_NA and o.trace is None and not o.ok
