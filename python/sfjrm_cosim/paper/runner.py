@@ -26,11 +26,9 @@ HIGH_PASS_WINDOW = 0.05  # s
 REFINE = 10
 ME = "me"  # the key of a Model Exchange run, in place of a refinement of the step
 SGN_NA = "n/a (sgn: Filippov sliding)"
-# The Model Exchange runs' solver settings: rtol 1e-8 (1e-9, me_master's default, chases the observer's
-# rounding noise: 100x the steps for the observer started at y(0), eps = 0.001), and a budget of right-hand
-# sides per run: in the sliding phase at eps = 0.001 the solver's Newton iteration keeps failing (about
-# 35 right-hand sides a step) and a 10 s run would take many minutes; a run over budget is n/a.
-ME_RTOL, ME_ATOL = 1e-8, 1e-10
+# The Model Exchange runs' solver settings: me_master's (LSODA, rtol 1e-9, atol 1e-11; see MECase for why
+# not Radau), and a budget of right-hand sides per run as a guard: a run over it is n/a, never a verdict.
+ME_RTOL, ME_ATOL = 1e-9, 1e-11
 ME_MAX_RHS = 300_000
 
 
