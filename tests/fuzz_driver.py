@@ -15,7 +15,10 @@ an internal panic); a call on a NULL instance returns fmi2Error; a call that ret
 leaves the serialized FMU state byte-identical (compared before and after, when the instance lets
 itself be serialized), except for the documented transition of a failing fmi2DoStep into the
 error state, where the getters then still work; fmi2Instantiate returns NULL exactly for the
-arguments README.md says it refuses.
+arguments README.md says it refuses. Model exchange (a sequence that instantiates with fmuType 0):
+a function of the other interface returns fmi2Error; fmi2SetTime never accepts a non-finite time
+or one before the last accepted time (the end of initialization, an event, a completed integrator
+step), fmi2SetContinuousStates never a non-finite state or a count other than the model's.
 
 To replay one sequence printed by a failing test:
 
@@ -28,7 +31,10 @@ import math
 import struct
 import sys
 
-from hostile_driver import DISCARD, ERROR, FATAL, OK, WARNING, Callbacks, Ctx, c_state, c_vr, reals, vrs
+from hostile_driver import (CS, CS_FUNCTIONS, DISCARD, ERROR, FATAL, ME, ME_FUNCTIONS, OK, WARNING, Callbacks, Ctx,
+                            EventInfo, c_bool, c_state, c_vr, reals, vrs)
+
+TIME_TOLERANCE = 1e-9  # relative, as the runtime's (README: fmi2SetTime may not go before the accepted time)
 
 STATUS_NAMES = {OK: "OK", WARNING: "Warning", DISCARD: "Discard", ERROR: "Error", FATAL: "Fatal"}
 CATEGORIES = [b"logAll", b"logFmiCalls", b"logStatusError", b"logStatusWarning",
@@ -122,7 +128,10 @@ class Runner:
         self.states = []  # live FMU state handles (c_state) of the current instance
         self.blobs = []   # serialized states (bytes, their time), valid across instances of this FMU
         self.state_time = {}  # FMU state address -> the time it was taken at
-        self.t = 0.0      # the communication point a well-behaved master would use next
+        self.t = 0.0      # the communication point a well-behaved master would use next (ME: the time)
+        self.kind = CS
+        self.start = 0.0  # the start time of the last accepted fmi2SetupExperiment
+        self.accepted = 0.0  # ME: the last accepted time (None: unknown after an FMU state was set)
         self.ctx.log.clear()
         statuses = {}
         k, op = None, None
@@ -190,6 +199,11 @@ class Runner:
             raise Violation(f"{name} returned fmi2Fatal; log: {self.call_log}")
         if not c and status != ERROR:
             raise Violation(f"{name} on a NULL instance returned {status}, expected fmi2Error")
+        other = CS_FUNCTIONS if self.kind == ME else ME_FUNCTIONS
+        if name in other and status != ERROR:
+            raise Violation(f"{name} is not a function of this instance's interface, but returned {status}")
+        if status in (OK, WARNING) and name in self.me_checks:
+            self.me_checks[name](self, a)
         if status in (OK, WARNING):
             if after_ok:
                 after_ok()
@@ -240,13 +254,14 @@ class Runner:
             c = self.ctx.instantiate(name, kind=a["kind"], guid=guid, callbacks=cb,
                                      logging_on=a["logging"])
         self.record(None)
-        valid = (a["guid"] == "ok" and a["name"] == "ok" and a["callbacks"] == "ok" and a["kind"] == 1)
+        valid = (a["guid"] == "ok" and a["name"] == "ok" and a["callbacks"] == "ok" and a["kind"] in (ME, CS))
         if bool(c) != valid:
             if c:
                 self.L.fmi2FreeInstance(c)
             raise Violation(f"fmi2Instantiate({a}) returned {'an instance' if c else 'NULL'}")
         self.c = c or None
-        self.t = 0.0
+        self.t = self.start = self.accepted = 0.0
+        self.kind = a["kind"]
         return None
 
     # ---- building a call: (call, what to do after success), one builder per function (BUILDERS)
@@ -268,15 +283,20 @@ class Runner:
         args = (a["tol_def"], r(a["tol"]), r(a["start"]), a["stop_def"], r(a["stop"]))
 
         def ok():
-            self.t = args[2]
+            self.t = self.start = self.accepted = args[2]
         return (lambda: self.L.fmi2SetupExperiment(c, *args)), ok
 
     def build_no_arguments(self, name, a, c):
-        return (lambda: getattr(self.L, name)(c)), None
+        def ok():
+            if name == "fmi2ExitInitializationMode":
+                self.t = self.accepted = self.start
+            elif name in ("fmi2EnterEventMode", "fmi2EnterContinuousTimeMode") and self.accepted is not None:
+                self.accepted = self.t
+        return (lambda: getattr(self.L, name)(c)), ok
 
     def build_reset(self, name, a, c):
         def ok():
-            self.t = 0.0
+            self.t = self.start = self.accepted = 0.0
         return (lambda: self.L.fmi2Reset(c)), ok
 
     def build_get_values(self, name, a, c):
@@ -361,6 +381,7 @@ class Runner:
 
         def ok():
             self.t = self.state_time.get(ptr, self.t)
+            self.accepted = None  # the state's accepted time: not tracked
         return (lambda: self.L.fmi2SetFMUstate(c, ptr)), ok
 
     def build_free_state(self, name, a, c):
@@ -438,6 +459,70 @@ class Runner:
         return bytes(data), t
 
 
+    # ---- model exchange
+
+    def length(self, code):
+        return {"nx": self.ctx.md.nx, "ni": self.ctx.md.ni}.get(code, code)
+
+    def vector_args(self, a, fill):
+        """(array or NULL, n): an array of the drawn length, NULL with any count (a count beyond
+        the array is only ever passed with NULL)."""
+        k = self.length(a["len"])
+        if a["null"]:
+            return None, k if a["n"] is None else a["n"]
+        return (C.c_double * max(1, k))(*fill(k)), k
+
+    def build_new_discrete_states(self, name, a, c):
+        info = None if a["null_out"] else C.byref(EventInfo())
+        return (lambda: self.L.fmi2NewDiscreteStates(c, info)), None
+
+    def build_completed_integrator_step(self, name, a, c):
+        enter, stop = c_bool(), c_bool()
+        pe = None if a["null_enter"] else C.byref(enter)
+        ps = None if a["null_term"] else C.byref(stop)
+
+        def ok():
+            if self.accepted is not None:
+                self.accepted = self.t
+        return (lambda: self.L.fmi2CompletedIntegratorStep(c, a["nsp"], pe, ps)), ok
+
+    def build_set_time(self, name, a, c):
+        t = {"cur": self.t, "cur+": self.t + 1e-3, "back": self.t - 1e-4, "0": 0.0}.get(a["t"], None)
+        t = self.real(a["t"]) if t is None else t
+
+        def ok():
+            self.t = t
+        self.pending_time = t
+        return (lambda: self.L.fmi2SetTime(c, t)), ok
+
+    def check_set_time(self, a):
+        t, floor = self.pending_time, self.accepted
+        if not math.isfinite(t):
+            raise Violation(f"fmi2SetTime accepted the non-finite time {t}")
+        if floor is not None and t < floor - TIME_TOLERANCE * max(1.0, abs(floor)):
+            raise Violation(f"fmi2SetTime accepted {t}, before the last accepted time {floor}")
+
+    def build_set_states(self, name, a, c):
+        vals = [self.real(x) for x in a["vals"]]
+        arr, n = self.vector_args(a, lambda k: (vals * (k // len(vals) + 1))[:k])
+        self.pending_states = (None if arr is None else list(arr)[:n], n)
+        return (lambda: self.L.fmi2SetContinuousStates(c, arr, n)), None
+
+    def check_set_states(self, a):
+        x, n = self.pending_states
+        if n != self.ctx.md.nx:
+            raise Violation(f"fmi2SetContinuousStates accepted nx = {n}; the model has {self.ctx.md.nx}")
+        if x is not None and not all(math.isfinite(v) for v in x):
+            raise Violation(f"fmi2SetContinuousStates accepted the non-finite states {x}")
+
+    def build_get_vector(self, name, a, c):
+        arr, n = self.vector_args(a, lambda k: [0.0] * k)
+        return (lambda: getattr(self.L, name)(c, arr, n)), None
+
+
+# What a call that returned OK or Warning must have been given (model exchange): name -> check.
+Runner.me_checks = {"fmi2SetTime": Runner.check_set_time, "fmi2SetContinuousStates": Runner.check_set_states}
+
 TYPES = ("Real", "Integer", "Boolean", "String")
 # The builder of each function's call (Runner.build): name -> Runner method (self, name, args, instance).
 BUILDERS = {
@@ -459,6 +544,13 @@ BUILDERS = {
     "fmi2SerializedFMUstateSize": Runner.build_state_size,
     "fmi2SerializeFMUstate": Runner.build_serialize,
     "fmi2DeSerializeFMUstate": Runner.build_deserialize,
+    **dict.fromkeys(("fmi2EnterEventMode", "fmi2EnterContinuousTimeMode"), Runner.build_no_arguments),
+    "fmi2NewDiscreteStates": Runner.build_new_discrete_states,
+    "fmi2CompletedIntegratorStep": Runner.build_completed_integrator_step,
+    "fmi2SetTime": Runner.build_set_time,
+    "fmi2SetContinuousStates": Runner.build_set_states,
+    **dict.fromkeys(("fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates",
+                     "fmi2GetNominalsOfContinuousStates"), Runner.build_get_vector),
 }
 
 

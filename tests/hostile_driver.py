@@ -9,7 +9,8 @@ stdout. Importing this module (to list the cases) loads no library; only plain c
 
 A case is a function of a Ctx. It raises AssertionError (the FMU broke its contract) or returns
 None. The expected behaviour is the contract of README.md, "How the FMUs behave towards a master",
-and the FMI 2.0.4 co-simulation state table (section 4.2.4) as written in ALLOWED below.
+and the FMI 2.0.4 state tables as written below: co-simulation (section 4.2.4) in ALLOWED, model
+exchange (section 3.2.3) in ALLOWED_ME. An instance refuses every function of the other interface.
 """
 
 import ctypes as C
@@ -33,6 +34,12 @@ LOGGER = C.CFUNCTYPE(None, C.c_void_p, C.c_char_p, C.c_int, C.c_char_p, C.c_char
 ALLOC = C.CFUNCTYPE(C.c_void_p, C.c_size_t, C.c_size_t)
 FREE = C.CFUNCTYPE(None, C.c_void_p)
 STEP_FINISHED = C.CFUNCTYPE(None, C.c_void_p, C.c_int)
+
+
+class EventInfo(C.Structure):
+    _fields_ = [("newDiscreteStatesNeeded", c_bool), ("terminateSimulation", c_bool),
+                ("nominalsOfContinuousStatesChanged", c_bool), ("valuesOfContinuousStatesChanged", c_bool),
+                ("nextEventTimeDefined", c_bool), ("nextEventTime", C.c_double)]
 
 
 class Callbacks(C.Structure):
@@ -80,7 +87,22 @@ SIGNATURES = {
     "fmi2GetIntegerStatus": (C.c_int, [c_comp, C.c_int, P(C.c_int)]),
     "fmi2GetBooleanStatus": (C.c_int, [c_comp, C.c_int, P(c_bool)]),
     "fmi2GetStringStatus": (C.c_int, [c_comp, C.c_int, P(C.c_char_p)]),
+    # Model Exchange (fmi2FunctionTypes.h, section 3.2)
+    "fmi2EnterEventMode": (C.c_int, [c_comp]),
+    "fmi2NewDiscreteStates": (C.c_int, [c_comp, P(EventInfo)]),
+    "fmi2EnterContinuousTimeMode": (C.c_int, [c_comp]),
+    "fmi2CompletedIntegratorStep": (C.c_int, [c_comp, c_bool, P(c_bool), P(c_bool)]),
+    "fmi2SetTime": (C.c_int, [c_comp, C.c_double]),
+    "fmi2SetContinuousStates": (C.c_int, [c_comp, P(C.c_double), C.c_size_t]),
+    "fmi2GetDerivatives": (C.c_int, [c_comp, P(C.c_double), C.c_size_t]),
+    "fmi2GetEventIndicators": (C.c_int, [c_comp, P(C.c_double), C.c_size_t]),
+    "fmi2GetContinuousStates": (C.c_int, [c_comp, P(C.c_double), C.c_size_t]),
+    "fmi2GetNominalsOfContinuousStates": (C.c_int, [c_comp, P(C.c_double), C.c_size_t]),
 }
+ME_FUNCTIONS = ("fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode",
+                "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives",
+                "fmi2GetEventIndicators", "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates")
+ME, CS = 0, 1  # fmi2Type
 
 # --------------------------------------------------------------------------------------------
 # The FMI 2.0.4 co-simulation state table (section 4.2.4), written from the standard.
@@ -114,11 +136,63 @@ ALLOWED = {
 # Reachable from outside: fmi2DoStep is synchronous and never returns fmi2Discard or fmi2Pending
 # here, so "step in progress", "step failed" and "step canceled" cannot be entered.
 REACHABLE = (INST, INIT, COMPLETE, TERMINATED, ERR)
+CS_FUNCTIONS = ("fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep",
+                *(f"fmi2Get{t}Status" for t in ("", "Real", "Integer", "Boolean", "String")))
+
+# The FMI 2.0.4 model-exchange state table (section 3.2.3), written from the standard. The
+# functions of co-simulation only are allowed nowhere in a model-exchange instance.
+EVENT, CONT = "event mode", "continuous-time mode"
+_me_all = {INST, INIT, EVENT, CONT, TERMINATED, ERR}
+_me_readable = {INIT, EVENT, CONT, TERMINATED, ERR}
+ALLOWED_ME = {
+    "fmi2SetDebugLogging": set(_me_all),
+    "fmi2SetupExperiment": {INST},
+    "fmi2EnterInitializationMode": {INST},
+    "fmi2ExitInitializationMode": {INIT},
+    "fmi2Terminate": {EVENT, CONT},
+    "fmi2Reset": set(_me_all),
+    "fmi2FreeInstance": set(_me_all),
+    **{f"fmi2Get{t}": set(_me_readable) for t in ("Real", "Integer", "Boolean", "String")},
+    # Real: in continuous-time mode the continuous inputs only (checked per variable)
+    "fmi2SetReal": {INST, INIT, EVENT, CONT},
+    **{f"fmi2Set{t}": {INST, INIT, EVENT} for t in ("Integer", "Boolean", "String")},
+    **{f: set(_me_all) for f in ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
+                                 "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate",
+                                 "fmi2DeSerializeFMUstate")},
+    "fmi2GetDirectionalDerivative": set(_me_readable),
+    "fmi2EnterEventMode": {EVENT, CONT},
+    "fmi2NewDiscreteStates": {EVENT},
+    "fmi2EnterContinuousTimeMode": {EVENT},
+    "fmi2CompletedIntegratorStep": {CONT},
+    "fmi2SetTime": {EVENT, CONT},
+    "fmi2SetContinuousStates": {CONT},
+    "fmi2GetEventIndicators": set(_me_readable),
+    "fmi2GetContinuousStates": set(_me_readable),
+    "fmi2GetDerivatives": {EVENT, CONT, TERMINATED, ERR},
+    "fmi2GetNominalsOfContinuousStates": {INST, EVENT, CONT, TERMINATED, ERR},
+    **{f: set() for f in CS_FUNCTIONS},
+}
+for _f in ME_FUNCTIONS:
+    ALLOWED[_f] = set()  # a co-simulation instance refuses them all
+# The model-exchange states a master reaches: every one. The error state, which no call of these
+# models' model exchange enters, by restoring an FMU state a co-simulation instance took in it
+# (the states both interfaces share carry nothing of either).
+REACHABLE_ME = (INST, INIT, EVENT, CONT, TERMINATED, ERR)
 INSTANCE_FUNCTIONS = sorted(f for f in ALLOWED if f != "fmi2FreeInstance")
 
 
-def forbidden(state):
-    return [f for f in INSTANCE_FUNCTIONS if state not in ALLOWED[f]]
+def forbidden(state, kind=CS):
+    table = ALLOWED if kind == CS else ALLOWED_ME
+    return [f for f in INSTANCE_FUNCTIONS if state not in table[f]]
+
+
+def other_interface(function, kind):
+    """The words of the refusal of a function the instance's interface does not have, else None."""
+    if kind == CS and function in ME_FUNCTIONS:
+        return "instantiated for co-simulation"
+    if kind == ME and function in CS_FUNCTIONS:
+        return "instantiated for model exchange"
+    return None
 
 
 # --------------------------------------------------------------------------------------------
@@ -131,6 +205,8 @@ class Model:
         self.guid = root.get("guid")
         self.identifier = root.find("CoSimulation").get("modelIdentifier")
         self.so = Path(unzip_dir) / "binaries" / "linux64" / f"{self.identifier}.so"
+        self.ni = int(root.get("numberOfEventIndicators", "0"))
+        self.nx = len(root.find("ModelStructure").find("Derivatives"))
         self.vars = []
         for sv in root.iter("ScalarVariable"):
             ty = next(ch.tag for ch in sv if ch.tag in ("Real", "Integer", "Boolean", "String"))
@@ -200,21 +276,39 @@ class Ctx:
             (self.md.guid if guid is None else guid).encode() if guid is not False else None,
             b"file:///nonexistent", cb, 0, logging_on)
 
-    def new(self, state=INST):
-        """A fresh instance in `state` (one of REACHABLE) and its name."""
+    def new(self, state=INST, kind=CS):
+        """A fresh instance in `state` (one of REACHABLE, or of REACHABLE_ME with kind=ME) and its name."""
         name = f"{self.md.identifier}_{next(self.names)}"
-        c = self.instantiate(name)
+        c = self.instantiate(name, kind=kind)
         assert c, f"fmi2Instantiate({name!r}) returned NULL: {self.messages(name)}"
         L = self.lib
         if state == INST:
+            return c, name
+        if kind == ME and state == ERR:
+            # no model-exchange call fails: restore a state a co-simulation instance took in error
+            cs, _ = self.new(ERR)
+            st = c_state()
+            expect(L.fmi2GetFMUstate(cs, C.byref(st)), OK, "fmi2GetFMUstate (co-simulation, error)")
+            expect(L.fmi2SetFMUstate(c, st), OK, "fmi2SetFMUstate of the error state")
+            expect(L.fmi2FreeFMUstate(cs, C.byref(st)), OK, "fmi2FreeFMUstate")
+            self.free(cs)
             return c, name
         expect(L.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK, "fmi2SetupExperiment")
         expect(L.fmi2EnterInitializationMode(c), OK, "fmi2EnterInitializationMode")
         if state == INIT:
             return c, name
         expect(L.fmi2ExitInitializationMode(c), (OK, WARNING), "fmi2ExitInitializationMode")
-        if state == COMPLETE:
+        if state in (COMPLETE, EVENT):
             return c, name
+        if kind == ME:
+            expect(L.fmi2EnterContinuousTimeMode(c), OK, "fmi2EnterContinuousTimeMode")
+            if state == CONT:
+                return c, name
+            if state == TERMINATED:
+                self.integrator_step(c, 1e-3)
+                expect(L.fmi2Terminate(c), OK, "fmi2Terminate")
+                return c, name
+            raise ValueError(state)
         if state == TERMINATED:
             expect(L.fmi2DoStep(c, 0.0, 1e-3, 1), (OK, WARNING), "fmi2DoStep")
             expect(L.fmi2Terminate(c), OK, "fmi2Terminate")
@@ -233,6 +327,23 @@ class Ctx:
         assert status == ERROR, (f"fmi2DoStep with {self.real_input_name} = {huge} returned {status}, "
                                  "expected fmi2Error (non-finite state)")
         self.expect_logged(name, "fmi2DoStep", seen)
+
+    def integrator_step(self, c, t, t0=0.0):
+        """One explicit Euler step of the continuous states from time t0 to t, completed (model
+        exchange, continuous-time mode)."""
+        L, nx = self.lib, self.md.nx
+        x, dx = reals(*[0.0] * nx), reals(*[0.0] * nx)
+        expect(L.fmi2GetContinuousStates(c, x, nx), OK, "fmi2GetContinuousStates")
+        expect(L.fmi2GetDerivatives(c, dx, nx), OK, "fmi2GetDerivatives")
+        expect(L.fmi2SetTime(c, t), OK, f"fmi2SetTime({t})")
+        expect(L.fmi2SetContinuousStates(c, reals(*[a + (t - t0) * b for a, b in zip(x, dx)]), nx), OK,
+               "fmi2SetContinuousStates")
+        enter, stop = c_bool(7), c_bool(7)
+        expect(L.fmi2CompletedIntegratorStep(c, 1, C.byref(enter), C.byref(stop)), OK,
+               "fmi2CompletedIntegratorStep")
+        assert (enter.value, stop.value) == (0, 0), (
+            f"fmi2CompletedIntegratorStep: enterEventMode {enter.value}, terminateSimulation {stop.value}; "
+            "these models have no step events")
 
     def huge_input_value(self):
         return 1e308
@@ -315,6 +426,7 @@ def valid_call(ctx, c, function):
     L = ctx.lib
     o, i = ctx.real_output, ctx.real_input
     out_d, out_i, out_s = reals(0.0), ints(0), (C.c_char_p * 1)()
+    nx, ni = ctx.md.nx, ctx.md.ni
     st = c_state()
 
     def int_args():
@@ -353,6 +465,18 @@ def valid_call(ctx, c, function):
         "fmi2GetIntegerStatus": lambda: L.fmi2GetIntegerStatus(c, 0, out_i),
         "fmi2GetBooleanStatus": lambda: L.fmi2GetBooleanStatus(c, 3, out_i),
         "fmi2GetStringStatus": lambda: L.fmi2GetStringStatus(c, 0, out_s),
+        "fmi2EnterEventMode": lambda: L.fmi2EnterEventMode(c),
+        "fmi2NewDiscreteStates": lambda: L.fmi2NewDiscreteStates(c, C.byref(EventInfo())),
+        "fmi2EnterContinuousTimeMode": lambda: L.fmi2EnterContinuousTimeMode(c),
+        "fmi2CompletedIntegratorStep": lambda: L.fmi2CompletedIntegratorStep(
+            c, 1, C.byref(c_bool()), C.byref(c_bool())),
+        "fmi2SetTime": lambda: L.fmi2SetTime(c, 1e-3),
+        "fmi2SetContinuousStates": lambda: L.fmi2SetContinuousStates(c, reals(*[0.1] * nx), nx),
+        "fmi2GetDerivatives": lambda: L.fmi2GetDerivatives(c, reals(*[0.0] * nx), nx),
+        "fmi2GetEventIndicators": lambda: L.fmi2GetEventIndicators(c, reals(*[0.0] * max(1, ni)), ni),
+        "fmi2GetContinuousStates": lambda: L.fmi2GetContinuousStates(c, reals(*[0.0] * nx), nx),
+        "fmi2GetNominalsOfContinuousStates": lambda: L.fmi2GetNominalsOfContinuousStates(
+            c, reals(*[0.0] * nx), nx),
     }
     # The FMU-state functions are allowed in every reachable state; they get a live state.
     if function in calls:
@@ -375,13 +499,18 @@ def case(name, isolate=False):
 
 # ---- every function in every reachable state where the standard forbids it
 
+def _refused_in_state(ctx, c, name, state, kind):
+    for function in forbidden(state, kind):
+        ctx.refused(c, name, function, valid_call(ctx, c, function),
+                    also=other_interface(function, kind) or "not allowed")
+
+
 def _state_case(state):
     def run(ctx):
         # ERR is reached with a failing fmi2DoStep (Ctx.fail_step: a non-finite state)
         c, name = ctx.new(state)
         try:
-            for function in forbidden(state):
-                ctx.refused(c, name, function, valid_call(ctx, c, function), also="not allowed")
+            _refused_in_state(ctx, c, name, state, CS)
             # Still usable: the next allowed transition succeeds.
             L = ctx.lib
             if state == INST:
@@ -407,8 +536,36 @@ for _s in REACHABLE:
     case(f"state[{_s}]")(_state_case(_s))
 
 
+def _me_state_case(state):
+    def run(ctx):
+        c, name = ctx.new(state, kind=ME)
+        try:
+            _refused_in_state(ctx, c, name, state, ME)
+            # Still usable: the next allowed transitions succeed.
+            L = ctx.lib
+            if state in (TERMINATED, ERR):
+                expect(L.fmi2Reset(c), OK, "fmi2Reset")
+            if state in (INST, TERMINATED, ERR):
+                expect(L.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK, "fmi2SetupExperiment")
+                expect(L.fmi2EnterInitializationMode(c), OK, "fmi2EnterInitializationMode")
+            if state not in (EVENT, CONT):
+                expect(L.fmi2ExitInitializationMode(c), (OK, WARNING), "fmi2ExitInitializationMode")
+            if state != CONT:
+                expect(L.fmi2EnterContinuousTimeMode(c), OK, "fmi2EnterContinuousTimeMode")
+            ctx.integrator_step(c, 1e-3)
+            expect(L.fmi2EnterEventMode(c), OK, "fmi2EnterEventMode")
+            expect(L.fmi2Terminate(c), OK, "fmi2Terminate")
+        finally:
+            ctx.free(c)
+    return run
+
+
+for _s in REACHABLE_ME:
+    case(f"me_state[{_s}]")(_me_state_case(_s))
+
+
 def count_state_calls():
-    return sum(len(forbidden(s)) for s in REACHABLE)
+    return sum(len(forbidden(s)) for s in REACHABLE) + sum(len(forbidden(s, ME)) for s in REACHABLE_ME)
 
 
 # ---- NULL pointers
@@ -416,6 +573,8 @@ def count_state_calls():
 def _null_component(ctx):
     L = ctx.lib
     n, d, i = None, reals(0.0), ints(0)
+    nx = ctx.md.nx
+    x = reals(*[0.0] * max(nx, ctx.md.ni, 1))
     v = vrs(ctx.real_output)
     st = c_state()
     size = C.c_size_t()
@@ -451,6 +610,17 @@ def _null_component(ctx):
         "fmi2GetIntegerStatus": lambda: L.fmi2GetIntegerStatus(n, 0, i),
         "fmi2GetBooleanStatus": lambda: L.fmi2GetBooleanStatus(n, 3, i),
         "fmi2GetStringStatus": lambda: L.fmi2GetStringStatus(n, 0, (C.c_char_p * 1)()),
+        "fmi2EnterEventMode": lambda: L.fmi2EnterEventMode(n),
+        "fmi2NewDiscreteStates": lambda: L.fmi2NewDiscreteStates(n, C.byref(EventInfo())),
+        "fmi2EnterContinuousTimeMode": lambda: L.fmi2EnterContinuousTimeMode(n),
+        "fmi2CompletedIntegratorStep": lambda: L.fmi2CompletedIntegratorStep(n, 1, C.byref(c_bool()),
+                                                                             C.byref(c_bool())),
+        "fmi2SetTime": lambda: L.fmi2SetTime(n, 0.0),
+        "fmi2SetContinuousStates": lambda: L.fmi2SetContinuousStates(n, x, nx),
+        "fmi2GetDerivatives": lambda: L.fmi2GetDerivatives(n, x, nx),
+        "fmi2GetEventIndicators": lambda: L.fmi2GetEventIndicators(n, x, ctx.md.ni),
+        "fmi2GetContinuousStates": lambda: L.fmi2GetContinuousStates(n, x, nx),
+        "fmi2GetNominalsOfContinuousStates": lambda: L.fmi2GetNominalsOfContinuousStates(n, x, nx),
     }
     assert sorted(calls) == INSTANCE_FUNCTIONS
     return calls
@@ -599,7 +769,7 @@ def _(ctx):
 @case("instantiate[refused]")
 def _(ctx):
     global TRIED
-    TRIED += 9  # the nine refused fmi2Instantiate calls below (the setups count themselves)
+    TRIED += 8  # the eight refused fmi2Instantiate calls below (the setups count themselves)
     L = ctx.lib
     no_logger = Callbacks(LOGGER(), ctx._alloc, ctx._free, STEP_FINISHED(), None)
     assert not ctx.instantiate(callbacks=C.byref(no_logger)), "no logger: not NULL"
@@ -607,7 +777,6 @@ def _(ctx):
     for label, kwargs in [("wrong GUID", {"guid": "{00000000-0000-0000-0000-000000000000}"}),
                           ("NULL GUID", {"guid": False}),
                           ("empty GUID", {"guid": ""}),
-                          ("fmuType = fmi2ModelExchange (0)", {"kind": 0}),
                           ("fmuType = 7", {"kind": 7}),
                           ("empty instance name", {"name": ""})]:
         trace(f"fmi2Instantiate with {label}")
@@ -833,6 +1002,224 @@ def _(ctx):
     expect(L.fmi2SetFMUstate(c, copy), ERROR, "fmi2SetFMUstate of the freed pointer")
     ctx.expect_logged(name, "fmi2SetFMUstate", seen)
     expect(L.fmi2DoStep(c, 0.0, 1e-3, 1), (OK, WARNING), "fmi2DoStep")
+    ctx.free(c)
+
+
+# ---- model exchange: NULL arguments, lengths, non-finite states and times, FMU states
+
+def me_vectors(ctx, c):
+    """The bytes of (continuous states, derivatives, event indicators) of a model-exchange
+    instance, for "changes nothing" beside the serialized state."""
+    L, nx, ni = ctx.lib, ctx.md.nx, ctx.md.ni
+    x, dx, z = reals(*[0.0] * nx), reals(*[0.0] * nx), reals(*[0.0] * max(1, ni))
+    assert L.fmi2GetContinuousStates(c, x, nx) == OK, "fmi2GetContinuousStates failed"
+    assert L.fmi2GetDerivatives(c, dx, nx) == OK, "fmi2GetDerivatives failed"
+    assert L.fmi2GetEventIndicators(c, z, ni) == OK, "fmi2GetEventIndicators failed"
+    return bytes(x), bytes(dx), bytes(z)[:8 * ni]
+
+
+def me_refused(ctx, c, name, function, call, also=None):
+    """ctx.refused, and the states, derivatives and event indicators are the same bytes after."""
+    before = me_vectors(ctx, c)
+    ctx.refused(c, name, function, call, also=also)
+    assert me_vectors(ctx, c) == before, f"{function}: the refused call changed x, dx or z"
+
+
+def serialized(ctx, c, st):
+    L = ctx.lib
+    size = C.c_size_t()
+    expect(L.fmi2SerializedFMUstateSize(c, st, C.byref(size)), OK, "fmi2SerializedFMUstateSize")
+    buf = C.create_string_buffer(size.value)
+    expect(L.fmi2SerializeFMUstate(c, st, buf, size.value), OK, "fmi2SerializeFMUstate")
+    return buf.raw
+
+
+def taken(ctx, c):
+    """(live FMU state, its serialized bytes)."""
+    st = c_state()
+    expect(ctx.lib.fmi2GetFMUstate(c, C.byref(st)), OK, "fmi2GetFMUstate")
+    return st, serialized(ctx, c, st)
+
+
+@case("null[model exchange arguments]")
+def _(ctx):
+    """NULL arrays with n > 0 (and impossibly large n), NULL eventInfo and Boolean pointers."""
+    L, nx, ni = ctx.lib, ctx.md.nx, ctx.md.ni
+    c, name = ctx.new(CONT, kind=ME)
+    b = c_bool()
+    checks = [("fmi2SetContinuousStates", lambda n: L.fmi2SetContinuousStates(c, None, n)),
+              ("fmi2GetDerivatives", lambda n: L.fmi2GetDerivatives(c, None, n)),
+              ("fmi2GetContinuousStates", lambda n: L.fmi2GetContinuousStates(c, None, n)),
+              ("fmi2GetNominalsOfContinuousStates", lambda n: L.fmi2GetNominalsOfContinuousStates(c, None, n)),
+              ("fmi2GetEventIndicators", lambda n: L.fmi2GetEventIndicators(c, None, n))]
+    for function, call in checks:
+        for n in ((ni,) if function == "fmi2GetEventIndicators" else (nx,)) + (2**31, 2**64 - 1):
+            if n == 0:
+                continue  # NULL with n = 0 is legal (below)
+            trace(f"{function}(c, NULL, {n})")
+            me_refused(ctx, c, name, function, lambda: call(n))
+    for label, args in [("enterEventMode NULL", (None, C.byref(b))), ("terminateSimulation NULL", (C.byref(b), None)),
+                        ("both NULL", (None, None))]:
+        trace(f"fmi2CompletedIntegratorStep with {label}")
+        me_refused(ctx, c, name, "fmi2CompletedIntegratorStep", lambda: L.fmi2CompletedIntegratorStep(c, 1, *args))
+    if ni == 0:  # a model without event indicators: NULL with n = 0 is what a master passes
+        expect(L.fmi2GetEventIndicators(c, None, 0), OK, "fmi2GetEventIndicators(c, NULL, 0)")
+    expect(L.fmi2EnterEventMode(c), OK, "fmi2EnterEventMode")
+    me_refused(ctx, c, name, "fmi2NewDiscreteStates", lambda: L.fmi2NewDiscreteStates(c, None))
+    expect(L.fmi2NewDiscreteStates(c, C.byref(EventInfo())), OK, "fmi2NewDiscreteStates")
+    ctx.free(c)
+
+
+@case("me_values[nx, ni other than the model's]")
+def _(ctx):
+    L, nx, ni = ctx.lib, ctx.md.nx, ctx.md.ni
+    c, name = ctx.new(CONT, kind=ME)
+    room = reals(*[0.25] * (4 * nx + 8))  # any length below fits: only the count is wrong
+    for n in sorted({0, nx - 1, nx + 1, 2 * nx}):
+        for function in ("fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetContinuousStates",
+                         "fmi2GetNominalsOfContinuousStates"):
+            f = getattr(L, function)
+            me_refused(ctx, c, name, function, lambda: f(c, room, n), also="nx")
+    for n in sorted({0, ni - 1, ni + 1, ni + 5} - {ni, -1}):
+        me_refused(ctx, c, name, "fmi2GetEventIndicators", lambda: L.fmi2GetEventIndicators(c, room, n), also="ni")
+    ctx.integrator_step(c, 1e-3)
+    ctx.free(c)
+
+
+@case("me_values[non-finite states]")
+def _(ctx):
+    L, nx = ctx.lib, ctx.md.nx
+    c, name = ctx.new(CONT, kind=ME)
+    x = reals(*[0.0] * nx)
+    expect(L.fmi2GetContinuousStates(c, x, nx), OK, "fmi2GetContinuousStates")
+    for i in range(nx):
+        for bad in (math.nan, math.inf, -math.inf):
+            y = reals(*x)
+            y[i] = bad
+            me_refused(ctx, c, name, "fmi2SetContinuousStates", lambda: L.fmi2SetContinuousStates(c, y, nx),
+                       also="not finite")
+    ctx.integrator_step(c, 1e-3)
+    ctx.free(c)
+
+
+@case("me_time[non-finite, backwards]")
+def _(ctx):
+    """fmi2SetTime: finite, and not before the last accepted time (the end of initialization, an
+    event, a completed integrator step); a solver may go back within its step."""
+    L = ctx.lib
+    c, name = ctx.new(EVENT, kind=ME)
+    for t in (math.nan, math.inf, -math.inf):
+        me_refused(ctx, c, name, "fmi2SetTime", lambda: L.fmi2SetTime(c, t), also="not finite")
+    me_refused(ctx, c, name, "fmi2SetTime", lambda: L.fmi2SetTime(c, -1e-3), also="before")
+    expect(L.fmi2EnterContinuousTimeMode(c), OK, "fmi2EnterContinuousTimeMode")
+    for t in (1e-2, 5e-3, 0.0):  # a rejected step and its retries, back to the accepted time
+        expect(L.fmi2SetTime(c, t), OK, f"fmi2SetTime({t})")
+    for t in (-1e-6, -1.0, math.nan):
+        me_refused(ctx, c, name, "fmi2SetTime", lambda: L.fmi2SetTime(c, t))
+    ctx.integrator_step(c, 5e-3)  # accepted: 5e-3
+    me_refused(ctx, c, name, "fmi2SetTime", lambda: L.fmi2SetTime(c, 4e-3), also="before")
+    expect(L.fmi2SetTime(c, 6e-3), OK, "fmi2SetTime(6e-3)")
+    expect(L.fmi2SetTime(c, 5e-3), OK, "fmi2SetTime(5e-3), back to the accepted time")
+    expect(L.fmi2SetTime(c, 6e-3), OK, "fmi2SetTime(6e-3)")
+    expect(L.fmi2EnterEventMode(c), OK, "fmi2EnterEventMode")  # accepted: 6e-3
+    me_refused(ctx, c, name, "fmi2SetTime", lambda: L.fmi2SetTime(c, 5.5e-3), also="before")
+    info = EventInfo(7, 7, 7, 7, 7, -1.0)
+    expect(L.fmi2NewDiscreteStates(c, C.byref(info)), OK, "fmi2NewDiscreteStates")
+    flags = [info.newDiscreteStatesNeeded, info.terminateSimulation, info.nominalsOfContinuousStatesChanged,
+             info.valuesOfContinuousStatesChanged, info.nextEventTimeDefined]
+    assert flags == [0] * 5, f"fmi2NewDiscreteStates: {flags}; these models have no discrete states or time events"
+    expect(L.fmi2EnterContinuousTimeMode(c), OK, "fmi2EnterContinuousTimeMode")
+    me_refused(ctx, c, name, "fmi2SetTime", lambda: L.fmi2SetTime(c, 5.9e-3), also="before")
+    ctx.integrator_step(c, 7e-3, t0=6e-3)
+    ctx.free(c)
+    # the floor after initialization is the start time
+    c, name = ctx.new(INST, kind=ME)
+    expect(L.fmi2SetupExperiment(c, 0, 0.0, 1.0, 0, 0.0), OK, "fmi2SetupExperiment(start 1)")
+    expect(L.fmi2EnterInitializationMode(c), OK, "fmi2EnterInitializationMode")
+    expect(L.fmi2ExitInitializationMode(c), (OK, WARNING), "fmi2ExitInitializationMode")
+    me_refused(ctx, c, name, "fmi2SetTime", lambda: L.fmi2SetTime(c, 0.5), also="before")
+    expect(L.fmi2SetTime(c, 1.0), OK, "fmi2SetTime(1.0)")
+    ctx.free(c)
+
+
+@case("me_fmu_state[round trip]")
+def _(ctx):
+    """An FMU state taken in continuous-time mode: restored (live and through its bytes), the
+    instance has the same x, dx, z, mode and accepted time; the bytes re-serialize identically."""
+    L, nx = ctx.lib, ctx.md.nx
+    c, name = ctx.new(CONT, kind=ME)
+    ctx.integrator_step(c, 1e-3)
+    want = me_vectors(ctx, c)
+    ctx.fingerprint(c)  # outputs refreshed first, as every fingerprint below does
+    st, blob = taken(ctx, c)
+    ctx.integrator_step(c, 2e-3, t0=1e-3)
+    expect(L.fmi2SetContinuousStates(c, reals(*[0.3] * nx), nx), OK, "fmi2SetContinuousStates")
+    expect(L.fmi2EnterEventMode(c), OK, "fmi2EnterEventMode")
+    expect(L.fmi2SetFMUstate(c, st), OK, "fmi2SetFMUstate")
+    assert me_vectors(ctx, c) == want, "fmi2SetFMUstate: x, dx or z differ from the snapshot's"
+    assert ctx.fingerprint(c) == blob, "fmi2SetFMUstate: the instance serializes differently from the snapshot"
+    # continuous-time mode and the accepted time 1e-3 came back
+    me_refused(ctx, c, name, "fmi2SetTime", lambda: L.fmi2SetTime(c, 0.5e-3), also="before")
+    me_refused(ctx, c, name, "fmi2NewDiscreteStates", lambda: L.fmi2NewDiscreteStates(c, C.byref(EventInfo())),
+               also="not allowed")
+    ctx.integrator_step(c, 3e-3, t0=1e-3)
+    st2 = c_state()
+    expect(L.fmi2DeSerializeFMUstate(c, C.create_string_buffer(blob, len(blob)), len(blob), C.byref(st2)), OK,
+           "fmi2DeSerializeFMUstate")
+    assert serialized(ctx, c, st2) == blob, "a deserialized state serializes to other bytes"
+    expect(L.fmi2SetFMUstate(c, st2), OK, "fmi2SetFMUstate of the deserialized state")
+    assert me_vectors(ctx, c) == want, "the deserialized state restores other x, dx or z"
+    # an event-mode state comes back in event mode
+    expect(L.fmi2EnterEventMode(c), OK, "fmi2EnterEventMode")
+    ev, _ = taken(ctx, c)
+    expect(L.fmi2EnterContinuousTimeMode(c), OK, "fmi2EnterContinuousTimeMode")
+    expect(L.fmi2SetFMUstate(c, ev), OK, "fmi2SetFMUstate (event mode)")
+    expect(L.fmi2NewDiscreteStates(c, C.byref(EventInfo())), OK, "fmi2NewDiscreteStates after the restore")
+    for s_ in (st, st2, ev):
+        expect(L.fmi2FreeFMUstate(c, C.byref(s_)), OK, "fmi2FreeFMUstate")
+    ctx.free(c)
+
+
+@case("me_fmu_state[other interface]")
+def _(ctx):
+    """A state taken in event or continuous-time mode is refused by a co-simulation instance, one
+    taken in step complete by a model-exchange instance: live (fmi2SetFMUstate) and serialized."""
+    L = ctx.lib
+    me, me_name = ctx.new(EVENT, kind=ME)
+    cs, cs_name = ctx.new(COMPLETE)
+    expect(L.fmi2DoStep(cs, 0.0, 1e-3, 1), (OK, WARNING), "fmi2DoStep")
+    me_event, me_event_blob = taken(ctx, me)
+    expect(L.fmi2EnterContinuousTimeMode(me), OK, "fmi2EnterContinuousTimeMode")
+    ctx.integrator_step(me, 1e-3)
+    me_cont, me_cont_blob = taken(ctx, me)
+    cs_st, cs_blob = taken(ctx, cs)
+
+    def deser(c, blob):
+        out = c_state()
+        got = L.fmi2DeSerializeFMUstate(c, C.create_string_buffer(blob, len(blob)), len(blob), C.byref(out))
+        if out.value:
+            L.fmi2FreeFMUstate(c, C.byref(out))
+        return got
+
+    for st, blob in ((me_event, me_event_blob), (me_cont, me_cont_blob)):
+        ctx.refused(cs, cs_name, "fmi2SetFMUstate", lambda: L.fmi2SetFMUstate(cs, st), also="model exchange")
+        ctx.refused(cs, cs_name, "fmi2DeSerializeFMUstate", lambda: deser(cs, blob), also="model exchange")
+    me_refused(ctx, me, me_name, "fmi2SetFMUstate", lambda: L.fmi2SetFMUstate(me, cs_st), also="co-simulation")
+    me_refused(ctx, me, me_name, "fmi2DeSerializeFMUstate", lambda: deser(me, cs_blob), also="co-simulation")
+    # each still takes its own
+    expect(L.fmi2SetFMUstate(cs, cs_st), OK, "fmi2SetFMUstate (own)")
+    expect(L.fmi2SetFMUstate(me, me_event), OK, "fmi2SetFMUstate (own)")
+    for c, s_ in ((me, me_event), (me, me_cont), (cs, cs_st)):
+        expect(L.fmi2FreeFMUstate(c, C.byref(s_)), OK, "fmi2FreeFMUstate")
+    ctx.free(me)
+    ctx.free(cs)
+
+
+@case("instantiate[model exchange]")
+def _(ctx):
+    """fmuType = fmi2ModelExchange gives an instance; fmi2DoStep is refused by it."""
+    c, name = ctx.new(EVENT, kind=ME)
+    ctx.refused(c, name, "fmi2DoStep", lambda: ctx.lib.fmi2DoStep(c, 0.0, 1e-3, 1), also="model exchange")
     ctx.free(c)
 
 

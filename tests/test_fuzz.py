@@ -1,7 +1,9 @@
 """Fuzzing both FMUs with random sequences of FMI 2.0 calls (hypothesis).
 
 Each example is a random one of the two FMUs and a sequence of up to 60 calls of any of the 34
-co-simulation functions with random arguments: valid and out-of-range value references, finite,
+co-simulation functions and the 10 of model exchange (half of the sequences instantiate for model
+exchange: solver steps, events, fmi2SetTime forward and back, states and vectors of any length, NULL
+arrays and pointers) with random arguments: valid and out-of-range value references, finite,
 NaN, infinite and huge reals, random integers and booleans, step sizes (0, negative, NaN, huge)
 and communication points (right and wrong), NULL or valid pointers, FMU states got, set, freed,
 serialized and deserialized from valid, corrupted and truncated buffers, fmi2Reset, fmi2Terminate,
@@ -220,6 +222,11 @@ blob = st.fixed_dictionaries({
     "bytes": st.lists(st.integers(0, 255), max_size=40), "null_out": st.booleans()})
 
 
+# model exchange vectors: the model's nx or ni (mostly), or any length; NULL with any count
+vec_len = st.one_of(st.sampled_from(["nx", "nx", "nx", "ni", "ni"]), st.integers(0, 9))
+null_vec = st.sampled_from([False] * 7 + [True])
+
+
 def _op(fn, **fields):
     return st.fixed_dictionaries(fields).map(lambda a: [fn, a])
 
@@ -263,7 +270,19 @@ OPS = {
                            guid=st.sampled_from(["ok", "ok", "ok", "wrong", "null", "empty"]),
                            name=st.sampled_from(["ok", "ok", "ok", "empty", "null"]),
                            callbacks=st.sampled_from(["ok", "ok", "ok", "null", "no_logger"]),
-                           kind=st.sampled_from([1, 1, 1, 0, 7]), logging=st.sampled_from([0, 1])),
+                           kind=st.sampled_from([1, 1, 1, 0, 0, 7, -1]), logging=st.sampled_from([0, 1])),
+    # model exchange
+    **{f: st.just([f]) for f in ("fmi2EnterEventMode", "fmi2EnterContinuousTimeMode")},
+    "fmi2NewDiscreteStates": _op("fmi2NewDiscreteStates", null_out=st.sampled_from([False, False, False, True])),
+    "fmi2CompletedIntegratorStep": _op("fmi2CompletedIntegratorStep", nsp=st.sampled_from([0, 1]),
+                                       null_enter=st.sampled_from([False] * 5 + [True]),
+                                       null_term=st.sampled_from([False] * 5 + [True])),
+    "fmi2SetTime": _op("fmi2SetTime", t=st.one_of(st.sampled_from(["cur", "cur+", "cur+", "back", "0"]), reals)),
+    "fmi2SetContinuousStates": _op("fmi2SetContinuousStates", len=vec_len, null=null_vec, n=n_override,
+                                   vals=st.lists(reals, min_size=1, max_size=6)),
+    **{f: _op(f, len=vec_len, null=null_vec, n=n_override)
+       for f in ("fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates",
+                 "fmi2GetNominalsOfContinuousStates")},
 }
 
 # Chunks that reach the states where most calls are allowed more often than random calls would:
@@ -282,6 +301,17 @@ FAIL_STEP = [["fmi2SetReal", {"vrs": [["in", 0]], "n": None, "vals": [1e308]}],
              ["fmi2DoStep", {"t": "cur", "h": 1e-2, "nsp": 1}]]
 REINSTANTIATE = [["fmi2FreeInstance"], ["fmi2Instantiate", {"guid": "ok", "name": "ok", "callbacks": "ok",
                                                             "kind": 1, "logging": 1}]]
+# Model exchange: a sequence that starts with ME_INSTANTIATE drives a model-exchange instance.
+ME_INSTANTIATE = [["fmi2Instantiate", {"guid": "ok", "name": "ok", "callbacks": "ok", "kind": 0, "logging": 1}]]
+ME_SETUP = SETUP + [["fmi2EnterContinuousTimeMode"]]
+_states = {"len": "nx", "null": False, "n": None}
+# a solver's step: advance the time, set states near the current ones, read derivatives and
+# indicators, complete the step; and an event iteration
+ME_STEP = st.tuples(st.sampled_from(["cur+", "cur+", "back", "cur"]), st.lists(st.floats(-1, 1), min_size=1, max_size=4)).map(
+    lambda x: [["fmi2SetTime", {"t": x[0]}], ["fmi2SetContinuousStates", {**_states, "vals": x[1]}],
+               ["fmi2GetDerivatives", _states], ["fmi2GetEventIndicators", {**_states, "len": "ni"}],
+               ["fmi2CompletedIntegratorStep", {"nsp": 1, "null_enter": False, "null_term": False}]])
+ME_EVENT = [["fmi2EnterEventMode"], ["fmi2NewDiscreteStates", {"null_out": False}], ["fmi2EnterContinuousTimeMode"]]
 # Rare: what ends or replaces the instance, and the two functions without an instance.
 RARE = ("fmi2FreeInstance", "fmi2Instantiate", "fmi2GetTypesPlatform", "fmi2GetVersion")
 _common = st.one_of(*(s for f, s in OPS.items() if f not in RARE)).map(lambda o: [o])
@@ -294,19 +324,32 @@ _chunks = {
     "fail step": st.just(FAIL_STEP),
     "steps": st.tuples(st.integers(1, 4), st.sampled_from([1e-3, 1e-2, 1e-4])).map(
         lambda x: [["fmi2DoStep", {"t": "cur", "h": x[1], "nsp": 1}]] * x[0]),
+    "me setup": st.just(ME_INSTANTIATE + ME_SETUP),
+    "me step": ME_STEP,
+    "me event": st.just(ME_EVENT),
 }
 # sampled_from weighs its (repeated) elements evenly: about 2/3 single random calls
 _chunk = st.sampled_from(["call"] * 14 + ["rare", "setup", "setup", "round trip", "round trip",
                                           "reinstantiate", "fail step", "steps", "steps"]).flatmap(_chunks.get)
-sequences = st.tuples(
-    st.sampled_from(FMUS), st.sampled_from([3, 3, 3, 0, 1, 2]),
-    st.integers(0, MAX_CALLS).flatmap(lambda n: st.lists(_chunk, min_size=n, max_size=n))).map(
-    lambda x: (x[0], (SETUP[:x[1]] + [o for chunk in x[2] for o in chunk])[:MAX_CALLS]))
+_me_chunk = st.sampled_from(["call"] * 14 + ["rare", "setup", "me setup", "round trip", "round trip",
+                                             "me step", "me step", "me step", "me event"]).flatmap(_chunks.get)
+# Half of the sequences drive a model-exchange instance (instantiated first, then up to ME_SETUP).
+sequences = st.sampled_from(["cs", "me"]).flatmap(lambda kind: st.tuples(
+    st.sampled_from(FMUS), st.sampled_from([3, 3, 3, 0, 1, 2] if kind == "cs" else [4, 4, 3, 0, 1]),
+    st.integers(0, MAX_CALLS).flatmap(lambda n: st.lists(_chunk if kind == "cs" else _me_chunk,
+                                                         min_size=n, max_size=n))).map(
+    lambda x: (x[0], ((SETUP if kind == "cs" else ME_INSTANTIATE + ME_SETUP)[:x[1] + (kind == "me")]
+                      + [o for chunk in x[2] for o in chunk])[:MAX_CALLS])))
 
 
 def test_every_function_is_fuzzed():
+    from hostile_driver import ME_FUNCTIONS
     from test_exports import FMI2_CS_FUNCTIONS
-    assert set(OPS) == FMI2_CS_FUNCTIONS
+
+    import fuzz_driver
+    assert set(OPS) == FMI2_CS_FUNCTIONS | set(ME_FUNCTIONS)
+    assert set(fuzz_driver.BUILDERS) == set(OPS) - {"fmi2FreeInstance", "fmi2Instantiate", "fmi2GetTypesPlatform",
+                                                   "fmi2GetVersion"}
 
 
 def _settings(f):

@@ -1,7 +1,10 @@
 """Hostile-caller tests: both FMUs' shared libraries called directly through ctypes with NULL
 pointers, calls in forbidden states, wrong types, unknown value references, non-finite values,
-bad steps, bad communication points, unknown log categories and double frees
-(tests/hostile_driver.py holds the cases and the FMI 2.0 state table they are derived from).
+bad steps, bad communication points, unknown log categories and double frees, in co-simulation and
+in model exchange (every function of each interface in every state where the standard forbids it,
+those of the other interface everywhere; nx/ni other than the model's; non-finite states and times;
+time set before the last accepted time; FMU states of one interface offered to the other)
+(tests/hostile_driver.py holds the cases and the FMI 2.0 state tables they are derived from).
 
 Every case runs in a child process (tests/hostile_driver.py), so that a crash (a signal) or a hang
 (a timeout) fails that case instead of killing pytest. Cases where a crash is unlikely share a
@@ -148,9 +151,15 @@ def test_hostile(hostile_results, case, request):
 
 
 def test_state_table_covers_every_function():
-    """The table used by the state cases names every function that takes an instance: the 34 of
-    the API less fmi2GetTypesPlatform, fmi2GetVersion and fmi2Instantiate."""
+    """Both tables used by the state cases name every function that takes an instance: the 34 of
+    the co-simulation API and the 10 of model exchange, less fmi2GetTypesPlatform, fmi2GetVersion
+    and fmi2Instantiate; each interface allows the other's functions in no state."""
     from test_exports import FMI2_CS_FUNCTIONS
-    assert set(driver.ALLOWED) == FMI2_CS_FUNCTIONS - {
+    every = (FMI2_CS_FUNCTIONS | set(driver.ME_FUNCTIONS)) - {
         "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"}
+    assert len(driver.ME_FUNCTIONS) == 10
+    assert set(driver.ALLOWED) == every and set(driver.ALLOWED_ME) == every
+    assert all(not driver.ALLOWED[f] for f in driver.ME_FUNCTIONS)
+    assert all(not driver.ALLOWED_ME[f] for f in driver.CS_FUNCTIONS)
+    assert set(driver.SIGNATURES) == every | {"fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"}
     assert driver.count_state_calls() > 0

@@ -211,8 +211,11 @@ impl Call {
             Call::FreeInstance => any_but_fatal | State::Fatal as u16,
             Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => readable,
             Call::GetDirectionalDerivative => readable,
-            Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => {
-                INSTANTIATED | INIT | COMPLETE | me
+            // Continuous-time mode changes only continuous inputs, which are Real: Integer,
+            // Boolean and String values change at events (FMI 2.0.4, section 3.2.3).
+            Call::SetReal => INSTANTIATED | INIT | COMPLETE | me,
+            Call::SetInteger | Call::SetBoolean | Call::SetString => {
+                INSTANTIATED | INIT | COMPLETE | EVENT
             }
             Call::GetFmuState
             | Call::SetFmuState
@@ -282,6 +285,11 @@ mod tests {
         assert!(!Call::NewDiscreteStates.allowed_in(State::ContinuousTimeMode));
         assert!(Call::GetNominalsOfContinuousStates.allowed_in(State::Instantiated));
         assert!(!Call::GetDerivatives.allowed_in(State::InitializationMode));
+        assert!(Call::SetReal.allowed_in(State::ContinuousTimeMode));
+        for call in [Call::SetInteger, Call::SetBoolean, Call::SetString] {
+            assert!(call.allowed_in(State::EventMode), "{call:?}");
+            assert!(!call.allowed_in(State::ContinuousTimeMode), "{call:?}");
+        }
         assert_eq!(Call::DoStep.interface(), Some(Interface::CoSimulation));
         assert_eq!(Call::SetTime.interface(), Some(Interface::ModelExchange));
         assert_eq!(Call::GetReal.interface(), None);
