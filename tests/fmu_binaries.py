@@ -11,7 +11,8 @@ CONTROLLER_FMU = "SmcHgoController.fmu"
 
 
 class Unzipped:
-    """One FMU unzipped into a directory: guid, identifier, so, uri, vr[name], types[name]."""
+    """One FMU unzipped into a directory: guid, identifier, so, uri, vr[name], types[name], nx (the
+    number of continuous states, model exchange)."""
 
     def __init__(self, fmu: Path, into: Path):
         self.fmu = Path(fmu)
@@ -21,6 +22,7 @@ class Unzipped:
         self.identifier = root.find("CoSimulation").get("modelIdentifier")
         self.so = self.dir / "binaries" / "linux64" / f"{self.identifier}.so"
         self.uri = (self.dir / "resources").as_uri()
+        self.nx = len(root.find("ModelStructure").find("Derivatives"))
         self.vr, self.types = {}, {}
         for sv in root.iter("ScalarVariable"):
             name = sv.get("name")

@@ -9,6 +9,11 @@ share mutable state, so that every closed loop gives bit-identical results whate
   thread: the hashes of (theta1, u, xi_hat1..4) at every step are identical.
 - The same while one thread drives its own instances through refused calls and a failed step (into
   the error state): the other loops are unaffected and log nothing.
+- Model exchange: 64 closed loops of model-exchange instances (the same parameter spreads, output
+  feedback), each integrated by its own fixed-step explicit RK4 over both FMUs' states (0.05 s at
+  h = 1e-4; fmi2SetTime, fmi2SetContinuousStates, fmi2GetDerivatives at every stage,
+  fmi2CompletedIntegratorStep at every step), from 8 threads as above and one after another: the
+  hashes of (t, x, theta1, u) at every step are identical.
 """
 
 import ctypes as C
@@ -275,3 +280,145 @@ def test_failing_instance_does_not_affect_others(libs, sequential):
     assert not others, others[:5]
     mismatched = [i for i, (a, b) in enumerate(zip(threaded, sequential)) if a != b]
     assert not mismatched, f"loops {mismatched} changed while another thread's instance failed"
+
+
+# --- model exchange ---------------------------------------------------------------------------------
+
+ME_STEP = 1e-4
+ME_STEPS = 500  # 0.05 s
+ME_CHUNK = 25
+
+
+class MeLoop:
+    """A plant and a controller instantiated for model exchange, in output-feedback closed loop
+    (plant theta1 -> controller y, controller u -> plant tau), integrated with classical RK4 of
+    fixed step over the 8 continuous states of both."""
+
+    def __init__(self, plant, ctrl, log, index, theta1_start, eps):
+        self.plant, self.ctrl = plant, ctrl
+        self.names = (f"me_plant{index}", f"me_ctrl{index}")
+        self.p = plant.Instantiate(self.names[0].encode(), 0, plant.md.guid.encode(), plant.md.uri.encode(),
+                                   C.byref(log.callbacks), 0, 0)
+        self.c = ctrl.Instantiate(self.names[1].encode(), 0, ctrl.md.guid.encode(), ctrl.md.uri.encode(),
+                                  C.byref(log.callbacks), 0, 0)
+        assert self.p and self.c, "fmi2Instantiate(fmi2ModelExchange) returned NULL"
+        self.np, self.nc = plant.md.nx, ctrl.md.nx
+        self.vr_theta1, self.vr_tau = plant.vrs("theta1"), plant.vrs("tau")
+        self.vr_y, self.vr_u = ctrl.vrs("y"), ctrl.vrs("u")
+        self.buf = (C.c_double * max(self.np, self.nc))()
+        self.one = (C.c_double * 1)()
+        self.k = 0
+        self.hash = hashlib.sha256()
+        for lib, inst, name, value in ((plant, self.p, "theta1_start", theta1_start), (ctrl, self.c, "eps", eps)):
+            check(lib.SetupExperiment(inst, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")
+            check(lib.SetReal(inst, lib.vrs(name), 1, (C.c_double * 1)(value)), f"fmi2SetReal {name}")
+            check(lib.EnterInitializationMode(inst), "fmi2EnterInitializationMode")
+        check(plant.ExitInitializationMode(self.p), "fmi2ExitInitializationMode")
+        check(plant.GetReal(self.p, self.vr_theta1, 1, self.one), "fmi2GetReal theta1")
+        check(ctrl.SetReal(self.c, self.vr_y, 1, self.one), "fmi2SetReal y")
+        check(ctrl.ExitInitializationMode(self.c), "fmi2ExitInitializationMode")
+        for lib, inst in ((plant, self.p), (ctrl, self.c)):
+            check(lib.EnterContinuousTimeMode(inst), "fmi2EnterContinuousTimeMode")
+        self.x = self.states()
+
+    def states(self):
+        out = []
+        for lib, inst, n in ((self.plant, self.p, self.np), (self.ctrl, self.c, self.nc)):
+            check(lib.GetContinuousStates(inst, self.buf, n), "fmi2GetContinuousStates")
+            out += list(self.buf[:n])
+        return out
+
+    def rhs(self, t, x):
+        """The closed loop's derivatives at (t, x); also (theta1, u) there."""
+        P, Q = self.plant, self.ctrl
+        for lib, inst, part in ((P, self.p, x[:self.np]), (Q, self.c, x[self.np:])):
+            check(lib.SetTime(inst, t), f"fmi2SetTime({t})")
+            check(lib.SetContinuousStates(inst, (C.c_double * len(part))(*part), len(part)), "fmi2SetContinuousStates")
+        check(P.GetReal(self.p, self.vr_theta1, 1, self.one), "plant fmi2GetReal")
+        theta1 = self.one[0]
+        check(Q.SetReal(self.c, self.vr_y, 1, self.one), "controller fmi2SetReal y")
+        check(Q.GetReal(self.c, self.vr_u, 1, self.one), "controller fmi2GetReal u")
+        u = self.one[0]
+        check(P.SetReal(self.p, self.vr_tau, 1, self.one), "plant fmi2SetReal tau")
+        dx = []
+        for lib, inst, n in ((P, self.p, self.np), (Q, self.c, self.nc)):
+            check(lib.GetDerivatives(inst, self.buf, n), "fmi2GetDerivatives")
+            dx += list(self.buf[:n])
+        return dx, theta1, u
+
+    def advance(self, n):
+        """Up to n RK4 steps; True when the loop has reached the end."""
+        h = ME_STEP
+        enter, stop = C.c_int(), C.c_int()
+        for _ in range(min(n, ME_STEPS - self.k)):
+            t, x = self.k * h, self.x
+            k1, theta1, u = self.rhs(t, x)
+            k2, _, _ = self.rhs(t + h / 2, [a + h / 2 * b for a, b in zip(x, k1)])
+            k3, _, _ = self.rhs(t + h / 2, [a + h / 2 * b for a, b in zip(x, k2)])
+            k4, _, _ = self.rhs(t + h, [a + h * b for a, b in zip(x, k3)])
+            self.x = [a + h / 6 * (b1 + 2 * b2 + 2 * b3 + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]
+            self.k += 1
+            self.rhs(self.k * h, self.x)  # the accepted point, as a solver sets it before completing
+            for lib, inst in ((self.plant, self.p), (self.ctrl, self.c)):
+                check(lib.CompletedIntegratorStep(inst, 1, C.byref(enter), C.byref(stop)), "fmi2CompletedIntegratorStep")
+            self.hash.update(struct.pack(f"<{len(x) + 3}d", t, *x, theta1, u))
+        return self.k == ME_STEPS
+
+    def result(self):
+        return self.hash.hexdigest(), self.x[0], self.x[self.np]
+
+    def close(self):
+        for lib, inst in ((self.plant, self.p), (self.ctrl, self.c)):
+            lib.Terminate(inst)
+            lib.FreeInstance(inst)
+
+
+def make_me_loops(libs, log, tag):
+    plant, ctrl = libs
+    return [MeLoop(plant, ctrl, log, f"{tag}{i}", THETA1_START[i], EPS[i]) for i in range(N_LOOPS)]
+
+
+def test_model_exchange_threads_match_sequential(libs):
+    log = Log()
+    seq_loops = make_me_loops(libs, log, "seq")
+    try:
+        for loop in seq_loops:
+            while not loop.advance(ME_STEPS):
+                pass
+        sequential = [loop.result() for loop in seq_loops]
+    finally:
+        for loop in seq_loops:
+            loop.close()
+    assert not [e for e in log.entries if e[1] >= ERROR], log.entries[:5]
+    assert len({r[0] for r in sequential}) == N_LOOPS
+    assert all(math.isfinite(r[1]) and math.isfinite(r[2]) for r in sequential)
+
+    loops = make_me_loops(libs, log, "thr")
+    work = queue.Queue()
+    for loop in loops:
+        work.put(loop)
+    users, lock = {}, threading.Lock()
+
+    def worker():
+        while True:
+            try:
+                loop = work.get_nowait()
+            except queue.Empty:
+                return
+            with lock:
+                users.setdefault(id(loop), set()).add(threading.get_ident())
+            if not loop.advance(ME_CHUNK):
+                work.put(loop)
+
+    try:
+        with ThreadPoolExecutor(max_workers=N_THREADS) as pool:
+            for f in [pool.submit(worker) for _ in range(N_THREADS)]:
+                f.result()
+        threaded = [loop.result() for loop in loops]
+    finally:
+        for loop in loops:
+            loop.close()
+    assert sum(len(u) > 1 for u in users.values()) > 0, "no loop moved between threads"
+    assert not [e for e in log.entries if e[1] >= ERROR], log.entries[:5]
+    mismatched = [i for i, (a, b) in enumerate(zip(threaded, sequential)) if a != b]
+    assert not mismatched, f"model-exchange loops {mismatched} differ between threaded and sequential runs"
