@@ -6,12 +6,19 @@
   mid-run and refused calls (unknown value reference, NaN, doStep in the wrong state).
 - cycles: many instantiate ... free cycles of each FMU (with FMU states) leak nothing
   ("definitely lost" and "indirectly lost" both 0 bytes).
+- me-loop: both FMUs instantiated for model exchange, the closed loop integrated by fixed-step RK4
+  (event iterations, nominals, event indicators, FMU states through bytes mid-run, refused calls:
+  NaN state, nx/ni other than the model's, time NaN and before the accepted time, NULL arrays,
+  fmi2DoStep, calls in the wrong mode): no memcheck error, nothing lost, and the final theta1 and
+  xi_hat1 bit-identical natively, under valgrind and in tests/test_threads.py's Python integrator of
+  the same loop through ctypes.
 
 valgrind is required: the tests fail (they do not skip) when it is missing.
 """
 
 import re
 import shutil
+import struct
 import subprocess
 from pathlib import Path
 
@@ -194,3 +201,41 @@ def test_hostile_suite_memcheck_clean(which, fmus, valgrind):
     assert all(r["ok"] for r in results), [r for r in results if not r["ok"]]
     summary = re.search(r"ERROR SUMMARY: (\d+) errors", run.stderr)
     assert summary and summary.group(1) == "0" and run.returncode != 99, run.stderr[-6000:]
+
+
+# --- model exchange under memcheck -------------------------------------------------------------------
+
+def test_model_exchange_loop_memcheck_clean_and_same_result(fmus, driver, valgrind):
+    from test_threads import ME_STEP, ME_STEPS, Lib, Log, MeLoop
+
+    plant, ctrl = fmus
+    theta1_start, eps = 0.1, 0.01
+    args = ["mode=me-loop", f"n={ME_STEPS}", f"h={ME_STEP!r}", f"theta1_start={theta1_start!r}", f"eps={eps!r}",
+            f"c.ni={ctrl.ni}", *common_args(plant, ctrl),
+            f"p.theta1_start={plant.vr['theta1_start']}", f"c.eps={ctrl.vr['eps']}", f"c.u={ctrl.vr['u']}"]
+    native = run([str(driver), *args])
+    assert native.returncode == 0, native.stderr[-3000:]
+    assert "state-restore ok" in native.stdout
+    assert re.search(r"^refused 13$", native.stdout, re.M), native.stdout
+    want = final_values(native.stdout)
+    assert set(want) == {"theta1", "xi_hat1"}, native.stdout
+
+    vg = run([*valgrind, str(driver), *args])
+    assert memcheck_errors(vg.stderr) == 0 and vg.returncode == 0, vg.stderr[-6000:]
+    leaks = leak_summary(vg.stderr)
+    if "All heap blocks were freed -- no leaks are possible" in vg.stderr:
+        leaks = {"definitely lost": 0, "indirectly lost": 0}
+    assert leaks.get("definitely lost") == 0 and leaks.get("indirectly lost") == 0, (leaks, vg.stderr[-3000:])
+    assert final_values(vg.stdout) == want, (vg.stdout, native.stdout)
+
+    # The same loop and integrator in Python through ctypes, without the detour: the same bits.
+    loop = MeLoop(Lib(plant), Lib(ctrl), Log(), "mem", theta1_start, eps)
+    try:
+        while not loop.advance(ME_STEPS):
+            pass
+        x = loop.x
+    finally:
+        loop.close()
+    got = {"theta1": x[0], "xi_hat1": x[plant.nx]}
+    for name, value in got.items():
+        assert struct.pack("<d", float.fromhex(want[name][1])) == struct.pack("<d", value), (name, want[name], value)

@@ -1,13 +1,16 @@
-/* A small FMI 2.0 co-simulation master in C for FlexibleJointPlant and SmcHgoController, used by
- * tests/test_memory.py (natively and under valgrind).
+/* A small FMI 2.0 master in C for FlexibleJointPlant and SmcHgoController, co-simulation and model
+ * exchange, used by tests/test_memory.py (natively and under valgrind).
  *
  * Every argument is KEY=VALUE:
- *   mode=closed-loop|cycles
+ *   mode=closed-loop|cycles|me-loop
  *   plant.so=PATH plant.guid=GUID plant.uri=URI   (and ctrl.so, ctrl.guid, ctrl.uri)
  *   p.NAME=VR, c.NAME=VR                           value references from the modelDescription.xml
  *   p.unknown_vr=VR, c.unknown_vr=VR               a value reference that neither model declares
  *   closed-loop: stop=S h=H feedback=output|state  (the fmpy master's order of calls, cosim/master.py)
  *   cycles:      n=N
+ *   me-loop:     n=STEPS h=H theta1_start=X eps=E c.ni=NI  (model exchange, output feedback, classical RK4 of
+ *                fixed step H over the 8 states of both, the order of tests/test_threads.py's MeLoop)
+ * me-loop prints "theta1 %.17g %a", "xi_hat1 %.17g %a", "refused K" and "state-restore ok".
  * closed-loop prints "theta1 %.17g %a" and "u %.17g %a" at the stop time, plus "refused K" and
  * "state-restore ok"; any unexpected status makes the driver exit with status 1.
  */
@@ -23,6 +26,11 @@ typedef void *fmi2FMUstate;
 typedef unsigned int fmi2ValueReference;
 typedef int fmi2Boolean;
 typedef int fmi2Status;
+typedef struct {
+    fmi2Boolean newDiscreteStatesNeeded, terminateSimulation, nominalsOfContinuousStatesChanged,
+        valuesOfContinuousStatesChanged, nextEventTimeDefined;
+    double nextEventTime;
+} fmi2EventInfo;
 enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending };
 
 typedef struct {
@@ -53,6 +61,17 @@ typedef struct {
     fmi2Status (*SerializedFMUstateSize)(fmi2Component, fmi2FMUstate, size_t *);
     fmi2Status (*SerializeFMUstate)(fmi2Component, fmi2FMUstate, char *, size_t);
     fmi2Status (*DeSerializeFMUstate)(fmi2Component, const char *, size_t, fmi2FMUstate *);
+    /* model exchange */
+    fmi2Status (*EnterEventMode)(fmi2Component);
+    fmi2Status (*NewDiscreteStates)(fmi2Component, fmi2EventInfo *);
+    fmi2Status (*EnterContinuousTimeMode)(fmi2Component);
+    fmi2Status (*CompletedIntegratorStep)(fmi2Component, fmi2Boolean, fmi2Boolean *, fmi2Boolean *);
+    fmi2Status (*SetTime)(fmi2Component, double);
+    fmi2Status (*SetContinuousStates)(fmi2Component, const double *, size_t);
+    fmi2Status (*GetDerivatives)(fmi2Component, double *, size_t);
+    fmi2Status (*GetEventIndicators)(fmi2Component, double *, size_t);
+    fmi2Status (*GetContinuousStates)(fmi2Component, double *, size_t);
+    fmi2Status (*GetNominalsOfContinuousStates)(fmi2Component, double *, size_t);
     const char *guid, *uri;
 } Fmu;
 
@@ -139,6 +158,16 @@ static void load(Fmu *f, const char *label) {
     *(void **)&f->SerializedFMUstateSize = sym(f, "fmi2SerializedFMUstateSize");
     *(void **)&f->SerializeFMUstate = sym(f, "fmi2SerializeFMUstate");
     *(void **)&f->DeSerializeFMUstate = sym(f, "fmi2DeSerializeFMUstate");
+    *(void **)&f->EnterEventMode = sym(f, "fmi2EnterEventMode");
+    *(void **)&f->NewDiscreteStates = sym(f, "fmi2NewDiscreteStates");
+    *(void **)&f->EnterContinuousTimeMode = sym(f, "fmi2EnterContinuousTimeMode");
+    *(void **)&f->CompletedIntegratorStep = sym(f, "fmi2CompletedIntegratorStep");
+    *(void **)&f->SetTime = sym(f, "fmi2SetTime");
+    *(void **)&f->SetContinuousStates = sym(f, "fmi2SetContinuousStates");
+    *(void **)&f->GetDerivatives = sym(f, "fmi2GetDerivatives");
+    *(void **)&f->GetEventIndicators = sym(f, "fmi2GetEventIndicators");
+    *(void **)&f->GetContinuousStates = sym(f, "fmi2GetContinuousStates");
+    *(void **)&f->GetNominalsOfContinuousStates = sym(f, "fmi2GetNominalsOfContinuousStates");
 }
 
 static fmi2Component instantiate(Fmu *f, const char *name) {
@@ -332,12 +361,160 @@ static int cycles(void) {
     return 0;
 }
 
+/* ---------------------------------------------------------------------------------------------- */
+/* Model exchange: the closed loop as one ODE over both FMUs' states, classical RK4 of fixed step. */
+
+#define NXP 4
+#define NXC 4
+#define NX (NXP + NXC)
+#define NZ_MAX 16
+
+typedef struct {
+    Fmu *P, *Q;
+    fmi2Component p, q;
+    fmi2ValueReference v_theta1, v_tau, v_y, v_u;
+} MeLoop;
+
+/* The derivatives at (t, x) (tests/test_threads.py MeLoop.rhs: states, theta1 -> y, u -> tau). */
+static void me_rhs(MeLoop *L, double t, const double *x, double *dx, double *theta1, double *u) {
+    OK(L->P->SetTime(L->p, t));
+    OK(L->P->SetContinuousStates(L->p, x, NXP));
+    OK(L->Q->SetTime(L->q, t));
+    OK(L->Q->SetContinuousStates(L->q, x + NXP, NXC));
+    OK(L->P->GetReal(L->p, &L->v_theta1, 1, theta1));
+    OK(L->Q->SetReal(L->q, &L->v_y, 1, theta1));
+    OK(L->Q->GetReal(L->q, &L->v_u, 1, u));
+    OK(L->P->SetReal(L->p, &L->v_tau, 1, u));
+    OK(L->P->GetDerivatives(L->p, dx, NXP));
+    OK(L->Q->GetDerivatives(L->q, dx + NXP, NXC));
+}
+
+static void me_step(MeLoop *L, long k, double h, double *x) {
+    double k1[NX], k2[NX], k3[NX], k4[NX], y[NX], th, u, t = (double)k * h;
+    me_rhs(L, t, x, k1, &th, &u);
+    for (int i = 0; i < NX; i++) y[i] = x[i] + h / 2 * k1[i];
+    me_rhs(L, t + h / 2, y, k2, &th, &u);
+    for (int i = 0; i < NX; i++) y[i] = x[i] + h / 2 * k2[i];
+    me_rhs(L, t + h / 2, y, k3, &th, &u);
+    for (int i = 0; i < NX; i++) y[i] = x[i] + h * k3[i];
+    me_rhs(L, t + h, y, k4, &th, &u);
+    for (int i = 0; i < NX; i++) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    me_rhs(L, (double)(k + 1) * h, x, k1, &th, &u); /* the accepted point */
+    fmi2Boolean enter = 7, stop = 7;
+    OK(L->P->CompletedIntegratorStep(L->p, 1, &enter, &stop));
+    if (enter || stop) die("plant: fmi2CompletedIntegratorStep asked for an event or to stop");
+    OK(L->Q->CompletedIntegratorStep(L->q, 1, &enter, &stop));
+    if (enter || stop) die("controller: fmi2CompletedIntegratorStep asked for an event or to stop");
+}
+
+static fmi2Component instantiate_me(Fmu *f, const char *name) {
+    fmi2Component c = f->Instantiate(name, 0 /* fmi2ModelExchange */, f->guid, f->uri, &callbacks, 0, 0);
+    if (!c) die("fmi2Instantiate(fmi2ModelExchange) returned NULL");
+    return c;
+}
+
+static int me_loop(void) {
+    Fmu P, Q;
+    load(&P, "plant");
+    load(&Q, "ctrl");
+    long n = atol(arg("n"));
+    double h = atof(arg("h")), theta1_start = atof(arg("theta1_start")), eps = atof(arg("eps"));
+    int refused = 0;
+    MeLoop L = {&P, &Q, NULL, NULL, vr("p", "theta1"), vr("p", "tau"), vr("c", "y"), vr("c", "u")};
+    fmi2ValueReference v_ts = vr("p", "theta1_start"), v_eps = vr("c", "eps");
+    L.p = instantiate_me(&P, "me_plant");
+    L.q = instantiate_me(&Q, "me_controller");
+    OK(P.SetupExperiment(L.p, 0, 0.0, 0.0, 0, 0.0));
+    OK(P.SetReal(L.p, &v_ts, 1, &theta1_start));
+    OK(P.EnterInitializationMode(L.p));
+    OK(Q.SetupExperiment(L.q, 0, 0.0, 0.0, 0, 0.0));
+    OK(Q.SetReal(L.q, &v_eps, 1, &eps));
+    OK(Q.EnterInitializationMode(L.q));
+    double x[NX], dx[NX], z[NZ_MAX], nominal[NX], th, nan_value = NAN;
+    REFUSED(P.SetTime(L.p, 0.0));                 /* initialization mode */
+    REFUSED(P.GetDerivatives(L.p, dx, NXP));      /* initialization mode */
+    OK(P.ExitInitializationMode(L.p));
+    OK(P.GetReal(L.p, &L.v_theta1, 1, &th));
+    OK(Q.SetReal(L.q, &L.v_y, 1, &th));
+    OK(Q.ExitInitializationMode(L.q));
+    /* event mode: the initial event iteration */
+    fmi2EventInfo info;
+    OK(P.NewDiscreteStates(L.p, &info));
+    OK(Q.NewDiscreteStates(L.q, &info));
+    OK(P.EnterContinuousTimeMode(L.p));
+    OK(Q.EnterContinuousTimeMode(L.q));
+    OK(P.GetNominalsOfContinuousStates(L.p, nominal, NXP));
+    OK(Q.GetNominalsOfContinuousStates(L.q, nominal + NXP, NXC));
+    OK(P.GetContinuousStates(L.p, x, NXP));
+    OK(Q.GetContinuousStates(L.q, x + NXP, NXC));
+
+    long mid = n / 2;
+    for (long k = 0; k < n; k++) {
+        if (k == mid) {
+            double t = (double)k * h, bad[NX];
+            /* Refused calls mid-run: they must change nothing. */
+            memcpy(bad, x, sizeof bad);
+            bad[1] = nan_value;
+            REFUSED(P.SetContinuousStates(L.p, bad, NXP));
+            REFUSED(Q.SetContinuousStates(L.q, x + NXP, NXC + 1)); /* nx other than the model's */
+            REFUSED(P.SetTime(L.p, nan_value));
+            REFUSED(Q.SetTime(L.q, t - 1e-3));                     /* before the accepted time */
+            REFUSED(P.GetDerivatives(L.p, NULL, NXP));
+            REFUSED(Q.GetEventIndicators(L.q, z, NZ_MAX));         /* ni other than the model's */
+            REFUSED(P.DoStep(L.p, t, h, 1));                       /* a co-simulation function */
+            REFUSED(Q.NewDiscreteStates(L.q, &info));              /* continuous-time mode */
+            /* Snapshot both (through serialized bytes), run ahead through an event, restore. */
+            fmi2FMUstate sp = round_trip_state(&P, L.p), sq = round_trip_state(&Q, L.q);
+            double x0[NX], xr[NX];
+            memcpy(x0, x, sizeof x0);
+            OK(P.EnterEventMode(L.p));
+            OK(Q.EnterEventMode(L.q));
+            OK(P.NewDiscreteStates(L.p, &info));
+            OK(Q.NewDiscreteStates(L.q, &info));
+            if (info.newDiscreteStatesNeeded || info.terminateSimulation) die("fmi2NewDiscreteStates asked for more");
+            OK(P.EnterContinuousTimeMode(L.p));
+            OK(Q.EnterContinuousTimeMode(L.q));
+            for (int i = 0; i < NXP; i++) x[i] += 0.01; /* another trajectory */
+            for (long j = 0; j < 50; j++) me_step(&L, k + j, h, x);
+            OK(P.SetFMUstate(L.p, sp));
+            OK(Q.SetFMUstate(L.q, sq));
+            OK(P.FreeFMUstate(L.p, &sp));
+            OK(Q.FreeFMUstate(L.q, &sq));
+            OK(P.GetContinuousStates(L.p, xr, NXP));
+            OK(Q.GetContinuousStates(L.q, xr + NXP, NXC));
+            if (memcmp(x0, xr, sizeof x0)) die("continuous states after fmi2SetFMUstate differ from the snapshot's");
+            memcpy(x, xr, sizeof x);
+            REFUSED(P.SetTime(L.p, t - 1e-3)); /* the accepted time came back with the state */
+            printf("state-restore ok\n");
+        }
+        me_step(&L, k, h, x);
+    }
+    size_t ni = (size_t)atol(arg("c.ni"));
+    if (ni > NZ_MAX) die("c.ni too large");
+    OK(Q.GetEventIndicators(L.q, z, ni));
+    double u;
+    me_rhs(&L, (double)n * h, x, dx, &th, &u);
+    printf("theta1 %.17g %a\n", th, th);
+    printf("xi_hat1 %.17g %a\n", x[NXP], x[NXP]);
+    OK(P.Terminate(L.p));
+    OK(Q.Terminate(L.q));
+    REFUSED(P.SetTime(L.p, 1.0)); /* terminated */
+    REFUSED(Q.GetContinuousStates(L.q, NULL, NXC));
+    printf("refused %d\n", refused);
+    P.FreeInstance(L.p);
+    Q.FreeInstance(L.q);
+    dlclose(P.lib);
+    dlclose(Q.lib);
+    return 0;
+}
+
 int main(int argc, char **argv) {
     g_argc = argc;
     g_argv = argv;
     const char *mode = arg("mode");
     if (strcmp(mode, "closed-loop") == 0) return closed_loop();
     if (strcmp(mode, "cycles") == 0) return cycles();
+    if (strcmp(mode, "me-loop") == 0) return me_loop();
     fprintf(stderr, "cosim_driver: unknown mode %s\n", mode);
     return 2;
 }
