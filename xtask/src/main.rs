@@ -17,10 +17,13 @@
 //! - `venv`: create or refresh `.venv` from `tests/requirements.txt` and install the package
 //!   `python/` (`sfjrm_cosim`) in it, editable.
 //! - `publish`: copy the results files the docs quote from `results/` into `docs/results/`.
+//! - `fuzz [--seconds N | --runs N] [TARGET ...]`: coverage-guided fuzzing of the C API with
+//!   cargo fuzz (nightly), every target of `fuzz/` for N seconds each (default 25), see `fuzz.rs`.
 
 mod bench;
 mod dist;
 mod doc;
+mod fuzz;
 mod publish;
 mod python;
 mod ssp;
@@ -113,8 +116,9 @@ fn main() -> ExitCode {
         Some("bench") => bench::bench(rest),
         Some("venv") => python::venv().map(|_| ()),
         Some("publish") => publish::publish(),
+        Some("fuzz") => fuzz::fuzz(rest),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | paper [ARGS] | campaign [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish>"
+            "usage: cargo xtask <dist [--out-dir DIR] | run [ARGS] | paper [ARGS] | campaign [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish | fuzz [--seconds N | --runs N] [TARGET ...]>"
                 .into(),
         ),
     };

@@ -1,0 +1,777 @@
+//! Sequences of FMI 2.0 calls (co-simulation and model exchange) decoded from the input, on one
+//! instance of the plant or the controller.
+//!
+//! Input: a selector byte (bit 0: plant or controller; bit 1: co-simulation or model exchange;
+//! bit 2: logging on), then operations, each an opcode byte followed by the bytes its arguments
+//! take (see [`Reader`]): lifecycle calls, getters and setters of any value reference with
+//! special or raw values, steps, times, continuous states of any length, NULL arrays and
+//! pointers, FMU states got, set, freed, serialized, damaged and deserialized, calls on a NULL
+//! instance, and instantiating again (either interface).
+//!
+//! Invariants, per call: a status in 0..=4, never Fatal; a NULL instance gives Error; a function
+//! of the other interface gives Error; a call that returns Error leaves the serialized FMU state
+//! byte-identical, except a failing `fmi2DoStep`, which may only enter the error state (where a
+//! valid `fmi2DoStep` is refused and the getters work); `fmi2SetTime` never accepts a
+//! non-finite time or one before the last accepted time; `fmi2SetContinuousStates` never a
+//! non-finite value or a count other than the model's; accepted serialized bytes deserialize
+//! into a state that serializes to the same bytes.
+
+#![no_main]
+#![feature(c_variadic)]
+
+mod common;
+
+use std::ffi::{c_char, c_int, c_void};
+use std::ptr::{null, null_mut};
+
+use common::*;
+use libfuzzer_sys::fuzz_target;
+use sfjrm::fmi::Model;
+use sfjrm::fmi::ffi::calls;
+use sfjrm::fmi::ffi::{Component, EventInfo, FmuState};
+use sfjrm::fmi::instance::TIME_TOLERANCE;
+use sfjrm::fmi::state_machine::Call;
+
+const MAX_OPS: usize = 64;
+
+fuzz_target!(|data: &[u8]| {
+    let mut r = Reader { data, pos: 0 };
+    let selector = r.byte();
+    if selector & 1 == 0 {
+        Run::<Plant>::new(selector).go(&mut r);
+    } else {
+        Run::<Controller>::new(selector).go(&mut r);
+    }
+});
+
+/// The input as arguments; past its end every read gives 0.
+struct Reader<'a> {
+    data: &'a [u8],
+    pos: usize,
+}
+
+/// Reals a master passes, special and ordinary; a tag byte >= their number reads 8 raw bytes.
+const REALS: [f64; 20] = [
+    0.0,
+    1e-3,
+    -1e-3,
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    1e308,
+    -0.0,
+    5e-324,
+    1e-2,
+    0.5,
+    1.0,
+    -1.0,
+    10.0,
+    1e-4,
+    2.0,
+    0.1,
+    -1e308,
+    1e300,
+    0.01,
+];
+
+impl Reader<'_> {
+    fn done(&self) -> bool {
+        self.pos >= self.data.len()
+    }
+
+    fn byte(&mut self) -> u8 {
+        let b = self.data.get(self.pos).copied().unwrap_or(0);
+        self.pos += 1;
+        b
+    }
+
+    fn real(&mut self) -> f64 {
+        let tag = self.byte() as usize;
+        if tag < REALS.len() * 8 {
+            return REALS[tag % REALS.len()];
+        }
+        let mut b = [0u8; 8];
+        for x in &mut b {
+            *x = self.byte();
+        }
+        f64::from_le_bytes(b)
+    }
+
+    fn flag(&mut self) -> bool {
+        self.byte() & 1 == 1
+    }
+
+    /// Mostly false: a NULL pointer where the standard wants one.
+    fn null(&mut self) -> bool {
+        self.byte() & 7 == 7
+    }
+
+    fn u32(&mut self) -> u32 {
+        u32::from_le_bytes([self.byte(), self.byte(), self.byte(), self.byte()])
+    }
+}
+
+struct Run<M: Model> {
+    api: Api<M>,
+    c: Component,
+    kind: c_int,
+    logging: bool,
+    /// Live FMU states of `c`.
+    states: Vec<FmuState>,
+    /// Serialized states (valid across instances of this model).
+    blobs: Vec<Vec<u8>>,
+    /// The time a well-behaved master would use next (co-simulation: the communication point).
+    t: f64,
+    start: f64,
+    /// Model exchange: the last accepted time; `None` when unknown (after an FMU state was set).
+    accepted: Option<f64>,
+    vrs: Vec<u32>,
+}
+
+/// What a call did besides its status, for the invariants.
+#[derive(Default)]
+struct Expect {
+    /// The call may change the instance when it returns Error (a failing `fmi2DoStep`).
+    may_fail_into_error: bool,
+    /// `fmi2SetTime(t)`.
+    set_time: Option<f64>,
+    /// `fmi2SetContinuousStates` with these values (`None`: NULL) and this count.
+    set_states: Option<(Option<Vec<f64>>, usize)>,
+}
+
+impl<M: Model> Run<M> {
+    fn new(selector: u8) -> Self {
+        let api = Api::<M>::new();
+        let kind = if selector & 2 == 0 { CS } else { ME };
+        let logging = selector & 4 != 0;
+        let mut vrs: Vec<u32> = M::INFO.variables.iter().map(|v| v.vr).collect();
+        vrs.extend([vrs.iter().max().copied().unwrap_or(0) + 1, u32::MAX]);
+        let c = api.instantiate(c"fuzzed", kind, &api.guid, logging);
+        assert!(
+            !c.is_null(),
+            "fmi2Instantiate with valid arguments returned NULL"
+        );
+        Run {
+            api,
+            c,
+            kind,
+            logging,
+            states: Vec::new(),
+            blobs: Vec::new(),
+            t: 0.0,
+            start: 0.0,
+            accepted: Some(0.0),
+            vrs,
+        }
+    }
+
+    fn go(mut self, r: &mut Reader) {
+        for _ in 0..MAX_OPS {
+            if r.done() {
+                break;
+            }
+            self.op(r);
+        }
+        self.free_all();
+    }
+
+    fn free_all(&mut self) {
+        for mut s in std::mem::take(&mut self.states) {
+            self.api.free_state(self.c, &mut s);
+        }
+        self.api.free_instance(self.c);
+        self.c = null_mut();
+    }
+
+    fn vr(&mut self, r: &mut Reader) -> u32 {
+        let b = r.byte() as usize;
+        if b == 255 {
+            return r.u32();
+        }
+        self.vrs[b % self.vrs.len()]
+    }
+
+    /// Length of a vector argument: the model's nx or ni, or another.
+    fn length(&self, r: &mut Reader, model: usize) -> usize {
+        match r.byte() % 8 {
+            0..=3 => model,
+            4 => 0,
+            5 => model + 1,
+            6 => model.saturating_sub(1),
+            _ => r.byte() as usize % 12,
+        }
+    }
+
+    fn op(&mut self, r: &mut Reader) {
+        let c = self.c;
+        let code = r.byte() % 36;
+        let mut expect = Expect::default();
+        // the instance before the call (not for the two operations that do not use it)
+        let before = if matches!(code, 33 | 34) {
+            None
+        } else {
+            self.api.snapshot(c)
+        };
+        // SAFETY (every call below): arrays are live and at least as long as the count passed,
+        // or NULL; FMU states are live states of this instance, NULL, or garbage the runtime
+        // must refuse by its tag (never freed memory).
+        let (status, call) = unsafe {
+            match code {
+                0 => {
+                    let (start, stop_def, stop) = (r.real(), c_int::from(r.flag()), r.real());
+                    let st = calls::setup_experiment::<M>(c, start, stop_def, stop);
+                    if st == OK {
+                        self.t = start;
+                        self.start = start;
+                        self.accepted = Some(start);
+                    }
+                    (st, Call::SetupExperiment)
+                }
+                1 => (
+                    calls::simple::<M>(c, Call::EnterInitializationMode),
+                    Call::EnterInitializationMode,
+                ),
+                2 => {
+                    let st = calls::simple::<M>(c, Call::ExitInitializationMode);
+                    if st == OK || st == WARNING {
+                        self.t = self.start;
+                        self.accepted = Some(self.start);
+                    }
+                    (st, Call::ExitInitializationMode)
+                }
+                3 => (calls::simple::<M>(c, Call::Terminate), Call::Terminate),
+                4 => {
+                    let st = calls::simple::<M>(c, Call::Reset);
+                    if st == OK {
+                        (self.t, self.start, self.accepted) = (0.0, 0.0, Some(0.0));
+                    }
+                    (st, Call::Reset)
+                }
+                5 | 6 => {
+                    // fmi2GetReal / fmi2SetReal of up to 4 references
+                    let n = (r.byte() % 5) as usize;
+                    let vr: Vec<u32> = (0..n).map(|_| self.vr(r)).collect();
+                    let mut vals: Vec<f64> = (0..n).map(|_| r.real()).collect();
+                    let (pv, px) = (
+                        if r.null() { null() } else { vr.as_ptr() },
+                        if r.null() {
+                            null_mut()
+                        } else {
+                            vals.as_mut_ptr()
+                        },
+                    );
+                    if code == 5 {
+                        (
+                            calls::get::<M, f64>(c, Call::GetReal, pv, n, px),
+                            Call::GetReal,
+                        )
+                    } else {
+                        (
+                            calls::set::<M, f64>(c, Call::SetReal, pv, n, px),
+                            Call::SetReal,
+                        )
+                    }
+                }
+                7 | 8 => {
+                    let vr = [self.vr(r)];
+                    let mut v = [r.u32() as i32];
+                    if code == 7 {
+                        (
+                            calls::get::<M, i32>(
+                                c,
+                                Call::GetInteger,
+                                vr.as_ptr(),
+                                1,
+                                v.as_mut_ptr(),
+                            ),
+                            Call::GetInteger,
+                        )
+                    } else {
+                        (
+                            calls::set::<M, i32>(c, Call::SetInteger, vr.as_ptr(), 1, v.as_ptr()),
+                            Call::SetInteger,
+                        )
+                    }
+                }
+                9 | 10 => {
+                    let vr = [self.vr(r)];
+                    let mut v = [c_int::from(r.byte()) - 1];
+                    if code == 9 {
+                        (
+                            calls::get_boolean::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr()),
+                            Call::GetBoolean,
+                        )
+                    } else {
+                        (
+                            calls::set_boolean::<M>(c, vr.as_ptr(), 1, v.as_ptr()),
+                            Call::SetBoolean,
+                        )
+                    }
+                }
+                11 => {
+                    // fmi2DoStep: at the current point mostly, a step of the table mostly
+                    let t = match r.byte() % 4 {
+                        0..=2 => self.t,
+                        _ => r.real(),
+                    };
+                    let h = [1e-3, 1e-4, 1e-4, 1e-2][r.byte() as usize % 4];
+                    let h = if r.byte() % 8 == 7 { r.real() } else { h };
+                    expect.may_fail_into_error = true;
+                    let st = calls::do_step::<M>(c, t, h);
+                    if st == OK || st == WARNING {
+                        self.t = t + h;
+                    }
+                    (st, Call::DoStep)
+                }
+                12 => {
+                    let mut s: FmuState = null_mut();
+                    let slot = if r.null() {
+                        null_mut()
+                    } else {
+                        &mut s as *mut FmuState
+                    };
+                    let st = calls::get_fmu_state::<M>(c, slot);
+                    if st == OK && !s.is_null() {
+                        self.states.push(s);
+                    }
+                    (st, Call::GetFmuState)
+                }
+                13 => {
+                    let s = self.state(r);
+                    let st = calls::set_fmu_state::<M>(c, s);
+                    if st == OK {
+                        self.accepted = None;
+                    }
+                    (st, Call::SetFmuState)
+                }
+                14 => {
+                    let i = r.byte() as usize;
+                    if self.states.is_empty() || r.null() {
+                        let mut s = self.garbage(r);
+                        (calls::free_fmu_state::<M>(c, &mut s), Call::FreeFmuState)
+                    } else {
+                        let k = i % self.states.len();
+                        let mut s = self.states[k];
+                        let st = calls::free_fmu_state::<M>(c, &mut s);
+                        if st == OK {
+                            assert!(s.is_null(), "fmi2FreeFMUstate did not clear the slot");
+                            self.states.swap_remove(k);
+                        }
+                        (st, Call::FreeFmuState)
+                    }
+                }
+                15 => {
+                    // size and serialize, with a buffer too small now and then
+                    let s = self.state(r);
+                    let mut size = 0usize;
+                    let st = calls::serialized_fmu_state_size::<M>(c, s, &mut size);
+                    status_ok("fmi2SerializedFMUstateSize", st);
+                    let short = (r.byte() % 4 == 3) as usize * (1 + r.byte() as usize);
+                    let n = size.saturating_sub(short);
+                    let mut buf = vec![0u8; n.max(1)];
+                    let st =
+                        calls::serialize_fmu_state::<M>(c, s, buf.as_mut_ptr().cast::<c_char>(), n);
+                    if st == OK {
+                        assert_eq!(
+                            short, 0,
+                            "fmi2SerializeFMUstate wrote into a buffer too small"
+                        );
+                        buf.truncate(n);
+                        self.blobs.push(buf);
+                    }
+                    (st, Call::SerializeFmuState)
+                }
+                16 => {
+                    // deserialize a blob as is, damaged, or the input's own bytes
+                    let mut bytes = match (self.blobs.len(), r.byte() % 4) {
+                        (0, _) | (_, 3) => {
+                            let n = r.byte() as usize;
+                            (0..n).map(|_| r.byte()).collect()
+                        }
+                        (k, _) => self.blobs[r.byte() as usize % k].clone(),
+                    };
+                    match r.byte() % 4 {
+                        1 if !bytes.is_empty() => {
+                            let p = r.byte() as usize * 7 % bytes.len();
+                            bytes[p] ^= 1 << (r.byte() % 8);
+                        }
+                        2 => bytes.truncate(r.byte() as usize * 3),
+                        _ => {}
+                    }
+                    let st = if r.null() {
+                        calls::deserialize_fmu_state::<M>(
+                            c,
+                            bytes.as_ptr().cast(),
+                            bytes.len(),
+                            null_mut(),
+                        )
+                    } else {
+                        let mut s = null_mut();
+                        let st = self.api.deserialize(c, &bytes, &mut s);
+                        if st == OK {
+                            assert!(!s.is_null(), "an accepted deserialization gave NULL");
+                            let again = self
+                                .api
+                                .serialize(c, s)
+                                .expect("an accepted state serializes");
+                            assert_eq!(again, bytes, "accepted bytes re-serialize to other bytes");
+                            self.states.push(s);
+                        }
+                        st
+                    };
+                    (st, Call::DeSerializeFmuState)
+                }
+                17 => (
+                    calls::mode::<M>(c, Call::EnterEventMode),
+                    Call::EnterEventMode,
+                ),
+                18 => {
+                    let mut info = EventInfo {
+                        new_discrete_states_needed: 7,
+                        terminate_simulation: 7,
+                        nominals_of_continuous_states_changed: 7,
+                        values_of_continuous_states_changed: 7,
+                        next_event_time_defined: 7,
+                        next_event_time: -1.0,
+                    };
+                    let p = if r.null() {
+                        null_mut()
+                    } else {
+                        &mut info as *mut EventInfo
+                    };
+                    (
+                        calls::new_discrete_states::<M>(c, p),
+                        Call::NewDiscreteStates,
+                    )
+                }
+                19 => (
+                    calls::mode::<M>(c, Call::EnterContinuousTimeMode),
+                    Call::EnterContinuousTimeMode,
+                ),
+                20 => {
+                    let (mut e, mut s) = (7, 7);
+                    let pe = if r.null() {
+                        null_mut()
+                    } else {
+                        &mut e as *mut c_int
+                    };
+                    let ps = if r.null() {
+                        null_mut()
+                    } else {
+                        &mut s as *mut c_int
+                    };
+                    let st = calls::completed_integrator_step::<M>(c, pe, ps);
+                    if st == OK {
+                        assert!(
+                            e == 0 && s == 0,
+                            "fmi2CompletedIntegratorStep: a step event or terminate ({e}, {s})"
+                        );
+                    }
+                    (st, Call::CompletedIntegratorStep)
+                }
+                21 => {
+                    let t = match r.byte() % 6 {
+                        0 => self.t,
+                        1 | 2 => self.t + 1e-3,
+                        3 => self.t - 1e-4,
+                        4 => self.t + r.real(),
+                        _ => r.real(),
+                    };
+                    expect.set_time = Some(t);
+                    (calls::set_time::<M>(c, t), Call::SetTime)
+                }
+                22 => {
+                    let n = self.length(r, self.api.nx());
+                    let x: Vec<f64> = (0..n.max(1))
+                        .map(|_| {
+                            if r.byte() % 4 == 0 {
+                                r.real()
+                            } else {
+                                (r.byte() as f64 - 128.0) / 64.0
+                            }
+                        })
+                        .collect();
+                    let is_null = r.null();
+                    expect.set_states = Some(((!is_null).then(|| x[..n].to_vec()), n));
+                    let p = if is_null { null() } else { x.as_ptr() };
+                    (
+                        calls::set_continuous_states::<M>(c, p, n),
+                        Call::SetContinuousStates,
+                    )
+                }
+                23..=26 => {
+                    let call = [
+                        Call::GetDerivatives,
+                        Call::GetEventIndicators,
+                        Call::GetContinuousStates,
+                        Call::GetNominalsOfContinuousStates,
+                    ][code as usize - 23];
+                    let model = if call == Call::GetEventIndicators {
+                        self.api.ni()
+                    } else {
+                        self.api.nx()
+                    };
+                    let n = self.length(r, model);
+                    let mut out = vec![0.0; n.max(1)];
+                    let (p, n) = if r.null() {
+                        (null_mut(), if r.flag() { usize::MAX } else { n })
+                    } else {
+                        (out.as_mut_ptr(), n)
+                    };
+                    (calls::vector::<M>(c, call, p, n), call)
+                }
+                27 | 28 => {
+                    let vr = [self.vr(r)];
+                    let order = [c_int::from(r.byte() % 6) - 1];
+                    let mut v = [r.real()];
+                    if code == 27 {
+                        (
+                            calls::set_input_derivatives::<M>(
+                                c,
+                                vr.as_ptr(),
+                                1,
+                                order.as_ptr(),
+                                v.as_ptr(),
+                            ),
+                            Call::SetRealInputDerivatives,
+                        )
+                    } else {
+                        (
+                            calls::get_output_derivatives::<M>(
+                                c,
+                                vr.as_ptr(),
+                                1,
+                                order.as_ptr(),
+                                v.as_mut_ptr(),
+                            ),
+                            Call::GetRealOutputDerivatives,
+                        )
+                    }
+                }
+                29 => {
+                    let cats: [&std::ffi::CStr; 5] = [
+                        c"logAll",
+                        c"logFmiCalls",
+                        c"logStatusError",
+                        c"nonsense",
+                        c"",
+                    ];
+                    let pick = [cats[r.byte() as usize % 5].as_ptr()];
+                    let on = c_int::from(r.flag() && self.logging);
+                    let n = (r.byte() % 2) as usize;
+                    (
+                        calls::set_debug_logging::<M>(
+                            c,
+                            on,
+                            n,
+                            if n == 0 { null() } else { pick.as_ptr() },
+                        ),
+                        Call::SetDebugLogging,
+                    )
+                }
+                30 => {
+                    let kind = c_int::from(r.byte() % 6) - 1;
+                    let mut x = 0.0;
+                    let mut b = 0;
+                    if r.flag() {
+                        (
+                            calls::real_status::<M>(c, kind, &mut x),
+                            Call::GetRealStatus,
+                        )
+                    } else {
+                        (
+                            calls::boolean_status::<M>(c, kind, &mut b),
+                            Call::GetBooleanStatus,
+                        )
+                    }
+                }
+                31 => (
+                    calls::unsupported::<M>(c, Call::GetDirectionalDerivative),
+                    Call::GetDirectionalDerivative,
+                ),
+                32 => (calls::simple::<M>(c, Call::CancelStep), Call::CancelStep),
+                33 => {
+                    // a call on a NULL instance
+                    let st = match r.byte() % 6 {
+                        0 => calls::do_step::<M>(null_mut(), 0.0, 1e-3),
+                        1 => calls::set_time::<M>(null_mut(), 0.0),
+                        2 => calls::vector::<M>(null_mut(), Call::GetDerivatives, null_mut(), 0),
+                        3 => calls::mode::<M>(null_mut(), Call::EnterEventMode),
+                        4 => calls::simple::<M>(null_mut(), Call::Reset),
+                        _ => calls::set_fmu_state::<M>(null_mut(), null_mut()),
+                    };
+                    assert_eq!(
+                        status_ok("a call on NULL", st),
+                        ERROR,
+                        "a call on a NULL instance"
+                    );
+                    return;
+                }
+                34 => {
+                    // free and instantiate again, either interface, or a refused instantiation
+                    let kind = c_int::from(r.byte() % 3) - (r.byte() % 2) as c_int;
+                    let bad_guid = r.byte() % 8 == 7;
+                    let guid: &std::ffi::CStr = if bad_guid {
+                        c"{00000000-0000-0000-0000-000000000000}"
+                    } else {
+                        &self.api.guid
+                    };
+                    let other = self.api.instantiate(c"other", kind, guid, self.logging);
+                    assert_eq!(
+                        other.is_null(),
+                        bad_guid || !(kind == ME || kind == CS),
+                        "fmi2Instantiate(kind {kind}, bad GUID {bad_guid})"
+                    );
+                    if !other.is_null() {
+                        self.free_all();
+                        self.c = other;
+                        self.kind = kind;
+                        (self.t, self.start, self.accepted) = (0.0, 0.0, Some(0.0));
+                    }
+                    return;
+                }
+                _ => {
+                    // fmi2Get/SetString: refused by these models (no String variables)
+                    let vr = [self.vr(r)];
+                    let v: [*const c_char; 1] = [c"x".as_ptr()];
+                    let call = if r.flag() {
+                        Call::GetString
+                    } else {
+                        Call::SetString
+                    };
+                    (
+                        calls::string_access::<M>(
+                            c,
+                            call,
+                            vr.as_ptr(),
+                            1,
+                            v.as_ptr() as *const c_void,
+                        ),
+                        call,
+                    )
+                }
+            }
+        };
+        let before = before.map(|mut s| {
+            let bytes = if status == ERROR {
+                self.api.serialize(c, s)
+            } else {
+                None
+            };
+            self.api.free_state(c, &mut s);
+            bytes
+        });
+        self.check(call, status, before.flatten(), expect);
+    }
+
+    fn state(&mut self, r: &mut Reader) -> FmuState {
+        let i = r.byte() as usize;
+        if self.states.is_empty() || i % 8 == 7 {
+            return self.garbage(r);
+        }
+        self.states[i % self.states.len()]
+    }
+
+    /// NULL, or a pointer to memory that is not an FMU state (never freed memory).
+    fn garbage(&mut self, r: &mut Reader) -> FmuState {
+        static JUNK: [u64; 8] = [0x0101_0101_0101_0101; 8];
+        if r.flag() {
+            null_mut()
+        } else {
+            JUNK.as_ptr() as FmuState
+        }
+    }
+
+    fn check(&mut self, call: Call, status: c_int, before: Option<Vec<u8>>, expect: Expect) {
+        status_ok(call.name(), status);
+        if let Some(only) = call.interface() {
+            let mine = if self.kind == ME {
+                sfjrm::fmi::state_machine::Interface::ModelExchange
+            } else {
+                sfjrm::fmi::state_machine::Interface::CoSimulation
+            };
+            if only != mine {
+                assert_eq!(
+                    status,
+                    ERROR,
+                    "{} on an instance of the other interface",
+                    call.name()
+                );
+            }
+        }
+        let accepted = status == OK || status == WARNING;
+        if let Some(t) = expect.set_time
+            && accepted
+        {
+            assert!(t.is_finite(), "fmi2SetTime accepted {t}");
+            if let Some(floor) = self.accepted {
+                assert!(
+                    t >= floor - TIME_TOLERANCE * floor.abs().max(1.0),
+                    "fmi2SetTime accepted {t}, before the accepted time {floor}"
+                );
+            }
+            self.t = t;
+        }
+        if let Some((x, n)) = &expect.set_states
+            && accepted
+        {
+            assert_eq!(
+                *n,
+                self.api.nx(),
+                "fmi2SetContinuousStates accepted nx = {n}"
+            );
+            if let Some(x) = x {
+                assert!(
+                    x.iter().all(|v| v.is_finite()),
+                    "fmi2SetContinuousStates accepted {x:?}"
+                );
+            }
+        }
+        if accepted
+            && matches!(
+                call,
+                Call::EnterEventMode
+                    | Call::EnterContinuousTimeMode
+                    | Call::CompletedIntegratorStep
+            )
+            && self.accepted.is_some()
+        {
+            self.accepted = Some(self.t);
+        }
+        if status != ERROR {
+            return;
+        }
+        let (Some(before), after) = (before, self.api.fingerprint(self.c)) else {
+            return;
+        };
+        if after.as_deref() == Some(&before[..]) {
+            return;
+        }
+        assert!(
+            expect.may_fail_into_error,
+            "{} returned fmi2Error and changed the instance",
+            call.name()
+        );
+        // The failed step entered the error state: the getters work, a step is refused.
+        let mut x = 0.0;
+        // SAFETY: one value reference, one value.
+        let got =
+            unsafe { calls::get::<M, f64>(self.c, Call::GetReal, &self.api.output, 1, &mut x) };
+        assert!(
+            got == OK || got == WARNING,
+            "fmi2GetReal in the error state returned {got}"
+        );
+        let probe = self.api.fingerprint(self.c);
+        // SAFETY: an instance of this model.
+        let got = unsafe { calls::do_step::<M>(self.c, self.t, 1e-3) };
+        assert_eq!(
+            got, ERROR,
+            "fmi2DoStep failed and changed the instance, but a valid step returned {got}"
+        );
+        assert_eq!(
+            self.api.fingerprint(self.c),
+            probe,
+            "fmi2DoStep in the error state changed the instance"
+        );
+    }
+}
