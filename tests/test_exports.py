@@ -1,5 +1,5 @@
 """The dynamic symbol table of each packaged FMU binary: exactly the 34 functions of the FMI 2.0
-co-simulation API, as global text (T) symbols, and no other function.
+co-simulation API and the 10 of model exchange, as global text (T) symbols, and no other function.
 
 `nm -D --defined-only` lists the defined symbols of .dynsym only. For these Rust cdylibs it lists
 the 34 fmi2* functions and nothing else: no _init/_fini (they are not exported from .dynsym), no
@@ -29,14 +29,21 @@ fmi2DoStep fmi2CancelStep
 fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus
 """.split())
 
+FMI2_ME_FUNCTIONS = frozenset("""
+fmi2EnterEventMode fmi2NewDiscreteStates fmi2EnterContinuousTimeMode fmi2CompletedIntegratorStep
+fmi2SetTime fmi2SetContinuousStates fmi2GetDerivatives fmi2GetEventIndicators fmi2GetContinuousStates
+fmi2GetNominalsOfContinuousStates
+""".split())
+FMI2_FUNCTIONS = FMI2_CS_FUNCTIONS | FMI2_ME_FUNCTIONS
+
 # nm symbol types that denote code: text (T/t), weak (W/w), indirect function (i).
 FUNCTION_TYPES = set("TtWwi")
 # Types that are not functions (data, bss, read-only data, weak objects, absolute): ignored.
 NON_FUNCTION_TYPES = set("DdBbRrVvAGgSs")
 
 
-def test_the_list_has_34_functions():
-    assert len(FMI2_CS_FUNCTIONS) == 34
+def test_the_lists_have_34_and_10_functions():
+    assert len(FMI2_CS_FUNCTIONS) == 34 and len(FMI2_ME_FUNCTIONS) == 10 and len(FMI2_FUNCTIONS) == 44
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +71,7 @@ def dynamic_symbols(nm, so):
 
 
 @pytest.mark.parametrize("model", FMUS)
-def test_exports_exactly_the_fmi2_cosimulation_api(model, nm, tmp_path, request):
+def test_exports_exactly_the_fmi2_api(model, nm, tmp_path, request):
     fmu = Path(request.config.getoption("--dist-dir")).resolve() / f"{model}.fmu"
     if not fmu.is_file():
         pytest.fail(f"{fmu} does not exist: run `cargo xtask dist` first", pytrace=False)
@@ -78,9 +85,9 @@ def test_exports_exactly_the_fmi2_cosimulation_api(model, nm, tmp_path, request)
     assert not unknown_types, f"unexpected nm symbol types {unknown_types}: {symbols}"
 
     functions = {name: kind for kind, name in symbols if kind in FUNCTION_TYPES}
-    missing = sorted(FMI2_CS_FUNCTIONS - functions.keys())
-    extra = sorted(functions.keys() - FMI2_CS_FUNCTIONS)
-    not_text = sorted(n for n in FMI2_CS_FUNCTIONS & functions.keys() if functions[n] != "T")
+    missing = sorted(FMI2_FUNCTIONS - functions.keys())
+    extra = sorted(functions.keys() - FMI2_FUNCTIONS)
+    not_text = sorted(n for n in FMI2_FUNCTIONS & functions.keys() if functions[n] != "T")
     assert not missing, f"{model}.so does not export {missing}"
     assert not extra, f"{model}.so exports other functions: {extra}"
     assert not not_text, f"not global text (T) symbols: {[(n, functions[n]) for n in not_text]}"
