@@ -130,7 +130,7 @@ class Runner:
         self.state_time = {}  # FMU state address -> the time it was taken at
         self.t = 0.0      # the communication point a well-behaved master would use next (ME: the time)
         self.kind = CS
-        self.start = 0.0  # the start time of the last accepted fmi2SetupExperiment
+        self.start = 0.0  # the instance's start time (None: unknown after an FMU state was set)
         self.accepted = 0.0  # ME: the last accepted time (None: unknown after an FMU state was set)
         self.ctx.log.clear()
         statuses = {}
@@ -289,7 +289,8 @@ class Runner:
     def build_no_arguments(self, name, a, c):
         def ok():
             if name == "fmi2ExitInitializationMode":
-                self.t = self.accepted = self.start
+                self.t = self.t if self.start is None else self.start
+                self.accepted = self.start
             elif name in ("fmi2EnterEventMode", "fmi2EnterContinuousTimeMode") and self.accepted is not None:
                 self.accepted = self.t
         return (lambda: getattr(self.L, name)(c)), ok
@@ -381,7 +382,7 @@ class Runner:
 
         def ok():
             self.t = self.state_time.get(ptr, self.t)
-            self.accepted = None  # the state's accepted time: not tracked
+            self.start = self.accepted = None  # the state's start and accepted times: not tracked
         return (lambda: self.L.fmi2SetFMUstate(c, ptr)), ok
 
     def build_free_state(self, name, a, c):

@@ -351,6 +351,13 @@ pub fn decode<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
             "time {time}, start time {start_time} or accepted time {accepted_time} is not finite"
         ));
     }
+    // One encoding per state: an undefined stop time is written as +0.0, and only so read, so
+    // that accepted bytes serialize back to the same bytes.
+    if !stop_defined && stop_time.to_bits() != 0 {
+        return Err(format!(
+            "the stop time is undefined, but its field holds {stop_time:e} instead of 0"
+        ));
+    }
     if stop_defined && !(stop_time.is_finite() && stop_time >= start_time) {
         return Err(format!(
             "stop time {stop_time} is not a finite time >= the start time {start_time}"

@@ -410,6 +410,13 @@ fn damaged_states_are_refused<M: Master>() -> (Instance<M>, Recorder, Vec<u8>) {
         &nan_accepted,
         "accepted time NaN is not finite",
     );
+    // An undefined stop time (flag 0) whose field is not +0.0: another encoding of the same
+    // state, refused so that accepted bytes re-serialize identically (found by the fuzzer).
+    let stray_stop = patched(&bytes, |b| {
+        b[start - 26] = 0;
+        b[start - 24] |= 8;
+    });
+    refused(&mut inst, &log, &stray_stop, "stop time is undefined");
     // A co-simulation instance refuses a state taken in event mode (model exchange's).
     let event_mode = patched(&bytes, |b| b[start - 43] = 9);
     refused(
@@ -451,6 +458,17 @@ fn damaged_plant_states_are_refused() {
     );
     let flag = with_payload(&bytes, |p| p[28 * 8] = 2);
     refused(&mut inst, &log, &flag, "not a Boolean");
+    // Before initialization z is undefined and written as zeros: another value there is another
+    // encoding of the same state, refused so that accepted bytes re-serialize identically
+    // (found by the fuzzer).
+    let (fresh, _) = instance::<FlexibleJointPlant>("fresh");
+    let undefined = serialized(&fresh);
+    assert_eq!(
+        with_payload(&undefined, |p| assert_eq!(p[28 * 8], 0)),
+        undefined
+    );
+    let stray = with_payload(&undefined, |p| p[at + 1] = 5);
+    refused(&mut inst, &log, &stray, "the state z is undefined");
 }
 
 #[test]
@@ -484,6 +502,17 @@ fn damaged_controller_states_are_refused() {
         &order,
         "\"y_extrapolation_order\": value 7 is outside [0, 3]",
     );
+    // Before initialization the observer is undefined and its fields are zeros: another value
+    // there is another encoding of the same state, refused so that accepted bytes re-serialize
+    // identically (found by the fuzzer).
+    let (fresh, _) = instance::<SmcHgoController>("fresh");
+    let undefined = serialized(&fresh);
+    assert_eq!(
+        with_payload(&undefined, |p| assert_eq!(p[vars], 0)),
+        undefined
+    );
+    let stray = with_payload(&undefined, |p| p[at + 2] = 6);
+    refused(&mut inst, &log, &stray, "the observer is undefined");
 }
 
 #[test]

@@ -172,6 +172,11 @@ impl Persist for SmcHgoController {
         let defined = r.bool("the observer's defined flag")?;
         let d = Vector4::from(r.finite_array::<4>("the observer's deviation d")?);
         let chain = Vector4::from(r.finite_array::<4>("the observer's chain")?);
+        // One encoding per state: an undefined observer is written as zeros, and only so read,
+        // so that accepted bytes serialize back to the same bytes.
+        if !defined && d.iter().chain(chain.iter()).any(|x| x.to_bits() != 0) {
+            return Err("the observer is undefined, but its deviation or chain is not 0".into());
+        }
         let samples = Samples::load(r)?;
         let y_derivatives = r.finite_array("the input derivatives of y")?;
         let order = r.u64("the order of the input derivatives of y")?;

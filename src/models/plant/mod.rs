@@ -69,6 +69,11 @@ impl Persist for FlexibleJointPlant {
         let v = Variables::load(r)?;
         let defined = r.bool("the state's defined flag")?;
         let z = Vector4::from(r.finite_array::<4>("the state z")?);
+        // One encoding per state: an undefined z is written as zeros, and only so read, so that
+        // accepted bytes serialize back to the same bytes.
+        if !defined && z.iter().any(|x| x.to_bits() != 0) {
+            return Err("the state z is undefined, but its values are not 0".into());
+        }
         let torque = Torque::load(r)?;
         let t = r.finite("the time t")?;
         Ok(FlexibleJointPlant {
