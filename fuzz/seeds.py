@@ -5,7 +5,8 @@
 deserialize_state: the serialized FMU states of both models, co-simulation and model exchange, in
 their states a master reaches (instantiated, initialization mode, step complete, event mode,
 continuous-time mode, terminated), each after the selector byte the target reads (bit 0 the model,
-bit 1 the interface, bit 2 whether its own instance is initialized). call_sequence: a start, steps
+bit 1 the interface, bit 2 whether its own instance is initialized, bit 3 whether the target
+recomputes the CRC-32). call_sequence: a start, steps
 and an FMU-state round trip of each model and interface, in the target's encoding (see the doc
 comment of fuzz_targets/call_sequence.rs).
 """
@@ -73,7 +74,8 @@ def main(dist):
             for kind in (CS, ME):
                 for k, blob in enumerate(states(ctx, kind)):
                     init = 4 if k % 2 else 0
-                    write("deserialize_state", bytes([model_bit | (2 if kind == ME else 0) | init]) + blob)
+                    for crc in (0, 8):  # bit 3: the target recomputes the CRC-32 (here the same)
+                        write("deserialize_state", bytes([model_bit | (2 if kind == ME else 0) | init | crc]) + blob)
             nx = ctx.md.nx
             start = [0, 0, 0, 0, 1, 2]            # setup (0, no stop time), enter, exit initialization
             round_trip = [12, 0, 15, 0, 0, 16, 0, 0, 0, 0, 13, 0]  # get, serialize, deserialize, set

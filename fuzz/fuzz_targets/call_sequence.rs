@@ -122,7 +122,8 @@ struct Run<M: Model> {
     blobs: Vec<Vec<u8>>,
     /// The time a well-behaved master would use next (co-simulation: the communication point).
     t: f64,
-    start: f64,
+    /// The start time the instance holds; `None` when unknown (after an FMU state was set).
+    start: Option<f64>,
     /// Model exchange: the last accepted time; `None` when unknown (after an FMU state was set).
     accepted: Option<f64>,
     vrs: Vec<u32>,
@@ -159,7 +160,7 @@ impl<M: Model> Run<M> {
             states: Vec::new(),
             blobs: Vec::new(),
             t: 0.0,
-            start: 0.0,
+            start: Some(0.0),
             accepted: Some(0.0),
             vrs,
         }
@@ -222,7 +223,7 @@ impl<M: Model> Run<M> {
                     let st = calls::setup_experiment::<M>(c, start, stop_def, stop);
                     if st == OK {
                         self.t = start;
-                        self.start = start;
+                        self.start = Some(start);
                         self.accepted = Some(start);
                     }
                     (st, Call::SetupExperiment)
@@ -234,8 +235,8 @@ impl<M: Model> Run<M> {
                 2 => {
                     let st = calls::simple::<M>(c, Call::ExitInitializationMode);
                     if st == OK || st == WARNING {
-                        self.t = self.start;
-                        self.accepted = Some(self.start);
+                        self.t = self.start.unwrap_or(self.t);
+                        self.accepted = self.start;
                     }
                     (st, Call::ExitInitializationMode)
                 }
@@ -243,7 +244,7 @@ impl<M: Model> Run<M> {
                 4 => {
                     let st = calls::simple::<M>(c, Call::Reset);
                     if st == OK {
-                        (self.t, self.start, self.accepted) = (0.0, 0.0, Some(0.0));
+                        (self.t, self.start, self.accepted) = (0.0, Some(0.0), Some(0.0));
                     }
                     (st, Call::Reset)
                 }
@@ -340,7 +341,8 @@ impl<M: Model> Run<M> {
                     let s = self.state(r);
                     let st = calls::set_fmu_state::<M>(c, s);
                     if st == OK {
-                        self.accepted = None;
+                        // the state's times: not tracked
+                        (self.start, self.accepted) = (None, None);
                     }
                     (st, Call::SetFmuState)
                 }
@@ -626,7 +628,7 @@ impl<M: Model> Run<M> {
                         self.free_all();
                         self.c = other;
                         self.kind = kind;
-                        (self.t, self.start, self.accepted) = (0.0, 0.0, Some(0.0));
+                        (self.t, self.start, self.accepted) = (0.0, Some(0.0), Some(0.0));
                     }
                     return;
                 }

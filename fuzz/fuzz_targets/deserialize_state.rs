@@ -2,14 +2,16 @@
 //!
 //! Input: one selector byte, then the bytes handed to the deserializer. Selector bit 0: the plant
 //! or the controller; bit 1: a co-simulation or a model-exchange instance; bit 2: the instance is
-//! initialized first (else it is freshly instantiated).
+//! initialized first (else it is freshly instantiated); bit 3: the last 4 bytes are replaced by
+//! the CRC-32 of the others, so that mutated fields get past the checksum to the checks of what
+//! they hold (the format: `sfjrm::fmi::fmu_state`).
 //!
 //! Invariants: the status is OK or Error (never Warning, Discard, Fatal); either way the instance
 //! is unchanged (its own serialized state is the same bytes) and a refusal is logged; an accepted
 //! buffer gives a non-NULL state that re-serializes to exactly the bytes given, that
 //! `fmi2SetFMUstate` takes (the interface was checked by the deserializer), after which the
-//! instance serializes to those same bytes; then a few calls on the restored instance never end
-//! in Fatal.
+//! instance serializes to those same bytes; then reads, a time and mode changes on the restored
+//! instance never end in Fatal.
 
 #![no_main]
 #![feature(c_variadic)]
@@ -32,10 +34,16 @@ fuzz_target!(|data: &[u8]| {
     let Some((&selector, bytes)) = data.split_first() else {
         return;
     };
+    let mut bytes = bytes.to_vec();
+    if selector & 8 != 0 && bytes.len() >= 4 {
+        let body = bytes.len() - 4;
+        let crc = crc32fast::hash(&bytes[..body]);
+        bytes[body..].copy_from_slice(&crc.to_le_bytes());
+    }
     if selector & 1 == 0 {
-        run::<Plant>(selector, bytes);
+        run::<Plant>(selector, &bytes);
     } else {
-        run::<Controller>(selector, bytes);
+        run::<Controller>(selector, &bytes);
     }
 });
 
@@ -104,8 +112,9 @@ fn accepted<M: Model>(api: &Api<M>, c: Component, bytes: &[u8], mut state: *mut 
     exercise(api, c);
 }
 
-/// Reads, and a step of the restored instance's interface, whatever its state: nothing may
-/// panic.
+/// Reads, a time and mode changes on the restored instance, whatever its state: nothing may
+/// panic. (No `fmi2DoStep`: a restored step size limit may ask for up to 1e7 substeps, slow
+/// but bounded, which the call-sequence target covers.)
 fn exercise<M: Model>(api: &Api<M>, c: Component) {
     for v in M::INFO.variables {
         let mut x = 0.0;
@@ -139,7 +148,11 @@ fn exercise<M: Model>(api: &Api<M>, c: Component) {
     }
     // SAFETY: an instance of this model; the runtime checks the state.
     unsafe {
-        status_ok("fmi2DoStep", calls::do_step::<M>(c, 0.0, 1e-3));
+        let (mut x, order, vr) = (0.0, 1, M::INFO.variables[0].vr);
+        status_ok(
+            "fmi2GetRealOutputDerivatives",
+            calls::get_output_derivatives::<M>(c, &vr, 1, &order, &mut x),
+        );
         status_ok("fmi2SetTime", calls::set_time::<M>(c, 1e-3));
         status_ok(
             "fmi2EnterEventMode",
