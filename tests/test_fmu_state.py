@@ -204,13 +204,16 @@ def patched(data, at, value):
 def damaged(data):
     """(what, bytes) pairs of damaged copies of data."""
     guid_len = int.from_bytes(data[12:16], "little")
-    payload = 16 + guid_len + 35
+    # state (1), time, start time (8 each), stop flag (1), stop time (8), dirty (1), accepted
+    # time (8), payload length (8)
+    payload = 16 + guid_len + 43
+    newer = int.from_bytes(data[8:12], "little") + 1
     return [
         ("truncated", data[:-1]),
         ("truncated", data[:5]),
         ("checksum", patched(data, payload + 3, data[payload + 3] ^ 0x01)),
         ("checksum", patched(data, len(data) - 10, data[len(data) - 10] ^ 0x80)),
-        ("version", data[:8] + (2).to_bytes(4, "little") + data[12:]),
+        ("version", data[:8] + newer.to_bytes(4, "little") + data[12:]),
         ("magic", b"X" + data[1:]),
         ("more than", data + b"\0"),
     ]

@@ -9,11 +9,17 @@ use std::process::{Command, Stdio};
 
 use crate::{Result, root, run};
 
-/// The targets, with the cargo fuzz flags each is run with. The call sequences spend most of
-/// their time in the models' arithmetic, where comparison tracing costs much and finds little.
-const TARGETS: [(&str, &[&str]); 2] = [
-    ("deserialize_state", &[]),
-    ("call_sequence", &["--no-trace-compares"]),
+/// The targets, with the cargo fuzz and the libFuzzer flags each is run with. The call sequences
+/// spend most of their time in the models' arithmetic, where comparison tracing costs much and
+/// finds little, and their cost grows with the input: at most 64 bytes (about 20 calls).
+type Target = (
+    &'static str,
+    &'static [&'static str],
+    &'static [&'static str],
+);
+const TARGETS: [Target; 2] = [
+    ("deserialize_state", &[], &[]),
+    ("call_sequence", &["--no-trace-compares"], &["-max_len=64"]),
 ];
 
 /// `cargo +nightly ...` through rustup's proxy, without the variables of the stable cargo that
@@ -61,7 +67,7 @@ pub fn fuzz(args: &[String]) -> Result {
                 };
                 limit = (flag, n);
             }
-            name => match TARGETS.iter().find(|(t, _)| *t == name) {
+            name => match TARGETS.iter().find(|(t, _, _)| *t == name) {
                 Some(t) => targets.push(*t),
                 None => {
                     return Err(format!(
@@ -78,7 +84,7 @@ pub fn fuzz(args: &[String]) -> Result {
         run(nightly_cargo().args(["install", "cargo-fuzz", "--locked"]))?;
     }
     let root = root();
-    for (target, flags) in targets {
+    for (target, flags, libfuzzer) in targets {
         let work = root.join("target/fuzz-corpus").join(target);
         fs::create_dir_all(&work).map_err(|e| format!("{}: {e}", work.display()))?;
         let seeds = root.join("fuzz/corpus").join(target);
@@ -90,6 +96,7 @@ pub fn fuzz(args: &[String]) -> Result {
             .arg(&seeds)
             .arg("--")
             .arg(format!("{}={}", limit.0, limit.1))
+            .args(libfuzzer)
             .args(["-timeout=10", "-print_final_stats=1"]))?;
     }
     Ok(())
