@@ -486,7 +486,7 @@ impl<M: Model> Run<M> {
                     let n = self.length(r, self.api.nx());
                     let x: Vec<f64> = (0..n.max(1))
                         .map(|_| {
-                            if r.byte() % 4 == 0 {
+                            if r.byte().is_multiple_of(4) {
                                 r.real()
                             } else {
                                 (r.byte() as f64 - 128.0) / 64.0

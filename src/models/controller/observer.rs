@@ -91,7 +91,18 @@ impl Propagator {
             m[(k, k + 1)] = 1.0;
         }
         m[(W0, W1)] = 1.0;
-        let scaled = (m * (dt / eps)).exp();
+        let m = m * (dt / eps);
+        // The substeps make the entries of m dt / eps of order 1 for any physical parameters.
+        // For parameters whose products overflow or nearly (a norm beyond MAX_NORM, where the
+        // exponential overflows anyway), nalgebra's scaling and squaring does not end (found by
+        // cargo fuzz): NaN rows instead, so that the step fails with a non-finite state.
+        const MAX_NORM: f64 = 1e6;
+        let norm = m.column_iter().map(|c| c.abs().sum()).fold(0.0, f64::max);
+        let scaled = if norm <= MAX_NORM && m.iter().all(|x| x.is_finite()) {
+            m.exp()
+        } else {
+            SMatrix::<f64, N, N>::from_element(f64::NAN)
+        };
         // Scale of each augmented coordinate: eps^(i-1) for xi_hat_i, eps^k for y^(k), eps^4
         // and eps^5 for w0, w1. Unscaled entry (i, j) = scaled (i, j) * scale_j / scale_i.
         let powers = [0, 1, 2, 3, 0, 1, 2, 3, 4, 5];
