@@ -1,9 +1,8 @@
-"""The dynamic symbol table of each packaged FMU binary: exactly the 44 functions of the FMI 2.0
-API (the 34 of co-simulation, with the functions both interfaces share, and the 10 of model
-exchange), as global text (T) symbols, and no other function.
+"""The dynamic symbol table of each packaged FMU binary: exactly the 34 functions of the FMI 2.0
+co-simulation API and the 10 of model exchange, as global text (T) symbols, and no other function.
 
 `nm -D --defined-only` lists the defined symbols of .dynsym only. For these Rust cdylibs it lists
-the 44 fmi2* functions and nothing else: no _init/_fini (they are not exported from .dynsym), no
+the 34 fmi2* functions and nothing else: no _init/_fini (they are not exported from .dynsym), no
 data, no weak symbols. So nothing is excluded below except symbol types that are not functions
 (data D/d, bss B/b, read-only R/r, weak objects V/v), which the brief allows to ignore; a weak or
 indirect function (W/w/i) or a local text symbol (t) would count as another function and fail.
@@ -30,13 +29,12 @@ fmi2DoStep fmi2CancelStep
 fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus
 """.split())
 
-FMI2_ME_ONLY_FUNCTIONS = frozenset("""
+FMI2_ME_FUNCTIONS = frozenset("""
 fmi2EnterEventMode fmi2NewDiscreteStates fmi2EnterContinuousTimeMode fmi2CompletedIntegratorStep
 fmi2SetTime fmi2SetContinuousStates fmi2GetDerivatives fmi2GetEventIndicators fmi2GetContinuousStates
 fmi2GetNominalsOfContinuousStates
 """.split())
-
-FMI2_FUNCTIONS = FMI2_CS_FUNCTIONS | FMI2_ME_ONLY_FUNCTIONS
+FMI2_FUNCTIONS = FMI2_CS_FUNCTIONS | FMI2_ME_FUNCTIONS
 
 # nm symbol types that denote code: text (T/t), weak (W/w), indirect function (i).
 FUNCTION_TYPES = set("TtWwi")
@@ -45,8 +43,7 @@ NON_FUNCTION_TYPES = set("DdBbRrVvAGgSs")
 
 
 def test_the_lists_have_34_and_10_functions():
-    assert len(FMI2_CS_FUNCTIONS) == 34 and len(FMI2_ME_ONLY_FUNCTIONS) == 10
-    assert len(FMI2_FUNCTIONS) == 44
+    assert len(FMI2_CS_FUNCTIONS) == 34 and len(FMI2_ME_FUNCTIONS) == 10 and len(FMI2_FUNCTIONS) == 44
 
 
 @pytest.fixture(scope="module")
