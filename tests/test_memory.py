@@ -79,6 +79,13 @@ def closed_loop_args(plant, ctrl, feedback):
             *common_args(plant, ctrl)]
 
 
+def me_loop_args(plant, ctrl, n, h, theta1_start, eps):
+    """The C master's model-exchange loop: n RK4 steps of h from theta1_start, the controller at eps."""
+    return ["mode=me-loop", f"n={n}", f"h={h!r}", f"theta1_start={theta1_start!r}", f"eps={eps!r}",
+            f"c.ni={ctrl.ni}", *common_args(plant, ctrl),
+            f"p.theta1_start={plant.vr['theta1_start']}", f"c.eps={ctrl.vr['eps']}", f"c.u={ctrl.vr['u']}"]
+
+
 def cycles_args(plant, ctrl, n):
     return ["mode=cycles", f"n={n}", *common_args(plant, ctrl),
             f"p.param={plant.vr['theta1_start']}", "p.param_value=0.1",
@@ -210,9 +217,7 @@ def test_model_exchange_loop_memcheck_clean_and_same_result(fmus, driver, valgri
 
     plant, ctrl = fmus
     theta1_start, eps = 0.1, 0.01
-    args = ["mode=me-loop", f"n={ME_STEPS}", f"h={ME_STEP!r}", f"theta1_start={theta1_start!r}", f"eps={eps!r}",
-            f"c.ni={ctrl.ni}", *common_args(plant, ctrl),
-            f"p.theta1_start={plant.vr['theta1_start']}", f"c.eps={ctrl.vr['eps']}", f"c.u={ctrl.vr['u']}"]
+    args = me_loop_args(plant, ctrl, ME_STEPS, ME_STEP, theta1_start, eps)
     native = run([str(driver), *args])
     assert native.returncode == 0, native.stderr[-3000:]
     assert "state-restore ok" in native.stdout

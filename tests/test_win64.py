@@ -34,7 +34,7 @@ import pytest
 
 from fmu_binaries import unzip_both
 from test_exports import FMI2_FUNCTIONS, FUNCTION_TYPES, dynamic_symbols
-from test_memory import closed_loop_args, final_values
+from test_memory import closed_loop_args, final_values, me_loop_args
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
@@ -315,6 +315,31 @@ def test_closed_loop_under_wine_matches_linux64(feedback, closed_loop_runs, requ
     _record(request, "closed_loop", rows)
 
 
+def test_model_exchange_loop_under_wine_matches_linux64(fmus, programs, wine, request):
+    """The C master's model-exchange loop (both FMUs instantiated for model exchange, classical RK4
+    over their 8 states, event iterations, FMU states through bytes mid-run, 13 refused calls), the
+    same master built for each platform: theta1 and xi_hat1 at the end within 1e-12 of linux64 (the
+    loop from the paper's x(0) stays near theta1 = 0.1, where the platforms' sin and cos agree)."""
+    from test_threads import ME_STEP, ME_STEPS
+
+    native, exe = programs["cosim_driver"]
+    args = me_loop_args(*fmus, ME_STEPS, ME_STEP, 0.1, 0.01)
+    lin = subprocess.run([str(native), *args], capture_output=True, text=True, timeout=300)
+    win = run_wine(wine, exe, _wine_args(args, fmus))
+    for label, proc in (("linux64", lin), ("win64 under Wine", win)):
+        assert proc.returncode == 0, f"{label}: {proc.stdout}{proc.stderr[-3000:]}"
+        assert "state-restore ok" in proc.stdout, (label, proc.stdout)
+        assert re.search(r"^refused 13$", proc.stdout, re.M), (label, proc.stdout)
+    a, b = final_values(lin.stdout), final_values(win.stdout)
+    assert set(a) == set(b) == {"theta1", "xi_hat1"}, (a, b)
+    rows = []
+    for name in ("theta1", "xi_hat1"):
+        x, y = float(a[name][0]), float(b[name][0])
+        rows.append(f"| model exchange | {name} | {a[name][1]} | {b[name][1]} | {abs(x - y):.3g} | {ulps(x, y)} |")
+        assert math.isfinite(x) and abs(x - y) <= 1e-12, rows
+    _record(request, "closed_loop", rows)
+
+
 def _record(request, key, rows):
     """Rows for results/win64.md, written at the end of the session."""
     store = request.config.stash.setdefault(_RECORD, {})
@@ -333,7 +358,8 @@ def _write_results(request):
     lines = ["# win64 under Wine against linux64",
              "", "Written by `pytest tests/test_win64.py` (tests/test_win64.py).", ""]
     if "closed_loop" in store:
-        lines += [f"The C master, the paper's default case (eps = 0.01, h = 1e-4 s) at t = {STOP_TIME:g} s:", "",
+        lines += [f"The C master, the paper's default case (eps = 0.01): co-simulation at h = 1e-4 s to t = "
+                  f"{STOP_TIME:g} s; model exchange (RK4, the steps of tests/test_threads.py) to its end:", "",
                   "| feedback | value | linux64 | win64 (Wine) | abs. difference | ulps |",
                   "|---|---|---|---|---|---|", *store["closed_loop"], ""]
     if "libm" in store:
