@@ -105,7 +105,7 @@ def main(argv=None):
     paper.add_argument("--workers", type=int, default=2, help="worker processes, 1 or 2 (default 2)")
     paper.add_argument("--dist", type=Path, default=DIST)
     paper.add_argument("--save-runs", action="store_true",
-                       help="keep every run in DIR/runs.pkl (about 0.9 GB) for --replot")
+                       help="keep every run (every trace) in DIR/runs.pkl for --replot")
     paper.add_argument("--replot", action="store_true", help="redraw figures and summary from the runs kept by --save-runs")
     paper.add_argument("--sweep-summary", type=Path, default=ROOT / "results" / "campaign" / "sweep" / "summary.json",
                        help="the campaign sweep's summary.json, which judges the robustness claim "

@@ -14,7 +14,7 @@ from sfjrm_cosim.paper.scenarios import families
 from sfjrm_cosim.provenance import Origin
 
 
-RUNS = "runs.pkl"  # every run's trace and measures (about 0.9 GB for the full job), for --replot
+RUNS = "runs.pkl"  # every run's trace and measures, for --replot
 
 
 def run(out: Path, dist: Path, quick: bool = False, workers: int = 2, replot: bool = False,
