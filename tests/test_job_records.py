@@ -23,7 +23,9 @@ def test_the_main_job_writes_what_it_prints(request, tmp_path, capsys, monkeypat
     printed = capsys.readouterr().out
     first, rest = (tmp_path / "closed_loop.txt").read_text().split("\n", 1)
     assert rest == printed  # the same text, byte for byte
-    assert len(printed.splitlines()) == 5 and printed.splitlines()[0].startswith("sfc ")
+    lines = printed.splitlines()
+    # the three co-simulated runs, the same three in continuous time, the limits, what it wrote
+    assert len(lines) == 8 and lines[0].startswith("sfc ") and lines[3].startswith("sfc_me ")
     assert WRITTEN_BY.match(first), first
     assert first.startswith("Written by `python -m sfjrm_cosim " + " ".join(argv) + "` in ")
 
