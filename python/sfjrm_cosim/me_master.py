@@ -30,7 +30,7 @@ from __future__ import annotations
 import shutil
 import tempfile
 import time as clock
-from ctypes import POINTER, c_double, c_int, c_uint, cast
+from ctypes import POINTER, c_double, c_uint, cast
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -89,13 +89,12 @@ class BudgetExceeded(RuntimeError):
 @dataclass
 class Stats:
     """What the integration cost: accepted solver steps, right-hand-side evaluations (each one
-    evaluation of both FMUs, the solver's finite-difference Jacobians included), events, pieces and
+    evaluation of both FMUs, the solver's finite-difference Jacobians included), events and
     wall time."""
 
     steps: int = 0
     rhs: int = 0
     events: int = 0
-    pieces: int = 0
     seconds: float = 0.0
 
     def line(self):
@@ -319,7 +318,6 @@ def integrate(case: MECase, loop: Loop) -> tuple[np.ndarray, Stats]:
         if r.status < 0:
             raise RuntimeError(f"integration failed at t = {t}: {r.message}")
         stats.steps += r.t.size - 1
-        stats.pieces += 1
         if r.status == 1:
             t_ev, i_ev = min((te[0], i) for i, te in enumerate(r.t_events) if len(te))
             if r.t.size >= 3 and r.t[-2] < t_ev:

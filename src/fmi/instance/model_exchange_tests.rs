@@ -55,7 +55,8 @@ fn the_plant_starts_from_its_start_parameters_and_gives_eqs_3_to_6() {
     let want = Parameters::TABLE1.rhs(&Vector4::from(z), tau);
     assert_eq!(dx, <[f64; 4]>::from(want));
     let mut der = [0.0; 4];
-    let vrs = [40, 41, 42, 43];
+    use plant::vr::{der_omega1, der_omega2, der_theta1, der_theta2};
+    let vrs = [der_theta1, der_omega1, der_theta2, der_omega2];
     assert_eq!(
         inst.get_with(Call::GetReal, &vrs, |i, x| der[i] = x),
         Status::Ok

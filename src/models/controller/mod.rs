@@ -123,8 +123,9 @@ impl SmcHgoController {
             .command(&self.parameters(), &self.feedback_state())
     }
 
-    /// The observer's vector field now (model exchange), driven by y and the applied u.
-    fn observer_rate(&self) -> Vector4<f64> {
+    /// The law at the current state (eq 28, as [`command`](Self::command)) and the observer's
+    /// vector field driven by y and that applied u (eqs 35-38; model exchange's derivatives).
+    fn law_and_rate(&self) -> (Command, Vector4<f64>) {
         let p = self.parameters();
         let xi_hat = self.xi_hat();
         let feedback = self.feedback_state();
@@ -136,8 +137,9 @@ impl SmcHgoController {
         } else {
             p.f(&feedback)
         };
-        let u = self.design().command_with_f(&p, &feedback, f).u;
-        observer::rate(&self.gains(), &p, &xi_hat, f_hat, self.v.y, u)
+        let cmd = self.design().command_with_f(&p, &feedback, f);
+        let rate = observer::rate(&self.gains(), &p, &xi_hat, f_hat, self.v.y, cmd.u);
+        (cmd, rate)
     }
 
     /// y over the next step, and the order of the reconstruction used for it.
@@ -252,14 +254,12 @@ impl Model for SmcHgoController {
         let p = self.parameters();
         let design = self.design();
         let xi_hat = self.xi_hat();
-        let cmd = self.command();
+        let (cmd, rate) = self.law_and_rate();
         let v = &mut self.v;
         v.b = p.b();
         v.beta = design.beta;
         (v.u, v.u_smc, v.s) = (cmd.u, cmd.u_smc, cmd.s);
         (v.xi_hat1, v.xi_hat2, v.xi_hat3, v.xi_hat4) = (xi_hat[0], xi_hat[1], xi_hat[2], xi_hat[3]);
-        let rate = self.observer_rate();
-        let v = &mut self.v;
         (v.der_xi_hat1, v.der_xi_hat2, v.der_xi_hat3, v.der_xi_hat4) =
             (rate[0], rate[1], rate[2], rate[3]);
     }
@@ -369,7 +369,7 @@ impl Model for SmcHgoController {
     }
 
     fn derivatives(&self, _time: f64, dx: &mut [f64]) {
-        dx.copy_from_slice(self.observer_rate().as_slice());
+        dx.copy_from_slice(self.law_and_rate().1.as_slice());
     }
 
     /// The kinks of the law, in the XML's order: |s| = boundary_layer (s = 0 for sgn),

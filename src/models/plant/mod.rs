@@ -130,7 +130,7 @@ impl Model for FlexibleJointPlant {
         (v.xi1, v.xi2, v.xi3, v.xi4) = (xi[0], xi[1], xi[2], xi[3]);
         v.d = self.torque.disturbance(v, time, 0.0);
         // The derivatives of the states, as `derivatives` gives them (omega1' is xi3, eq 14).
-        let torque = self.torque.total(&self.v, time, 0.0);
+        let torque = self.torque.with_disturbance(&self.v, 0.0, self.v.d);
         let motor = self.parameters().motor_acceleration(&z, torque);
         let v = &mut self.v;
         (v.der_theta1, v.der_omega1, v.der_theta2, v.der_omega2) = (z[1], xi[2], z[3], motor);

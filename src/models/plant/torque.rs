@@ -51,7 +51,12 @@ impl Torque {
 
     /// tau(t + s) + d(t + s): the torque in eq 6.
     pub fn total(&self, v: &Variables, t: f64, s: f64) -> f64 {
-        taylor(v.tau, &self.tau, s, 0) + self.disturbance(v, t, s)
+        self.with_disturbance(v, s, self.disturbance(v, t, s))
+    }
+
+    /// tau(t + s) + d for a disturbance `d` at t + s already computed.
+    pub fn with_disturbance(&self, v: &Variables, s: f64, d: f64) -> f64 {
+        taylor(v.tau, &self.tau, s, 0) + d
     }
 
     /// d^k d / dt^k at t (k = 0..3).
