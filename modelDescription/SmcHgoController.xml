@@ -110,50 +110,55 @@
     <!-- 35 --><ScalarVariable name="xi2" valueReference="42" causality="input" variability="continuous" description="Measured normal-form state xi2 (link rate); used only when output_feedback = false"><Real unit="rad/s" start="0"/></ScalarVariable>
     <!-- 36 --><ScalarVariable name="xi3" valueReference="43" causality="input" variability="continuous" description="Measured normal-form state xi3 (link acceleration); used only when output_feedback = false"><Real unit="rad/s2" start="0"/></ScalarVariable>
     <!-- 37 --><ScalarVariable name="xi4" valueReference="44" causality="input" variability="continuous" description="Measured normal-form state xi4 (link jerk); used only when output_feedback = false"><Real unit="rad/s3" start="0"/></ScalarVariable>
-    <!-- 38 --><ScalarVariable name="u" valueReference="50" causality="output" variability="continuous" initial="calculated" description="Applied torque command: held over the step in co-simulation; in model exchange a continuous function of the states and inputs"><Real unit="N.m"/></ScalarVariable>
-    <!-- 39 --><ScalarVariable name="u_smc" valueReference="51" causality="output" variability="continuous" initial="calculated" description="Eq 28 before the clamp"><Real unit="N.m"/></ScalarVariable>
-    <!-- 40 --><ScalarVariable name="s" valueReference="52" causality="output" variability="continuous" initial="calculated" description="Sliding variable (eq 25) on the state the SMC uses"><Real unit="rad/s3"/></ScalarVariable>
-    <!-- 41 --><ScalarVariable name="xi_hat1" valueReference="53" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi1 (link angle)"><Real unit="rad" displayUnit="deg" nominal="1"/></ScalarVariable>
-    <!-- 42 --><ScalarVariable name="xi_hat2" valueReference="54" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi2 (link rate)"><Real unit="rad/s" nominal="100"/></ScalarVariable>
-    <!-- 43 --><ScalarVariable name="xi_hat3" valueReference="55" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi3 (link acceleration)"><Real unit="rad/s2" nominal="10000"/></ScalarVariable>
-    <!-- 44 --><ScalarVariable name="xi_hat4" valueReference="56" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi4 (link jerk)"><Real unit="rad/s3" nominal="1000000"/></ScalarVariable>
-    <!-- 45 --><ScalarVariable name="der(xi_hat1)" valueReference="60" causality="local" variability="continuous" initial="calculated" description="xi_hat1' = xi_hat2 + (alpha1/eps)(y - xi_hat1) (eq 35; Model Exchange)"><Real unit="rad/s" derivative="41"/></ScalarVariable>
-    <!-- 46 --><ScalarVariable name="der(xi_hat2)" valueReference="61" causality="local" variability="continuous" initial="calculated" description="xi_hat2' = xi_hat3 + (alpha2/eps^2)(y - xi_hat1) (eq 36; Model Exchange)"><Real unit="rad/s2" derivative="42"/></ScalarVariable>
-    <!-- 47 --><ScalarVariable name="der(xi_hat3)" valueReference="62" causality="local" variability="continuous" initial="calculated" description="xi_hat3' = xi_hat4 + (alpha3/eps^3)(y - xi_hat1) (eq 37; Model Exchange)"><Real unit="rad/s3" derivative="43"/></ScalarVariable>
-    <!-- 48 --><ScalarVariable name="der(xi_hat4)" valueReference="63" causality="local" variability="continuous" initial="calculated" description="xi_hat4' = F(xi_hat) + b u + (alpha4/eps^4)(y - xi_hat1) (eq 38; Model Exchange)"><Real unit="rad/s4" derivative="44"/></ScalarVariable>
+    <!-- 38 --><ScalarVariable name="theta1_ref" valueReference="45" causality="input" variability="continuous" description="Reference link angle r to track (0: the paper's regulation)"><Real unit="rad" displayUnit="deg" start="0"/></ScalarVariable>
+    <!-- 39 --><ScalarVariable name="theta1_ref_d1" valueReference="46" causality="input" variability="continuous" description="r', the first derivative of the reference"><Real unit="rad/s" start="0"/></ScalarVariable>
+    <!-- 40 --><ScalarVariable name="theta1_ref_d2" valueReference="47" causality="input" variability="continuous" description="r'', the second derivative of the reference"><Real unit="rad/s2" start="0"/></ScalarVariable>
+    <!-- 41 --><ScalarVariable name="theta1_ref_d3" valueReference="48" causality="input" variability="continuous" description="r''', the third derivative of the reference"><Real unit="rad/s3" start="0"/></ScalarVariable>
+    <!-- 42 --><ScalarVariable name="theta1_ref_d4" valueReference="49" causality="input" variability="continuous" description="r'''', the fourth derivative of the reference (the law's feed-forward)"><Real unit="rad/s4" start="0"/></ScalarVariable>
+    <!-- 43 --><ScalarVariable name="u" valueReference="50" causality="output" variability="continuous" initial="calculated" description="Applied torque command: held over the step in co-simulation; in model exchange a continuous function of the states and inputs"><Real unit="N.m"/></ScalarVariable>
+    <!-- 44 --><ScalarVariable name="u_smc" valueReference="51" causality="output" variability="continuous" initial="calculated" description="Eq 28 before the clamp"><Real unit="N.m"/></ScalarVariable>
+    <!-- 45 --><ScalarVariable name="s" valueReference="52" causality="output" variability="continuous" initial="calculated" description="Sliding variable (eq 25) on the state the SMC uses"><Real unit="rad/s3"/></ScalarVariable>
+    <!-- 46 --><ScalarVariable name="xi_hat1" valueReference="53" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi1 (link angle)"><Real unit="rad" displayUnit="deg" nominal="1"/></ScalarVariable>
+    <!-- 47 --><ScalarVariable name="xi_hat2" valueReference="54" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi2 (link rate)"><Real unit="rad/s" nominal="100"/></ScalarVariable>
+    <!-- 48 --><ScalarVariable name="xi_hat3" valueReference="55" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi3 (link acceleration)"><Real unit="rad/s2" nominal="10000"/></ScalarVariable>
+    <!-- 49 --><ScalarVariable name="xi_hat4" valueReference="56" causality="output" variability="continuous" initial="calculated" description="Observer estimate of xi4 (link jerk)"><Real unit="rad/s3" nominal="1000000"/></ScalarVariable>
+    <!-- 50 --><ScalarVariable name="der(xi_hat1)" valueReference="60" causality="local" variability="continuous" initial="calculated" description="xi_hat1' = xi_hat2 + (alpha1/eps)(y - xi_hat1) (eq 35; Model Exchange)"><Real unit="rad/s" derivative="46"/></ScalarVariable>
+    <!-- 51 --><ScalarVariable name="der(xi_hat2)" valueReference="61" causality="local" variability="continuous" initial="calculated" description="xi_hat2' = xi_hat3 + (alpha2/eps^2)(y - xi_hat1) (eq 36; Model Exchange)"><Real unit="rad/s2" derivative="47"/></ScalarVariable>
+    <!-- 52 --><ScalarVariable name="der(xi_hat3)" valueReference="62" causality="local" variability="continuous" initial="calculated" description="xi_hat3' = xi_hat4 + (alpha3/eps^3)(y - xi_hat1) (eq 37; Model Exchange)"><Real unit="rad/s3" derivative="48"/></ScalarVariable>
+    <!-- 53 --><ScalarVariable name="der(xi_hat4)" valueReference="63" causality="local" variability="continuous" initial="calculated" description="xi_hat4' = F(xi_hat) + b u + (alpha4/eps^4)(y - xi_hat1) (eq 38; Model Exchange)"><Real unit="rad/s4" derivative="49"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
-    <!-- Knowns: the inputs y (33), xi1..xi4 (34-37) and, in model exchange, the states 41-44. -->
+    <!-- Knowns: the inputs y (33), xi1..xi4 (34-37), the reference theta1_ref..theta1_ref_d4 (38-42) and, in model exchange, the states 46-49. -->
     <Outputs>
-      <Unknown index="38" dependencies="34 35 36 37 41 42 43 44"/>
-      <Unknown index="39" dependencies="34 35 36 37 41 42 43 44"/>
-      <Unknown index="40" dependencies="34 35 36 37 41 42 43 44"/>
-      <Unknown index="41" dependencies="41"/>
-      <Unknown index="42" dependencies="42"/>
-      <Unknown index="43" dependencies="43"/>
-      <Unknown index="44" dependencies="44"/>
+      <Unknown index="43" dependencies="34 35 36 37 38 39 40 41 42 46 47 48 49"/>
+      <Unknown index="44" dependencies="34 35 36 37 38 39 40 41 42 46 47 48 49"/>
+      <Unknown index="45" dependencies="34 35 36 37 38 39 40 41 42 46 47 48 49"/>
+      <Unknown index="46" dependencies="46"/>
+      <Unknown index="47" dependencies="47"/>
+      <Unknown index="48" dependencies="48"/>
+      <Unknown index="49" dependencies="49"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="45" dependencies="33 41 42"/>
-      <Unknown index="46" dependencies="33 41 43"/>
-      <Unknown index="47" dependencies="33 41 44"/>
-      <Unknown index="48" dependencies="33 34 35 36 37 41 42 43 44"/>
+      <Unknown index="50" dependencies="33 46 47"/>
+      <Unknown index="51" dependencies="33 46 48"/>
+      <Unknown index="52" dependencies="33 46 49"/>
+      <Unknown index="53" dependencies="33 34 35 36 37 38 39 40 41 42 46 47 48 49"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="12"/>
       <Unknown index="13"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
       <Unknown index="45"/>
       <Unknown index="46"/>
       <Unknown index="47"/>
       <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -11,6 +11,8 @@ import pytest
 
 from controller_io import XI, XI_HAT, nominal_u
 
+REFERENCE = ("theta1_ref", "theta1_ref_d1", "theta1_ref_d2", "theta1_ref_d3", "theta1_ref_d4")
+
 
 # The spec's table, by hand: name -> (type, causality, variability, start, unit, min, max).
 # start None = no start value (calculated); unit None = dimensionless (no unit attribute).
@@ -46,6 +48,10 @@ SPEC = {
     "y_extrapolation_order": ("Integer", P, FIXED, 3, None, 0, 3),
     "y": ("Real", IN, CONT, 0.0, "rad", None, None),
     **{f"xi{k}": ("Real", IN, CONT, 0.0, XI_UNITS[k - 1], None, None) for k in range(1, 5)},
+    # Tracking: the reference r and its derivatives r', ..., r''''.
+    "theta1_ref": ("Real", IN, CONT, 0.0, "rad", None, None),
+    **{f"theta1_ref_d{k}": ("Real", IN, CONT, 0.0, (XI_UNITS[1:] + ("rad/s4",))[k - 1], None, None)
+       for k in range(1, 5)},
     "u": ("Real", OUT, CONT, None, "N.m", None, None),
     "u_smc": ("Real", OUT, CONT, None, "N.m", None, None),
     "s": ("Real", OUT, CONT, None, "rad/s3", None, None),
@@ -184,15 +190,16 @@ def test_controller_model_structure(controller_md):
     deps = dependencies(controller_md)
     assert sorted(deps) == sorted(("u", "u_smc", "s") + XI_HAT), "ModelStructure/Outputs are not the outputs"
     for name in ("u", "u_smc", "s"):
-        # the inputs xi (state feedback) or the states xi_hat (output feedback), never y
-        assert deps[name] == sorted(XI + XI_HAT), f"{name} depends on {deps[name]}"
+        # the inputs xi (state feedback) or the states xi_hat (output feedback), and the reference;
+        # never y
+        assert deps[name] == sorted(XI + XI_HAT + REFERENCE), f"{name} depends on {deps[name]}"
     for name in XI_HAT:
         assert deps[name] == [name], f"{name} depends on {deps[name]}"
     der = dependencies(controller_md, "derivatives")
     # eqs 35-38: xi_hat_i' = xi_hat_(i+1) + H_i (y - xi_hat1); xi_hat4' also F(xi_hat) + b u
     for i in range(1, 4):
         assert der[f"der(xi_hat{i})"] == sorted(["y", "xi_hat1", f"xi_hat{i + 1}"])
-    assert der["der(xi_hat4)"] == sorted(["y", *XI, *XI_HAT])
+    assert der["der(xi_hat4)"] == sorted(["y", *XI, *XI_HAT, *REFERENCE])  # through u
 
 
 def test_plant_model_structure(plant_md):

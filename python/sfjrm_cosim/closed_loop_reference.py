@@ -16,6 +16,10 @@ Controller, with its own NOMINAL parameters (they may differ from the plant's):
             = xi_hat, each estimate clipped to +-xi_hat_limit_i when that limit is > 0    output feedback
     s       = c1 xi1 + c2 xi2 + c3 xi3 + xi4                                             (eq 25)
     u_smc   = (-c1 xi2 - c2 xi3 - c3 xi4 - F(xi) - beta sat(s / phi)) / b,  beta = L + k  (eq 28)
+
+    or, tracking a reference r(t) (spec, beyond the paper), the same law on e = xi - (r, r', r'', r'''):
+    s       = c1 e1 + c2 e2 + c3 e3 + e4
+    u_smc   = (r'''' - c1 e2 - c2 e3 - c3 e4 - F(xi) - beta sat(s / phi)) / b
     u       = clamp(u_smc, -u_max, u_max) if saturate else u_smc
     F(xi)   = -(M g L / I) sin(xi1) (K/J - xi2^2) - (K/I + K/J + (M g L / I) cos(xi1)) xi3   (eq 21)
     b       = K / (I J)
@@ -54,6 +58,8 @@ import time
 from dataclasses import dataclass, field
 from functools import lru_cache
 
+from sfjrm_cosim.trajectory import RestToRest
+
 import numpy as np
 from scipy.integrate import solve_ivp
 
@@ -91,6 +97,7 @@ class LoopSpec:
     plant: tuple = ()
     ctrl: tuple = ()
     stop_time: float = 10.0
+    reference: RestToRest | None = None
 
     def plant_params(self):
         return {**PLANT_DEFAULTS, **dict(self.plant)}
@@ -99,8 +106,9 @@ class LoopSpec:
         return {**CTRL_DEFAULTS, **dict(self.ctrl)}
 
 
-def loop_spec(plant=None, ctrl=None, stop_time=10.0) -> LoopSpec:
-    """Validated, normalized case: unknown names raise KeyError (a typo must not pass silently)."""
+def loop_spec(plant=None, ctrl=None, stop_time=10.0, reference: RestToRest | None = None) -> LoopSpec:
+    """Validated, normalized case: unknown names raise KeyError (a typo must not pass silently).
+    ``reference``: the trajectory to track (None: regulation to 0, the paper's case)."""
     plant = dict(plant or {})
     ctrl = {k: v for k, v in dict(ctrl or {}).items() if k not in CTRL_SAMPLING_ONLY}
     for given, known, what in ((plant, PLANT_DEFAULTS, "plant"), (ctrl, CTRL_DEFAULTS, "controller")):
@@ -113,7 +121,7 @@ def loop_spec(plant=None, ctrl=None, stop_time=10.0) -> LoopSpec:
         typed = ((k, bool(v) if k in BOOLEAN else float(v)) for k, v in given.items())
         return tuple(sorted((k, v) for k, v in typed if v != defaults[k]))
 
-    return LoopSpec(norm(plant, PLANT_DEFAULTS), norm(ctrl, CTRL_DEFAULTS), float(stop_time))
+    return LoopSpec(norm(plant, PLANT_DEFAULTS), norm(ctrl, CTRL_DEFAULTS), float(stop_time), reference)
 
 
 # --- the model ---------------------------------------------------------------------------------------
@@ -165,6 +173,7 @@ class _Model:
         self.alpha = [c[f"alpha{i}"] for i in range(1, 5)]
         self.D = [eps**3, eps**2, eps, 1.0]
         self.lim = [c[f"xi_hat_limit{i}"] for i in range(1, 5)] if self.ofc else [0.0] * 4
+        self.reference = spec.reference
 
     # -- formulas
     def F(self, x1, x2, x3):
@@ -180,23 +189,30 @@ class _Model:
         xi = self.T(y[0], y[1], y[2], y[3])
         return xi, [xi[i] - self.D[i] * y[4 + i] for i in range(4)]
 
-    def control(self, y, br):
-        """(s, u_smc, u, xi, xi_hat) at state y (a list) in branch br."""
+    def r(self, t):
+        """[r, r', r'', r''', r''''] at t (zeros when regulating)."""
+        return self.reference.at(t) if self.reference is not None else [0.0] * 5
+
+    def control(self, t, y, br):
+        """(s, u_smc, u, xi, xi_hat) at time t and state y (a list) in branch br."""
         xi, xh = self.xi_hat(y)
         if self.ofc:
             x = [xh[i] if br[2 + i] == 0 else br[2 + i] * self.lim[i] for i in range(4)]
         else:
             x = xi
-        s = self.c1 * x[0] + self.c2 * x[1] + self.c3 * x[2] + x[3]
+        r = self.r(t)
+        e = [x[i] - r[i] for i in range(4)]
+        s = self.c1 * e[0] + self.c2 * e[1] + self.c3 * e[2] + e[3]
         sw = s / self.phi if br[0] == 0 else float(br[0])
-        u_smc = (-self.c1 * x[1] - self.c2 * x[2] - self.c3 * x[3] - self.F(x[0], x[1], x[2]) - self.beta * sw) / self.bn
+        u_smc = (r[4] - self.c1 * e[1] - self.c2 * e[2] - self.c3 * e[3] - self.F(x[0], x[1], x[2])
+                 - self.beta * sw) / self.bn
         u = u_smc if br[1] == 0 else br[1] * self.umax
         return s, u_smc, u, xi, xh
 
     def rhs(self, t, y, br):
         y = y.tolist()
         z1, z2, z3, z4, e1, e2, e3, e4 = y
-        _, _, u, _, xh = self.control(y, br)
+        _, _, u, _, xh = self.control(t, y, br)
         d = self.dA * math.sin(self.dW * t)
         a, kI = self.a, self.kI
         z2d = -a * math.sin(z1) - kI * (z1 - z3)
@@ -212,15 +228,15 @@ class _Model:
         ])
 
     # -- branches and kinks
-    def branch_at(self, y):
-        """The branch that holds at state y (ties resolved to the unclipped side)."""
+    def branch_at(self, t, y):
+        """The branch that holds at time t and state y (ties resolved to the unclipped side)."""
         y = list(y)
         _, xh = self.xi_hat(y)
         lims = [0 if L <= 0 or abs(v) <= L else int(math.copysign(1, v)) for L, v in zip(self.lim, xh)]
         br = [0, 0, *lims]
-        s = self.control(y, tuple(br))[0]
+        s = self.control(t, y, tuple(br))[0]
         br[0] = 0 if abs(s) <= self.phi else int(math.copysign(1, s))
-        u_smc = self.control(y, tuple(br))[1]
+        u_smc = self.control(t, y, tuple(br))[1]
         br[1] = 0 if (not self.saturate or abs(u_smc) <= self.umax) else int(math.copysign(1, u_smc))
         return tuple(br)
 
@@ -235,22 +251,22 @@ class _Model:
             out.append((fun, tuple(nb)))
 
         def kinks(value, width, slot):
-            """value(y) has kinks at +-width; the branch mode of slot is br[slot]."""
+            """value(t, y) has kinks at +-width; the branch mode of slot is br[slot]."""
             m = br[slot]
             if m == 0:
-                add(lambda t, y: value(y) - width, +1.0, slot, +1)
-                add(lambda t, y: value(y) + width, -1.0, slot, -1)
+                add(lambda t, y: value(t, y) - width, +1.0, slot, +1)
+                add(lambda t, y: value(t, y) + width, -1.0, slot, -1)
             elif m == 1:
-                add(lambda t, y: value(y) - width, -1.0, slot, 0)
+                add(lambda t, y: value(t, y) - width, -1.0, slot, 0)
             else:
-                add(lambda t, y: value(y) + width, +1.0, slot, 0)
+                add(lambda t, y: value(t, y) + width, +1.0, slot, 0)
 
-        kinks(lambda y: self.control(y.tolist(), br)[0], self.phi, 0)
+        kinks(lambda t, y: self.control(t, y.tolist(), br)[0], self.phi, 0)
         if self.saturate:
-            kinks(lambda y: self.control(y.tolist(), br)[1], self.umax, 1)
+            kinks(lambda t, y: self.control(t, y.tolist(), br)[1], self.umax, 1)
         for i in range(4):
             if self.lim[i] > 0:
-                kinks(lambda y, i=i: self.xi_hat(y.tolist())[1][i], self.lim[i], 2 + i)
+                kinks(lambda t, y, i=i: self.xi_hat(y.tolist())[1][i], self.lim[i], 2 + i)
         return out
 
     def initial_state(self):
@@ -304,7 +320,7 @@ class Solution:
         rows = np.empty((t.size, len(COLUMNS)))
         for i in range(t.size):
             yi = y[i].tolist()
-            s, u_smc, u, xi, xh = model.control(yi, self.pieces[k[i]][2])
+            s, u_smc, u, xi, xh = model.control(t[i], yi, self.pieces[k[i]][2])
             rows[i] = [t[i], *yi[:4], *xh, *xi, model.dA * math.sin(model.dW * t[i]), u, u_smc, s]
         return np.rec.fromarrays(rows.T, names=COLUMNS)
 
@@ -322,14 +338,17 @@ def solve(spec: LoopSpec, rtol=1e-10, atol=1e-12, max_pieces=20000) -> Solution:
     atol_v = model.atol(atol)
     y = model.initial_state()
     t, t_end = 0.0, spec.stop_time
-    br = model.branch_at(y)
+    # The reference's fifth derivative jumps at the ends of its move: pieces end there too.
+    breaks = sorted(b for b in (spec.reference.breakpoints if spec.reference else ()) if 0.0 < b < t_end)
+    br = model.branch_at(t, y)
     sol = Solution(spec, rtol=rtol, atol=atol)
     while t < t_end:
         if len(sol.pieces) >= max_pieces:
             raise RuntimeError(f"more than {max_pieces} smooth pieces by t = {t}: chattering across a kink?")
         evs = model.events(br)
         fun = lambda tt, yy, br=br: model.rhs(tt, yy, br)
-        r = solve_ivp(fun, (t, t_end), y, method="Radau", rtol=rtol, atol=atol_v, dense_output=True,
+        piece_end = next((b for b in breaks if b > t), t_end)
+        r = solve_ivp(fun, (t, piece_end), y, method="Radau", rtol=rtol, atol=atol_v, dense_output=True,
                       events=[e for e, _ in evs])
         if r.status < 0:
             raise RuntimeError(f"reference integration failed at t = {t} in branch {br}: {r.message}")
@@ -348,8 +367,8 @@ def solve(spec: LoopSpec, rtol=1e-10, atol=1e-12, max_pieces=20000) -> Solution:
             sol.events += 1
             t, y, br = t_ev, y_ev, evs[i_ev][1]
         else:
-            sol.pieces.append((t, t_end, br, r.sol))
-            t = t_end
+            sol.pieces.append((t, piece_end, br, r.sol))
+            t, y = piece_end, r.y[:, -1]
     sol.seconds = time.perf_counter() - start
     return sol
 

@@ -1,11 +1,14 @@
 """The co-simulation master: FlexibleJointPlant and SmcHgoController connected as the spec says,
-stepped by fmpy's FMU2Slave at fixed or listed communication steps.
+stepped by fmpy's FMU2Slave at fixed or listed communication steps, optionally with an
+EncoderSensor between the plant's theta1 and the controller's y, and a reference to track.
 
 At each communication point t: read the plant's outputs (and, optionally, the derivatives of theta1
-of orders 1..3), set the controller's y (and its input derivatives) and, in state feedback, xi1..xi4;
-read u and set the plant's tau; record; then doStep both over [t, t + h]. This is the Gauss-Seidel
-order plant -> controller -> plant that the spec describes; the plant has no direct feedthrough,
-so it is also what a Jacobi master computes with the same values.
+of orders 1..3); with a sensor, set its theta and read its theta_measured; set the controller's y
+(theta1 or the measurement, and its input derivatives) and, in state feedback, xi1..xi4, and the
+reference r(t) and its derivatives; read u and set the plant's tau; record; then doStep every FMU
+over [t, t + h]. This is the Gauss-Seidel order plant -> (sensor ->) controller -> plant that the
+spec describes; the plant has no direct feedthrough, so without a sensor it is also what a Jacobi
+master computes with the same values.
 """
 
 from __future__ import annotations
@@ -20,11 +23,16 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from sfjrm_cosim import DIST
+from sfjrm_cosim.trajectory import INPUTS as REFERENCE_INPUTS
+from sfjrm_cosim.trajectory import RestToRest
 
 PLANT_OUTPUTS = ["theta1", "omega1", "theta2", "omega2", "xi1", "xi2", "xi3", "xi4", "d"]
 CONTROLLER_OUTPUTS = ["u", "u_smc", "s", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4"]
 XI = ["xi1", "xi2", "xi3", "xi4"]
-COLUMNS = ["time"] + PLANT_OUTPUTS + CONTROLLER_OUTPUTS
+LOOP_SIGNALS = ["theta1_ref", "y"]
+"""The reference r(t) the controller is given (0 when regulating) and the y it is given (theta1, or
+the sensor's theta_measured)."""
+COLUMNS = ["time"] + PLANT_OUTPUTS + CONTROLLER_OUTPUTS + LOOP_SIGNALS
 
 
 @dataclass
@@ -38,6 +46,9 @@ class Case:
     ``inputs_start_at_zero`` keeps the connected inputs (y, xi1..xi4, tau) at 0 at initialization and
     over the first step, as a Jacobi master whose connector values start at 0 does
     (``fmpy.ssp.simulate_ssp``); from the second step on, the values are the same.
+    ``reference``: a trajectory to track (its r..r'''' set on the controller at every communication
+    point), None to regulate to 0 as the paper does. ``sensor``: start values of an EncoderSensor
+    (``sensor_fmu``) placed between theta1 and y, None to connect theta1 to y directly.
     """
 
     step: float | list[float] = 1e-4
@@ -47,8 +58,18 @@ class Case:
     plant: dict[str, float] = field(default_factory=dict)
     ctrl: dict[str, float | bool | int] = field(default_factory=dict)
     inputs_start_at_zero: bool = False
+    reference: RestToRest | None = None
+    sensor: dict[str, float | int] | None = None
     plant_fmu: Path = DIST / "FlexibleJointPlant.fmu"
     controller_fmu: Path = DIST / "SmcHgoController.fmu"
+    sensor_fmu: Path = DIST / "EncoderSensor.fmu"
+
+    def __post_init__(self):
+        if self.sensor is not None and self.derivatives:
+            raise ValueError("derivatives = True passes the plant's derivatives of theta1 as those of y, "
+                             "which a sensor's measurement does not have: use one or the other")
+        if self.sensor is not None and self.inputs_start_at_zero:
+            raise ValueError("inputs_start_at_zero is not modelled with a sensor")
 
     def steps(self):
         """The communication steps in order."""
@@ -113,22 +134,26 @@ class Unit:
 
 def cosimulate(case: Case, logger=None) -> np.ndarray:
     """Run the closed loop; returns a structured array with one row per communication point.
-    ``logger``: fmi2CallbackFunctions for both instances (e.g. ``fmu_log.sink().callbacks``)."""
-    plant = Unit(case.plant_fmu, "plant", logger)
-    ctrl = Unit(case.controller_fmu, "controller", logger)
+    ``logger``: fmi2CallbackFunctions for every instance (e.g. ``fmu_log.sink().callbacks``)."""
+    units = [Unit(case.plant_fmu, "plant", logger), Unit(case.controller_fmu, "controller", logger)]
     try:
-        return run_units(case, plant, ctrl)
+        if case.sensor is not None:
+            units.append(Unit(case.sensor_fmu, "sensor", logger))
+        return run_units(case, *units)
     finally:
-        plant.close()
-        ctrl.close()
+        for unit in units:
+            unit.close()
 
 
-def run_units(case: Case, plant: Unit, ctrl: Unit) -> np.ndarray:
-    """The loop of `cosimulate` on two instantiated units (set up, initialized, stepped; not freed)."""
+def run_units(case: Case, plant: Unit, ctrl: Unit, sensor: Unit | None = None) -> np.ndarray:
+    """The loop of `cosimulate` on instantiated units (set up, initialized, stepped; not freed)."""
     steps = case.steps()
     stop = float(case.times()[-1])
     ctrl_values = {"output_feedback": case.output_feedback, **case.ctrl}
-    for unit, values in ((plant, case.plant), (ctrl, ctrl_values)):
+    units = [(plant, case.plant), (ctrl, ctrl_values)]
+    if sensor is not None:
+        units.append((sensor, case.sensor))
+    for unit, values in units:
         unit.slave.setupExperiment(startTime=0.0, stopTime=stop * (1 + 1e-12) + 1e-12)
         unit.set(values)
         unit.slave.enterInitializationMode()
@@ -140,42 +165,66 @@ def run_units(case: Case, plant: Unit, ctrl: Unit) -> np.ndarray:
     vr_y3 = vr_y * 3
     vr_xi_in = ctrl.vr(XI)
     vr_tau = plant.vr(["tau"])
+    vr_ref = ctrl.vr(REFERENCE_INPUTS)
     xi_index = [PLANT_OUTPUTS.index(n) for n in XI]
     orders = [1, 2, 3]
+    if sensor is not None:
+        vr_theta, vr_measured = sensor.vr(["theta"]), sensor.vr(["theta_measured"])
+
+    def measure(theta1):
+        """y as the controller gets it: theta1, or the sensor's reading of it now."""
+        if sensor is None:
+            return theta1
+        sensor.slave.setReal(vr_theta, [theta1])
+        return sensor.slave.getReal(vr_measured)[0]
+
+    def set_reference(t):
+        r = case.reference.at(t) if case.reference is not None else None
+        if r is not None:
+            ctrl.slave.setReal(vr_ref, r)
+        return 0.0 if r is None else r[0]
 
     rows = np.empty((len(steps) + 1, len(COLUMNS)))
 
     def exchange(t, k):
-        """Plant outputs -> controller inputs -> u -> plant input; record row k."""
+        """Plant outputs -> (sensor ->) controller inputs -> u -> plant input; record row k."""
         p = plant.slave.getReal(vr_plant_out)
         zero = case.inputs_start_at_zero and k == 0
         p_in = np.zeros(len(p)) if zero else p
-        ctrl.slave.setReal(vr_y, [p_in[0]])
+        y = measure(p_in[0])
+        ctrl.slave.setReal(vr_y, [y])
         if case.derivatives and not zero:
             ctrl.slave.setRealInputDerivatives(vr_y3, orders, plant.slave.getRealOutputDerivatives(vr_theta1, orders))
         if not case.output_feedback:
             ctrl.slave.setReal(vr_xi_in, [p_in[i] for i in xi_index])
+        r = set_reference(t)
         c = ctrl.slave.getReal(vr_ctrl_out)
         plant.slave.setReal(vr_tau, [0.0 if zero else c[0]])
         rows[k, 0] = t
         rows[k, 1 : 1 + len(p)] = p
-        rows[k, 1 + len(p) :] = c
+        rows[k, 1 + len(p) : 1 + len(p) + len(c)] = c
+        rows[k, -2:] = (r, y)
 
     plant.slave.exitInitializationMode()
     # The controller reads y (and xi) before it leaves initialization: observer_init_from_y uses it.
     p0 = plant.slave.getReal(vr_plant_out)
     if case.inputs_start_at_zero:
         p0 = np.zeros(len(p0))
-    ctrl.slave.setReal(vr_y, [p0[0]])
+    if sensor is not None:
+        sensor.slave.setReal(vr_theta, [p0[0]])
+        sensor.slave.exitInitializationMode()
+    ctrl.slave.setReal(vr_y, [measure(p0[0])])
     if not case.output_feedback:
         ctrl.slave.setReal(vr_xi_in, [p0[i] for i in xi_index])
+    set_reference(0.0)
     ctrl.slave.exitInitializationMode()
 
     times = case.times()
+    stepped = [plant, ctrl] + ([sensor] if sensor is not None else [])
     for k, h in enumerate(steps):
         exchange(times[k], k)
-        plant.slave.doStep(currentCommunicationPoint=times[k], communicationStepSize=h)
-        ctrl.slave.doStep(currentCommunicationPoint=times[k], communicationStepSize=h)
+        for unit in stepped:
+            unit.slave.doStep(currentCommunicationPoint=times[k], communicationStepSize=h)
     # The last row: outputs at the stop time (u as the controller computes it there).
     exchange(times[-1], len(steps))
     return np.rec.fromarrays(rows.T, names=COLUMNS)

@@ -40,7 +40,8 @@ from fmpy.fmi2 import FMU2Model
 from scipy.integrate import solve_ivp
 
 from sfjrm_cosim import DIST
-from sfjrm_cosim.master import CONTROLLER_OUTPUTS, COLUMNS, PLANT_OUTPUTS, XI
+from sfjrm_cosim.master import CONTROLLER_OUTPUTS, COLUMNS, PLANT_OUTPUTS, REFERENCE_INPUTS, XI
+from sfjrm_cosim.trajectory import RestToRest
 
 DOUBLE_P = POINTER(c_double)
 
@@ -50,6 +51,8 @@ class MECase:
     """One continuous-time closed loop through the Model Exchange FMUs.
 
     ``plant`` and ``ctrl`` are start values by name; ``output_feedback`` False connects xi1..xi4.
+    ``reference``: a trajectory to track, set on the controller at every evaluation (its fifth
+    derivative jumps at the ends of the move, so the integration restarts there); None regulates.
     ``rtol`` and ``atol`` are the solver's; the solver works on each state divided by its nominal
     (fmi2GetNominalsOfContinuousStates: 1 for the plant, eps^-(i-1) for xi_hat_i), to which atol
     applies.
@@ -74,6 +77,7 @@ class MECase:
     output_times: tuple[float, ...] | np.ndarray | None = None  # increasing, from 0 to stop_time; replaces output_interval
     max_events: int = 20000
     max_rhs: int = 0  # > 0: stop with BudgetExceeded after that many right-hand sides
+    reference: RestToRest | None = None
     plant_fmu: Path = DIST / "FlexibleJointPlant.fmu"
     controller_fmu: Path = DIST / "SmcHgoController.fmu"
 
@@ -158,8 +162,11 @@ class MEUnit:
 class Loop:
     """The two instances connected, evaluated at (t, x) with as few ctypes calls as it takes."""
 
-    def __init__(self, plant: MEUnit, ctrl: MEUnit, output_feedback: bool):
+    def __init__(self, plant: MEUnit, ctrl: MEUnit, output_feedback: bool, reference: RestToRest | None = None):
         self.plant, self.ctrl, self.ofc = plant, ctrl, output_feedback
+        self.reference = reference
+        self.ref_vr = ctrl.vr_array(REFERENCE_INPUTS)
+        self.ref_values = (c_double * len(REFERENCE_INPUTS))()
         self.np = plant.nx
         self.n = plant.nx + ctrl.nx
         self.feed = plant.vr_array(["theta1"] + ([] if output_feedback else XI))
@@ -197,6 +204,10 @@ class Loop:
         n = len(self.feed)
         self._check(p.fmi2GetReal(p.component, self.feed, n, self.feed_values), "plant fmi2GetReal")
         self._check(c.fmi2SetReal(c.component, self.feed_in, n, self.feed_values), "controller fmi2SetReal")
+        if self.reference is not None:
+            self.ref_values[:] = self.reference.at(t)
+            self._check(c.fmi2SetReal(c.component, self.ref_vr, len(self.ref_vr), self.ref_values),
+                        "controller fmi2SetReal(reference)")
         self._check(c.fmi2GetReal(c.component, self.u_vr, 1, self.u), "controller fmi2GetReal(u)")
         self._check(p.fmi2SetReal(p.component, self.tau_vr, 1, self.u), "plant fmi2SetReal(tau)")
         self._at = key
@@ -225,7 +236,8 @@ class Loop:
         p, c = self.plant.fmu, self.ctrl.fmu
         self._check(p.fmi2GetReal(p.component, self.p_out, len(self.p_out), self.p_values), "plant fmi2GetReal")
         self._check(c.fmi2GetReal(c.component, self.c_out, len(self.c_out), self.c_values), "controller fmi2GetReal")
-        return [t, *self.p_values, *self.c_values]
+        r = self.reference.at(t)[0] if self.reference is not None else 0.0
+        return [t, *self.p_values, *self.c_values, r, self.p_values[0]]
 
     def event(self, t, x):
         """The FMUs through event mode at (t, x), back to continuous-time mode."""
@@ -249,6 +261,8 @@ def initialize(case: MECase, plant: MEUnit, ctrl: MEUnit):
     names = ["theta1"] + ([] if case.output_feedback else XI)
     values = plant.fmu.getReal(plant.vr(names))
     ctrl.fmu.setReal(ctrl.vr(["y"] + names[1:]), values)
+    if case.reference is not None:
+        ctrl.fmu.setReal(ctrl.vr(REFERENCE_INPUTS), case.reference.at(0.0))
     ctrl.fmu.exitInitializationMode()
     for unit in (plant, ctrl):
         while unit.fmu.newDiscreteStates()[0]:
@@ -263,7 +277,7 @@ def simulate(case: MECase, logger=None) -> tuple[np.ndarray, Stats]:
     ctrl = MEUnit(case.controller_fmu, "controller", logger)
     try:
         initialize(case, plant, ctrl)
-        return integrate(case, Loop(plant, ctrl, case.output_feedback))
+        return integrate(case, Loop(plant, ctrl, case.output_feedback, case.reference))
     finally:
         plant.close()
         ctrl.close()
@@ -306,6 +320,9 @@ def integrate(case: MECase, loop: Loop) -> tuple[np.ndarray, Stats]:
     def at(t, w):
         return np.asarray(w, dtype=float) * nominal
 
+    # Where the reference's fifth derivative jumps: a piece ends there (no event: the inputs are
+    # continuous), so that no step of the solver straddles it.
+    breaks = sorted(b for b in (case.reference.breakpoints if case.reference else ()) if 0.0 < b < case.stop_time)
     t = 0.0
     while True:
         events = []
@@ -313,7 +330,8 @@ def integrate(case: MECase, loop: Loop) -> tuple[np.ndarray, Stats]:
             g = event_function(i)
             g.direction = -crossed[i]
             events.append(g)
-        r = solve_ivp(rhs, (t, case.stop_time), x, method=case.method, rtol=case.rtol, atol=atol,
+        piece_end = next((b for b in breaks if b > t), case.stop_time)
+        r = solve_ivp(rhs, (t, piece_end), x, method=case.method, rtol=case.rtol, atol=atol,
                       dense_output=True, events=events)
         if r.status < 0:
             raise RuntimeError(f"integration failed at t = {t}: {r.message}")
@@ -328,7 +346,7 @@ def integrate(case: MECase, loop: Loop) -> tuple[np.ndarray, Stats]:
                 x_ev = r.y[:, -1]
             t_end = t_ev
         else:
-            t_end, x_ev = case.stop_time, r.y[:, -1]
+            t_end, x_ev = piece_end, r.y[:, -1]
         # The output points of this piece, from its dense output (the end point exactly).
         last = t_end >= case.stop_time
         k_end = t_out.size if last else int(np.searchsorted(t_out, t_end, side="left"))
@@ -341,6 +359,9 @@ def integrate(case: MECase, loop: Loop) -> tuple[np.ndarray, Stats]:
         written = k_end
         if last:
             break
+        if r.status == 0:  # a breakpoint of the reference: continue from there
+            t, x = float(t_end), np.asarray(x_ev, dtype=float)
+            continue
         before = loop.indicators(r.t[-2], at(r.t[-2], r.y[:, -2]))[i_ev]
         crossed[i_ev] = 1.0 if before < 0 else -1.0
         stats.events += 1

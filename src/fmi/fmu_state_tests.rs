@@ -212,8 +212,8 @@ fn plant_serialized_state_round_trips() {
 #[test]
 fn controller_serialized_state_round_trips_with_its_warned_flag() {
     let (bytes, log) = serialized_state_continues_bit_for_bit::<SmcHgoController>();
-    assert_eq!(bytes.len(), FIXED_SIZE + 38 + 529);
-    assert_eq!(bytes.len(), 630);
+    assert_eq!(bytes.len(), FIXED_SIZE + 38 + 569);
+    assert_eq!(bytes.len(), 670);
     assert_eq!(
         warnings(&log),
         0,
@@ -474,8 +474,8 @@ fn damaged_plant_states_are_refused() {
 #[test]
 fn damaged_controller_states_are_refused() {
     let (mut inst, log, bytes) = damaged_states_are_refused::<SmcHgoController>();
-    // 44 Real, 1 Integer, 3 Boolean variables, then the observer's flag, d, chain.
-    let vars = 44 * 8 + 4 + 3;
+    // 49 Real, 1 Integer, 3 Boolean variables, then the observer's flag, d, chain.
+    let vars = 49 * 8 + 4 + 3;
     let at = vars + 1 + 8;
     let nan_d = with_payload(&bytes, |p| {
         p[at..at + 8].copy_from_slice(&f64::NAN.to_le_bytes())

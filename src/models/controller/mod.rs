@@ -23,7 +23,7 @@ use crate::fmi::model::{Model, Report, Value};
 use crate::models::dynamics::{Parameters, parameters_of};
 use observer::{Gains, Observer};
 use reconstruction::{Samples, trusted_step};
-use smc::{Command, Design};
+use smc::{Command, Design, Reference};
 
 /// A `doStep` needing more observer substeps than this is refused.
 pub const MAX_SUBSTEPS: f64 = 1e7;
@@ -118,9 +118,24 @@ impl SmcHgoController {
         xi
     }
 
+    /// The reference inputs: theta1_ref and its four derivatives (all 0: regulation).
+    pub fn reference(&self) -> Reference {
+        let v = &self.v;
+        Reference([
+            v.theta1_ref,
+            v.theta1_ref_d1,
+            v.theta1_ref_d2,
+            v.theta1_ref_d3,
+            v.theta1_ref_d4,
+        ])
+    }
+
+    /// The law (eq 28, or its tracking form) on the state the SMC uses.
     pub fn command(&self) -> Command {
+        let p = self.parameters();
+        let xi = self.feedback_state();
         self.design()
-            .command(&self.parameters(), &self.feedback_state())
+            .command_with_f(&p, &xi, p.f(&xi), &self.reference())
     }
 
     /// The law at the current state (eq 28, as [`command`](Self::command)) and the observer's
@@ -137,7 +152,9 @@ impl SmcHgoController {
         } else {
             p.f(&feedback)
         };
-        let cmd = self.design().command_with_f(&p, &feedback, f);
+        let cmd = self
+            .design()
+            .command_with_f(&p, &feedback, f, &self.reference());
         let rate = observer::rate(&self.gains(), &p, &xi_hat, f_hat, self.v.y, cmd.u);
         (cmd, rate)
     }
