@@ -1,5 +1,6 @@
-//! FMI 2.0 co-simulation FMUs of a single-link flexible-joint robot manipulator (SFJRM) and of
-//! its sliding-mode controller with a high-gain observer (Ullah et al., Sensors 2021, 21, 3252).
+//! FMI 2.0 FMUs of a single-link flexible-joint robot manipulator (SFJRM), of its sliding-mode
+//! controller with a high-gain observer (Ullah et al., Sensors 2021, 21, 3252) and of a link
+//! encoder between them.
 //!
 //! `fmi` is the runtime, `models` the models (plain Rust), `numerics` their integrators. The only
 //! `unsafe` code is the C boundary `fmi::ffi`, and the compiler holds to that: the crate denies
@@ -15,6 +16,10 @@ pub mod models;
 pub mod numerics;
 
 /// Every model this crate exports as an FMU, for packaging.
-pub fn fmus() -> [&'static fmi::ModelInfo; 2] {
-    [&models::plant::INFO, &models::controller::INFO]
+pub fn fmus() -> [&'static fmi::ModelInfo; 3] {
+    [
+        &models::plant::INFO,
+        &models::controller::INFO,
+        &models::sensor::INFO,
+    ]
 }

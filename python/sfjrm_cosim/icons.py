@@ -3,7 +3,7 @@ each model, drawn with matplotlib.
 
     python -m sfjrm_cosim.icons [DIR]      # default: modelDescription/icon/ of the repository
 
-writes DIR/FlexibleJointPlant.png and DIR/SmcHgoController.png. The PNGs are committed beside the
+writes DIR/FlexibleJointPlant.png, DIR/SmcHgoController.png and DIR/EncoderSensor.png. The PNGs are committed beside the
 model descriptions (so that `cargo xtask dist` needs no Python); tests/test_icons.py draws them again
 and compares the pixels with the committed files.
 """
@@ -96,7 +96,24 @@ def draw_controller(ax):
     ax.plot(xs, ys, color=ACCENT, lw=1.6)
 
 
-MODELS = {"FlexibleJointPlant": draw_plant, "SmcHgoController": draw_controller}
+def draw_sensor(ax):
+    """EncoderSensor: a code disc with its counts, theta in, the sampled staircase out."""
+    centre = np.array([3.2, 6.2])
+    ax.add_patch(Circle(centre, 2.5, facecolor=LIGHT, edgecolor=INK, lw=1.8))
+    for k in range(16):
+        a = 2 * np.pi * k / 16
+        inner, outer = centre + 1.7 * np.array([np.cos(a), np.sin(a)]), centre + 2.5 * np.array([np.cos(a), np.sin(a)])
+        ax.plot([inner[0], outer[0]], [inner[1], outer[1]], color=INK, lw=1.2)
+    ax.add_patch(Circle(centre, 0.35, color=INK))
+    _arrow(ax, [(6.0, 6.2), (9.7, 6.2)], "θ", (7.8, 7.0))
+    # The measured angle: a sampled and quantized staircase under the disc.
+    steps_x = np.arange(0.6, 9.6, 1.1)
+    levels = np.round(1.0 + 1.8 * np.sin(np.linspace(0.0, 2.6, steps_x.size)) * 1.1, 0) * 0.6 + 0.6
+    ax.step(steps_x, levels, where="post", color=ACCENT, lw=1.8)
+    ax.plot([0.4, 9.6], [0.5, 0.5], color=INK, lw=1.0)
+
+
+MODELS = {"FlexibleJointPlant": draw_plant, "SmcHgoController": draw_controller, "EncoderSensor": draw_sensor}
 
 
 def write(model: str, path: Path) -> Path:

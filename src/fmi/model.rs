@@ -48,6 +48,18 @@ pub trait Model: Persist + Clone + Send + Sized + 'static {
     /// Called by `fmi2ExitInitializationMode`: take the initial state from the parameters.
     fn initialize(&mut self, start_time: f64, report: &mut dyn Report) -> Result<(), String>;
 
+    /// Co-simulation only: the master reads values at the communication point `time` after
+    /// setting inputs there (called before `update` whenever values were set or time advanced).
+    /// A model with direct feedthrough through a discrete state (a sample taken at `time`) takes
+    /// it here, from the inputs now.
+    fn communication_point(&mut self, _time: f64) {}
+
+    /// Model Exchange only, called by `fmi2ExitInitializationMode` before `initialize`: refuse
+    /// parameters the model cannot serve as a Model Exchange FMU (`Err` names why).
+    fn check_model_exchange(&self) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Refuse a step before it starts (the instance stays usable), e.g. one that would need
     /// too many substeps.
     fn check_step(&self, _step: f64) -> Result<(), String> {
@@ -93,6 +105,18 @@ pub trait Model: Persist + Clone + Send + Sized + 'static {
     /// The event indicators at `time`: each changes sign where the equations change form (a
     /// kink of the right-hand side, an event).
     fn event_indicators(&self, _time: f64, _z: &mut [f64]) {}
+
+    /// `fmi2NewDiscreteStates` at `time`: update the discrete states (a time event, a state
+    /// event located at an event indicator's sign change). `Err` refuses the call.
+    fn event_update(&mut self, _time: f64) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// The time of the next time event, if any (`fmi2EventInfo.nextEventTime`), as of the last
+    /// `event_update` or `initialize`.
+    fn next_event_time(&self) -> Option<f64> {
+        None
+    }
 
     /// A value set by the master was stored (lets a model drop derived data, e.g. an input's
     /// derivatives when the input itself is set again).

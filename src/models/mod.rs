@@ -3,3 +3,4 @@
 pub mod controller;
 pub mod dynamics;
 pub mod plant;
+pub mod sensor;

@@ -1,8 +1,8 @@
 //! `cargo xtask dist`: release build of every FMU crate for each platform and a reproducible
 //! `.fmu` zip each (sorted entries, fixed timestamps and permissions), holding the model
 //! description embedded in the binary's crate, one shared library per platform, the
-//! documentation and the icon `model.png`; then the SSP of the closed loop holding both
-//! (`ssp.rs`).
+//! documentation and the icon `model.png`; then the SSPs of the closed loop, without and
+//! with the encoder (`ssp.rs`).
 //!
 //! Platforms (`--platform linux64|win64|all`, default `all`): the host's, built by a plain
 //! `cargo build` (`linux64`, `.so`; on a macOS host `darwin64`, `.dylib`, untested), and `win64`,
@@ -163,8 +163,11 @@ pub fn dist(out_dir: &Path, platforms: &[Platform]) -> Result {
         write(&out_dir.join(format!("{}.fmu", m.model_identifier)), &bytes)?;
         fmus.push((m.model_identifier.to_string(), bytes));
     }
-    let archive = zip(ssp::entries(&models, &fmus)?)?;
-    write(&out_dir.join(ssp::FILE_NAME), &archive)
+    for system in ssp::SYSTEMS {
+        let archive = zip(ssp::entries(system, &models, &fmus)?)?;
+        write(&out_dir.join(system.file_name), &archive)?;
+    }
+    Ok(())
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result {

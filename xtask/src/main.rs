@@ -2,7 +2,8 @@
 //!
 //! - `dist [--out-dir DIR] [--platform linux64|win64|all]`: build the FMU libraries in release
 //!   mode for each platform (default `all`: the host's and win64) and pack `DIR/<Model>.fmu`
-//!   (default `dist/`), and `DIR/SfjrmClosedLoop.ssp`, the closed loop as an SSP holding both.
+//!   (default `dist/`), and the SSPs `DIR/SfjrmClosedLoop.ssp` (plant and controller) and
+//!   `DIR/SfjrmClosedLoopEncoder.ssp` (the same loop through the encoder).
 //! - `run [ARGS]`: the main job: `dist`, the Python venv, then the co-simulation job
 //!   (`python -m sfjrm_cosim ARGS`, default `closed-loop`), writing into `results/`.
 //! - `paper [ARGS]`: `dist`, the venv, then the reproduction of the paper's section 5

@@ -1,11 +1,14 @@
-//! `dist/SfjrmClosedLoop.ssp`: the closed loop as an SSP 1.0 archive, `SystemStructure.ssd` at the
-//! root and both FMUs under `resources/`.
+//! The SSP archives: `dist/SfjrmClosedLoop.ssp`, the paper's closed loop (plant and controller),
+//! and `dist/SfjrmClosedLoopEncoder.ssp`, the same loop measured through the encoder (plant
+//! `theta1` -> sensor `theta`, sensor `theta_measured` -> controller `y`). Each is an SSP 1.0
+//! archive, `SystemStructure.ssd` at the root and its FMUs under `resources/`.
 //!
 //! The SSD is generated from the model descriptions, so no variable is named twice: every parameter
-//! of both FMUs is bound, inline, at its start value (the FMUs' start values are the paper's default
-//! scenario: output feedback, eps = 0.01, clamp +-10 N.m, x(0) = (0.1, 0, 0, 0), observer from 0);
-//! connector types and units, and the unit definitions, come from the same XML. The only names
-//! written here are the two components and the two connections of output feedback.
+//! of every component is bound, inline, at its start value (the FMUs' start values are the paper's
+//! default scenario: output feedback, eps = 0.01, clamp +-10 N.m, x(0) = (0.1, 0, 0, 0), observer
+//! from 0; the encoder's are an exact reading every 1 ms); connector types and units, and the unit
+//! definitions, come from the same XML. The only names written here are the components and the
+//! connections of output feedback.
 //!
 //! The XML uses the prefixes `ssd`, `ssc`, `ssv` for the SSP namespaces: libcosim's parser
 //! (boost property_tree) matches element names with these prefixes literally.
@@ -19,22 +22,58 @@ use sfjrm::fmi::ModelInfo;
 
 use crate::Result;
 
-pub const FILE_NAME: &str = "SfjrmClosedLoop.ssp";
-
-/// (component name, model identifier).
-const COMPONENTS: [(&str, &str); 2] = [
-    ("plant", "FlexibleJointPlant"),
-    ("controller", "SmcHgoController"),
-];
-
 /// (start element, start connector, end element, end connector).
 type Connection = (&'static str, &'static str, &'static str, &'static str);
 
-/// Output feedback.
-const CONNECTIONS: [Connection; 2] = [
-    ("plant", "theta1", "controller", "y"),
-    ("controller", "u", "plant", "tau"),
-];
+/// One connected system and the archive it is packed in.
+pub struct System {
+    pub file_name: &'static str,
+    /// The SSD's `name`.
+    name: &'static str,
+    description: &'static str,
+    /// (component name, model identifier).
+    components: &'static [(&'static str, &'static str)],
+    connections: &'static [Connection],
+}
+
+/// Output feedback, y = theta1.
+pub const CLOSED_LOOP: System = System {
+    file_name: "SfjrmClosedLoop.ssp",
+    name: "SfjrmClosedLoop",
+    description: "Output-feedback sliding-mode control with a high-gain observer of a single-link \
+                  flexible-joint robot (Ullah et al., Sensors 2021, 21, 3252), the paper's default case: every \
+                  parameter bound at the FMUs' start values",
+    components: &[
+        ("plant", "FlexibleJointPlant"),
+        ("controller", "SmcHgoController"),
+    ],
+    connections: &[
+        ("plant", "theta1", "controller", "y"),
+        ("controller", "u", "plant", "tau"),
+    ],
+};
+
+/// Output feedback through the encoder: y = theta_measured.
+pub const CLOSED_LOOP_ENCODER: System = System {
+    file_name: "SfjrmClosedLoopEncoder.ssp",
+    name: "SfjrmClosedLoopEncoder",
+    description: "The paper's default output-feedback loop (Ullah et al., Sensors 2021, 21, 3252) with \
+                  the link angle measured by an encoder (sampled, quantized, noisy): every parameter bound \
+                  at the FMUs' start values",
+    components: &[
+        ("plant", "FlexibleJointPlant"),
+        ("sensor", "EncoderSensor"),
+        ("controller", "SmcHgoController"),
+    ],
+    connections: &[
+        ("plant", "theta1", "sensor", "theta"),
+        ("sensor", "theta_measured", "controller", "y"),
+        ("controller", "u", "plant", "tau"),
+    ],
+};
+
+/// Every archive `cargo xtask dist` writes.
+pub const SYSTEMS: [&System; 2] = [&CLOSED_LOOP, &CLOSED_LOOP_ENCODER];
 
 const STOP_TIME: &str = "10";
 /// The communication step the README recommends for eps = 0.01 (h <= 1e-4 s); read by libcosim
@@ -210,15 +249,19 @@ fn component(
     Ok(())
 }
 
-/// The text of `SystemStructure.ssd` for these models.
-pub fn system_structure(models: &[&ModelInfo]) -> Result<String> {
-    system_structure_with(models, &CONNECTIONS)
+/// The text of `SystemStructure.ssd` of `system` for these models.
+pub fn system_structure(system: &System, models: &[&ModelInfo]) -> Result<String> {
+    system_structure_with(system, models, system.connections)
 }
 
-fn system_structure_with(models: &[&ModelInfo], connections: &[Connection]) -> Result<String> {
+fn system_structure_with(
+    system: &System,
+    models: &[&ModelInfo],
+    connections: &[Connection],
+) -> Result<String> {
     let mut components = String::new();
     let mut units = BTreeMap::new();
-    for (name, identifier) in COMPONENTS {
+    for &(name, identifier) in system.components {
         let m = models
             .iter()
             .find(|m| m.model_identifier == identifier)
@@ -233,18 +276,18 @@ fn system_structure_with(models: &[&ModelInfo], connections: &[Connection]) -> R
             &mut units,
         )?;
     }
-    let mut out = String::from(
+    let mut out = format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
          <ssd:SystemStructureDescription\n  \
          xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\"\n  \
          xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\"\n  \
          xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\"\n  \
          xmlns:osp=\"http://opensimulationplatform.com/SSP/OSPAnnotations\"\n  \
-         version=\"1.0\" name=\"SfjrmClosedLoop\" generationTool=\"sfjrm xtask\"\n  \
-         description=\"Output-feedback sliding-mode control with a high-gain observer of a single-link \
-         flexible-joint robot (Ullah et al., Sensors 2021, 21, 3252), the paper's default case: every \
-         parameter bound at the FMUs' start values\">\n  \
+         version=\"1.0\" name=\"{}\" generationTool=\"sfjrm xtask\"\n  \
+         description=\"{}\">\n  \
          <ssd:System name=\"ClosedLoop\">\n    <ssd:Elements>\n",
+        system.name,
+        escape(system.description)
     );
     out.push_str(&components);
     out.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
@@ -277,18 +320,22 @@ fn system_structure_with(models: &[&ModelInfo], connections: &[Connection]) -> R
     Ok(out)
 }
 
-/// The archive's entries: the SSD and the packed FMUs (model identifier, bytes).
+/// The archive's entries: the SSD and the packed FMUs of its components (model identifier,
+/// bytes), sorted by name.
 pub fn entries(
+    system: &System,
     models: &[&ModelInfo],
     fmus: &[(String, Vec<u8>)],
 ) -> Result<Vec<(String, Vec<u8>)>> {
     let mut entries = vec![(
         "SystemStructure.ssd".to_string(),
-        system_structure(models)?.into_bytes(),
+        system_structure(system, models)?.into_bytes(),
     )];
-    for (identifier, bytes) in fmus {
+    let used = |identifier: &str| system.components.iter().any(|c| c.1 == identifier);
+    for (identifier, bytes) in fmus.iter().filter(|f| used(&f.0)) {
         entries.push((format!("resources/{identifier}.fmu"), bytes.clone()));
     }
+    entries[1..].sort_by(|a, b| a.0.cmp(&b.0));
     Ok(entries)
 }
 
@@ -297,56 +344,108 @@ mod tests {
     use super::*;
     use sfjrm::fmi::description::{Causality, VarType};
 
+    fn connection(ssd: &str, c: &Connection) -> bool {
+        let (se, sc, ee, ec) = c;
+        ssd.contains(&format!(
+            "<ssd:Connection startElement=\"{se}\" startConnector=\"{sc}\" \
+             endElement=\"{ee}\" endConnector=\"{ec}\"/>"
+        ))
+    }
+
     #[test]
     fn binds_every_parameter_of_the_runtime_tables_and_connects_output_feedback() {
-        let ssd = system_structure(&sfjrm::fmus()).unwrap();
-        for (name, identifier) in COMPONENTS {
-            let m = sfjrm::fmus()
-                .into_iter()
-                .find(|m| m.model_identifier == identifier)
-                .unwrap();
-            let start = ssd
-                .find(&format!("<ssd:Component name=\"{name}\""))
-                .unwrap();
-            let part = &ssd[start..start + ssd[start..].find("</ssd:Component>").unwrap()];
-            // The variable tables build.rs generated, an independent reading of the same XML.
-            for v in m
-                .variables
-                .iter()
-                .filter(|v| v.causality == Causality::Parameter)
-            {
-                let ty = match v.ty {
-                    VarType::Real => "Real",
-                    VarType::Integer => "Integer",
-                    VarType::Boolean => "Boolean",
-                    VarType::String => "String",
-                };
-                let binding = format!("<ssv:Parameter name=\"{}\"><ssv:{ty} value=", v.name);
-                assert_eq!(part.matches(&binding).count(), 1, "{name}.{}", v.name);
+        for system in SYSTEMS {
+            let ssd = system_structure(system, &sfjrm::fmus()).unwrap();
+            for &(name, identifier) in system.components {
+                let m = sfjrm::fmus()
+                    .into_iter()
+                    .find(|m| m.model_identifier == identifier)
+                    .unwrap();
+                let start = ssd
+                    .find(&format!("<ssd:Component name=\"{name}\""))
+                    .unwrap();
+                let part = &ssd[start..start + ssd[start..].find("</ssd:Component>").unwrap()];
+                // The variable tables build.rs generated, an independent reading of the same XML.
+                for v in m
+                    .variables
+                    .iter()
+                    .filter(|v| v.causality == Causality::Parameter)
+                {
+                    let ty = match v.ty {
+                        VarType::Real => "Real",
+                        VarType::Integer => "Integer",
+                        VarType::Boolean => "Boolean",
+                        VarType::String => "String",
+                    };
+                    let binding = format!("<ssv:Parameter name=\"{}\"><ssv:{ty} value=", v.name);
+                    assert_eq!(part.matches(&binding).count(), 1, "{name}.{}", v.name);
+                }
+                let bound = part.matches("<ssv:Parameter ").count();
+                let parameters = m
+                    .variables
+                    .iter()
+                    .filter(|v| v.causality == Causality::Parameter)
+                    .count();
+                assert_eq!(bound, parameters, "{name}");
             }
-            let bound = part.matches("<ssv:Parameter ").count();
-            let parameters = m
-                .variables
-                .iter()
-                .filter(|v| v.causality == Causality::Parameter)
-                .count();
-            assert_eq!(bound, parameters, "{name}");
+            assert_eq!(
+                ssd.matches("<ssd:Component ").count(),
+                system.components.len()
+            );
+            assert!(ssd.contains(&format!("name=\"{}\"", system.name)));
+            assert!(ssd.contains("<ssd:DefaultExperiment startTime=\"0\" stopTime=\"10\">"));
         }
-        assert!(ssd.contains(
-            "<ssd:Connection startElement=\"plant\" startConnector=\"theta1\" \
-             endElement=\"controller\" endConnector=\"y\"/>"
+        let ssd = system_structure(&CLOSED_LOOP, &sfjrm::fmus()).unwrap();
+        assert!(connection(&ssd, &("plant", "theta1", "controller", "y")));
+        assert!(connection(&ssd, &("controller", "u", "plant", "tau")));
+        assert_eq!(ssd.matches("<ssd:Connection ").count(), 2);
+        let ssd = system_structure(&CLOSED_LOOP_ENCODER, &sfjrm::fmus()).unwrap();
+        assert!(connection(&ssd, &("plant", "theta1", "sensor", "theta")));
+        assert!(connection(
+            &ssd,
+            &("sensor", "theta_measured", "controller", "y")
         ));
-        assert!(ssd.contains(
-            "<ssd:Connection startElement=\"controller\" startConnector=\"u\" \
-             endElement=\"plant\" endConnector=\"tau\"/>"
-        ));
-        assert!(ssd.contains("<ssd:DefaultExperiment startTime=\"0\" stopTime=\"10\">"));
+        assert!(connection(&ssd, &("controller", "u", "plant", "tau")));
+        assert_eq!(ssd.matches("<ssd:Connection ").count(), 3);
+    }
+
+    #[test]
+    fn an_archive_holds_the_fmus_of_its_components_only() {
+        let fmus: Vec<(String, Vec<u8>)> = sfjrm::fmus()
+            .iter()
+            .map(|m| (m.model_identifier.to_string(), vec![1]))
+            .collect();
+        let names = |system| {
+            let entries = entries(system, &sfjrm::fmus(), &fmus).unwrap();
+            entries.into_iter().map(|e| e.0).collect::<Vec<_>>()
+        };
+        assert_eq!(
+            names(&CLOSED_LOOP),
+            [
+                "SystemStructure.ssd",
+                "resources/FlexibleJointPlant.fmu",
+                "resources/SmcHgoController.fmu"
+            ]
+        );
+        assert_eq!(
+            names(&CLOSED_LOOP_ENCODER),
+            [
+                "SystemStructure.ssd",
+                "resources/EncoderSensor.fmu",
+                "resources/FlexibleJointPlant.fmu",
+                "resources/SmcHgoController.fmu"
+            ]
+        );
     }
 
     #[test]
     fn a_connection_to_an_unknown_variable_is_an_error_naming_it() {
-        let err = system_structure_with(&sfjrm::fmus(), &[("plant", "theta9", "controller", "y")])
-            .unwrap_err();
+        let err = system_structure_with(
+            &CLOSED_LOOP,
+            &sfjrm::fmus(),
+            &[("plant", "theta9", "controller", "y")],
+        )
+        .unwrap_err();
         assert!(
             err.contains("FlexibleJointPlant has no variable theta9"),
             "{err}"
@@ -355,7 +454,9 @@ mod tests {
 
     #[test]
     fn a_missing_fmu_is_an_error_naming_it() {
-        let err = system_structure(&sfjrm::fmus()[..1]).unwrap_err();
+        let err = system_structure(&CLOSED_LOOP, &sfjrm::fmus()[..1]).unwrap_err();
         assert!(err.contains("no FMU SmcHgoController"), "{err}");
+        let err = system_structure(&CLOSED_LOOP_ENCODER, &sfjrm::fmus()[..2]).unwrap_err();
+        assert!(err.contains("no FMU EncoderSensor"), "{err}");
     }
 }

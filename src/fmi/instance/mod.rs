@@ -261,6 +261,9 @@ impl<M: Model> Instance<M> {
 
     fn refresh(&mut self) {
         if self.dirty {
+            if self.interface == Interface::CoSimulation {
+                self.model.communication_point(self.time);
+            }
             self.model.update(self.time);
             self.dirty = false;
         }
@@ -338,6 +341,10 @@ impl<M: Model> Instance<M> {
         let call = Call::ExitInitializationMode;
         Self::entry(self, call, |inst| {
             let start_time = inst.start_time;
+            if inst.interface == Interface::ModelExchange {
+                let refused = inst.model.check_model_exchange();
+                refused.map_err(|why| inst.error(call, why))?;
+            }
             let (result, status) =
                 inst.computing(call, |model, report| model.initialize(start_time, report));
             inst.time = inst.start_time;

@@ -1,10 +1,11 @@
 //! The Model Exchange entry points of the instance (FMI 2.0, chapter 3): the modes, the time, the
 //! continuous states, their derivatives, nominals and the event indicators.
 //!
-//! The models have no discrete states and no time events: an event (a state event located by the
-//! importer's solver at a sign change of an event indicator, which marks a kink of the
-//! right-hand side) changes nothing, so `fmi2NewDiscreteStates` always reports that no further
-//! iteration is needed and no value changed. The time may go back (a solver's rejected step) but
+//! At an event (a state event located by the importer's solver at a sign change of an event
+//! indicator, or a time event at the `nextEventTime` the model named) `fmi2NewDiscreteStates` lets
+//! the model update its discrete states (`Model::event_update`; the plant and the controller have
+//! none, their indicators mark kinks of the right-hand side) and reports the next time event; one
+//! call settles the event, so no further iteration is needed. The time may go back (a solver's rejected step) but
 //! not before the last time the master accepted: the end of initialization, an event, or a
 //! completed integrator step.
 
@@ -55,9 +56,21 @@ impl<M: Model> Instance<M> {
         .to_status()
     }
 
-    /// `fmi2NewDiscreteStates`: nothing discrete changes at an event of these models.
+    /// `fmi2NewDiscreteStates`: the model updates its discrete states at the event (a sample at
+    /// a time event, a count at a state event; nothing for the plant and the controller) and
+    /// names the time of its next time event. One call settles the event: no further iteration.
     pub fn new_discrete_states(&mut self) -> Result<EventInfo, Status> {
-        Self::entry(self, Call::NewDiscreteStates, |_| Ok(EventInfo::default()))
+        let call = Call::NewDiscreteStates;
+        Self::entry(self, call, |inst| {
+            let time = inst.time;
+            let updated = inst.model.event_update(time);
+            updated.map_err(|why| inst.error(call, why))?;
+            inst.dirty = true;
+            Ok(EventInfo {
+                next_event_time: inst.model.next_event_time(),
+                ..EventInfo::default()
+            })
+        })
     }
 
     /// `fmi2EnterContinuousTimeMode`.
