@@ -1,4 +1,4 @@
-"""Fixtures for the tests of both FMUs (FlexibleJointPlant, SmcHgoController).
+"""Fixtures for the tests of the FMUs (FlexibleJointPlant, SmcHgoController, EncoderSensor).
 
 Run from the repository root after `cargo xtask dist`:
 
@@ -20,6 +20,7 @@ import pytest
 from controller_io import Controller
 from instances import MODELS, instances
 from plant_io import Plant
+from sensor_io import Sensor
 from sfjrm_cosim import fmu_log
 
 REPO = Path(__file__).resolve().parent.parent
@@ -115,6 +116,11 @@ def controller_fmu(request):
 
 
 @pytest.fixture(scope="session")
+def sensor_fmu(request):
+    return packed_fmu(request, MODELS["sensor"])
+
+
+@pytest.fixture(scope="session")
 def plant_md(plant_fmu):
     return fmpy.read_model_description(str(plant_fmu))
 
@@ -122,6 +128,11 @@ def plant_md(plant_fmu):
 @pytest.fixture(scope="session")
 def controller_md(controller_fmu):
     return fmpy.read_model_description(str(controller_fmu))
+
+
+@pytest.fixture(scope="session")
+def sensor_md(sensor_fmu):
+    return fmpy.read_model_description(str(sensor_fmu))
 
 
 @pytest.fixture(scope="session")
@@ -133,6 +144,11 @@ def plant_dir(plant_fmu, tmp_path_factory):
 @pytest.fixture(scope="session")
 def controller_dir(controller_fmu, tmp_path_factory):
     return Path(fmpy.extract(str(controller_fmu), str(tmp_path_factory.mktemp("controller_fmu"))))
+
+
+@pytest.fixture(scope="session")
+def sensor_dir(sensor_fmu, tmp_path_factory):
+    return Path(fmpy.extract(str(sensor_fmu), str(tmp_path_factory.mktemp("sensor_fmu"))))
 
 
 @pytest.fixture(scope="session")
@@ -158,6 +174,17 @@ def make_controller(controller_md, controller_dir, log_sink):
 
 
 @pytest.fixture
+def make_sensor(sensor_md, sensor_dir, log_sink):
+    """Factory of instantiated encoders (Sensor), as make_plant."""
+    yield from instances(sensor_md, sensor_dir, log_sink, Sensor, "sensor")
+
+
+@pytest.fixture
+def sensor(make_sensor):
+    return make_sensor()
+
+
+@pytest.fixture
 def plant(make_plant):
     return make_plant()
 
@@ -169,8 +196,8 @@ def controller(make_controller):
 
 @pytest.fixture(params=list(MODELS))
 def model(request):
-    """Each FMU in turn, by the prefix of its fixtures: "plant" (plant_fmu, plant_md, make_plant, ...)
-    or "controller"; request.getfixturevalue(f"{model}_fmu") gives the one in use."""
+    """Each FMU in turn, by the prefix of its fixtures: "plant" (plant_fmu, plant_md, make_plant, ...),
+    "controller" or "sensor"; request.getfixturevalue(f"{model}_fmu") gives the one in use."""
     return request.param
 
 

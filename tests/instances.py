@@ -1,6 +1,6 @@
-"""What the test wrappers of both FMUs share (plant_io.Plant, controller_io.Controller): an
+"""What the test wrappers of the FMUs share (plant_io.Plant, controller_io.Controller, sensor_io.Sensor): an
 instantiated FMU2Slave with access by variable name and its log messages, and the factory behind the
-make_plant / make_controller fixtures of conftest.py."""
+make_plant / make_controller / make_sensor fixtures of conftest.py."""
 
 import itertools
 from ctypes import c_double, c_int, c_uint
@@ -10,7 +10,7 @@ import numpy as np
 from fmpy.fmi2 import FMU2Slave
 
 # Each FMU by the prefix of its fixtures (plant_fmu, make_plant, ...) -> its model identifier.
-MODELS = {"plant": "FlexibleJointPlant", "controller": "SmcHgoController"}
+MODELS = {"plant": "FlexibleJointPlant", "controller": "SmcHgoController", "sensor": "EncoderSensor"}
 _numbers = {}  # instance-name prefix -> its counter
 
 

@@ -1,4 +1,4 @@
-"""Bad calls both FMUs refuse alike, each FMU in turn: the call returns fmi2Error, logs an Error naming
+"""Bad calls every FMU refuses alike, each FMU in turn: the call returns fmi2Error, logs an Error naming
 the function and the variable (or value reference), changes nothing, and leaves the instance as usable
 as a twin instance that never got the bad call. What only one FMU has is in test_plant_bad_calls.py
 and test_controller_bad_calls.py."""
@@ -48,6 +48,7 @@ NAN, INF = [math.nan, "nan"], [math.inf, "inf"]
 NON_FINITE = {  # the inputs (and the plant's tunable parameters) and the values tried on each
     "plant": (["tau", "tau_d", "d_amplitude", "d_frequency"], [NAN, INF, [-math.inf, "-inf"]]),
     "controller": (["y", "xi4"], [NAN, INF]),
+    "sensor": (["theta"], [NAN, INF, [-math.inf, "-inf"]]),
 }
 
 

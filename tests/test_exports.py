@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-FMUS = ("FlexibleJointPlant", "SmcHgoController")
+FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 
 FMI2_CS_FUNCTIONS = frozenset("""
 fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance

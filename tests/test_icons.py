@@ -11,7 +11,7 @@ from matplotlib import image
 
 from sfjrm_cosim import icons
 
-FMUS = ("FlexibleJointPlant", "SmcHgoController")
+FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 
 
 @pytest.fixture(scope="module")

@@ -5,6 +5,7 @@ import math
 
 import controller_io
 import plant_io
+import sensor_io
 
 
 class PlantTwins:
@@ -72,4 +73,37 @@ class ControllerTwins:
             assert cls.values(c) == cls.values(twin), f"diverged at t = {t}"
 
 
-TWINS = {"plant": PlantTwins, "controller": ControllerTwins}
+def theta_at(t):
+    """A link angle to feed the encoder."""
+    return 0.4 * math.sin(5.0 * t) - 0.1
+
+
+class SensorTwins:
+    """Initialized with quantization and noise on, theta = theta_at(0), one step of H taken: at t = H
+    (H is shorter than the sample period, so the twins also hold a sample between steps)."""
+
+    H = 4e-4
+    START = {"counts_per_rev": 1024, "noise_std": 1e-3, "noise_seed": 9}
+    outputs = sensor_io.OUTPUTS
+    output, input, trial, value = "theta_measured", "theta", 0.7, theta_at(0.0)
+
+    @classmethod
+    def pair(cls, make_sensor):
+        pair = [make_sensor(), make_sensor()]
+        for s in pair:
+            s.initialize(**{"theta": theta_at(0.0), **cls.START})
+            s.step(0.0, cls.H)
+        return pair
+
+    @classmethod
+    def assert_same(cls, s, twin, t, steps=6):
+        assert list(s.get(*cls.outputs)) == list(twin.get(*cls.outputs))
+        for _ in range(steps):
+            for x in (s, twin):
+                x.set(theta=theta_at(t))
+                x.step(t, cls.H)
+            t += cls.H
+            assert list(s.get(*cls.outputs)) == list(twin.get(*cls.outputs)), f"diverged at t = {t}"
+
+
+TWINS = {"plant": PlantTwins, "controller": ControllerTwins, "sensor": SensorTwins}
