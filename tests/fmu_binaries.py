@@ -22,7 +22,7 @@ class Unzipped:
         self.identifier = root.find("CoSimulation").get("modelIdentifier")
         self.so = self.dir / "binaries" / "linux64" / f"{self.identifier}.so"
         self.uri = (self.dir / "resources").as_uri()
-        self.nx = len(root.find("ModelStructure").find("Derivatives"))
+        self.nx = len(root.find("ModelStructure").findall("Derivatives/Unknown"))
         self.ni = int(root.get("numberOfEventIndicators", "0"))
         self.vr, self.types = {}, {}
         for sv in root.iter("ScalarVariable"):

@@ -206,13 +206,16 @@ class Model:
         self.identifier = root.find("CoSimulation").get("modelIdentifier")
         self.so = Path(unzip_dir) / "binaries" / "linux64" / f"{self.identifier}.so"
         self.ni = int(root.get("numberOfEventIndicators", "0"))
-        self.nx = len(root.find("ModelStructure").find("Derivatives"))
+        self.nx = len(root.find("ModelStructure").findall("Derivatives/Unknown"))
         self.vars = []
         for sv in root.iter("ScalarVariable"):
             ty = next(ch.tag for ch in sv if ch.tag in ("Real", "Integer", "Boolean", "String"))
             self.vars.append({"name": sv.get("name"), "vr": int(sv.get("valueReference")),
                               "causality": sv.get("causality", "local"),
                               "variability": sv.get("variability", "continuous"), "type": ty})
+
+    def var(self, name):
+        return next(v for v in self.vars if v["name"] == name)
 
     def first(self, ty, causality=None):
         for v in self.vars:
@@ -297,6 +300,11 @@ class Ctx:
         expect(L.fmi2EnterInitializationMode(c), OK, "fmi2EnterInitializationMode")
         if state == INIT:
             return c, name
+        if state == ERR and self.md.identifier == "EncoderSensor":
+            # The encoder's step fails only on a reading that is not finite: a count of theta beyond
+            # a double's range (fail_step sets theta = 1e308).
+            counts = self.md.var("counts_per_rev")["vr"]
+            expect(L.fmi2SetInteger(c, vrs(counts), 1, ints(2**31 - 1)), OK, "fmi2SetInteger")
         expect(L.fmi2ExitInitializationMode(c), (OK, WARNING), "fmi2ExitInitializationMode")
         if state in (COMPLETE, EVENT):
             return c, name
@@ -1075,7 +1083,7 @@ def _(ctx):
     L, nx, ni = ctx.lib, ctx.md.nx, ctx.md.ni
     c, name = ctx.new(CONT, kind=ME)
     room = reals(*[0.25] * (4 * nx + 8))  # any length below fits: only the count is wrong
-    for n in sorted({0, nx - 1, nx + 1, 2 * nx}):
+    for n in sorted({0, nx - 1, nx + 1, 2 * nx} - {nx, -1}):
         for function in ("fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetContinuousStates",
                          "fmi2GetNominalsOfContinuousStates"):
             f = getattr(L, function)
@@ -1127,7 +1135,11 @@ def _(ctx):
     expect(L.fmi2NewDiscreteStates(c, C.byref(info)), OK, "fmi2NewDiscreteStates")
     flags = [info.newDiscreteStatesNeeded, info.terminateSimulation, info.nominalsOfContinuousStatesChanged,
              info.valuesOfContinuousStatesChanged, info.nextEventTimeDefined]
-    assert flags == [0] * 5, f"fmi2NewDiscreteStates: {flags}; these models have no discrete states or time events"
+    # The plant and the controller have no time events; the encoder's next sample is one.
+    timed = int(ctx.md.identifier == "EncoderSensor")
+    assert flags == [0] * 4 + [timed], f"fmi2NewDiscreteStates: {flags}; time events expected: {timed}"
+    if timed:
+        assert info.nextEventTime == 7e-3, info.nextEventTime  # the sample after 6e-3 (period 1e-3)
     expect(L.fmi2EnterContinuousTimeMode(c), OK, "fmi2EnterContinuousTimeMode")
     me_refused(ctx, c, name, "fmi2SetTime", lambda: L.fmi2SetTime(c, 5.9e-3), also="before")
     ctx.integrator_step(c, 7e-3, t0=6e-3)

@@ -1,4 +1,4 @@
-"""Checks shared by the package tests of both FMUs: fmutool's verdict and the zip layout."""
+"""Checks shared by the package tests of the FMUs: fmutool's verdict and the zip layout."""
 
 import re
 import subprocess
@@ -45,4 +45,5 @@ def assert_zip_layout(fmu_path, model_identifier):
         assert "<html" in page.lower()
         assert "<!--" not in page, "a marker (<!-- GUID -->, STYLE, VARIABLES) was not filled in"
         assert "<style>" in page
-        assert page.count("<tr><td><code>") >= 10, "no variable table"
+        variables = z.read("modelDescription.xml").decode().count("<ScalarVariable ")
+        assert page.count("<tr><td><code>") == variables > 0, "no row per variable in the variable table"

@@ -46,7 +46,7 @@ from hypothesis import HealthCheck, given, seed, settings
 from hypothesis import strategies as st
 
 HERE = Path(__file__).resolve().parent
-FMUS = ("FlexibleJointPlant", "SmcHgoController")
+FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 CALL_TIMEOUT = 5.0  # seconds for one call (the child announces each call)
 MAX_CALLS = 60
 EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "200"))

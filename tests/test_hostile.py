@@ -31,7 +31,7 @@ import pytest
 import hostile_driver as driver
 
 HERE = Path(__file__).resolve().parent
-FMUS = ("FlexibleJointPlant", "SmcHgoController")
+FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 BATCH_TIMEOUT = 30.0  # seconds for a child running several cases
 CASE_TIMEOUT = 10.0   # seconds for a child running one case
 

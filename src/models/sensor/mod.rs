@@ -12,7 +12,7 @@ pub mod noise;
 
 pub use generated::{GUID, INFO, MODEL_DESCRIPTION, Variables, vr};
 
-use crate::fmi::description::ModelInfo;
+use crate::fmi::description::{ModelInfo, ValueRef};
 use crate::fmi::fmu_state::{Persist, Reader, Writer};
 use crate::fmi::model::{Model, Report};
 
@@ -23,6 +23,10 @@ pub const GRID_TOLERANCE: f64 = 1e-9;
 
 /// Sample indices (and counts) are integers held exactly in an f64: |k| <= 2^52.
 pub const MAX_INDEX: f64 = 4_503_599_627_370_496.0;
+
+/// A step reaching beyond this many samples from the held one is refused (`check_step`), so that
+/// the grid of the step's end (limited to 2 `MAX_INDEX`) is always defined.
+pub const MAX_STEP_SAMPLES: f64 = MAX_INDEX;
 
 /// One reading of the encoder.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,6 +44,10 @@ pub struct EncoderSensor {
     v: Variables,
     /// The latest sample, held until the next; `None` until initialized.
     held: Option<Sample>,
+    /// d^k theta / dt^k, k = 1..3, at the current communication point
+    /// (`fmi2SetRealInputDerivatives`): the Taylor polynomial of theta over the next step; cleared
+    /// when theta is set again or the step ends.
+    theta_rates: [f64; 3],
 }
 
 impl EncoderSensor {
@@ -96,7 +104,7 @@ impl EncoderSensor {
     pub fn grid(&self, time: f64) -> Result<(i64, bool), String> {
         let period = self.v.sample_period;
         let x = time / period;
-        if x.is_nan() || x.abs() > MAX_INDEX {
+        if x.is_nan() || x.abs() > 2.0 * MAX_INDEX {
             return Err(format!(
                 "time {time} s is sample {x:e} of sample_period = {period} s; sample indices are limited to 2^52"
             ));
@@ -114,19 +122,45 @@ impl EncoderSensor {
         self.v.sample_period > 0.0
     }
 
-    /// The sample taken at `time` from the input now, if a sample falls at `time` (or at every
-    /// call with `sample_period` = 0).
-    fn sample_now(&mut self, time: f64) {
-        let Some(held) = self.held else {
-            return;
-        };
-        if !self.sampled() {
-            self.held = Some(self.measure(self.v.theta, 0));
-        } else if let Ok((k, true)) = self.grid(time)
-            && k >= held.index
-        {
-            self.held = Some(self.measure(self.v.theta, k));
+    /// theta at `s` after the communication point: the Taylor polynomial of the input
+    /// derivatives the master set, else theta held.
+    pub fn theta_at(&self, s: f64) -> f64 {
+        let [d1, d2, d3] = self.theta_rates;
+        if self.theta_rates == [0.0; 3] {
+            return self.v.theta;
         }
+        self.v.theta + s * (d1 + s * (d2 / 2.0 + s * d3 / 6.0))
+    }
+
+    /// The reading of `theta` as sample `index`, refused when it is not finite (a count beyond
+    /// the range of a double, or a noise that overflows).
+    fn finite_reading(&self, theta: f64, index: i64) -> Result<Sample, String> {
+        let s = self.measure(theta, index);
+        if s.value.is_finite() && s.count.is_finite() {
+            return Ok(s);
+        }
+        Err(format!(
+            "the reading of theta = {theta} rad as sample {index} is not finite (counts_per_rev = {}, noise_std = {})",
+            self.v.counts_per_rev, self.v.noise_std
+        ))
+    }
+
+    /// The sample taken at `time` from the input now, if a sample falls at `time` (or at every
+    /// call with `sample_period` = 0). A reading that is not finite is `Err` and not kept.
+    fn sample_now(&mut self, time: f64) -> Result<(), String> {
+        let Some(held) = self.held else {
+            return Ok(());
+        };
+        let index = if !self.sampled() {
+            0
+        } else {
+            match self.grid(time)? {
+                (k, true) if k >= held.index => k,
+                _ => return Ok(()),
+            }
+        };
+        self.held = Some(self.finite_reading(self.v.theta, index)?);
+        Ok(())
     }
 
     /// The event indicators of the count now: theta - n q and (n + 1) q - theta, both > 0
@@ -144,7 +178,7 @@ impl EncoderSensor {
 }
 
 /// The serialized sensor: its variables, then the held sample (defined flag, index as a 64-bit
-/// two's complement, count, value; zeros when not defined).
+/// two's complement, count, value; zeros when not defined), then the 3 input derivatives of theta.
 impl Persist for EncoderSensor {
     fn save(&self, w: &mut Writer) {
         self.v.save(w);
@@ -157,6 +191,7 @@ impl Persist for EncoderSensor {
         w.u64(s.index as u64);
         w.f64(s.count);
         w.f64(s.value);
+        w.f64s(&self.theta_rates);
     }
 
     fn load(r: &mut Reader) -> Result<Self, String> {
@@ -165,7 +200,12 @@ impl Persist for EncoderSensor {
         let index = r.u64("the sample index")? as i64;
         let count = r.finite("the count")?;
         let value = r.finite("the held sample")?;
-        let sensor = EncoderSensor { v, held: None };
+        let theta_rates = r.finite_array::<3>("the derivatives of theta")?;
+        let sensor = EncoderSensor {
+            v,
+            held: None,
+            theta_rates,
+        };
         if !defined {
             // One encoding per state: an undefined sample is written as zeros, and only so read.
             if index != 0 || count.to_bits() != 0 || value.to_bits() != 0 {
@@ -211,7 +251,11 @@ impl Model for EncoderSensor {
     const INFO: &'static ModelInfo = &INFO;
 
     fn new(v: Variables) -> Self {
-        EncoderSensor { v, held: None }
+        EncoderSensor {
+            v,
+            held: None,
+            theta_rates: [0.0; 3],
+        }
     }
 
     fn variables(&self) -> &Variables {
@@ -249,18 +293,40 @@ impl Model for EncoderSensor {
             true => self.grid(start_time)?.0,
             false => 0,
         };
-        self.held = Some(self.measure(self.v.theta, index));
+        if index.unsigned_abs() as f64 > MAX_INDEX {
+            return Err(format!(
+                "the start time {start_time} s is sample {index} of sample_period = {} s; sample indices are limited to 2^52",
+                v.sample_period
+            ));
+        }
+        self.held = Some(self.finite_reading(self.v.theta, index)?);
         Ok(())
     }
 
+    /// A reading that is not finite is not kept (the next step fails on it).
     fn communication_point(&mut self, time: f64) {
-        self.sample_now(time);
+        let _ = self.sample_now(time);
+    }
+
+    fn check_step(&self, step: f64) -> Result<(), String> {
+        let Some(held) = self.held.filter(|_| self.sampled()) else {
+            return Ok(());
+        };
+        let reach = held.index.unsigned_abs() as f64 + step / self.v.sample_period;
+        if reach > MAX_STEP_SAMPLES {
+            return Err(format!(
+                "a step of {step} s reaches sample {reach:e} of sample_period = {} s; sample indices are limited to 2^52",
+                self.v.sample_period
+            ));
+        }
+        Ok(())
     }
 
     /// The sample at the communication point t (from the input now), then the last sample
-    /// strictly inside (t, t + h), from theta as held from t; one at t + h is taken there.
+    /// strictly inside (t, t + h), from theta as held from t (or its Taylor polynomial); one at
+    /// t + h is taken there.
     fn do_step(&mut self, time: f64, step: f64, _report: &mut dyn Report) -> Result<(), String> {
-        self.sample_now(time);
+        self.sample_now(time)?;
         let Some(held) = self.held else {
             return Err("the sensor was not initialized".into());
         };
@@ -268,10 +334,22 @@ impl Model for EncoderSensor {
             let (k_end, at_end) = self.grid(time + step)?;
             let last = if at_end { k_end - 1 } else { k_end };
             if last > held.index {
-                self.held = Some(self.measure(self.v.theta, last));
+                let theta = self.theta_at(last as f64 * self.v.sample_period - time);
+                self.held = Some(self.finite_reading(theta, last)?);
             }
         }
+        self.theta_rates = [0.0; 3];
         Ok(())
+    }
+
+    fn set_input_derivative(&mut self, _vr: ValueRef, order: i32, value: f64) {
+        self.theta_rates[order as usize - 1] = value;
+    }
+
+    fn value_set(&mut self, vr: ValueRef) {
+        if vr == vr::theta {
+            self.theta_rates = [0.0; 3];
+        }
     }
 
     fn check_model_exchange(&self) -> Result<(), String> {
@@ -288,12 +366,12 @@ impl Model for EncoderSensor {
             return Ok(());
         };
         if !self.sampled() {
-            self.held = Some(self.measure(self.v.theta, 0));
+            self.held = Some(self.finite_reading(self.v.theta, 0)?);
             return Ok(());
         }
         let (k, on_grid) = self.grid(time)?;
         if k > held.index || (on_grid && k == held.index) {
-            self.held = Some(self.measure(self.v.theta, k));
+            self.held = Some(self.finite_reading(self.v.theta, k)?);
         }
         Ok(())
     }

@@ -367,7 +367,7 @@ fn damaged_sensor_states_are_refused() {
     // Undefined, but with a value.
     let mut bytes = payload(&EncoderSensor::new(Variables::default()));
     let n = bytes.len();
-    bytes[n - 8..].copy_from_slice(&1.5f64.to_le_bytes());
+    bytes[n - 32..n - 24].copy_from_slice(&1.5f64.to_le_bytes()); // the value, before the 3 rates
     assert!(
         EncoderSensor::load(&mut Reader::new(&bytes)).is_err(),
         "undefined with a value"
@@ -452,4 +452,49 @@ fn model_exchange_refuses_a_continuous_pass_through() {
     let mut cs = started(&[(vr::sample_period, 0.0)], &[]);
     set_theta(&mut cs, 0.123);
     assert_eq!(measured(&mut cs), 0.123);
+}
+
+#[test]
+fn a_sample_inside_a_step_follows_the_input_derivatives() {
+    let mut inst = started(&[], &[]);
+    set_theta(&mut inst, 0.3);
+    let rates = [vr::theta, vr::theta, vr::theta];
+    let d = [2.0, -4.0, 60.0];
+    let status = inst.set_real_input_derivatives(&rates, &[1, 2, 3], &d);
+    assert_eq!(status, Status::Ok);
+    assert_eq!(inst.do_step(0.0, 2.5e-3), Status::Ok);
+    let s = 2e-3; // sample 2, inside the step
+    let want = 0.3 + d[0] * s + d[1] * s * s / 2.0 + d[2] * s * s * s / 6.0;
+    assert!(
+        (measured(&mut inst) - want).abs() < 1e-15,
+        "{}",
+        measured(&mut inst)
+    );
+    // The derivatives applied to that step only: the next one holds theta.
+    assert_eq!(inst.do_step(2.5e-3, 1e-3), Status::Ok);
+    assert_eq!(
+        measured(&mut inst),
+        0.3,
+        "sample 3 read theta as held from 2.5e-3"
+    );
+}
+
+#[test]
+fn a_step_beyond_the_sample_indices_is_refused_and_a_non_finite_reading_fails() {
+    let (mut inst, log) = configured(Interface::CoSimulation, &[(vr::sample_period, 1e-300)], &[]);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    let before = encode(&inst.get_fmu_state().unwrap());
+    assert_eq!(inst.do_step(0.0, 1e-3), Status::Error);
+    assert_eq!(inst.state(), State::StepComplete, "refused, not failed");
+    assert_eq!(encode(&inst.get_fmu_state().unwrap()), before);
+    assert!(
+        text(&log).contains("sample indices are limited to 2^52"),
+        "{}",
+        text(&log)
+    );
+    // A count beyond a double's range: the step fails into the error state.
+    let mut inst = started(&[], &[(vr::counts_per_rev, i32::MAX)]);
+    set_theta(&mut inst, 1e308);
+    assert_eq!(inst.do_step(0.0, 1e-2), Status::Error);
+    assert_eq!(inst.state(), State::Error);
 }
