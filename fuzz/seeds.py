@@ -2,10 +2,10 @@
 
     cargo xtask dist && .venv/bin/python fuzz/seeds.py dist
 
-deserialize_state: the serialized FMU states of both models, co-simulation and model exchange, in
+deserialize_state: the serialized FMU states of the three models, co-simulation and model exchange, in
 their states a master reaches (instantiated, initialization mode, step complete, event mode,
-continuous-time mode, terminated), each after the selector byte the target reads (bit 0 the model,
-bit 1 the interface, bit 2 whether its own instance is initialized, bit 3 whether the target
+continuous-time mode, terminated), each after the selector byte the target reads (bit 0 the plant or the
+controller, bit 7 the encoder, bit 1 the interface, bit 2 whether its own instance is initialized, bit 3 whether the target
 recomputes the CRC-32). call_sequence: a start, steps
 and an FMU-state round trip of each model and interface, in the target's encoding (see the doc
 comment of fuzz_targets/call_sequence.rs).
@@ -20,7 +20,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "tests"))
 
-from fmu_binaries import unzip_both  # noqa: E402
+from fmu_binaries import unzip_all  # noqa: E402
 from hostile_driver import CS, ME, Ctx, EventInfo, c_bool, c_state, reals  # noqa: E402
 
 
@@ -69,7 +69,7 @@ def states(ctx, kind):
 
 def main(dist):
     with tempfile.TemporaryDirectory() as tmp:
-        for model_bit, unzipped in enumerate(unzip_both(Path(dist), Path(tmp))):
+        for model_bit, unzipped in zip((0, 1, 0x80), unzip_all(Path(dist), Path(tmp))):
             ctx = Ctx(unzipped.dir)
             for kind in (CS, ME):
                 for k, blob in enumerate(states(ctx, kind)):

@@ -1,4 +1,4 @@
-"""Shared by tests/test_memory.py and tests/test_threads.py: the packaged FMUs unzipped, with their
+"""Shared by tests/test_memory.py, tests/test_threads.py and tests/test_win64.py: the packaged FMUs unzipped, with their
 GUID, library and value references read from each modelDescription.xml."""
 
 import xml.etree.ElementTree as ET
@@ -8,6 +8,7 @@ import fmpy
 
 PLANT_FMU = "FlexibleJointPlant.fmu"
 CONTROLLER_FMU = "SmcHgoController.fmu"
+SENSOR_FMU = "EncoderSensor.fmu"
 
 
 class Unzipped:
@@ -34,9 +35,19 @@ class Unzipped:
 
 
 def unzip_both(dist_dir: Path, tmp: Path):
+    """The plant and the controller (the closed loop)."""
+    return unzip(dist_dir, tmp, ((PLANT_FMU, "plant"), (CONTROLLER_FMU, "ctrl")))
+
+
+def unzip_all(dist_dir: Path, tmp: Path):
+    """The plant, the controller and the encoder."""
+    return unzip(dist_dir, tmp, ((PLANT_FMU, "plant"), (CONTROLLER_FMU, "ctrl"), (SENSOR_FMU, "sensor")))
+
+
+def unzip(dist_dir: Path, tmp: Path, fmus):
     dist_dir = Path(dist_dir).resolve()
     out = []
-    for name, sub in ((PLANT_FMU, "plant"), (CONTROLLER_FMU, "ctrl")):
+    for name, sub in fmus:
         path = dist_dir / name
         if not path.is_file():
             raise FileNotFoundError(f"{path} does not exist: run `cargo xtask dist` first")

@@ -32,14 +32,16 @@ from pathlib import Path
 
 import pytest
 
-from fmu_binaries import unzip_both
+from fmu_binaries import unzip_all
 from test_exports import FMI2_FUNCTIONS, FUNCTION_TYPES, dynamic_symbols
 from test_memory import closed_loop_args, final_values, me_loop_args
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
-FMUS = ("FlexibleJointPlant", "SmcHgoController")
+FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 SSP = "SfjrmClosedLoop.ssp"
+# Each SSP and the FMUs it holds.
+SSPS = {SSP: FMUS[:2], "SfjrmClosedLoopEncoder.ssp": FMUS}
 STAND_IN = "bcryptprimitives.dll"
 MINGW_GCC = "x86_64-w64-mingw32-gcc"
 MINGW_OBJDUMP = "x86_64-w64-mingw32-objdump"
@@ -101,7 +103,7 @@ def win_path(path):
 @pytest.fixture(scope="session")
 def fmus(request, tmp_path_factory):
     try:
-        return unzip_both(request.config.getoption("--dist-dir"), tmp_path_factory.mktemp("win64_fmus"))
+        return unzip_all(request.config.getoption("--dist-dir"), tmp_path_factory.mktemp("win64_fmus"))
     except FileNotFoundError as e:
         pytest.fail(str(e), pytrace=False)
 
@@ -123,7 +125,7 @@ def programs(mingw, tmp_path_factory):
         pytest.fail("gcc is needed", pytrace=False)
     out = tmp_path_factory.mktemp("win64_programs")
     built = {}
-    for name in ("cosim_driver", "hostile_subset"):
+    for name in ("cosim_driver", "hostile_subset", "sensor_driver"):
         src = HERE / "c_master" / f"{name}.c"
         subprocess.run(["gcc", *CFLAGS, "-o", str(out / name), str(src), "-ldl", "-lm"], check=True)
         subprocess.run([mingw, *CFLAGS, "-D__USE_MINGW_ANSI_STDIO=1", "-o", str(out / f"{name}.exe"),
@@ -150,15 +152,16 @@ def run_wine(wine, exe, args, timeout=WINE_TIMEOUT):
 # --- archives -----------------------------------------------------------------------------------
 
 def _archives(dist):
-    """{label: zipfile member names} of every FMU in dist/ and inside the SSP."""
+    """{label: zipfile member names} of every FMU in dist/ and inside the SSPs."""
     out = {}
-    with zipfile.ZipFile(dist / SSP) as ssp:
-        out[SSP] = ssp.namelist()
-        for model in FMUS:
-            with zipfile.ZipFile(ssp.open(f"resources/{model}.fmu")) as z:
-                out[f"{SSP}:resources/{model}.fmu"] = z.namelist()
-            assert ssp.read(f"resources/{model}.fmu") == (dist / f"{model}.fmu").read_bytes(), (
-                f"the SSP's {model}.fmu is not dist/{model}.fmu")
+    for name, models in SSPS.items():
+        with zipfile.ZipFile(dist / name) as ssp:
+            out[name] = ssp.namelist()
+            for model in models:
+                with zipfile.ZipFile(ssp.open(f"resources/{model}.fmu")) as z:
+                    out[f"{name}:resources/{model}.fmu"] = z.namelist()
+                assert ssp.read(f"resources/{model}.fmu") == (dist / f"{model}.fmu").read_bytes(), (
+                    f"the {name}'s {model}.fmu is not dist/{model}.fmu")
     for model in FMUS:
         with zipfile.ZipFile(dist / f"{model}.fmu") as z:
             out[f"{model}.fmu"] = z.namelist()
@@ -176,7 +179,7 @@ def dist(request):
 def test_every_archive_carries_both_platforms_and_the_icon(dist):
     archives = _archives(dist)
     for label, names in archives.items():
-        if label == SSP:
+        if label in SSPS:
             continue
         model = label.rsplit("/", 1)[-1].removesuffix(".fmu")
         binaries = sorted(n for n in names if n.startswith("binaries/"))
@@ -260,7 +263,7 @@ def test_dll_exports_exactly_what_the_so_exports(model, fmus, objdump):
 # --- under Wine ---------------------------------------------------------------------------------
 
 def _wine_args(args, fmus):
-    plant, ctrl = fmus
+    plant, ctrl = fmus[:2]
     swap = {f"plant.so={plant.so}": f"plant.so={win_path(dll(plant))}",
             f"ctrl.so={ctrl.so}": f"ctrl.so={win_path(dll(ctrl))}"}
     out = [swap.get(a, a) for a in args]
@@ -282,7 +285,7 @@ def closed_loop_runs(fmus, programs, wine):
     native, exe = programs["cosim_driver"]
     runs = {}
     for feedback in ("output", "state"):
-        args = closed_loop_args(*fmus, feedback)
+        args = closed_loop_args(*fmus[:2], feedback)
         args = [f"stop={STOP_TIME!r}" if a.startswith("stop=") else a for a in args]
         lin = subprocess.run([str(native), *args], capture_output=True, text=True, timeout=300)
         win = run_wine(wine, exe, _wine_args(args, fmus))
@@ -323,7 +326,7 @@ def test_model_exchange_loop_under_wine_matches_linux64(fmus, programs, wine, re
     from test_threads import ME_STEP, ME_STEPS
 
     native, exe = programs["cosim_driver"]
-    args = me_loop_args(*fmus, ME_STEPS, ME_STEP, 0.1, 0.01)
+    args = me_loop_args(*fmus[:2], ME_STEPS, ME_STEP, 0.1, 0.01)
     lin = subprocess.run([str(native), *args], capture_output=True, text=True, timeout=300)
     win = run_wine(wine, exe, _wine_args(args, fmus))
     for label, proc in (("linux64", lin), ("win64 under Wine", win)):
@@ -377,9 +380,9 @@ def _write_results(request):
 def test_hostile_subset(model, case, platform, fmus, programs, wine):
     """0 crashes, 0 hangs, every refusal as the contract says (tests/c_master/hostile_subset.c)."""
     unzipped = {u.identifier: u for u in fmus}[model]
-    in_vr = next(unzipped.vr[n] for n in ("tau", "y") if n in unzipped.vr)
-    out_vr = next(unzipped.vr[n] for n in ("theta1", "u") if n in unzipped.vr)
-    param_vr = next(unzipped.vr[n] for n in ("theta1_start", "eps") if n in unzipped.vr)
+    in_vr = next(unzipped.vr[n] for n in ("tau", "y", "theta") if n in unzipped.vr)
+    out_vr = next(unzipped.vr[n] for n in ("theta1", "u", "theta_measured") if n in unzipped.vr)
+    param_vr = next(unzipped.vr[n] for n in ("theta1_start", "eps", "sample_period") if n in unzipped.vr)
     common = [f"case={case}", f"guid={unzipped.guid}", f"in={in_vr}", f"out={out_vr}", f"param={param_vr}"]
     native, exe = programs["hostile_subset"]
     try:
@@ -394,6 +397,32 @@ def test_hostile_subset(model, case, platform, fmus, programs, wine):
                                   f"{proc.stdout[-2000:]} {proc.stderr[-2000:]}")
     m = re.search(rf"^ok {case} (\d+)$", proc.stdout, re.M)
     assert m and int(m.group(1)) > 0, proc.stdout
+
+
+@pytest.mark.parametrize("case", [
+    pytest.param(dict(counts=0, noise=0.01, seed=1, period=1e-3, h=1e-3), id="noise"),
+    pytest.param(dict(counts=4096, noise=1e-3, seed=77, period=1e-3, h=2.5e-4), id="quantized-noise-held"),
+    pytest.param(dict(counts=1000, noise=0.0, seed=1, period=0.0, h=7e-4), id="every-point"),
+])
+def test_sensor_samples_under_wine_are_bit_identical(case, fmus, programs, wine):
+    """EncoderSensor's samples (the counter-based noise, Box-Muller with the pure-Rust libm, the floor
+    quantization) from the same C master (tests/c_master/sensor_driver.c) on the .so and on the DLL
+    under Wine: every sample bit for bit; each run also rolls back through serialized bytes."""
+    sensor = {u.identifier: u for u in fmus}["EncoderSensor"]
+    names = ("theta", "theta_measured", "counts_per_rev", "noise_std", "noise_seed", "sample_period")
+    common = [f"guid={sensor.guid}", "n=4000", *(f"{k}={v!r}" for k, v in case.items()),
+              *(f"vr.{n}={sensor.vr[n]}" for n in names)]
+    native, exe = programs["sensor_driver"]
+    lin = subprocess.run([str(native), f"lib={sensor.so}", *common], capture_output=True, text=True, timeout=120)
+    win = run_wine(wine, exe, [f"lib={win_path(dll(sensor))}", *common])
+    for label, proc in (("linux64", lin), ("win64 under Wine", win)):
+        assert proc.returncode == 0, f"{label}: {proc.stdout[-1000:]}{proc.stderr[-3000:]}"
+        assert "rollback ok" in proc.stdout, label
+    samples = [[float.fromhex(line[2:]) for line in p.stdout.splitlines() if line.startswith("y ")]
+               for p in (lin, win)]
+    assert len(samples[0]) == 4001 and len(set(samples[0])) > 100
+    differing = sum(a.hex() != b.hex() for a, b in zip(*samples))
+    assert differing == 0 and samples[0] == samples[1], f"{differing} of 4001 samples differ"
 
 
 # --- the libm of each platform ------------------------------------------------------------------

@@ -1,8 +1,8 @@
 //! Sequences of FMI 2.0 calls (co-simulation and model exchange) decoded from the input, on one
-//! instance of the plant or the controller.
+//! instance of the plant, the controller or the encoder.
 //!
-//! Input: a selector byte (bit 0: plant or controller; bit 1: co-simulation or model exchange;
-//! bit 2: logging on), then operations, each an opcode byte followed by the bytes its arguments
+//! Input: a selector byte (bit 0: plant or controller; bit 7: the encoder instead; bit 1:
+//! co-simulation or model exchange; bit 2: logging on), then operations, each an opcode byte followed by the bytes its arguments
 //! take (see [`Reader`]): lifecycle calls, getters and setters of any value reference with
 //! special or raw values, steps, times, continuous states of any length, NULL arrays and
 //! pointers, FMU states got, set, freed, serialized, damaged and deserialized, calls on a NULL
@@ -37,7 +37,9 @@ const MAX_OPS: usize = 64;
 fuzz_target!(|data: &[u8]| {
     let mut r = Reader { data, pos: 0 };
     let selector = r.byte();
-    if selector & 1 == 0 {
+    if selector & 0x80 != 0 {
+        Run::<Sensor>::new(selector).go(&mut r);
+    } else if selector & 1 == 0 {
         Run::<Plant>::new(selector).go(&mut r);
     } else {
         Run::<Controller>::new(selector).go(&mut r);

@@ -1,7 +1,7 @@
-//! `fmi2DeSerializeFMUstate` on arbitrary bytes, for both models and both interfaces.
+//! `fmi2DeSerializeFMUstate` on arbitrary bytes, for the three models and both interfaces.
 //!
 //! Input: one selector byte, then the bytes handed to the deserializer. Selector bit 0: the plant
-//! or the controller; bit 1: a co-simulation or a model-exchange instance; bit 2: the instance is
+//! or the controller; bit 7: the encoder instead; bit 1: a co-simulation or a model-exchange instance; bit 2: the instance is
 //! initialized first (else it is freshly instantiated); bit 3: the last 4 bytes are replaced by
 //! the CRC-32 of the others, so that mutated fields get past the checksum to the checks of what
 //! they hold (the format: `sfjrm::fmi::fmu_state`).
@@ -40,7 +40,9 @@ fuzz_target!(|data: &[u8]| {
         let crc = crc32fast::hash(&bytes[..body]);
         bytes[body..].copy_from_slice(&crc.to_le_bytes());
     }
-    if selector & 1 == 0 {
+    if selector & 0x80 != 0 {
+        run::<Sensor>(selector, &bytes);
+    } else if selector & 1 == 0 {
         run::<Plant>(selector, &bytes);
     } else {
         run::<Controller>(selector, &bytes);

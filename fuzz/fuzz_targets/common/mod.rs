@@ -1,4 +1,4 @@
-//! What both fuzz targets share: the FMI 2.0 C API of a model called in-process through the
+//! What the two fuzz targets share: the FMI 2.0 C API of a model called in-process through the
 //! adapters the exported `extern "C"` functions delegate to (`sfjrm::fmi::ffi::calls`, one line
 //! each in `export_fmu!`), a logger, and the invariants the standard and docs/fmi-behaviour.md
 //! guarantee for every call.
@@ -21,6 +21,7 @@ use sfjrm::fmi::state_machine::Call;
 
 pub use sfjrm::models::controller::SmcHgoController as Controller;
 pub use sfjrm::models::plant::FlexibleJointPlant as Plant;
+pub use sfjrm::models::sensor::EncoderSensor as Sensor;
 
 pub const OK: c_int = 0;
 pub const WARNING: c_int = 1;
