@@ -5,6 +5,7 @@ vector) with Box-Muller in numpy's glibc libm, and statistics of the noise (scip
 
 import math
 from ctypes import c_double
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,6 +15,8 @@ from scipy import stats
 
 from refusals import expect_refused
 from sensor_io import quantized, quantum
+
+RESULTS = Path(__file__).resolve().parent.parent / "results" / "encoder_sensor.md"
 
 
 # -- an independent ChaCha20 (RFC 7539 section 2.3, djb's 64-bit counter / 64-bit nonce layout) ------
@@ -190,6 +193,13 @@ def test_noise_is_white_gaussian(make_sensor):
             f"sigma^2 (interval [{lo:.5f}, {hi:.5f}]), max |acf(1..20)| {np.abs(acf).max():.5f} "
             f"(bound {4 / math.sqrt(n):.5f}), normaltest p = {normality.pvalue:.3f}")
     print(line)
+    RESULTS.parent.mkdir(parents=True, exist_ok=True)
+    RESULTS.write_text("# EncoderSensor: the noise of 1e5 samples through the binary\n\n"
+                       "Written by `.venv/bin/python -m pytest tests/test_encoder_sensor.py -k white`.\n\n"
+                       f"| n | mean / sigma | bound | variance / sigma^2 | chi-square interval (1 - 1e-6) "
+                       f"| max abs acf, lags 1..20 | bound | normaltest p |\n|---|---|---|---|---|---|---|---|\n"
+                       f"| {n} | {mean:+.5f} | {4 / math.sqrt(n):.5f} | {var:.5f} | [{lo:.5f}, {hi:.5f}] "
+                       f"| {np.abs(acf).max():.5f} | {4 / math.sqrt(n):.5f} | {normality.pvalue:.3f} |\n")
     assert abs(mean) < 4 / math.sqrt(n), line
     assert lo < var < hi, line
     assert np.all(np.abs(acf) < 4 / math.sqrt(n)), line

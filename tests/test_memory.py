@@ -24,7 +24,7 @@ from pathlib import Path
 
 import pytest
 
-from fmu_binaries import unzip_both
+from fmu_binaries import unzip_all, unzip_both
 
 HERE = Path(__file__).resolve().parent
 SOURCE = HERE / "c_master" / "cosim_driver.c"
@@ -43,6 +43,15 @@ CTRL_VARS = ["u", "u_smc", "s", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4", "y",
 def fmus(request, tmp_path_factory):
     try:
         return unzip_both(request.config.getoption("--dist-dir"), tmp_path_factory.mktemp("mem_fmus"))
+    except FileNotFoundError as e:
+        pytest.fail(str(e), pytrace=False)
+
+
+@pytest.fixture(scope="module")
+def all_fmus(request, tmp_path_factory):
+    """The plant, the controller and the encoder."""
+    try:
+        return unzip_all(request.config.getoption("--dist-dir"), tmp_path_factory.mktemp("mem_all_fmus"))
     except FileNotFoundError as e:
         pytest.fail(str(e), pytrace=False)
 
@@ -186,8 +195,8 @@ BY_DESIGN_INVALID_READS = {"misc[foreign FMU state pointers]", "free[double free
                            "free[double free of an FMU state, best-effort]"}
 
 
-@pytest.mark.parametrize("which", [0, 1], ids=["plant", "controller"])
-def test_hostile_suite_memcheck_clean(which, fmus, valgrind):
+@pytest.mark.parametrize("which", [0, 1, 2], ids=["plant", "controller", "sensor"])
+def test_hostile_suite_memcheck_clean(which, all_fmus, valgrind):
     """Every case of tests/hostile_driver.py but those above, under memcheck: every case passes and
     memcheck reports no error. CPython's own uninitialised-value reports inside libpython are
     suppressed (tests/c_master/cpython.supp: only errors whose top frames are in libpython)."""
@@ -200,7 +209,7 @@ def test_hostile_suite_memcheck_clean(which, fmus, valgrind):
     here = Path(__file__).resolve().parent
     run = subprocess.run(
         [*valgrind[:3], f"--suppressions={here / 'c_master' / 'cpython.supp'}", "--errors-for-leak-kinds=none",
-         sys.executable, str(here / "hostile_driver.py"), str(fmus[which].dir), *names],
+         sys.executable, str(here / "hostile_driver.py"), str(all_fmus[which].dir), *names],
         capture_output=True, text=True, timeout=600, cwd=here,
         env={"PYTHONMALLOC": "malloc", "PATH": "/usr/bin:/bin"})
     results = [json.loads(line) for line in run.stdout.splitlines() if line.startswith("{")]
@@ -208,6 +217,26 @@ def test_hostile_suite_memcheck_clean(which, fmus, valgrind):
     assert all(r["ok"] for r in results), [r for r in results if not r["ok"]]
     summary = re.search(r"ERROR SUMMARY: (\d+) errors", run.stderr)
     assert summary and summary.group(1) == "0" and run.returncode != 99, run.stderr[-6000:]
+
+
+def test_sensor_driver_memcheck_clean(all_fmus, valgrind, tmp_path):
+    """The encoder's C master (tests/c_master/sensor_driver.c: 2000 noisy, quantized samples held over
+    four steps, FMU states serialized and restored) under memcheck: 0 errors, nothing lost, the same
+    samples as natively."""
+    sensor = all_fmus[2]
+    exe = tmp_path / "sensor_driver"
+    subprocess.run(["gcc", "-O1", "-g", "-Wall", "-Wextra", "-Werror", "-o", str(exe),
+                    str(SOURCE.parent / "sensor_driver.c"), "-ldl", "-lm"], check=True)
+    names = ("theta", "theta_measured", "counts_per_rev", "noise_std", "noise_seed", "sample_period")
+    args = [f"lib={sensor.so}", f"guid={sensor.guid}", "n=2000", "h=0.00025", "counts=4096", "noise=0.001",
+            "seed=3", "period=0.001", *(f"vr.{n}={sensor.vr[n]}" for n in names)]
+    native = run([str(exe), *args])
+    assert native.returncode == 0 and "rollback ok" in native.stdout, native.stderr[-3000:]
+    vg = run([*VALGRIND, str(exe), *args], timeout=600)
+    assert vg.stdout == native.stdout, "other samples under valgrind"
+    assert memcheck_errors(vg.stderr) == 0 and vg.returncode == 0, vg.stderr[-6000:]
+    leaks = leak_summary(vg.stderr)  # the library is never unloaded: what it holds stays reachable
+    assert leaks.get("definitely lost") == 0 and leaks.get("indirectly lost") == 0, (leaks, vg.stderr[-3000:])
 
 
 # --- model exchange under memcheck -------------------------------------------------------------------

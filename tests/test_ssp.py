@@ -392,3 +392,81 @@ def test_fmpy_sets_the_boolean_literal_false_as_true(ssp_path, tmp_path):
                  {k: clamped[k][1:] for k in ("theta1", "u")}, "fmpy.ssp with the literal 'false'")
     converted = run_fmpy(unclamped, STEP, stop)
     assert np.abs(converted["u"]).max() > 20.0, "saturate = false did not switch the clamp off"
+
+
+# -- the loop through the encoder: dist/SfjrmClosedLoopEncoder.ssp -----------------------------------
+
+ENCODER_SSP = "SfjrmClosedLoopEncoder.ssp"
+ENCODER_COMPONENTS = {**COMPONENTS, "sensor": "EncoderSensor"}
+
+
+@pytest.fixture(scope="module")
+def encoder_ssp(request):
+    path = Path(request.config.getoption("--dist-dir")).resolve() / ENCODER_SSP
+    if not path.is_file():
+        pytest.fail(f"{path} does not exist: run `cargo xtask dist` first", pytrace=False)
+    return path
+
+
+@pytest.fixture(scope="module")
+def encoder_root(encoder_ssp):
+    with zipfile.ZipFile(encoder_ssp) as zf:
+        return etree.fromstring(zf.read("SystemStructure.ssd"))
+
+
+def test_encoder_archive_holds_the_ssd_and_the_three_fmus(encoder_ssp, plant_fmu, controller_fmu, sensor_fmu):
+    with zipfile.ZipFile(encoder_ssp) as zf:
+        names = zf.namelist()
+        assert names == sorted(names) == ["SystemStructure.ssd", "resources/EncoderSensor.fmu",
+                                          "resources/FlexibleJointPlant.fmu", "resources/SmcHgoController.fmu"]
+        for fmu in (plant_fmu, controller_fmu, sensor_fmu):
+            assert zf.read(f"resources/{fmu.name}") == fmu.read_bytes(), fmu.name
+
+
+def test_encoder_ssd_validates_and_connects_through_the_sensor(encoder_ssp, encoder_root, plant_md,
+                                                                controller_md, sensor_md):
+    read_ssd(str(encoder_ssp), validate=True)
+    schema = etree.XMLSchema(file=str(SCHEMA_DIR / "SystemStructureParameterValues.xsd"))
+    sets = encoder_root.findall(".//ssv:ParameterSet", NS)
+    assert len(sets) == 3 and all(schema.validate(s) for s in sets), schema.error_log
+    comps = encoder_root.findall("ssd:System/ssd:Elements/ssd:Component", NS)
+    assert {c.get("name"): c.get("source") for c in comps} == {
+        name: f"resources/{ident}.fmu" for name, ident in ENCODER_COMPONENTS.items()}
+    connections = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+                   for c in encoder_root.findall("ssd:System/ssd:Connections/ssd:Connection", NS)}
+    assert connections == {("plant", "theta1", "sensor", "theta"), ("sensor", "theta_measured", "controller", "y"),
+                           ("controller", "u", "plant", "tau")}
+    found = bindings(encoder_root)
+    mds = {"plant": plant_md, "controller": controller_md, "sensor": sensor_md}
+    for name, md in mds.items():
+        variables = {v.name: v for v in md.modelVariables}
+        params = {n: v for n, v in variables.items() if v.causality == "parameter"}
+        assert sorted(found[name]) == sorted(params), name
+        for pname, (kind, value, unit) in found[name].items():
+            v = params[pname]
+            assert (kind, value, unit) == (v.type, start_value(v), v.unit), f"{name}.{pname}"
+        comp = next(c for c in comps if c.get("name") == name)
+        for conn in comp.findall("ssd:Connectors/ssd:Connector", NS):
+            v = variables[conn.get("name")]
+            (ty,) = list(conn)
+            assert (conn.get("kind"), etree.QName(ty).localname, ty.get("unit")) == (v.causality, v.type, v.unit)
+
+
+def test_fmpy_runs_the_encoder_loop_with_a_held_measurement(encoder_ssp):
+    """fmpy.ssp's Jacobi loop over the three FMUs at h = 1e-4 with the bindings (sample_period = 1e-3):
+    the controller's y is the sensor's output, which changes only at a multiple k T of 1e-3 and one step
+    later, and is then one of the link angles the plant produced (the encoder passes theta1 through
+    exactly). The second change is the Jacobi order meeting the sensor's direct feedthrough: fmpy
+    reads the outputs at k T after the step, when the sensor's theta is still the one of k T - h, and
+    sets the connected theta of k T only before the next step, which takes sample k again."""
+    stop, h = 0.2, STEP
+    r = simulate_ssp(str(encoder_ssp), stop_time=stop, step_size=h, parameter_set=fmpy_parameter_set(encoder_ssp))
+    t, y, theta1 = r["time"], r["sensor.theta_measured"], r["plant.theta1"]
+    changes = np.flatnonzero(np.diff(y) != 0) + 1
+    assert len(changes) > 100, len(changes)
+    # Row j holds the outputs after step j (time t_j + h, see the module docstring).
+    after = (t[changes] + h) / 1e-3  # in sample periods
+    offset = after - np.floor(after + 1e-6)
+    assert np.all((offset < 1e-6) | (np.abs(offset - 0.1) < 1e-6)), "y changed between samples"
+    assert set(y[changes]) <= set(theta1), "a sample is not a theta1 the plant produced"
+    assert np.isfinite(r["controller.u"]).all() and np.abs(theta1).max() < 1.0

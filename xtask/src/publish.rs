@@ -40,6 +40,7 @@ const FILES: &[(&str, &str, &str)] = &[
         "cargo xtask test",
     ),
     ("win64.md", "win64.md", "cargo xtask test"),
+    ("encoder_sensor.md", "encoder_sensor.md", "cargo xtask test"),
 ];
 
 pub fn publish() -> Result {
