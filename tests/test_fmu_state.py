@@ -90,11 +90,39 @@ class ControllerRun:
         return out
 
 
+class SensorRun:
+    """The encoder with quantization and noise, sampled every 1 ms at steps of 0.4 ms (samples taken at
+    communication points and inside steps, held over several), with input derivatives now and then."""
+
+    h = 4e-4
+
+    def __init__(self, make_sensor, name=None):
+        self.x = make_sensor(name=name)
+
+    def start(self):
+        self.x.initialize(counts_per_rev=2048, noise_std=1e-3, noise_seed=7, sample_period=1e-3)
+        self.inputs(0)
+
+    def inputs(self, k):
+        t = k * self.h
+        self.x.set(theta=0.5 * math.sin(4 * t))
+        if k % 3 == 1:
+            self.x.set_input_derivatives("theta", [2.0 * math.cos(4 * t)])
+
+    def run(self, ks):
+        out = []
+        for k in ks:
+            self.x.step(k * self.h, self.h)
+            out.append(bits(self.x.get("theta_measured")))
+            self.inputs(k + 1)
+        return out
+
+
 @pytest.fixture
 def driven(request, model):
-    """A factory of driven instances of each FMU in turn (conftest's model): driven() -> PlantRun or
-    ControllerRun."""
-    run = {"plant": PlantRun, "controller": ControllerRun}[model]
+    """A factory of driven instances of each FMU in turn (conftest's model): driven() -> PlantRun,
+    ControllerRun or SensorRun."""
+    run = {"plant": PlantRun, "controller": ControllerRun, "sensor": SensorRun}[model]
     make = request.getfixturevalue(f"make_{model}")
     return lambda name=None: run(make, name)
 
@@ -105,8 +133,8 @@ def warnings(x):
 
 # --- capabilities -------------------------------------------------------------------------------
 
-def test_both_fmus_declare_fmu_states(plant_md, controller_md):
-    for md in (plant_md, controller_md):
+def test_every_fmu_declares_fmu_states(plant_md, controller_md, sensor_md):
+    for md in (plant_md, controller_md, sensor_md):
         assert md.coSimulation.canGetAndSetFMUstate
         assert md.coSimulation.canSerializeFMUstate
 
