@@ -24,8 +24,10 @@ def test_the_main_job_writes_what_it_prints(request, tmp_path, capsys, monkeypat
     first, rest = (tmp_path / "closed_loop.txt").read_text().split("\n", 1)
     assert rest == printed  # the same text, byte for byte
     lines = printed.splitlines()
-    # the three co-simulated runs, the same three in continuous time, the limits, what it wrote
-    assert len(lines) == 8 and lines[0].startswith("sfc ") and lines[3].startswith("sfc_me ")
+    # the three co-simulated runs, the same three in continuous time, the limits, the four tracking
+    # runs, what it wrote
+    assert len(lines) == 12 and lines[0].startswith("sfc ") and lines[3].startswith("sfc_me ")
+    assert lines[7].startswith("tracking_sfc ") and lines[9].startswith("tracking_ofc_encoder12 ")
     assert WRITTEN_BY.match(first), first
     assert first.startswith("Written by `python -m sfjrm_cosim " + " ".join(argv) + "` in ")
 

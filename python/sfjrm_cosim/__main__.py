@@ -18,6 +18,8 @@ line and wall time (sfjrm_cosim.provenance).
                               [--out-dir results/campaign] [--stop-time 10] [--controller NAME ...]
                               [--check-convergence K] [--sweep disturbance_bound=5,10,...]
                                                                     Monte-Carlo robustness on Dask
+    python -m sfjrm_cosim sensor [--seed 1] [--workers 2] [--scheduler tcp://host:port] [--out-dir results/sensor]
+                                                                    which eps each encoder allows, on Dask
 """
 
 import argparse
@@ -127,6 +129,15 @@ def main(argv=None):
     camp.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")
     camp.add_argument("--dist", type=Path, default=DIST)
 
+    study = sub.add_parser("sensor", help="which eps each encoder allows: eps x sensors on Dask (results/sensor/)")
+    study.add_argument("--seed", type=int, default=1, help="the noise seeds follow from it (default 1)")
+    study.add_argument("--workers", type=int, default=2, help="worker processes of the embedded LocalCluster (default 2)")
+    study.add_argument("--scheduler", metavar="tcp://host:port", help="use this existing Dask cluster instead")
+    study.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")
+    study.add_argument("--out-dir", type=Path, default=ROOT / "results" / "sensor")
+    study.add_argument("--no-progress", action="store_true", help="no progress bar")
+    study.add_argument("--dist", type=Path, default=DIST)
+
     args = parser.parse_args(argv)
     origin = provenance.Origin(provenance.command(argv))
     if args.job == "closed-loop":
@@ -177,6 +188,13 @@ def main(argv=None):
                     sweep_text=args.sweep)
         except ValueError as e:
             parser.error(str(e))
+    elif args.job == "sensor":
+        from sfjrm_cosim.sensor_study import job as sensor_job  # needs dask.distributed and scipy
+
+        if args.workers < 1:
+            parser.error("--workers must be >= 1")
+        sensor_job.run(args.out_dir, args.dist, args.seed, args.workers, args.scheduler, not args.no_progress,
+                       args.connect_timeout, origin=origin)
     else:
         plant_job.run(args.fmu, args.out, args.stop_time, args.step)
 

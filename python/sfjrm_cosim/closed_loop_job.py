@@ -3,9 +3,11 @@ the two FMUs: state feedback, output feedback as the paper specifies it (observe
 output feedback with the standard remedies for peaking (observer started at the first measurement,
 estimates saturated to twice the state-feedback run's peaks); and the same three as the continuous-time
 loop of the paper, through both FMUs as Model Exchange FMUs (sfjrm_cosim.me_master: no hold of u, no
-reconstruction of y). Writes results/closed_loop.csv (every variable of each run, prefixed by its
-name, every output_interval) and results/closed_loop.png, and prints one line each; results/closed_loop.txt holds the lines it prints, the same text, under a line
-with the command and its wall time."""
+reconstruction of y). Then the tracking run of sfjrm_cosim.tracking_job (a rest-to-rest move, state
+feedback and output feedback with an ideal sensor and with a 12-bit encoder). Writes
+results/closed_loop.csv (every variable of each run, prefixed by its name, every output_interval),
+results/closed_loop.png, results/tracking.{csv,png}, and prints one line each; results/closed_loop.txt
+holds the lines it prints, the same text, under a line with the command and its wall time."""
 
 from pathlib import Path
 
@@ -19,6 +21,7 @@ from sfjrm_cosim.master import Case, cosimulate  # noqa: E402
 from sfjrm_cosim.me_master import MECase, simulate  # noqa: E402
 from sfjrm_cosim.metrics import settling_time  # noqa: E402
 from sfjrm_cosim.provenance import Origin  # noqa: E402
+from sfjrm_cosim import tracking_job  # noqa: E402
 
 XI = ["xi1", "xi2", "xi3", "xi4"]
 UNITS = ["rad", "rad/s", "rad/s$^2$", "rad/s$^3$"]
@@ -121,7 +124,9 @@ def run(out: Path, step: float, stop_time: float, output_interval: float = 1e-3,
                      + ("" if stats.events == 1 else "s"))
     lines.append("estimate limits (2x the state-feedback peaks): "
                  + ", ".join(f"{k} = {v:.3g}" for k, v in limits.items()))
-    lines.append(f"wrote {shown(csv)}, {shown(png)} and {shown(txt)}")
+    tracking, written = tracking_job.run(out, stop_time)
+    lines += tracking
+    lines.append(f"wrote {shown(csv)}, {shown(png)}, " + ", ".join(shown(p) for p in written) + f" and {shown(txt)}")
     txt.write_text("\n".join([origin.line(), *lines]) + "\n")
     for line in lines:
         print(line)

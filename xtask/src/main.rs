@@ -11,6 +11,8 @@
 //! - `campaign [ARGS]`: `dist`, the venv, then the robustness campaign on Dask
 //!   (`python -m sfjrm_cosim campaign ARGS`), writing into `results/campaign/` (with
 //!   `--sweep disturbance_bound=V1,V2,...`: `results/campaign/sweep/`).
+//! - `sensor [ARGS]`: `dist`, the venv, then the sensor study on Dask (`python -m sfjrm_cosim
+//!   sensor ARGS`): every eps with every encoder, writing `results/sensor/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
 //! - `bench [--native-only] [ARGS]`: `dist`, the native benchmark of both FMUs through their C ABI
 //!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m sfjrm_cosim bench`) that
@@ -131,13 +133,14 @@ fn main() -> ExitCode {
         Some("run") => cosim_job("run", "closed-loop", rest, false),
         Some("paper") => cosim_job("paper", "paper", rest, true),
         Some("campaign") => cosim_job("campaign", "campaign", rest, true),
+        Some("sensor") => cosim_job("sensor", "sensor", rest, true),
         Some("test") => test(rest),
         Some("bench") => bench::bench(rest),
         Some("venv") => python::venv().map(|_| ()),
         Some("publish") => publish::publish(),
         Some("fuzz") => fuzz::fuzz(rest),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] [--platform linux64|win64|all] | run [ARGS] | paper [ARGS] | campaign [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish | fuzz [--seconds N | --runs N] [TARGET ...]>"
+            "usage: cargo xtask <dist [--out-dir DIR] [--platform linux64|win64|all] | run [ARGS] | paper [ARGS] | campaign [ARGS] | sensor [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish | fuzz [--seconds N | --runs N] [TARGET ...]>"
                 .into(),
         ),
     };

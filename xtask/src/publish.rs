@@ -10,6 +10,18 @@ use crate::{Result, root};
 const FILES: &[(&str, &str, &str)] = &[
     ("closed_loop.txt", "closed_loop.txt", "cargo xtask run"),
     ("closed_loop.png", "closed_loop.png", "cargo xtask run"),
+    ("tracking.png", "tracking.png", "cargo xtask run"),
+    ("sensor/summary.md", "sensor.md", "cargo xtask sensor"),
+    (
+        "sensor/sensor_heat_maps.png",
+        "sensor_heat_maps.png",
+        "cargo xtask sensor",
+    ),
+    (
+        "sensor/sensor_curves.png",
+        "sensor_curves.png",
+        "cargo xtask sensor",
+    ),
     (
         "step_table.md",
         "step_table.md",
