@@ -133,3 +133,23 @@ def test_a_constant_reference_is_held_by_co_simulation(dist):
                         plant_fmu=dist / "FlexibleJointPlant.fmu", controller_fmu=dist / "SmcHgoController.fmu"))
     assert abs(r.theta1[-1] - 0.3) <= 1e-3
     assert np.all(r.theta1_ref == 0.3)
+
+
+def test_the_run_command_tracks_through_an_encoder(dist, tmp_path):
+    """`python -m sfjrm_cosim run --reference ... --sensor ...`: the CSV holds r (the move) and y, and
+    y is the encoder's reading, an exact multiple of q = 2 pi / 4096 below theta1."""
+    from sfjrm_cosim.__main__ import main
+
+    out = tmp_path / "run.csv"
+    main(["run", "--step", "1e-3", "--stop-time", "3", "--plant", "theta1_start=0", "--reference", "0:1:0.5:2",
+          "--sensor", "counts_per_rev=4096", "--ctrl", "eps=0.1", "--ctrl", "observer_init_from_y=true",
+          "--dist", str(dist), "--out", str(out)])
+    data = np.genfromtxt(out, delimiter=",", names=True)
+    np.testing.assert_array_equal(data["theta1_ref"], MOVE.table(data["time"])[:, 0])
+    q = 2 * math.pi / 4096
+    counts = data["y"] / q
+    assert np.all(np.abs(counts - np.round(counts)) <= 1e-9)
+    assert np.all((data["theta1"] - data["y"] >= -1e-12) & (data["theta1"] - data["y"] < q))
+    assert abs(data["theta1"][-1] - 1.0) < 0.05
+    with pytest.raises(SystemExit):
+        main(["run", "--reference", "0:1:0.5:0", "--dist", str(dist), "--out", str(out)])

@@ -6,6 +6,7 @@ line and wall time (sfjrm_cosim.provenance).
     python -m sfjrm_cosim closed-loop [--step H] [--stop-time T]   the main job (results/closed_loop.*)
     python -m sfjrm_cosim run [--step H[,H2,...]] [--stop-time T] [--scenario ofc|sfc] [--derivatives]
                               [--interface cs|me] [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...]
+                              [--reference R0:R1:START:DURATION] [--sensor NAME=VALUE ...]
                               [--out FILE.csv]      one loop; --interface me: Model Exchange, no step
     python -m sfjrm_cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
     python -m sfjrm_cosim plant [--step H] [--stop-time T]         the plant alone, open loop
@@ -24,6 +25,8 @@ line and wall time (sfjrm_cosim.provenance).
 
 import argparse
 from pathlib import Path
+
+from fmpy.fmi1 import FMICallException
 
 from sfjrm_cosim import ROOT, closed_loop_job, plant_job, provenance
 from sfjrm_cosim.master import DIST, Case, cosimulate, write_csv
@@ -56,6 +59,17 @@ def steps(text: str):
     return parts[0] if len(parts) == 1 else parts
 
 
+def move(text: str):
+    """R0:R1:START:DURATION, a rest-to-rest reference (sfjrm_cosim.trajectory.RestToRest)."""
+    from sfjrm_cosim.trajectory import RestToRest
+
+    try:
+        r0, r1, start, duration = (float(p) for p in text.split(":"))
+        return RestToRest(r0=r0, r1=r1, start=start, duration=duration)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(f"expected R0:R1:START:DURATION with DURATION > 0, got {text!r} ({e})") from None
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m sfjrm_cosim", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -77,6 +91,11 @@ def main(argv=None):
                           "solved by scipy's Radau (the continuous-time loop; --step and --derivatives do not apply)")
     run.add_argument("--plant", action="append", metavar="NAME=VALUE", help="plant start value (repeatable)")
     run.add_argument("--ctrl", action="append", metavar="NAME=VALUE", help="controller start value (repeatable)")
+    run.add_argument("--reference", type=move, metavar="R0:R1:START:DURATION",
+                     help="track a rest-to-rest move from R0 to R1 rad starting at START s, taking DURATION s")
+    run.add_argument("--sensor", action="append", metavar="NAME=VALUE",
+                     help="place an EncoderSensor between theta1 and y with this start value (repeatable, e.g. "
+                          "--sensor counts_per_rev=4096 --sensor noise_std=1e-4; co-simulation only)")
     run.add_argument("--out", type=Path, default=ROOT / "results" / "run.csv")
     run.add_argument("--dist", type=Path, default=DIST)
 
@@ -154,15 +173,24 @@ def main(argv=None):
     elif args.job == "run":
         fmus = dict(plant_fmu=args.dist / "FlexibleJointPlant.fmu", controller_fmu=args.dist / "SmcHgoController.fmu")
         common = dict(stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
-                      plant=assignments(args.plant), ctrl=assignments(args.ctrl), **fmus)
+                      plant=assignments(args.plant), ctrl=assignments(args.ctrl), reference=args.reference, **fmus)
         cost = ""
         if args.interface == "me":
             from sfjrm_cosim.me_master import MECase, simulate
 
+            if args.sensor:
+                parser.error("--sensor is for co-simulation (the Model Exchange master has no sensor)")
             result, stats = simulate(MECase(**common))
             cost = f" (model exchange: {stats.line()})"
         else:
-            result = cosimulate(Case(step=args.step, derivatives=args.derivatives, **common))
+            sensor = assignments(args.sensor) if args.sensor else None
+            try:
+                result = cosimulate(Case(step=args.step, derivatives=args.derivatives, sensor=sensor,
+                                         sensor_fmu=args.dist / "EncoderSensor.fmu", **common))
+            except ValueError as e:
+                parser.error(str(e))
+            except FMICallException as e:  # the FMU logged why, above
+                raise SystemExit(f"run: {e}") from None
         write_csv(args.out, result)
         print(f"{args.scenario}{cost}: {len(result)} points to t = {result.time[-1]:g} s; "
               f"theta1(end) = {result.theta1[-1]:.4e} rad, max |theta1| = {abs(result.theta1).max():.4f} rad, "
