@@ -370,3 +370,30 @@ def test_model_exchange_refuses_a_continuous_pass_through(sensor_fmu):
     with pytest.raises(Exception):
         simulate_fmu(str(sensor_fmu), fmi_type="ModelExchange", stop_time=0.1,
                      start_values=dict(sample_period=0.0, counts_per_rev=0))
+
+
+# The spec's table (section Sensor), by hand: name -> (type, causality, variability, start, unit).
+SENSOR_SPEC = {
+    "theta": ("Real", "input", "continuous", 0.0, "rad"),
+    "theta_measured": ("Real", "output", "discrete", None, "rad"),
+    "counts_per_rev": ("Integer", "parameter", "fixed", 0, None),
+    "noise_std": ("Real", "parameter", "fixed", 0.0, "rad"),
+    "noise_seed": ("Integer", "parameter", "fixed", 1, None),
+    "sample_period": ("Real", "parameter", "fixed", 1e-3, "s"),
+}
+
+
+def test_the_sensor_declares_the_spec_table(sensor_md):
+    declared = {v.name: v for v in sensor_md.modelVariables}
+    for name, (kind, causality, variability, start, unit) in SENSOR_SPEC.items():
+        v = declared[name]
+        assert (v.type, v.causality, v.variability) == (kind, causality, variability), name
+        if start is None:
+            assert v.start is None, name
+        else:
+            assert float(v.start) == start, name
+        assert v.unit == unit, name
+    # Anything beyond the table is the sensor's own (the spec allows additions), never a renamed input,
+    # output or parameter.
+    extra = {n for n, v in declared.items() if n not in SENSOR_SPEC and v.causality in ("input", "output", "parameter")}
+    assert extra == set(), extra
