@@ -39,6 +39,8 @@ struct Var {
     min: Option<String>,
     max: Option<String>,
     nominal: Option<String>,
+    unit: Option<String>,
+    display_unit: Option<String>,
     /// The `derivative` attribute: the 1-based index of the variable this one is the derivative of.
     derivative: Option<usize>,
     description: String,
@@ -55,6 +57,12 @@ struct Description {
     derivatives: Vec<usize>,
     categories: Vec<String>,
     vars: Vec<Var>,
+    /// The attributes of the root, `<ModelExchange>` and `<CoSimulation>` elements, in order.
+    root_attrs: Vec<(String, String)>,
+    me_attrs: Vec<(String, String)>,
+    cs_attrs: Vec<(String, String)>,
+    /// `ModelStructure`: (section, 1-based index, dependencies as 1-based indices).
+    structure: Vec<(String, usize, Option<Vec<usize>>)>,
 }
 
 fn main() {
@@ -96,6 +104,19 @@ fn attr(e: &BytesStart, key: &str) -> Result<Option<String>, String> {
     Ok(None)
 }
 
+/// Every attribute of an element, in document order.
+fn attrs(e: &BytesStart) -> Result<Vec<(String, String)>, String> {
+    let mut out = Vec::new();
+    for a in e.attributes() {
+        let a = a.map_err(|err| err.to_string())?;
+        let v = a
+            .normalized_value(XmlVersion::Implicit1_0)
+            .map_err(|err| err.to_string())?;
+        out.push((a.key.as_ref().to_string(), v.into_owned()));
+    }
+    Ok(out)
+}
+
 fn parse(text: &str) -> Result<Description, String> {
     let mut reader = quick_xml::Reader::from_str(text);
     let mut desc = Description {
@@ -107,7 +128,12 @@ fn parse(text: &str) -> Result<Description, String> {
         derivatives: Vec::new(),
         categories: Vec::new(),
         vars: Vec::new(),
+        root_attrs: Vec::new(),
+        me_attrs: Vec::new(),
+        cs_attrs: Vec::new(),
+        structure: Vec::new(),
     };
+    let mut section: Option<String> = None;
     let mut me_identifier = None;
     let mut in_derivatives = false;
     let mut current: Option<Var> = None;
@@ -123,6 +149,13 @@ fn parse(text: &str) -> Result<Description, String> {
             }
             Event::End(e) if e.name().as_ref() == "Derivatives" => {
                 in_derivatives = false;
+                section = None;
+                continue;
+            }
+            Event::End(e)
+                if e.name().as_ref() == "Outputs" || e.name().as_ref() == "InitialUnknowns" =>
+            {
+                section = None;
                 continue;
             }
             Event::Eof => break,
@@ -130,18 +163,41 @@ fn parse(text: &str) -> Result<Description, String> {
         };
         match e.name().as_ref() {
             "fmiModelDescription" => {
+                desc.root_attrs = attrs(e)?;
                 desc.number_of_event_indicators = attr(e, "numberOfEventIndicators")?
                     .map_or(Ok(0), |s| s.parse())
                     .map_err(|err| format!("numberOfEventIndicators: {err}"))?;
             }
-            "Derivatives" => in_derivatives = !closes,
-            "Unknown" if in_derivatives => desc.derivatives.push(
-                attr(e, "index")?
-                    .ok_or("a Derivatives/Unknown without index")?
+            "Derivatives" => {
+                in_derivatives = !closes;
+                section = (!closes).then(|| "Derivatives".to_string());
+            }
+            tag @ ("Outputs" | "InitialUnknowns") => {
+                section = (!closes).then(|| tag.to_string());
+            }
+            "Unknown" => {
+                let index: usize = attr(e, "index")?
+                    .ok_or("a ModelStructure Unknown without index")?
                     .parse()
-                    .map_err(|err| format!("Derivatives/Unknown index: {err}"))?,
-            ),
+                    .map_err(|err| format!("Unknown index: {err}"))?;
+                let dependencies = attr(e, "dependencies")?
+                    .map(|d| {
+                        d.split_whitespace()
+                            .map(|i| i.parse::<usize>())
+                            .collect::<Result<Vec<_>, _>>()
+                    })
+                    .transpose()
+                    .map_err(|err| format!("Unknown dependencies: {err}"))?;
+                if in_derivatives {
+                    desc.derivatives.push(index);
+                }
+                let section = section
+                    .clone()
+                    .ok_or("an Unknown outside a ModelStructure list")?;
+                desc.structure.push((section, index, dependencies));
+            }
             "CoSimulation" => {
+                desc.cs_attrs = attrs(e)?;
                 desc.model_identifier = attr(e, "modelIdentifier")?.ok_or("no modelIdentifier")?;
                 desc.can_interpolate_inputs =
                     attr(e, "canInterpolateInputs")?.as_deref() == Some("true");
@@ -150,6 +206,7 @@ fn parse(text: &str) -> Result<Description, String> {
                     .map_err(|err| format!("maxOutputDerivativeOrder: {err}"))?;
             }
             "ModelExchange" => {
+                desc.me_attrs = attrs(e)?;
                 desc.model_exchange = true;
                 me_identifier = attr(e, "modelIdentifier")?;
             }
@@ -172,6 +229,8 @@ fn parse(text: &str) -> Result<Description, String> {
                     min: None,
                     max: None,
                     nominal: None,
+                    unit: None,
+                    display_unit: None,
                     derivative: None,
                     description: attr(e, "description")?.unwrap_or_default(),
                     name,
@@ -192,6 +251,8 @@ fn parse(text: &str) -> Result<Description, String> {
                     v.min = attr(e, "min")?;
                     v.max = attr(e, "max")?;
                     v.nominal = attr(e, "nominal")?;
+                    v.unit = attr(e, "unit")?;
+                    v.display_unit = attr(e, "displayUnit")?;
                     v.derivative = attr(e, "derivative")?
                         .map(|s| s.parse())
                         .transpose()
@@ -364,6 +425,37 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
     );
     let _ = writeln!(w, "pub const GUID: &str = {guid:?};");
     let _ = writeln!(w, "pub const MODEL_DESCRIPTION: &str = {xml:?};\n");
+    let fmi3 = fmi3(text, desc)?;
+    let _ = writeln!(
+        w,
+        "/// FMI 3.0: the instantiation token (UUID v5 of the generated FMI 3.0 description).\n\
+         pub const INSTANTIATION_TOKEN: &str = {:?};",
+        fmi3.token
+    );
+    let _ = writeln!(
+        w,
+        "/// FMI 3.0: the model description generated from the FMI 2.0 one.\n\
+         pub const MODEL_DESCRIPTION_FMI3: &str = {:?};\n",
+        fmi3.xml
+    );
+    let _ = writeln!(
+        w,
+        "/// FMI 3.0: the variables its description adds (time, then the event indicators).\n\
+         pub static FMI3_VARIABLES: &[Variable] = &["
+    );
+    for (name, vr, causality, description) in &fmi3.extra {
+        let (causality, initial) = match *causality {
+            "independent" => ("Independent", "None"),
+            _ => ("Local", "Calculated"),
+        };
+        let _ = writeln!(
+            w,
+            "    Variable {{ name: {name:?}, vr: {vr}, ty: VarType::Real, causality: Causality::{causality}, \
+             variability: Variability::Continuous, initial: Initial::{initial}, min: None, max: None, \
+             description: {description:?} }},"
+        );
+    }
+    let _ = writeln!(w, "];\n");
 
     let _ = writeln!(
         w,
@@ -448,7 +540,9 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
         "pub static INFO: ModelInfo = ModelInfo {{ model_identifier: MODEL_IDENTIFIER, guid: GUID, \
          model_description: MODEL_DESCRIPTION, variables: VARIABLES, can_interpolate_inputs: {}, \
          max_output_derivative_order: {}, model_exchange: {}, states: &[{}], derivatives: &[{}], \
-         nominals: &[{}], event_indicators: N_EVENT_INDICATORS, lookup }};\n",
+         nominals: &[{}], event_indicators: N_EVENT_INDICATORS, lookup, \
+         instantiation_token: INSTANTIATION_TOKEN, model_description_fmi3: MODEL_DESCRIPTION_FMI3, \
+         fmi3_variables: FMI3_VARIABLES }};\n",
         desc.can_interpolate_inputs,
         desc.max_output_derivative_order,
         desc.model_exchange,
@@ -546,4 +640,250 @@ fn generate(text: &str, desc: &Description) -> Result<String, String> {
     }
     let _ = writeln!(w, "        }})\n    }}\n}}");
     Ok(o)
+}
+
+/// FMI 3.0 needs variables the FMI 2.0 description does not have: the independent variable and one
+/// local variable per event indicator (FMI 3.0 `ModelStructure/EventIndicator` names a variable).
+/// They take value references from here on; the FMI 2.0 descriptions stay below it.
+const FMI3_TIME_VR: u32 = 1000;
+const TOKEN_PLACEHOLDER: &str = "instantiationToken=\"@TOKEN@\"";
+
+/// An attribute value in XML.
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn write_attrs(w: &mut String, attrs: &[(String, String)], indent: &str) {
+    for (k, v) in attrs {
+        let _ = write!(w, "\n{indent}{k}=\"{}\"", xml_escape(v));
+    }
+}
+
+/// The element `<name ...>...</name>` (or `<name .../>`) of the FMI 2.0 text, as it is written.
+fn raw_element<'a>(text: &'a str, name: &str) -> Option<&'a str> {
+    let start = text.find(&format!("<{name}"))?;
+    let rest = &text[start..];
+    let end = match rest.find(&format!("</{name}>")) {
+        Some(i) => i + name.len() + 3,
+        None => rest.find("/>")? + 2,
+    };
+    Some(&rest[..end])
+}
+
+/// The attributes of an interface element in FMI 3.0 form: renamed where FMI 3.0 renamed them,
+/// dropped where it has no such attribute, `extra` appended.
+fn fmi3_interface_attrs(
+    attrs: &[(String, String)],
+    extra: &[(&str, &str)],
+) -> Result<Vec<(String, String)>, String> {
+    let mut out = Vec::new();
+    for (k, v) in attrs {
+        let (name, value) = match k.as_str() {
+            "modelIdentifier"
+            | "needsExecutionTool"
+            | "canBeInstantiatedOnlyOncePerProcess"
+            | "canHandleVariableCommunicationStepSize"
+            | "maxOutputDerivativeOrder" => (k.as_str(), v.clone()),
+            "canGetAndSetFMUstate" => ("canGetAndSetFMUState", v.clone()),
+            "canSerializeFMUstate" => ("canSerializeFMUState", v.clone()),
+            "providesDirectionalDerivative" => ("providesDirectionalDerivatives", v.clone()),
+            "completedIntegratorStepNotNeeded" => (
+                "needsCompletedIntegratorStep",
+                if v == "true" { "false" } else { "true" }.to_string(),
+            ),
+            // No counterpart in FMI 3.0: memory callbacks and asynchronous steps are gone, input
+            // interpolation is intermediate update (not provided).
+            "canNotUseMemoryManagementFunctions"
+            | "canRunAsynchronuously"
+            | "canInterpolateInputs" => continue,
+            other => return Err(format!("no FMI 3.0 form known for the attribute {other}")),
+        };
+        out.push((name.to_string(), value));
+    }
+    out.extend(extra.iter().map(|(k, v)| (k.to_string(), v.to_string())));
+    Ok(out)
+}
+
+/// The FMI 3.0 model description generated from the FMI 2.0 one (which stays the source of
+/// truth), its instantiation token (a UUID v5 of the generated text, as the GUID is of the FMI 2.0
+/// text) and the variables it adds.
+struct Fmi3 {
+    token: String,
+    xml: String,
+    /// (name, value reference, causality, description) of the added variables.
+    extra: Vec<(String, u32, &'static str, String)>,
+}
+
+fn fmi3(text: &str, desc: &Description) -> Result<Fmi3, String> {
+    let version = env!("CARGO_PKG_VERSION");
+    if let Some(v) = desc.vars.iter().find(|v| v.vr >= FMI3_TIME_VR) {
+        return Err(format!(
+            "{}: value references from {FMI3_TIME_VR} on are the FMI 3.0 description's",
+            v.name
+        ));
+    }
+    let mut extra = vec![(
+        "time".to_string(),
+        FMI3_TIME_VR,
+        "independent",
+        "Simulation time".to_string(),
+    )];
+    for k in 1..=desc.number_of_event_indicators {
+        extra.push((
+            format!("event_indicator_{k}"),
+            FMI3_TIME_VR + k as u32,
+            "local",
+            format!(
+                "Event indicator {k} of {} (element {} of fmi3GetEventIndicators); the model's documentation says where it changes sign",
+                desc.model_identifier,
+                k - 1
+            ),
+        ));
+    }
+    for (name, ..) in &extra {
+        if desc.vars.iter().any(|v| &v.name == name) {
+            return Err(format!(
+                "{name}: the FMI 3.0 description adds a variable of this name"
+            ));
+        }
+    }
+    let vr_of = |index: usize| -> Result<u32, String> {
+        desc.vars
+            .get(index.wrapping_sub(1))
+            .map(|v| v.vr)
+            .ok_or_else(|| format!("index {index} is not a variable"))
+    };
+
+    let mut w = String::new();
+    let _ = writeln!(w, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
+    let _ = writeln!(
+        w,
+        "<!-- Generated by build.rs from modelDescription/{}.xml (FMI 2.0, the source of truth). -->",
+        desc.model_identifier
+    );
+    let mut root = vec![("fmiVersion".to_string(), "3.0".to_string())];
+    for (k, v) in &desc.root_attrs {
+        match k.as_str() {
+            "fmiVersion" | "guid" | "numberOfEventIndicators" => {}
+            "version" => root.push((k.clone(), version.to_string())),
+            _ => root.push((k.clone(), v.clone())),
+        }
+        if k == "modelName" {
+            root.push(("instantiationToken".into(), "@TOKEN@".into()));
+        }
+    }
+    w.push_str("<fmiModelDescription");
+    write_attrs(&mut w, &root, "  ");
+    w.push_str(">\n\n");
+    if desc.model_exchange {
+        w.push_str("  <ModelExchange");
+        write_attrs(&mut w, &fmi3_interface_attrs(&desc.me_attrs, &[])?, "    ");
+        w.push_str("/>\n\n");
+    }
+    w.push_str("  <CoSimulation");
+    let cs_extra = [
+        ("providesIntermediateUpdate", "false"),
+        ("hasEventMode", "false"),
+    ];
+    write_attrs(
+        &mut w,
+        &fmi3_interface_attrs(&desc.cs_attrs, &cs_extra)?,
+        "    ",
+    );
+    w.push_str("/>\n\n");
+    for name in ["UnitDefinitions", "LogCategories", "DefaultExperiment"] {
+        if let Some(raw) = raw_element(text, name) {
+            let _ = writeln!(w, "  {raw}\n");
+        }
+    }
+    w.push_str("  <ModelVariables>\n");
+    let time = &extra[0];
+    let _ = writeln!(
+        w,
+        "    <Float64 name=\"{}\" valueReference=\"{}\" causality=\"independent\" variability=\"continuous\" description=\"{}\"/>",
+        time.0,
+        time.1,
+        xml_escape(&time.3)
+    );
+    for v in &desc.vars {
+        let tag = match v.ty {
+            "Real" => "Float64",
+            "Integer" => "Int32",
+            _ => "Boolean",
+        };
+        let mut a: Vec<(String, String)> = vec![
+            ("name".into(), v.name.clone()),
+            ("valueReference".into(), v.vr.to_string()),
+            ("causality".into(), v.causality.clone()),
+            ("variability".into(), v.variability.clone()),
+        ];
+        let opt = |a: &mut Vec<(String, String)>, k: &str, v: &Option<String>| {
+            if let Some(v) = v {
+                a.push((k.to_string(), v.clone()));
+            }
+        };
+        opt(&mut a, "initial", &v.initial);
+        opt(&mut a, "unit", &v.unit);
+        opt(&mut a, "displayUnit", &v.display_unit);
+        opt(&mut a, "start", &v.start);
+        opt(&mut a, "min", &v.min);
+        opt(&mut a, "max", &v.max);
+        opt(&mut a, "nominal", &v.nominal);
+        if let Some(i) = v.derivative {
+            a.push(("derivative".into(), vr_of(i)?.to_string()));
+        }
+        if !v.description.is_empty() {
+            a.push(("description".into(), v.description.clone()));
+        }
+        let _ = write!(w, "    <{tag}");
+        for (k, x) in &a {
+            let _ = write!(w, " {k}=\"{}\"", xml_escape(x));
+        }
+        w.push_str("/>\n");
+    }
+    for (name, vr, _, description) in &extra[1..] {
+        let _ = writeln!(
+            w,
+            "    <Float64 name=\"{name}\" valueReference=\"{vr}\" causality=\"local\" variability=\"continuous\" initial=\"calculated\" description=\"{}\"/>",
+            xml_escape(description)
+        );
+    }
+    w.push_str("  </ModelVariables>\n\n  <ModelStructure>\n");
+    for wanted in ["Outputs", "Derivatives", "InitialUnknowns"] {
+        let tag = match wanted {
+            "Outputs" => "Output",
+            "Derivatives" => "ContinuousStateDerivative",
+            _ => "InitialUnknown",
+        };
+        for (section, index, deps) in desc.structure.iter().filter(|s| s.0 == wanted) {
+            let _ = section;
+            let _ = write!(w, "    <{tag} valueReference=\"{}\"", vr_of(*index)?);
+            if let Some(deps) = deps {
+                let vrs = deps
+                    .iter()
+                    .map(|&i| vr_of(i).map(|vr| vr.to_string()))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let _ = write!(w, " dependencies=\"{}\"", vrs.join(" "));
+            }
+            w.push_str("/>\n");
+        }
+    }
+    for (_, vr, ..) in &extra[1..] {
+        let _ = writeln!(w, "    <EventIndicator valueReference=\"{vr}\"/>");
+    }
+    w.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
+
+    let ns = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_DNS, GUID_NAMESPACE_NAME.as_bytes());
+    if w.matches(TOKEN_PLACEHOLDER).count() != 1 {
+        return Err("the FMI 3.0 description must carry its token placeholder once".into());
+    }
+    let token = format!("{{{}}}", uuid::Uuid::new_v5(&ns, w.as_bytes()));
+    let xml = w.replace(
+        TOKEN_PLACEHOLDER,
+        &format!("instantiationToken=\"{token}\""),
+    );
+    Ok(Fmi3 { token, xml, extra })
 }

@@ -108,11 +108,30 @@ pub struct ModelInfo {
     pub event_indicators: usize,
     /// Index into `variables` of a value reference, `None` if unknown.
     pub lookup: fn(ValueRef) -> Option<usize>,
+    /// FMI 3.0: the instantiation token, derived from the FMI 3.0 description as the GUID is
+    /// from the FMI 2.0 one.
+    pub instantiation_token: &'static str,
+    /// FMI 3.0: the model description, generated from the FMI 2.0 one.
+    pub model_description_fmi3: &'static str,
+    /// FMI 3.0: the variables its description adds to `variables`: the independent variable
+    /// `time`, then one local variable per event indicator, in the order of the indicators.
+    pub fmi3_variables: &'static [Variable],
 }
 
 impl ModelInfo {
     pub fn variable(&self, vr: ValueRef) -> Option<&'static Variable> {
         (self.lookup)(vr).map(|i| &self.variables[i])
+    }
+
+    /// A variable only the FMI 3.0 description has (`time`, an event indicator's variable).
+    pub fn fmi3_variable(&self, vr: ValueRef) -> Option<&'static Variable> {
+        self.fmi3_variables.iter().find(|v| v.vr == vr)
+    }
+
+    /// The index of the event indicator whose FMI 3.0 variable has this value reference.
+    pub fn fmi3_event_indicator(&self, vr: ValueRef) -> Option<usize> {
+        let i = self.fmi3_variables.iter().position(|v| v.vr == vr)?;
+        i.checked_sub(1)
     }
 }
 
