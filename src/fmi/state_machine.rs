@@ -1,9 +1,16 @@
-//! The FMI 2.0 state machine of both interfaces: the states and, in one table, the states in
-//! which each API function may be called (FMI 2.0.4, sections 3.2.3 for Model Exchange and 4.2.4
-//! for Co-Simulation). The two interfaces share instantiated, initialization mode, terminated,
-//! error and fatal; the step states are co-simulation's, event and continuous-time mode model
-//! exchange's. A function of one interface only is refused by an instance of the other
-//! ([`Call::interface`]).
+//! The state machines of FMI 2.0 and FMI 3.0, both interfaces: the states and, in one table per
+//! standard, the states in which each API function may be called (FMI 2.0.4, sections 3.2.3 for
+//! Model Exchange and 4.2.4 for Co-Simulation: [`Call::allowed`]; FMI 3.0, sections 3.2 and 4.2:
+//! [`Call::allowed_fmi3`]). The two interfaces share instantiated, initialization mode,
+//! terminated, error and fatal; the step states are co-simulation's, event and continuous-time
+//! mode model exchange's. A function of one interface only is refused by an instance of the other
+//! ([`Call::interface_in`]).
+//!
+//! FMI 3.0 has the same states for what these FMUs do: its step mode is FMI 2.0's step complete
+//! (a step is synchronous, so no step is ever in progress), event and continuous-time mode are
+//! model exchange's; co-simulation never enters event mode (`hasEventMode = false`), and
+//! configuration mode is never entered (no structural parameters), so `fmi3ExitConfigurationMode`
+//! is allowed in no state.
 
 /// An instance's state; each is one bit so that a set of states is a mask.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,6 +27,14 @@ pub enum State {
     Fatal = 1 << 8,
     EventMode = 1 << 9,
     ContinuousTimeMode = 1 << 10,
+}
+
+/// The standard an instance was instantiated through (`fmi2Instantiate` or
+/// `fmi3Instantiate...`): it names the functions and states in messages and picks the table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Standard {
+    Fmi2,
+    Fmi3,
 }
 
 /// The interface an instance was instantiated for (`fmi2Type`).
@@ -54,6 +69,14 @@ impl State {
             State::ContinuousTimeMode => "continuous-time mode",
         }
     }
+
+    /// The state's name in the standard's words.
+    pub const fn name_in(self, standard: Standard) -> &'static str {
+        match (standard, self) {
+            (Standard::Fmi3, State::StepComplete) => "step mode",
+            _ => self.name(),
+        }
+    }
 }
 
 const INSTANTIATED: u16 = State::Instantiated as u16;
@@ -66,8 +89,10 @@ const TERMINATED: u16 = State::Terminated as u16;
 const ERROR: u16 = State::Error as u16;
 const EVENT: u16 = State::EventMode as u16;
 const CONTINUOUS: u16 = State::ContinuousTimeMode as u16;
+const FATAL: u16 = State::Fatal as u16;
 
-/// Every instance function of the FMI 2.0 API (both interfaces).
+/// Every instance function of the FMI 2.0 API (both interfaces), and those of FMI 3.0 that
+/// FMI 2.0 does not have.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Call {
     SetDebugLogging,
@@ -111,6 +136,17 @@ pub enum Call {
     GetEventIndicators,
     GetContinuousStates,
     GetNominalsOfContinuousStates,
+    // FMI 3.0 only.
+    EnterStepMode,
+    GetNumberOfContinuousStates,
+    GetNumberOfEventIndicators,
+    EnterConfigurationMode,
+    ExitConfigurationMode,
+    EvaluateDiscreteStates,
+    GetAdjointDerivative,
+    /// An FMI 3.0 function for something these FMUs do not have (other variable types, clocks,
+    /// scheduled execution, per-element dependencies), by its C name.
+    Unsupported(&'static str),
 }
 
 impl Call {
@@ -158,7 +194,142 @@ impl Call {
             Call::GetEventIndicators => "fmi2GetEventIndicators",
             Call::GetContinuousStates => "fmi2GetContinuousStates",
             Call::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
+            Call::EnterStepMode => "fmi3EnterStepMode",
+            Call::GetNumberOfContinuousStates => "fmi3GetNumberOfContinuousStates",
+            Call::GetNumberOfEventIndicators => "fmi3GetNumberOfEventIndicators",
+            Call::EnterConfigurationMode => "fmi3EnterConfigurationMode",
+            Call::ExitConfigurationMode => "fmi3ExitConfigurationMode",
+            Call::EvaluateDiscreteStates => "fmi3EvaluateDiscreteStates",
+            Call::GetAdjointDerivative => "fmi3GetAdjointDerivative",
+            Call::Unsupported(name) => name,
         }
+    }
+
+    /// The C name in the standard an instance was instantiated through (FMI 2.0-only functions
+    /// keep their FMI 2.0 name: an FMI 3.0 instance never receives them).
+    pub const fn name_in(self, standard: Standard) -> &'static str {
+        if let Standard::Fmi2 = standard {
+            return self.name();
+        }
+        match self {
+            Call::SetDebugLogging => "fmi3SetDebugLogging",
+            Call::SetupExperiment | Call::EnterInitializationMode => "fmi3EnterInitializationMode",
+            Call::ExitInitializationMode => "fmi3ExitInitializationMode",
+            Call::Terminate => "fmi3Terminate",
+            Call::Reset => "fmi3Reset",
+            Call::FreeInstance => "fmi3FreeInstance",
+            Call::GetReal => "fmi3GetFloat64",
+            Call::GetInteger => "fmi3GetInt32",
+            Call::GetBoolean => "fmi3GetBoolean",
+            Call::GetString => "fmi3GetString",
+            Call::SetReal => "fmi3SetFloat64",
+            Call::SetInteger => "fmi3SetInt32",
+            Call::SetBoolean => "fmi3SetBoolean",
+            Call::SetString => "fmi3SetString",
+            Call::GetFmuState => "fmi3GetFMUState",
+            Call::SetFmuState => "fmi3SetFMUState",
+            Call::FreeFmuState => "fmi3FreeFMUState",
+            Call::SerializedFmuStateSize => "fmi3SerializedFMUStateSize",
+            Call::SerializeFmuState => "fmi3SerializeFMUState",
+            Call::DeSerializeFmuState => "fmi3DeserializeFMUState",
+            Call::GetDirectionalDerivative => "fmi3GetDirectionalDerivative",
+            Call::GetRealOutputDerivatives => "fmi3GetOutputDerivatives",
+            Call::DoStep => "fmi3DoStep",
+            Call::EnterEventMode => "fmi3EnterEventMode",
+            Call::NewDiscreteStates => "fmi3UpdateDiscreteStates",
+            Call::EnterContinuousTimeMode => "fmi3EnterContinuousTimeMode",
+            Call::CompletedIntegratorStep => "fmi3CompletedIntegratorStep",
+            Call::SetTime => "fmi3SetTime",
+            Call::SetContinuousStates => "fmi3SetContinuousStates",
+            Call::GetDerivatives => "fmi3GetContinuousStateDerivatives",
+            Call::GetEventIndicators => "fmi3GetEventIndicators",
+            Call::GetContinuousStates => "fmi3GetContinuousStates",
+            Call::GetNominalsOfContinuousStates => "fmi3GetNominalsOfContinuousStates",
+            other => other.name(),
+        }
+    }
+
+    /// The interface a call belongs to in `standard`; `None` for the functions both share.
+    pub const fn interface_in(self, standard: Standard) -> Option<Interface> {
+        match (standard, self) {
+            (Standard::Fmi2, _) => self.interface(),
+            // FMI 3.0: event mode and its discrete-state update are co-simulation's too (when it
+            // has event mode).
+            (Standard::Fmi3, Call::EnterEventMode | Call::NewDiscreteStates) => None,
+            (Standard::Fmi3, Call::EnterStepMode | Call::EvaluateDiscreteStates) => {
+                Some(Interface::CoSimulation)
+            }
+            (
+                Standard::Fmi3,
+                Call::GetNumberOfContinuousStates | Call::GetNumberOfEventIndicators,
+            ) => Some(Interface::ModelExchange),
+            (Standard::Fmi3, _) => self.interface(),
+        }
+    }
+
+    /// The FMI 3.0 table: the states in which FMI 3.0 allows this call (of an instance of its
+    /// interface). The FMI 2.0-only functions (`fmi2SetupExperiment`, the input derivatives,
+    /// `fmi2CancelStep`, the status calls) are allowed in none.
+    pub const fn allowed_fmi3(self) -> u16 {
+        let me = EVENT | CONTINUOUS;
+        let any_but_fatal = INSTANTIATED | INIT | COMPLETE | TERMINATED | ERROR | me;
+        let readable = INIT | COMPLETE | TERMINATED | ERROR | me;
+        match self {
+            Call::SetDebugLogging | Call::Reset => any_but_fatal,
+            Call::EnterInitializationMode => INSTANTIATED,
+            Call::ExitInitializationMode => INIT,
+            Call::Terminate => COMPLETE | me,
+            Call::FreeInstance => any_but_fatal | FATAL,
+            Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => readable,
+            // Continuous-time mode changes only continuous inputs (Float64); the other types
+            // change in event mode, or in step mode (FMI 3.0, sections 3.2.1 and 4.2.1).
+            Call::SetReal => INSTANTIATED | INIT | COMPLETE | me,
+            Call::SetInteger | Call::SetBoolean | Call::SetString => {
+                INSTANTIATED | INIT | COMPLETE | EVENT
+            }
+            Call::GetFmuState
+            | Call::SetFmuState
+            | Call::FreeFmuState
+            | Call::SerializedFmuStateSize
+            | Call::SerializeFmuState
+            | Call::DeSerializeFmuState => any_but_fatal,
+            Call::GetDirectionalDerivative | Call::GetAdjointDerivative => readable,
+            Call::GetRealOutputDerivatives => COMPLETE | TERMINATED | ERROR,
+            Call::DoStep => COMPLETE,
+            // Only from event mode, which a co-simulation instance never enters.
+            Call::EnterStepMode => EVENT,
+            Call::EnterEventMode => me,
+            Call::NewDiscreteStates | Call::EnterContinuousTimeMode => EVENT,
+            Call::CompletedIntegratorStep | Call::SetContinuousStates => CONTINUOUS,
+            Call::SetTime => me,
+            Call::GetDerivatives | Call::GetEventIndicators | Call::GetContinuousStates => {
+                INIT | me | TERMINATED | ERROR
+            }
+            Call::GetNominalsOfContinuousStates => INSTANTIATED | INIT | me | TERMINATED | ERROR,
+            // The numbers never change: any state.
+            Call::GetNumberOfContinuousStates | Call::GetNumberOfEventIndicators => any_but_fatal,
+            // Where the standard allows it; the FMU then refuses (no structural parameters).
+            Call::EnterConfigurationMode => INSTANTIATED | COMPLETE | EVENT,
+            Call::ExitConfigurationMode => 0,
+            Call::EvaluateDiscreteStates | Call::Unsupported(_) => any_but_fatal,
+            Call::SetupExperiment
+            | Call::SetRealInputDerivatives
+            | Call::CancelStep
+            | Call::GetStatus
+            | Call::GetRealStatus
+            | Call::GetIntegerStatus
+            | Call::GetBooleanStatus
+            | Call::GetStringStatus => 0,
+        }
+    }
+
+    /// Whether `standard`'s table allows this call in `state`.
+    pub const fn allowed_in_standard(self, standard: Standard, state: State) -> bool {
+        let mask = match standard {
+            Standard::Fmi2 => self.allowed(),
+            Standard::Fmi3 => self.allowed_fmi3(),
+        };
+        mask & state as u16 != 0
     }
 
     /// The interface this call belongs to; `None` for the functions both share.
@@ -239,6 +410,15 @@ impl Call {
             Call::GetDerivatives => me | TERMINATED | ERROR,
             Call::GetEventIndicators | Call::GetContinuousStates => INIT | me | TERMINATED | ERROR,
             Call::GetNominalsOfContinuousStates => INSTANTIATED | me | TERMINATED | ERROR,
+            // FMI 3.0 functions: not in the FMI 2.0 table.
+            Call::EnterStepMode
+            | Call::GetNumberOfContinuousStates
+            | Call::GetNumberOfEventIndicators
+            | Call::EnterConfigurationMode
+            | Call::ExitConfigurationMode
+            | Call::EvaluateDiscreteStates
+            | Call::GetAdjointDerivative
+            | Call::Unsupported(_) => 0,
         }
     }
 

@@ -4,6 +4,11 @@
 //! documentation and the icon `model.png`; then the SSPs of the closed loop, without and
 //! with the encoder (`ssp.rs`).
 //!
+//! Beside each FMI 2.0 archive `dist/<Model>.fmu`, an FMI 3.0 archive `dist/fmi3/<Model>.fmu` of the
+//! same binaries (each exports both standards' functions) with the FMI 3.0 description build.rs
+//! generated, its platform folders (`binaries/x86_64-linux`, `binaries/x86_64-windows`), the same
+//! documentation and the icon where FMI 3.0 puts it (`terminalsAndIcons/icon.png`).
+//!
 //! Platforms (`--platform linux64|win64|all`, default `all`): the host's, built by a plain
 //! `cargo build` (`linux64`, `.so`; on a macOS host `darwin64`, `.dylib`, untested), and `win64`,
 //! cross-built for `x86_64-pc-windows-gnu` with mingw-w64 (the linker and its flags are in
@@ -37,6 +42,9 @@ pub fn package_name(model_identifier: &str) -> String {
 pub struct Platform {
     /// The folder under `binaries/` (FMI 2.0, section 2.2.4).
     pub folder: &'static str,
+    /// The folder under `binaries/` of an FMI 3.0 archive (its platform tuple, FMI 3.0 section
+    /// 2.5.1.4).
+    pub folder3: &'static str,
     /// The cargo target to cross-build for; `None`: the host's (`target/release`).
     target: Option<&'static str>,
     /// The library's file name is `{prefix}{package}.{extension}` as cargo writes it.
@@ -46,6 +54,7 @@ pub struct Platform {
 
 pub const WIN64: Platform = Platform {
     folder: "win64",
+    folder3: "x86_64-windows",
     target: Some("x86_64-pc-windows-gnu"),
     prefix: "",
     extension: "dll",
@@ -56,6 +65,7 @@ pub fn host() -> Platform {
     if cfg!(target_os = "macos") {
         Platform {
             folder: "darwin64",
+            folder3: "x86_64-darwin",
             target: None,
             prefix: "lib",
             extension: "dylib",
@@ -68,6 +78,7 @@ pub fn host() -> Platform {
     } else {
         Platform {
             folder: "linux64",
+            folder3: "x86_64-linux",
             target: None,
             prefix: "lib",
             extension: "so",
@@ -157,11 +168,18 @@ pub fn dist(out_dir: &Path, platforms: &[Platform]) -> Result {
         run(&mut build)?;
     }
     fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+    let fmi3_dir = out_dir.join("fmi3");
+    fs::create_dir_all(&fmi3_dir).map_err(|e| format!("{}: {e}", fmi3_dir.display()))?;
     let mut fmus = Vec::new();
     for m in &models {
         let bytes = pack(m, platforms)?;
         write(&out_dir.join(format!("{}.fmu", m.model_identifier)), &bytes)?;
         fmus.push((m.model_identifier.to_string(), bytes));
+        let bytes = pack_fmi3(m, platforms)?;
+        write(
+            &fmi3_dir.join(format!("{}.fmu", m.model_identifier)),
+            &bytes,
+        )?;
     }
     for system in ssp::SYSTEMS {
         let archive = zip(ssp::entries(system, &models, &fmus)?)?;
@@ -204,6 +222,35 @@ fn pack(m: &ModelInfo, platforms: &[Platform]) -> Result<Vec<u8>> {
             format!(
                 "binaries/{}/{}.{}",
                 p.folder, m.model_identifier, p.extension
+            ),
+            read(&p.library(m.model_identifier))?,
+        ));
+    }
+    zip(entries)
+}
+
+/// The FMI 3.0 archive: the generated FMI 3.0 description, the same libraries under the FMI 3.0
+/// platform folders, the same documentation, the icon as `terminalsAndIcons/icon.png`.
+fn pack_fmi3(m: &ModelInfo, platforms: &[Platform]) -> Result<Vec<u8>> {
+    let mut entries: Vec<(String, Vec<u8>)> = vec![
+        (
+            "modelDescription.xml".into(),
+            m.model_description_fmi3.as_bytes().to_vec(),
+        ),
+        (
+            "documentation/index.html".into(),
+            doc::index_html(m)?.into_bytes(),
+        ),
+        (
+            "terminalsAndIcons/icon.png".into(),
+            read(&icon_path(m.model_identifier))?,
+        ),
+    ];
+    for p in platforms {
+        entries.push((
+            format!(
+                "binaries/{}/{}.{}",
+                p.folder3, m.model_identifier, p.extension
             ),
             read(&p.library(m.model_identifier))?,
         ));

@@ -5,7 +5,7 @@
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use super::{Component, LoggerFn};
+use super::{Component, LogMessage3, LoggerFn};
 use crate::fmi::instance::{Instance, ToStatus};
 use crate::fmi::logging::{Sink, Status};
 use crate::fmi::model::Model;
@@ -57,6 +57,48 @@ impl Sink for CLogger {
             )
         }
     }
+}
+
+/// The FMI 3.0 master's `logMessage` callback and its instance environment. The message is
+/// passed as it is (FMI 3.0's logger takes no format string).
+pub(super) struct CLogger3 {
+    logger: LogMessage3,
+    environment: *mut c_void,
+}
+
+// SAFETY: as for `CLogger`: an instance is used from one thread at a time, its environment with it.
+unsafe impl Send for CLogger3 {}
+
+impl CLogger3 {
+    pub(super) fn new(logger: LogMessage3, environment: *mut c_void) -> Self {
+        CLogger3 {
+            logger,
+            environment,
+        }
+    }
+}
+
+impl Sink for CLogger3 {
+    fn log(&self, status: Status, category: &str, message: &str) {
+        let message = c_text(message);
+        let category = c_text(category);
+        // SAFETY: the logger is the master's callback, the strings live until it returns.
+        unsafe {
+            (self.logger)(
+                self.environment,
+                status as c_int,
+                category.as_ptr(),
+                message.as_ptr(),
+            )
+        }
+    }
+}
+
+/// Where the messages of an FMI 3.0 instance go whose master passed no `logMessage`: nowhere.
+pub(super) struct NullSink;
+
+impl Sink for NullSink {
+    fn log(&self, _status: Status, _category: &str, _message: &str) {}
 }
 
 /// What an `fmi2Component` points at: an instance behind a tag that tells a live instance from
@@ -141,7 +183,7 @@ pub(super) unsafe fn with<M: Model, R: ToStatus>(
             inst.set_fatal();
             let text = format!(
                 "{}: internal error ({}); the instance is unusable",
-                call.name(),
+                call.name_in(inst.standard()),
                 panic_text(&*payload)
             );
             let _ = catch_unwind(AssertUnwindSafe(|| inst.log(Status::Fatal, &text)));

@@ -197,7 +197,7 @@ pub unsafe fn get_boolean<M: Model>(
 ///
 /// # Safety
 /// As [`get`].
-unsafe fn get_as<M: Model, T: Scalar, C>(
+pub(super) unsafe fn get_as<M: Model, T: Scalar, C>(
     c: Component,
     call: Call,
     vr: *const ValueRef,
@@ -250,7 +250,7 @@ pub unsafe fn set_boolean<M: Model>(
 ///
 /// # Safety
 /// As [`set`].
-unsafe fn set_as<M: Model, T: Scalar, C: Copy>(
+pub(super) unsafe fn set_as<M: Model, T: Scalar, C: Copy>(
     c: Component,
     call: Call,
     vr: *const ValueRef,

@@ -26,6 +26,7 @@
 mod boundary;
 pub mod calls;
 mod export;
+pub mod fmi3;
 mod fmu_state_box;
 pub mod model_exchange;
 
@@ -40,6 +41,11 @@ pub type Boolean = c_int;
 /// `fmi2CallbackLogger`.
 pub type LoggerFn =
     unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
+
+/// `fmi3Boolean`: a C `bool`, one byte, taken as `u8` so that any byte is a valid value.
+pub type Boolean3 = u8;
+/// `fmi3LogMessageCallback` (no varargs: the message is not a format string).
+pub type LogMessage3 = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
 
 /// `fmi2CallbackFunctions`.
 #[repr(C)]
@@ -66,3 +72,5 @@ pub struct EventInfo {
 pub const TYPES_PLATFORM: &CStr = c"default";
 /// What `fmi2GetVersion` returns.
 pub const VERSION: &CStr = c"2.0";
+/// What `fmi3GetVersion` returns.
+pub const VERSION3: &CStr = c"3.0";

@@ -30,7 +30,7 @@ impl<M: Model> Instance<M> {
             format_args!(
                 "the state was taken in {} (\"{}\"), but this instance was instantiated for {}",
                 theirs.name(),
-                state.name(),
+                state.name_in(self.standard),
                 self.interface.name()
             ),
         ))

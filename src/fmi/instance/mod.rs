@@ -24,7 +24,7 @@ use std::fmt::Display;
 use crate::fmi::description::{ValueRef, VarType, Variable};
 use crate::fmi::logging::{Category, Filter, Sink, Status};
 use crate::fmi::model::{Model, Report};
-use crate::fmi::state_machine::{Call, Interface, State};
+use crate::fmi::state_machine::{Call, Interface, Standard, State};
 
 mod fmu_states;
 mod model_exchange;
@@ -69,6 +69,7 @@ pub struct Instance<M: Model> {
     name: String,
     sink: Box<dyn Sink>,
     filter: Filter,
+    standard: Standard,
     interface: Interface,
     state: State,
     model: M,
@@ -86,6 +87,7 @@ pub struct Instance<M: Model> {
 struct Reporter<'a> {
     sink: &'a dyn Sink,
     filter: Filter,
+    standard: Standard,
     call: Call,
     warned: bool,
 }
@@ -94,7 +96,7 @@ impl Report for Reporter<'_> {
     fn warning(&mut self, message: &str) {
         self.warned = true;
         if self.filter.enabled(Category::StatusWarning) {
-            let text = format!("{}: {message}", self.call.name());
+            let text = format!("{}: {message}", self.call.name_in(self.standard));
             self.sink
                 .log(Status::Warning, Category::StatusWarning.name(), &text);
         }
@@ -134,8 +136,26 @@ impl<M: Model> Instance<M> {
         logging_on: bool,
         sink: Box<dyn Sink>,
     ) -> Result<Self, (Box<dyn Sink>, String)> {
+        Self::instantiate_as(Standard::Fmi2, name, guid, interface, logging_on, sink)
+    }
+
+    /// `fmi2Instantiate`, or `fmi3InstantiateCoSimulation`/`fmi3InstantiateModelExchange` with
+    /// `token` the instantiation token, after the FFI layer has checked the pointers.
+    pub fn instantiate_as(
+        standard: Standard,
+        name: &str,
+        token: &str,
+        interface: Interface,
+        logging_on: bool,
+        sink: Box<dyn Sink>,
+    ) -> Result<Self, (Box<dyn Sink>, String)> {
         let info = M::INFO;
-        let refuse = |sink, why: String| Err((sink, format!("fmi2Instantiate: {why}")));
+        let function = match (standard, interface) {
+            (Standard::Fmi2, _) => "fmi2Instantiate",
+            (Standard::Fmi3, Interface::CoSimulation) => "fmi3InstantiateCoSimulation",
+            (Standard::Fmi3, Interface::ModelExchange) => "fmi3InstantiateModelExchange",
+        };
+        let refuse = |sink, why: String| Err((sink, format!("{function}: {why}")));
         if name.is_empty() {
             return refuse(sink, "the instance name is empty".into());
         }
@@ -148,12 +168,16 @@ impl<M: Model> Instance<M> {
                 ),
             );
         }
-        if guid != info.guid {
+        let (what, expected) = match standard {
+            Standard::Fmi2 => ("GUID", info.guid),
+            Standard::Fmi3 => ("instantiationToken", info.instantiation_token),
+        };
+        if token != expected {
             return refuse(
                 sink,
                 format!(
-                    "GUID \"{guid}\" does not match this binary's \"{}\": the modelDescription.xml is not the one {} was built from",
-                    info.guid, info.model_identifier
+                    "{what} \"{token}\" does not match this binary's \"{expected}\": the modelDescription.xml is not the one {} was built from",
+                    info.model_identifier
                 ),
             );
         }
@@ -161,6 +185,7 @@ impl<M: Model> Instance<M> {
             name: name.to_owned(),
             sink,
             filter: Filter::new(logging_on),
+            standard,
             interface,
             state: State::Instantiated,
             model: M::new(M::Variables::default()),
@@ -184,6 +209,10 @@ impl<M: Model> Instance<M> {
         self.interface
     }
 
+    pub fn standard(&self) -> Standard {
+        self.standard
+    }
+
     pub fn model(&self) -> &M {
         &self.model
     }
@@ -199,14 +228,17 @@ impl<M: Model> Instance<M> {
 
     /// Log `call: message` as an error and return `Error`.
     pub fn error(&self, call: Call, message: impl Display) -> Status {
-        self.log(Status::Error, &format!("{}: {message}", call.name()));
+        self.log(
+            Status::Error,
+            &format!("{}: {message}", call.name_in(self.standard)),
+        );
         Status::Error
     }
 
     /// Trace a call (category logFmiCalls); the arguments are formatted only when it is on.
     pub fn trace(&self, call: Call, args: impl FnOnce() -> String) {
         if self.filter.enabled(Category::FmiCalls) {
-            let text = format!("{}({})", call.name(), args());
+            let text = format!("{}({})", call.name_in(self.standard), args());
             self.sink.log(Status::Ok, Category::FmiCalls.name(), &text);
         }
     }
@@ -220,8 +252,9 @@ impl<M: Model> Instance<M> {
         call: Call,
         body: impl FnOnce(I) -> Result<T, Status>,
     ) -> Result<T, Status> {
-        let (state, interface) = (inst.borrow().state, inst.borrow().interface);
-        if let Some(only) = call.interface()
+        let this = inst.borrow();
+        let (state, interface, standard) = (this.state, this.interface, this.standard);
+        if let Some(only) = call.interface_in(standard)
             && only != interface
         {
             let why = format!(
@@ -231,8 +264,8 @@ impl<M: Model> Instance<M> {
             );
             return Err(inst.borrow().error(call, why));
         }
-        if !call.allowed_in(state) {
-            let why = format!("not allowed in state \"{}\"", state.name());
+        if !call.allowed_in_standard(standard, state) {
+            let why = format!("not allowed in state \"{}\"", state.name_in(standard));
             return Err(inst.borrow().error(call, why));
         }
         body(inst)
@@ -243,19 +276,43 @@ impl<M: Model> Instance<M> {
         self.state = State::Fatal;
     }
 
+    /// The variable of a value reference, of type `ty`. An FMI 3.0 instance also knows the
+    /// variables only its description has (`time`, the event indicators').
     fn known(&self, call: Call, vr: ValueRef, ty: VarType) -> Result<&'static Variable, Status> {
-        match M::INFO.variable(vr) {
+        let found = M::INFO.variable(vr).or_else(|| match self.standard {
+            Standard::Fmi3 => M::INFO.fmi3_variable(vr),
+            Standard::Fmi2 => None,
+        });
+        let type_name = |ty: VarType| match (self.standard, ty) {
+            (Standard::Fmi3, VarType::Real) => "Float64",
+            (Standard::Fmi3, VarType::Integer) => "Int32",
+            _ => ty.name(),
+        };
+        match found {
             None => Err(self.error(call, format_args!("unknown value reference {vr}"))),
             Some(v) if v.ty != ty => Err(self.error(
                 call,
                 format_args!(
                     "variable \"{}\" (value reference {vr}) is {}, not {}",
                     v.name,
-                    v.ty.name(),
-                    ty.name()
+                    type_name(v.ty),
+                    type_name(ty)
                 ),
             )),
             Some(v) => Ok(v),
+        }
+    }
+
+    /// The value of a variable only the FMI 3.0 description has: the time, or an event
+    /// indicator.
+    fn fmi3_value(&self, v: &Variable) -> f64 {
+        match M::INFO.fmi3_event_indicator(v.vr) {
+            None => self.time,
+            Some(k) => {
+                let mut z = vec![0.0; M::INFO.event_indicators];
+                self.model.event_indicators(self.time, &mut z);
+                z[k]
+            }
         }
     }
 
@@ -279,6 +336,7 @@ impl<M: Model> Instance<M> {
         let mut reporter = Reporter {
             sink: &*self.sink,
             filter: self.filter,
+            standard: self.standard,
             call,
             warned: false,
         };
@@ -302,23 +360,38 @@ impl<M: Model> Instance<M> {
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Status {
         let call = Call::SetupExperiment;
+        Self::entry(self, call, |inst| inst.set_experiment(call, start, stop)).to_status()
+    }
+
+    /// The start and stop times of `fmi2SetupExperiment` (and of `fmi3EnterInitializationMode`),
+    /// checked before any is stored.
+    fn set_experiment(&mut self, call: Call, start: f64, stop: Option<f64>) -> Result<(), Status> {
+        if !start.is_finite() {
+            return Err(self.error(call, format_args!("startTime {start} is not finite")));
+        }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop >= start)
+        {
+            return Err(self.error(
+                call,
+                format_args!("stopTime {stop} is not a finite time >= startTime {start}"),
+            ));
+        }
+        self.start_time = start;
+        self.stop_time = stop;
+        self.time = start;
+        self.accepted_time = start;
+        self.dirty = true;
+        Ok(())
+    }
+
+    /// `fmi3EnterInitializationMode`: FMI 3.0 passes the experiment here; refused times leave
+    /// the instance in `instantiated`.
+    pub fn enter_initialization_mode_with(&mut self, start: f64, stop: Option<f64>) -> Status {
+        let call = Call::EnterInitializationMode;
         Self::entry(self, call, |inst| {
-            if !start.is_finite() {
-                return Err(inst.error(call, format_args!("startTime {start} is not finite")));
-            }
-            if let Some(stop) = stop
-                && !(stop.is_finite() && stop >= start)
-            {
-                return Err(inst.error(
-                    call,
-                    format_args!("stopTime {stop} is not a finite time >= startTime {start}"),
-                ));
-            }
-            inst.start_time = start;
-            inst.stop_time = stop;
-            inst.time = start;
-            inst.accepted_time = start;
-            inst.dirty = true;
+            inst.set_experiment(call, start, stop)?;
+            inst.state = State::InitializationMode;
             Ok(())
         })
         .to_status()
@@ -475,7 +548,7 @@ impl<M: Model> Instance<M> {
             Some(k) => {
                 let text = format!(
                     "{}: status kind {k:?} is not available from this call (this FMU never returns fmi2Pending)",
-                    call.name()
+                    call.name_in(self.standard)
                 );
                 self.log(Status::Discard, &text);
                 Status::Discard

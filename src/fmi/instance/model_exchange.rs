@@ -46,6 +46,16 @@ impl<M: Model> Instance<M> {
         ))
     }
 
+    /// `fmi3GetNumberOfContinuousStates`, `fmi3GetNumberOfEventIndicators`.
+    pub fn number_of(&self, call: Call) -> Result<usize, Status> {
+        Self::entry(self, call, |_| {
+            Ok(match call {
+                Call::GetNumberOfContinuousStates => M::INFO.states.len(),
+                _ => M::INFO.event_indicators,
+            })
+        })
+    }
+
     /// `fmi2EnterEventMode`.
     pub fn enter_event_mode(&mut self) -> Status {
         Self::entry(self, Call::EnterEventMode, |inst| {

@@ -17,6 +17,8 @@ pub trait Scalar: Copy {
     fn get(store: &impl VariableStore, vr: ValueRef) -> Option<Self>;
     fn slot(store: &mut impl VariableStore, vr: ValueRef) -> Option<&mut Self>;
     fn value(self) -> Value;
+    /// A Real value as this type (`None` for the other types).
+    fn from_real(x: f64) -> Option<Self>;
 }
 
 impl Scalar for f64 {
@@ -29,6 +31,9 @@ impl Scalar for f64 {
     }
     fn value(self) -> Value {
         Value::Real(self)
+    }
+    fn from_real(x: f64) -> Option<Self> {
+        Some(x)
     }
 }
 
@@ -43,6 +48,9 @@ impl Scalar for i32 {
     fn value(self) -> Value {
         Value::Integer(self)
     }
+    fn from_real(_: f64) -> Option<Self> {
+        None
+    }
 }
 
 impl Scalar for bool {
@@ -55,6 +63,9 @@ impl Scalar for bool {
     }
     fn value(self) -> Value {
         Value::Boolean(self)
+    }
+    fn from_real(_: f64) -> Option<Self> {
+        None
     }
 }
 
@@ -142,8 +153,9 @@ impl<M: Model> Instance<M> {
         Self::entry(self, call, |inst| {
             inst.refresh();
             for (i, vr) in vrs.iter().enumerate() {
-                inst.known(call, *vr, T::TY)?;
-                let value = T::get(inst.model.variables(), *vr);
+                let v = inst.known(call, *vr, T::TY)?;
+                let value = T::get(inst.model.variables(), *vr)
+                    .or_else(|| T::from_real(inst.fmi3_value(v)));
                 put(i, value.expect("generated table and store agree"));
             }
             Ok(())
