@@ -1,8 +1,10 @@
 """The dynamic symbol table of each packaged FMU binary: exactly the 34 functions of the FMI 2.0
-co-simulation API and the 10 of model exchange, as global text (T) symbols, and no other function.
+co-simulation API and the 10 of model exchange, and the 75 functions of FMI 3.0 (every one of
+fmi3Functions.h: fmpy binds them all), as global text (T) symbols, and no other function. The same
+binary is in the FMI 2.0 and the FMI 3.0 archive.
 
 `nm -D --defined-only` lists the defined symbols of .dynsym only. For these Rust cdylibs it lists
-the 34 fmi2* functions and nothing else: no _init/_fini (they are not exported from .dynsym), no
+the fmi2* and fmi3* functions and nothing else: no _init/_fini (they are not exported from .dynsym), no
 data, no weak symbols. So nothing is excluded below except symbol types that are not functions
 (data D/d, bss B/b, read-only R/r, weak objects V/v), which the brief allows to ignore; a weak or
 indirect function (W/w/i) or a local text symbol (t) would count as another function and fail.
@@ -36,6 +38,32 @@ fmi2GetNominalsOfContinuousStates
 """.split())
 FMI2_FUNCTIONS = FMI2_CS_FUNCTIONS | FMI2_ME_FUNCTIONS
 
+# FMI 3.0 (fmi3Functions.h of the standard, v3.0): all of them, for both interfaces and scheduled
+# execution (which the FMUs refuse).
+FMI3_FUNCTIONS = frozenset("""
+fmi3GetVersion fmi3SetDebugLogging
+fmi3InstantiateModelExchange fmi3InstantiateCoSimulation fmi3InstantiateScheduledExecution
+fmi3FreeInstance fmi3EnterInitializationMode fmi3ExitInitializationMode fmi3EnterEventMode
+fmi3Terminate fmi3Reset
+fmi3GetFloat32 fmi3GetFloat64 fmi3GetInt8 fmi3GetUInt8 fmi3GetInt16 fmi3GetUInt16 fmi3GetInt32
+fmi3GetUInt32 fmi3GetInt64 fmi3GetUInt64 fmi3GetBoolean fmi3GetString fmi3GetBinary fmi3GetClock
+fmi3SetFloat32 fmi3SetFloat64 fmi3SetInt8 fmi3SetUInt8 fmi3SetInt16 fmi3SetUInt16 fmi3SetInt32
+fmi3SetUInt32 fmi3SetInt64 fmi3SetUInt64 fmi3SetBoolean fmi3SetString fmi3SetBinary fmi3SetClock
+fmi3GetNumberOfVariableDependencies fmi3GetVariableDependencies
+fmi3GetFMUState fmi3SetFMUState fmi3FreeFMUState fmi3SerializedFMUStateSize
+fmi3SerializeFMUState fmi3DeserializeFMUState
+fmi3GetDirectionalDerivative fmi3GetAdjointDerivative
+fmi3EnterConfigurationMode fmi3ExitConfigurationMode
+fmi3GetIntervalDecimal fmi3GetIntervalFraction fmi3GetShiftDecimal fmi3GetShiftFraction
+fmi3SetIntervalDecimal fmi3SetIntervalFraction fmi3SetShiftDecimal fmi3SetShiftFraction
+fmi3EvaluateDiscreteStates fmi3UpdateDiscreteStates
+fmi3EnterContinuousTimeMode fmi3CompletedIntegratorStep fmi3SetTime fmi3SetContinuousStates
+fmi3GetContinuousStateDerivatives fmi3GetEventIndicators fmi3GetContinuousStates
+fmi3GetNominalsOfContinuousStates fmi3GetNumberOfEventIndicators fmi3GetNumberOfContinuousStates
+fmi3EnterStepMode fmi3GetOutputDerivatives fmi3DoStep fmi3ActivateModelPartition
+""".split())
+EXPORTED = FMI2_FUNCTIONS | FMI3_FUNCTIONS
+
 # nm symbol types that denote code: text (T/t), weak (W/w), indirect function (i).
 FUNCTION_TYPES = set("TtWwi")
 # Types that are not functions (data, bss, read-only data, weak objects, absolute): ignored.
@@ -44,6 +72,17 @@ NON_FUNCTION_TYPES = set("DdBbRrVvAGgSs")
 
 def test_the_lists_have_34_and_10_functions():
     assert len(FMI2_CS_FUNCTIONS) == 34 and len(FMI2_ME_FUNCTIONS) == 10 and len(FMI2_FUNCTIONS) == 44
+
+
+def test_the_fmi3_list_is_the_standards_header():
+    """FMI3_FUNCTIONS against the function names fmi3Functions.h defines (the copy fmpy ships)."""
+    import re
+
+    import fmpy
+    header = (Path(fmpy.__file__).parent / "c-code" / "fmi3Functions.h").read_text()
+    names = set(re.findall(r"^#define (fmi3[A-Z]\w*) ", header, re.M)) - {"fmi3Version"}
+    assert len(FMI3_FUNCTIONS) == 75
+    assert names == FMI3_FUNCTIONS, (sorted(names - FMI3_FUNCTIONS), sorted(FMI3_FUNCTIONS - names))
 
 
 @pytest.fixture(scope="module")
@@ -71,7 +110,7 @@ def dynamic_symbols(nm, so):
 
 
 @pytest.mark.parametrize("model", FMUS)
-def test_exports_exactly_the_fmi2_api(model, nm, tmp_path, request):
+def test_exports_exactly_the_fmi2_and_fmi3_apis(model, nm, tmp_path, request):
     fmu = Path(request.config.getoption("--dist-dir")).resolve() / f"{model}.fmu"
     if not fmu.is_file():
         pytest.fail(f"{fmu} does not exist: run `cargo xtask dist` first", pytrace=False)
@@ -85,9 +124,26 @@ def test_exports_exactly_the_fmi2_api(model, nm, tmp_path, request):
     assert not unknown_types, f"unexpected nm symbol types {unknown_types}: {symbols}"
 
     functions = {name: kind for kind, name in symbols if kind in FUNCTION_TYPES}
-    missing = sorted(FMI2_FUNCTIONS - functions.keys())
-    extra = sorted(functions.keys() - FMI2_FUNCTIONS)
-    not_text = sorted(n for n in FMI2_FUNCTIONS & functions.keys() if functions[n] != "T")
+    missing = sorted(EXPORTED - functions.keys())
+    extra = sorted(functions.keys() - EXPORTED)
+    not_text = sorted(n for n in EXPORTED & functions.keys() if functions[n] != "T")
     assert not missing, f"{model}.so does not export {missing}"
     assert not extra, f"{model}.so exports other functions: {extra}"
     assert not not_text, f"not global text (T) symbols: {[(n, functions[n]) for n in not_text]}"
+
+
+@pytest.mark.parametrize("model", FMUS)
+def test_the_fmi3_archive_carries_the_same_binaries(model, request):
+    """One binary per model and platform: the FMI 3.0 archive's libraries are the FMI 2.0 archive's
+    bytes, under the FMI 3.0 platform folders."""
+    dist = Path(request.config.getoption("--dist-dir")).resolve()
+    with zipfile.ZipFile(dist / f"{model}.fmu") as z2, zipfile.ZipFile(dist / "fmi3" / f"{model}.fmu") as z3:
+        pairs = [(f"binaries/linux64/{model}.so", f"binaries/x86_64-linux/{model}.so"),
+                 (f"binaries/win64/{model}.dll", f"binaries/x86_64-windows/{model}.dll")]
+        compared = 0
+        for fmi2, fmi3 in pairs:
+            if fmi2 in z2.namelist():
+                assert z2.read(fmi2) == z3.read(fmi3), fmi3
+                compared += 1
+        assert compared >= 1
+        assert not [n for n in z3.namelist() if n.startswith("binaries/") and n not in {p[1] for p in pairs}]

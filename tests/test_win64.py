@@ -6,7 +6,7 @@
 - Imports: each DLL imports only DLLs that every Windows 10+ has (allow-list below, read with
   `x86_64-w64-mingw32-objdump -p`); the check flags a DLL linked against libgcc_s_seh-1.dll.
 - Exports: the DLL's export table is exactly the .so's dynamic functions (`nm -D`), which
-  test_exports.py checks against the FMI 2.0 API.
+  test_exports.py checks against the FMI 2.0 and FMI 3.0 APIs.
 - Under Wine (one prefix per session, WINEDEBUG=-all): the C master tests/c_master/cosim_driver.c,
   built with mingw-w64, runs the closed loop from the DLLs in both feedback modes with FMU states
   saved, serialized, restored and refused calls; its theta1 and u are compared with the same master
@@ -33,7 +33,7 @@ from pathlib import Path
 import pytest
 
 from fmu_binaries import unzip_all
-from test_exports import FMI2_FUNCTIONS, FUNCTION_TYPES, dynamic_symbols
+from test_exports import EXPORTED, FUNCTION_TYPES, dynamic_symbols
 from test_memory import closed_loop_args, final_values, me_loop_args
 
 HERE = Path(__file__).resolve().parent
@@ -257,7 +257,7 @@ def test_dll_exports_exactly_what_the_so_exports(model, fmus, objdump):
     assert len(exports) == len(set(exports)), exports
     assert set(exports) == so, (f"only in the DLL: {sorted(set(exports) - so)}; "
                                 f"only in the .so: {sorted(so - set(exports))}")
-    assert so == FMI2_FUNCTIONS
+    assert so == EXPORTED
 
 
 # --- under Wine ---------------------------------------------------------------------------------
