@@ -474,4 +474,34 @@ mod tests {
         assert_eq!(Call::SetTime.interface(), Some(Interface::ModelExchange));
         assert_eq!(Call::GetReal.interface(), None);
     }
+
+    #[test]
+    fn the_fmi3_table_has_its_own_rows() {
+        let fmi3 = |call: Call, s: State| call.allowed_in_standard(Standard::Fmi3, s);
+        assert!(fmi3(Call::DoStep, State::StepComplete));
+        assert!(!fmi3(Call::DoStep, State::InitializationMode));
+        // FMI 3.0 reads the model-exchange vectors in initialization mode, FMI 2.0 does not.
+        assert!(fmi3(Call::GetDerivatives, State::InitializationMode));
+        assert!(!Call::GetDerivatives.allowed_in(State::InitializationMode));
+        // FMI 2.0-only functions are allowed in no FMI 3.0 state, and the reverse.
+        for s in [State::Instantiated, State::StepComplete, State::EventMode] {
+            assert!(!fmi3(Call::SetupExperiment, s));
+            assert!(!fmi3(Call::SetRealInputDerivatives, s));
+            assert!(!fmi3(Call::ExitConfigurationMode, s));
+            assert!(!Call::GetNumberOfEventIndicators.allowed_in(s));
+        }
+        assert!(fmi3(Call::FreeInstance, State::Fatal));
+        assert!(!fmi3(Call::Reset, State::Fatal));
+        assert_eq!(Call::GetReal.name_in(Standard::Fmi3), "fmi3GetFloat64");
+        assert_eq!(
+            Call::NewDiscreteStates.name_in(Standard::Fmi3),
+            "fmi3UpdateDiscreteStates"
+        );
+        assert_eq!(State::StepComplete.name_in(Standard::Fmi3), "step mode");
+        assert_eq!(Call::EnterEventMode.interface_in(Standard::Fmi3), None);
+        assert_eq!(
+            Call::EnterEventMode.interface_in(Standard::Fmi2),
+            Some(Interface::ModelExchange)
+        );
+    }
 }

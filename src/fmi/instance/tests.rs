@@ -4,7 +4,7 @@
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Recorder, Sink, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state_machine::{Call, Interface, State};
+use crate::fmi::state_machine::{Call, Interface, Standard, State};
 use crate::models::plant::{FlexibleJointPlant, GUID, vr};
 
 fn instance() -> (Instance<FlexibleJointPlant>, Recorder) {
@@ -283,4 +283,115 @@ fn every_entry_point_goes_through_the_gate() {
     refused(status.unwrap_err(), Call::GetBooleanStatus);
     refused(inst.status_none(Call::GetStatus, kind), Call::GetStatus);
     assert_eq!(inst.state(), State::Fatal);
+}
+
+// --- FMI 3.0 ---------------------------------------------------------------------------------
+
+fn instance3(interface: Interface) -> (Instance<FlexibleJointPlant>, Recorder) {
+    let log = Recorder::default();
+    let token = crate::models::plant::INFO.instantiation_token;
+    let inst = Instance::instantiate_as(
+        Standard::Fmi3,
+        "plant3",
+        token,
+        interface,
+        false,
+        Box::new(log.clone()),
+    )
+    .unwrap_or_else(|(_, why)| panic!("{why}"));
+    (inst, log)
+}
+
+#[test]
+fn fmi3_takes_the_token_not_the_guid() {
+    let sink = || Box::new(Recorder::default()) as Box<dyn Sink>;
+    let refused = Instance::<FlexibleJointPlant>::instantiate_as(
+        Standard::Fmi3,
+        "p",
+        GUID,
+        Interface::CoSimulation,
+        false,
+        sink(),
+    );
+    let why = refused.err().unwrap().1;
+    assert!(
+        why.starts_with("fmi3InstantiateCoSimulation: instantiationToken"),
+        "{why}"
+    );
+    assert_ne!(crate::models::plant::INFO.instantiation_token, GUID);
+}
+
+#[test]
+fn fmi3_messages_name_fmi3_functions_and_states() {
+    let (mut inst, log) = instance3(Interface::CoSimulation);
+    assert_eq!(inst.do_step(0.0, 1e-3), Status::Error);
+    assert_eq!(
+        log.last(),
+        "fmi3DoStep: not allowed in state \"instantiated\""
+    );
+    assert_eq!(
+        inst.enter_initialization_mode_with(0.0, Some(-1.0)),
+        Status::Error
+    );
+    assert!(
+        log.last()
+            .starts_with("fmi3EnterInitializationMode: stopTime -1")
+    );
+    assert_eq!(inst.state(), State::Instantiated);
+    assert_eq!(
+        inst.enter_initialization_mode_with(0.5, Some(1.0)),
+        Status::Ok
+    );
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Error);
+    assert_eq!(
+        log.last(),
+        "fmi3EnterInitializationMode: not allowed in state \"step mode\""
+    );
+    // The experiment of fmi3EnterInitializationMode: the step starts at 0.5.
+    assert_eq!(inst.do_step(0.5, 1e-3), Status::Ok);
+    assert_eq!(inst.time(), 0.5 + 1e-3);
+}
+
+#[test]
+fn fmi3_reads_time_and_event_indicators_as_variables() {
+    use crate::models::controller::{INFO, SmcHgoController};
+    let log = Recorder::default();
+    let mut inst = Instance::<SmcHgoController>::instantiate_as(
+        Standard::Fmi3,
+        "c3",
+        INFO.instantiation_token,
+        Interface::ModelExchange,
+        false,
+        Box::new(log.clone()),
+    )
+    .unwrap_or_else(|(_, why)| panic!("{why}"));
+    assert_eq!(inst.enter_initialization_mode_with(0.0, None), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    assert_eq!(inst.set_time(0.25), Status::Ok);
+    let mut z = vec![0.0; INFO.event_indicators];
+    assert_eq!(inst.get_event_indicators(&mut z), Status::Ok);
+    let vrs: Vec<u32> = INFO.fmi3_variables.iter().map(|v| v.vr).collect();
+    let mut got = vec![f64::NAN; vrs.len()];
+    assert_eq!(
+        inst.get_with(Call::GetReal, &vrs, |i, x| got[i] = x),
+        Status::Ok
+    );
+    assert_eq!(got[0], 0.25);
+    assert_eq!(got[1..], z[..]);
+    // Not settable, and unknown to an FMI 2.0 instance.
+    assert_eq!(
+        inst.set_with(Call::SetReal, &vrs[..1], |_| 1.0),
+        Status::Error
+    );
+    assert!(log.last().contains("cannot be set"), "{}", log.last());
+    assert_eq!(inst.number_of(Call::GetNumberOfEventIndicators), Ok(6));
+    assert_eq!(inst.number_of(Call::GetNumberOfContinuousStates), Ok(4));
+    let (mut fmi2, log2) = initialized();
+    assert_eq!(get_status(&mut fmi2, 1000), Status::Error);
+    assert_eq!(log2.last(), "fmi2GetReal: unknown value reference 1000");
+}
+
+fn get_status(inst: &mut Instance<FlexibleJointPlant>, v: u32) -> Status {
+    inst.get_with(Call::GetReal, &[v], |_, _: f64| {})
 }
