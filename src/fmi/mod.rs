@@ -1,5 +1,5 @@
-//! A reusable FMI 2.0 co-simulation runtime: the model trait, the generic instance with its
-//! state machine and checks, the log filter, and the C boundary.
+//! A reusable FMI 2.0 and FMI 3.0 runtime (co-simulation and model exchange): the model trait, the
+//! generic instance with its state machines and checks, the log filter, and the C boundary.
 
 #[forbid(unsafe_code)]
 pub mod description;

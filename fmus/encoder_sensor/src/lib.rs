@@ -1,4 +1,4 @@
-//! The EncoderSensor FMU: the FMI 2.0 co-simulation and model-exchange C API for the encoder model.
+//! The EncoderSensor FMU: the FMI 2.0 and FMI 3.0 C APIs (co-simulation and model exchange) for the encoder model.
 
 #![deny(unsafe_code)]
 

@@ -1,4 +1,4 @@
-//! The FlexibleJointPlant FMU: the FMI 2.0 co-simulation C API for the plant model.
+//! The FlexibleJointPlant FMU: the FMI 2.0 and FMI 3.0 C APIs for the plant model.
 
 #![deny(unsafe_code)]
 

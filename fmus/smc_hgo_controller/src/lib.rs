@@ -1,4 +1,4 @@
-//! The SmcHgoController FMU: the FMI 2.0 co-simulation C API for the controller model.
+//! The SmcHgoController FMU: the FMI 2.0 and FMI 3.0 C APIs for the controller model.
 
 #![deny(unsafe_code)]
 
