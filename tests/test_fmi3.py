@@ -6,8 +6,9 @@
   by value reference, plus `time` and one Float64 per event indicator;
 - fmpy simulates each FMU alone in co-simulation and model exchange, with the FMI 2.0 archive's
   numbers bit for bit (fmpy runs the same loop and solver for both standards);
-- the closed loop of python/sfjrm_cosim/master.py (plant and controller, output and state feedback)
-  run through fmpy's FMU3Slave equals the FMI 2.0 run bit for bit;
+- the package's masters on the FMI 3.0 archives (`Case(fmi=3)`, `MECase(fmi=3)`) equal their FMI 2.0
+  runs bit for bit: the co-simulated loop in output and state feedback at fixed and variable steps,
+  tracking through the encoder, and the Model Exchange loop (the same solver steps and events);
 - model exchange: the right-hand sides, event indicators and outputs of FMI 3.0 and FMI 2.0
   instances agree bit for bit at the same states, inputs and times, and the event indicators'
   variables read what fmi3GetEventIndicators gives;
@@ -22,7 +23,7 @@ import tempfile
 import uuid
 import zipfile
 from xml.etree import ElementTree
-from ctypes import POINTER, byref, c_bool, c_double, c_int32, c_size_t, c_uint32, c_void_p
+from ctypes import byref, c_bool, c_double, c_int32, c_size_t, c_uint32
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +34,8 @@ from fmpy.fmi3 import FMU3Model, FMU3Slave
 from fmpy.validation import validate_fmu
 
 from sfjrm_cosim import master
+from sfjrm_cosim.me_master import MECase, simulate
+from sfjrm_cosim.trajectory import RestToRest
 
 MODELS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 OK, ERROR = 0, 3
@@ -126,80 +129,55 @@ def test_fmpy_simulates_each_fmu_alone(dist, model, fmi_type):
         assert np.array_equal(r3[n], r2[n]), n
 
 
-# --- the closed loop through FMU3Slave ---------------------------------------------------------
+# --- the closed loop through the package's masters, FMI 3.0 against FMI 2.0 ----------------------
 
 
-class Fmi3Slave:
-    """fmpy's FMU3Slave under the names master.run_units calls (FMI 2.0's): getReal is
-    fmi3GetFloat64, setupExperiment's times go to fmi3EnterInitializationMode."""
-
-    def __init__(self, fmu, md, name):
-        self.fmu = FMU3Slave(guid=md.guid, unzipDirectory=fmu, modelIdentifier=md.coSimulation.modelIdentifier,
-                             instanceName=name)
-        self.fmu.instantiate()
-        self.experiment = {}
-
-    def setupExperiment(self, startTime, stopTime):
-        self.experiment = dict(startTime=startTime, stopTime=stopTime)
-
-    def enterInitializationMode(self):
-        self.fmu.enterInitializationMode(**self.experiment)
-
-    def exitInitializationMode(self):
-        self.fmu.exitInitializationMode()
-
-    def getReal(self, vr):
-        return self.fmu.getFloat64(vr)
-
-    def setReal(self, vr, values):
-        self.fmu.setFloat64(vr, values)
-
-    def setBoolean(self, vr, values):
-        self.fmu.setBoolean(vr, values)
-
-    def setInteger(self, vr, values):
-        self.fmu.setInt32(vr, values)
-
-    def doStep(self, currentCommunicationPoint, communicationStepSize):
-        event, terminate, early, last = self.fmu.doStep(currentCommunicationPoint, communicationStepSize)
-        assert (event, terminate, early) == (False, False, False)
-        assert last == currentCommunicationPoint + communicationStepSize
-
-    def terminate(self):
-        self.fmu.terminate()
-
-    def freeInstance(self):
-        self.fmu.freeInstance()
-
-
-class Unit3(master.Unit):
-    def __init__(self, fmu: Path, name: str):
-        self.md = read_model_description(str(fmu))
-        self.dir = extract(str(fmu), tempfile.mkdtemp(prefix=f"{name}_"))
-        self.vars = {v.name: v for v in self.md.modelVariables}
-        for v in self.vars.values():  # master.Unit.set dispatches on the FMI 2.0 type names
-            v.type = {"Float64": "Real", "Int32": "Integer"}.get(v.type, v.type)
-        self.slave = Fmi3Slave(self.dir, self.md, name)
+def fmus(dist):
+    return dict(plant_fmu=dist / "FlexibleJointPlant.fmu", controller_fmu=dist / "SmcHgoController.fmu",
+                sensor_fmu=dist / "EncoderSensor.fmu")
 
 
 @pytest.mark.parametrize("output_feedback", [True, False], ids=["ofc", "sfc"])
 @pytest.mark.parametrize("step", [1e-4, [1e-4, 3e-4, 2e-4]], ids=["fixed", "variable"])
 def test_the_closed_loop_through_fmi3_equals_fmi2_bit_for_bit(dist, output_feedback, step):
-    case = master.Case(step=step, stop_time=0.6, output_feedback=output_feedback,
-                       plant_fmu=dist / "FlexibleJointPlant.fmu", controller_fmu=dist / "SmcHgoController.fmu",
-                       ctrl={"observer_init_from_y": True})
-    fmi2 = master.cosimulate(case)
-    units = [Unit3(fmi3_fmu(dist, "FlexibleJointPlant"), "plant"),
-             Unit3(fmi3_fmu(dist, "SmcHgoController"), "controller")]
-    try:
-        fmi3 = master.run_units(case, *units)
-    finally:
-        for u in units:
-            u.close()
+    kw = dict(step=step, stop_time=0.6, output_feedback=output_feedback, ctrl={"observer_init_from_y": True},
+              **fmus(dist))
+    fmi2, fmi3 = master.cosimulate(master.Case(fmi=2, **kw)), master.cosimulate(master.Case(fmi=3, **kw))
     assert len(fmi3) == len(fmi2) > 2000
     assert np.max(np.abs(fmi2["u"])) > 0.1, "the loop should act"
     for name in fmi2.dtype.names:
         assert np.array_equal(fmi3[name], fmi2[name]), name
+
+
+def test_tracking_through_the_encoder_in_fmi3_equals_fmi2_bit_for_bit(dist):
+    """The three FMUs (plant -> encoder -> controller) with a reference, at 1 kHz."""
+    kw = dict(step=1e-3, stop_time=3.0, plant={"theta1_start": 0.0}, reference=RestToRest(),
+              sensor={"counts_per_rev": 4096, "noise_std": 1e-4}, ctrl={"eps": 0.1, "observer_init_from_y": True},
+              **fmus(dist))
+    fmi2, fmi3 = master.cosimulate(master.Case(fmi=2, **kw)), master.cosimulate(master.Case(fmi=3, **kw))
+    assert np.max(np.abs(fmi2["theta1"])) > 0.9 and np.any(fmi2["y"] != fmi2["theta1"])
+    for name in fmi2.dtype.names:
+        assert np.array_equal(fmi3[name], fmi2[name]), name
+
+
+@pytest.mark.parametrize("kw", [dict(output_feedback=False),
+                                dict(ctrl={"eps": 0.01, "observer_init_from_y": True, "xi_hat_limit2": 1.25}),
+                                dict(plant={"theta1_start": 0.0}, reference=RestToRest())],
+                         ids=["sfc", "ofc-remedies", "tracking"])
+def test_the_model_exchange_loop_through_fmi3_equals_fmi2_bit_for_bit(dist, kw):
+    """sfjrm_cosim.me_master on both standards: the same solver steps, events and outputs."""
+    case = dict(stop_time=3.0, plant_fmu=dist / "FlexibleJointPlant.fmu",
+                controller_fmu=dist / "SmcHgoController.fmu", **kw)
+    (r2, s2), (r3, s3) = simulate(MECase(fmi=2, **case)), simulate(MECase(fmi=3, **case))
+    assert (s3.steps, s3.rhs, s3.events) == (s2.steps, s2.rhs, s2.events) and s2.steps > 100
+    for name in r2.dtype.names:
+        assert np.array_equal(r3[name], r2[name]), name
+
+
+def test_fmi3_refuses_input_derivatives_in_the_master(dist):
+    with pytest.raises(ValueError, match="FMI 3.0 does not have"):
+        master.Case(fmi=3, derivatives=True, **fmus(dist))
+    assert master.fmi3_archive(dist / "fmi3" / "X.fmu") == dist / "fmi3" / "X.fmu"
 
 
 # --- model exchange: the same right-hand side ----------------------------------------------------

@@ -10,7 +10,6 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from sfjrm_cosim.sensor_study import analysis, grid, job, task

@@ -6,7 +6,7 @@ line and wall time (sfjrm_cosim.provenance).
     python -m sfjrm_cosim closed-loop [--step H] [--stop-time T]   the main job (results/closed_loop.*)
     python -m sfjrm_cosim run [--step H[,H2,...]] [--stop-time T] [--scenario ofc|sfc] [--derivatives]
                               [--interface cs|me] [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...]
-                              [--reference R0:R1:START:DURATION] [--sensor NAME=VALUE ...]
+                              [--reference R0:R1:START:DURATION] [--sensor NAME=VALUE ...] [--fmi 2|3]
                               [--out FILE.csv]      one loop; --interface me: Model Exchange, no step
     python -m sfjrm_cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
     python -m sfjrm_cosim plant [--step H] [--stop-time T]         the plant alone, open loop
@@ -91,6 +91,8 @@ def main(argv=None):
                           "solved by scipy's Radau (the continuous-time loop; --step and --derivatives do not apply)")
     run.add_argument("--plant", action="append", metavar="NAME=VALUE", help="plant start value (repeatable)")
     run.add_argument("--ctrl", action="append", metavar="NAME=VALUE", help="controller start value (repeatable)")
+    run.add_argument("--fmi", type=int, choices=[2, 3], default=2,
+                     help="the FMI 2.0 archives (default) or the FMI 3.0 ones in DIST/fmi3/ (no --derivatives)")
     run.add_argument("--reference", type=move, metavar="R0:R1:START:DURATION",
                      help="track a rest-to-rest move from R0 to R1 rad starting at START s, taking DURATION s")
     run.add_argument("--sensor", action="append", metavar="NAME=VALUE",
@@ -173,7 +175,8 @@ def main(argv=None):
     elif args.job == "run":
         fmus = dict(plant_fmu=args.dist / "FlexibleJointPlant.fmu", controller_fmu=args.dist / "SmcHgoController.fmu")
         common = dict(stop_time=args.stop_time, output_feedback=args.scenario == "ofc",
-                      plant=assignments(args.plant), ctrl=assignments(args.ctrl), reference=args.reference, **fmus)
+                      plant=assignments(args.plant), ctrl=assignments(args.ctrl), reference=args.reference,
+                      fmi=args.fmi, **fmus)
         cost = ""
         if args.interface == "me":
             from sfjrm_cosim.me_master import MECase, simulate
@@ -181,7 +184,7 @@ def main(argv=None):
             if args.sensor:
                 parser.error("--sensor is for co-simulation (the Model Exchange master has no sensor)")
             result, stats = simulate(MECase(**common))
-            cost = f" (model exchange: {stats.line()})"
+            cost = f" (model exchange{', FMI 3.0' if args.fmi == 3 else ''}: {stats.line()})"
         else:
             sensor = assignments(args.sensor) if args.sensor else None
             try:

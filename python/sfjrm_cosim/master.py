@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 
 from sfjrm_cosim import DIST
 from sfjrm_cosim.trajectory import INPUTS as REFERENCE_INPUTS
@@ -49,6 +50,9 @@ class Case:
     ``reference``: a trajectory to track (its r..r'''' set on the controller at every communication
     point), None to regulate to 0 as the paper does. ``sensor``: start values of an EncoderSensor
     (``sensor_fmu``) placed between theta1 and y, None to connect theta1 to y directly.
+    ``fmi``: 2, or 3 for the FMI 3.0 archives beside the given ones (``DIR/fmi3/<Model>.fmu``); the
+    master reads each archive's standard from its model description, so FMI 3.0 archives given
+    explicitly work with either. FMI 3.0 has no input derivatives: ``derivatives`` needs FMI 2.0.
     """
 
     step: float | list[float] = 1e-4
@@ -63,8 +67,17 @@ class Case:
     plant_fmu: Path = DIST / "FlexibleJointPlant.fmu"
     controller_fmu: Path = DIST / "SmcHgoController.fmu"
     sensor_fmu: Path = DIST / "EncoderSensor.fmu"
+    fmi: int = 2
 
     def __post_init__(self):
+        if self.fmi not in (2, 3):
+            raise ValueError(f"fmi must be 2 or 3, got {self.fmi!r}")
+        if self.fmi == 3:
+            if self.derivatives:
+                raise ValueError("derivatives = True passes input derivatives of y, which FMI 3.0 does not have: "
+                                 "use fmi = 2, or let the controller extrapolate y (y_extrapolation_order)")
+            self.plant_fmu, self.controller_fmu, self.sensor_fmu = (
+                fmi3_archive(p) for p in (self.plant_fmu, self.controller_fmu, self.sensor_fmu))
         if self.sensor is not None and self.derivatives:
             raise ValueError("derivatives = True passes the plant's derivatives of theta1 as those of y, "
                              "which a sensor's measurement does not have: use one or the other")
@@ -95,13 +108,81 @@ class Case:
         return np.concatenate([[0.0], np.cumsum(steps)])
 
 
+def fmi3_archive(path: Path) -> Path:
+    """The FMI 3.0 archive of the model whose FMI 2.0 archive is ``path`` (``DIR/fmi3/<Model>.fmu``);
+    ``path`` itself when it is one already."""
+    path = Path(path)
+    return path if path.parent.name == "fmi3" else path.parent / "fmi3" / path.name
+
+
+class Fmi3Slave:
+    """fmpy's FMU3Slave under the FMI 2.0 names the loop calls: getReal is fmi3GetFloat64, and the
+    experiment's times, which FMI 2.0 passes to fmi2SetupExperiment, go to
+    fmi3EnterInitializationMode."""
+
+    def __init__(self, md, unzip_dir: str, name: str):
+        self.fmu = FMU3Slave(guid=md.guid, unzipDirectory=unzip_dir,
+                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        self.fmu.instantiate()
+        self.experiment = {}
+
+    def setupExperiment(self, startTime, stopTime):
+        self.experiment = dict(startTime=startTime, stopTime=stopTime)
+
+    def enterInitializationMode(self):
+        self.fmu.enterInitializationMode(**self.experiment)
+
+    def exitInitializationMode(self):
+        self.fmu.exitInitializationMode()
+
+    def getReal(self, vr):
+        return self.fmu.getFloat64(vr)
+
+    def setReal(self, vr, values):
+        self.fmu.setFloat64(vr, values)
+
+    def setBoolean(self, vr, values):
+        self.fmu.setBoolean(vr, values)
+
+    def setInteger(self, vr, values):
+        self.fmu.setInt32(vr, values)
+
+    def getRealOutputDerivatives(self, vr, orders):
+        return self.fmu.getOutputDerivatives(vr, orders)
+
+    def doStep(self, currentCommunicationPoint, communicationStepSize):
+        event, terminate, early, last = self.fmu.doStep(currentCommunicationPoint, communicationStepSize)
+        if event or terminate or early:
+            raise RuntimeError(f"fmi3DoStep at t = {currentCommunicationPoint}: eventHandlingNeeded = {event}, "
+                               f"terminateSimulation = {terminate}, earlyReturn = {early}, which this master "
+                               "does not handle")
+
+    def terminate(self):
+        self.fmu.terminate()
+
+    def freeInstance(self):
+        self.fmu.freeInstance()
+
+
+# FMI 3.0's type names as FMI 2.0's, for Unit.set.
+FMI2_TYPE = {"Float64": "Real", "Int32": "Integer"}
+
+
 class Unit:
-    """One FMU, extracted and instantiated, with access by variable name."""
+    """One FMU, extracted and instantiated, with access by variable name: FMI 2.0 or FMI 3.0, as its
+    model description says (``fmi``). ``logger``: fmi2CallbackFunctions for an FMI 2.0 archive (an
+    FMI 3.0 one logs through fmpy's default)."""
 
     def __init__(self, fmu: Path, name: str, logger=None):
         self.md = read_model_description(str(fmu))
+        self.fmi = 3 if self.md.fmiVersion.startswith("3") else 2
         self.dir = extract(str(fmu), tempfile.mkdtemp(prefix=f"{name}_"))
         self.vars = {v.name: v for v in self.md.modelVariables}
+        if self.fmi == 3:
+            for v in self.vars.values():
+                v.type = FMI2_TYPE.get(v.type, v.type)
+            self.slave = Fmi3Slave(self.md, self.dir, name)
+            return
         self.slave = FMU2Slave(
             guid=self.md.guid,
             unzipDirectory=self.dir,

@@ -37,10 +37,11 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Model
+from fmpy.fmi3 import FMU3Model
 from scipy.integrate import solve_ivp
 
 from sfjrm_cosim import DIST
-from sfjrm_cosim.master import CONTROLLER_OUTPUTS, COLUMNS, PLANT_OUTPUTS, REFERENCE_INPUTS, XI
+from sfjrm_cosim.master import CONTROLLER_OUTPUTS, COLUMNS, PLANT_OUTPUTS, REFERENCE_INPUTS, XI, fmi3_archive
 from sfjrm_cosim.trajectory import RestToRest
 
 DOUBLE_P = POINTER(c_double)
@@ -80,6 +81,13 @@ class MECase:
     reference: RestToRest | None = None
     plant_fmu: Path = DIST / "FlexibleJointPlant.fmu"
     controller_fmu: Path = DIST / "SmcHgoController.fmu"
+    fmi: int = 2  # 3: the FMI 3.0 archives beside the given ones (DIR/fmi3/<Model>.fmu), as master.Case
+
+    def __post_init__(self):
+        if self.fmi not in (2, 3):
+            raise ValueError(f"fmi must be 2 or 3, got {self.fmi!r}")
+        if self.fmi == 3:
+            self.plant_fmu, self.controller_fmu = fmi3_archive(self.plant_fmu), fmi3_archive(self.controller_fmu)
 
 
 class BudgetExceeded(RuntimeError):
@@ -107,22 +115,46 @@ class Stats:
 
 
 class MEUnit:
-    """One FMU extracted and instantiated for Model Exchange, with raw ctypes access for speed."""
+    """One FMU extracted and instantiated for Model Exchange, FMI 2.0 or FMI 3.0 as its model
+    description says (``fmi``), with raw ctypes access for speed: ``set_time``, ``set_states``,
+    ``get_reals``, ``set_reals``, ``get_derivatives`` and ``get_indicators`` are the C functions of
+    that standard, called as (component, ...) with FMI 2.0's arguments. ``logger``:
+    fmi2CallbackFunctions for an FMI 2.0 archive (an FMI 3.0 one logs through fmpy's default)."""
 
     def __init__(self, fmu: Path, name: str, logger=None):
         self.md = read_model_description(str(fmu))
         if self.md.modelExchange is None:
             raise ValueError(f"{fmu} has no <ModelExchange>")
+        self.fmi = 3 if self.md.fmiVersion.startswith("3") else 2
         self.dir = extract(str(fmu), tempfile.mkdtemp(prefix=f"{name}_me_"))
         self.vars = {v.name: v for v in self.md.modelVariables}
-        self.fmu = FMU2Model(guid=self.md.guid, unzipDirectory=self.dir,
-                             modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName=name)
-        self.fmu.instantiate(**({"callbacks": logger} if logger else {}))
+        kind = FMU3Model if self.fmi == 3 else FMU2Model
+        self.fmu = kind(guid=self.md.guid, unzipDirectory=self.dir,
+                        modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName=name)
+        self.fmu.instantiate(**({"callbacks": logger} if logger and self.fmi == 2 else {}))
+        f = self.fmu
+        if self.fmi == 3:
+            self.set_time, self.set_states = f.fmi3SetTime, f.fmi3SetContinuousStates
+            self.get_reals = lambda c, vr, n, values: f.fmi3GetFloat64(c, vr, n, values, n)
+            self.set_reals = lambda c, vr, n, values: f.fmi3SetFloat64(c, vr, n, values, n)
+            self.get_derivatives, self.get_indicators = f.fmi3GetContinuousStateDerivatives, f.fmi3GetEventIndicators
+        else:
+            self.set_time, self.set_states = f.fmi2SetTime, f.fmi2SetContinuousStates
+            self.get_reals, self.set_reals = f.fmi2GetReal, f.fmi2SetReal
+            self.get_derivatives, self.get_indicators = f.fmi2GetDerivatives, f.fmi2GetEventIndicators
         self.nx = self.md.numberOfContinuousStates
         self.nz = self.md.numberOfEventIndicators
         self.x = (c_double * self.nx)()
         self.dx = (c_double * self.nx)()
         self.z = (c_double * max(self.nz, 1))()
+
+    def settle_events(self):
+        """Event iteration (fmi2NewDiscreteStates / fmi3UpdateDiscreteStates until no more is
+        needed), then continuous-time mode."""
+        update = self.fmu.updateDiscreteStates if self.fmi == 3 else self.fmu.newDiscreteStates
+        while update()[0]:
+            pass
+        self.fmu.enterContinuousTimeMode()
 
     def vr(self, names):
         return [self.vars[n].valueReference for n in names]
@@ -135,10 +167,18 @@ class MEUnit:
             var = self.vars[name]
             if var.type == "Boolean":
                 self.fmu.setBoolean([var.valueReference], [bool(value)])
-            elif var.type == "Integer":
-                self.fmu.setInteger([var.valueReference], [int(value)])
+            elif var.type in ("Integer", "Int32"):
+                (self.fmu.setInt32 if self.fmi == 3 else self.fmu.setInteger)([var.valueReference], [int(value)])
             else:
-                self.fmu.setReal([var.valueReference], [float(value)])
+                (self.fmu.setFloat64 if self.fmi == 3 else self.fmu.setReal)([var.valueReference], [float(value)])
+
+    def get(self, names) -> list[float]:
+        vr = self.vr(names)
+        return list(self.fmu.getFloat64(vr) if self.fmi == 3 else self.fmu.getReal(vr))
+
+    def set_floats(self, names, values):
+        vr = self.vr(names)
+        (self.fmu.setFloat64 if self.fmi == 3 else self.fmu.setReal)(vr, list(values))
 
     def nominals(self):
         x = (c_double * self.nx)()
@@ -192,32 +232,31 @@ class Loop:
         key = (t, x.tobytes())
         if key == self._at:
             return
-        p, c = self.plant.fmu, self.ctrl.fmu
+        p, c = self.plant, self.ctrl
+        pc, cc = p.fmu.component, c.fmu.component
         x = np.ascontiguousarray(x, dtype=float)
         ptr = x.ctypes.data_as(DOUBLE_P)
-        self._check(p.fmi2SetTime(p.component, t), "plant fmi2SetTime")
-        self._check(c.fmi2SetTime(c.component, t), "controller fmi2SetTime")
-        self._check(p.fmi2SetContinuousStates(p.component, ptr, self.np), "plant fmi2SetContinuousStates")
+        self._check(p.set_time(pc, t), "plant: set time")
+        self._check(c.set_time(cc, t), "controller: set time")
+        self._check(p.set_states(pc, ptr, self.np), "plant: set continuous states")
         ctrl_ptr = cast(x.ctypes.data + 8 * self.np, DOUBLE_P)
-        self._check(c.fmi2SetContinuousStates(c.component, ctrl_ptr, self.n - self.np),
-                    "controller fmi2SetContinuousStates")
+        self._check(c.set_states(cc, ctrl_ptr, self.n - self.np), "controller: set continuous states")
         n = len(self.feed)
-        self._check(p.fmi2GetReal(p.component, self.feed, n, self.feed_values), "plant fmi2GetReal")
-        self._check(c.fmi2SetReal(c.component, self.feed_in, n, self.feed_values), "controller fmi2SetReal")
+        self._check(p.get_reals(pc, self.feed, n, self.feed_values), "plant: get theta1")
+        self._check(c.set_reals(cc, self.feed_in, n, self.feed_values), "controller: set y")
         if self.reference is not None:
             self.ref_values[:] = self.reference.at(t)
-            self._check(c.fmi2SetReal(c.component, self.ref_vr, len(self.ref_vr), self.ref_values),
-                        "controller fmi2SetReal(reference)")
-        self._check(c.fmi2GetReal(c.component, self.u_vr, 1, self.u), "controller fmi2GetReal(u)")
-        self._check(p.fmi2SetReal(p.component, self.tau_vr, 1, self.u), "plant fmi2SetReal(tau)")
+            self._check(c.set_reals(cc, self.ref_vr, len(self.ref_vr), self.ref_values), "controller: set reference")
+        self._check(c.get_reals(cc, self.u_vr, 1, self.u), "controller: get u")
+        self._check(p.set_reals(pc, self.tau_vr, 1, self.u), "plant: set tau")
         self._at = key
 
     def rhs(self, t, x):
         self.exchange(t, x)
         self.evaluations += 1
         p, c = self.plant, self.ctrl
-        self._check(p.fmu.fmi2GetDerivatives(p.fmu.component, p.dx, p.nx), "plant fmi2GetDerivatives")
-        self._check(c.fmu.fmi2GetDerivatives(c.fmu.component, c.dx, c.nx), "controller fmi2GetDerivatives")
+        self._check(p.get_derivatives(p.fmu.component, p.dx, p.nx), "plant: get derivatives")
+        self._check(c.get_derivatives(c.fmu.component, c.dx, c.nx), "controller: get derivatives")
         return np.concatenate([np.frombuffer(p.dx), np.frombuffer(c.dx)])
 
     def indicators(self, t, x):
@@ -225,7 +264,7 @@ class Loop:
         if key != self._z_at:
             self.exchange(t, x)
             c = self.ctrl
-            self._check(c.fmu.fmi2GetEventIndicators(c.fmu.component, c.z, c.nz), "fmi2GetEventIndicators")
+            self._check(c.get_indicators(c.fmu.component, c.z, c.nz), "controller: get event indicators")
             self._z = np.frombuffer(c.z).copy()
             self._z_at = key
         return self._z
@@ -233,9 +272,10 @@ class Loop:
     def outputs(self, t, x):
         """One row of COLUMNS at (t, x)."""
         self.exchange(t, x)
-        p, c = self.plant.fmu, self.ctrl.fmu
-        self._check(p.fmi2GetReal(p.component, self.p_out, len(self.p_out), self.p_values), "plant fmi2GetReal")
-        self._check(c.fmi2GetReal(c.component, self.c_out, len(self.c_out), self.c_values), "controller fmi2GetReal")
+        p, c = self.plant, self.ctrl
+        self._check(p.get_reals(p.fmu.component, self.p_out, len(self.p_out), self.p_values), "plant: get outputs")
+        self._check(c.get_reals(c.fmu.component, self.c_out, len(self.c_out), self.c_values),
+                    "controller: get outputs")
         r = self.reference.at(t)[0] if self.reference is not None else 0.0
         return [t, *self.p_values, *self.c_values, r, self.p_values[0]]
 
@@ -244,9 +284,7 @@ class Loop:
         self.exchange(t, x)
         for unit in (self.plant, self.ctrl):
             unit.fmu.enterEventMode()
-            while unit.fmu.newDiscreteStates()[0]:
-                pass
-            unit.fmu.enterContinuousTimeMode()
+            unit.settle_events()
 
 
 def initialize(case: MECase, plant: MEUnit, ctrl: MEUnit):
@@ -254,20 +292,23 @@ def initialize(case: MECase, plant: MEUnit, ctrl: MEUnit):
     initialization after it has read y (and xi) from the initialized plant, as in co-simulation."""
     ctrl_values = {"output_feedback": case.output_feedback, **case.ctrl}
     for unit, values in ((plant, case.plant), (ctrl, ctrl_values)):
-        unit.fmu.setupExperiment(startTime=0.0, stopTime=case.stop_time)
+        if unit.fmi == 2:
+            unit.fmu.setupExperiment(startTime=0.0, stopTime=case.stop_time)
         unit.set(values)
-        unit.fmu.enterInitializationMode()
+        if unit.fmi == 2:
+            unit.fmu.enterInitializationMode()
+        else:
+            # FMI 3.0 sets start and stop time on entering initialization mode (after the start values,
+            # as FMI 2.0's order of calls has them too).
+            unit.fmu.enterInitializationMode(startTime=0.0, stopTime=case.stop_time)
     plant.fmu.exitInitializationMode()
     names = ["theta1"] + ([] if case.output_feedback else XI)
-    values = plant.fmu.getReal(plant.vr(names))
-    ctrl.fmu.setReal(ctrl.vr(["y"] + names[1:]), values)
+    ctrl.set_floats(["y"] + names[1:], plant.get(names))
     if case.reference is not None:
-        ctrl.fmu.setReal(ctrl.vr(REFERENCE_INPUTS), case.reference.at(0.0))
+        ctrl.set_floats(REFERENCE_INPUTS, case.reference.at(0.0))
     ctrl.fmu.exitInitializationMode()
     for unit in (plant, ctrl):
-        while unit.fmu.newDiscreteStates()[0]:
-            pass
-        unit.fmu.enterContinuousTimeMode()
+        unit.settle_events()
 
 
 def simulate(case: MECase, logger=None) -> tuple[np.ndarray, Stats]:

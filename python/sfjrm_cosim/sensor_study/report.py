@@ -51,7 +51,7 @@ def lines(summary: dict) -> list[str]:
 
 def write(path: Path, rows, summary: dict, pngs):
     res = summary["results"]
-    md = [f"# Which eps an encoder allows: the sensor study", "", summary["written_by"], "",
+    md = ["# Which eps an encoder allows: the sensor study", "", summary["written_by"], "",
           f"{summary['runs']} co-simulations on {summary['workers']} Dask worker(s) ({summary['scheduler']}), "
           f"{summary['wall_time_s']:.1f} s, seed {summary['seed']} (each sensor's noise seed follows from it; "
           "every eps of a sensor sees the same noise).", "",
