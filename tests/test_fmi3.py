@@ -33,6 +33,7 @@ from fmpy.fmi2 import FMU2Model
 from fmpy.fmi3 import FMU3Model, FMU3Slave
 from fmpy.validation import validate_fmu
 
+from package_checks import fmutool_check
 from sfjrm_cosim import master
 from sfjrm_cosim.me_master import MECase, simulate
 from sfjrm_cosim.trajectory import RestToRest
@@ -61,6 +62,16 @@ def fmi3_fmu(dist, model):
 @pytest.mark.parametrize("model", MODELS)
 def test_fmpy_validation_is_clean(dist, model):
     assert validate_fmu(str(fmi3_fmu(dist, model))) == []
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_fmutool_check_passes(dist, model):
+    """fmu-manipulation-toolbox's conformity and semantic checks, on the FMI 3.0 rules."""
+    code, out = fmutool_check(fmi3_fmu(dist, model))
+    assert code == 0, out
+    assert "This FMU seems to be compliant with FMI-3.0." in out, out
+    assert "No semantic error against the FMI-3 standard." in out, out
+    assert not [line for line in out.splitlines() if line.startswith(("ERROR", "CRITICAL"))], out
 
 
 @pytest.mark.parametrize("model", MODELS)
