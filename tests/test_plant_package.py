@@ -55,7 +55,7 @@ def _pack(repo_root, out_dir):
     run = subprocess.run([_cargo(), "xtask", "dist", "--out-dir", str(out_dir)], cwd=repo_root,
                          capture_output=True, text=True, timeout=1800)
     assert run.returncode == 0, run.stdout + run.stderr
-    return {p.name: p.read_bytes() for p in sorted(out_dir.iterdir()) if p.is_file()}
+    return {str(p.relative_to(out_dir)): p.read_bytes() for p in sorted(out_dir.rglob("*")) if p.is_file()}
 
 
 @pytest.mark.slow
@@ -63,7 +63,9 @@ def test_packing_twice_gives_identical_bytes(repo_root, tmp_path):
     first = _pack(repo_root, tmp_path / "first")
     time.sleep(2.1)  # zip timestamps have a 2 s resolution: a wall-clock timestamp would now differ
     second = _pack(repo_root, tmp_path / "second")
-    assert {"FlexibleJointPlant.fmu", "SmcHgoController.fmu", "SfjrmClosedLoop.ssp"} <= set(first)
+    assert {"FlexibleJointPlant.fmu", "SmcHgoController.fmu", "EncoderSensor.fmu", "SfjrmClosedLoop.ssp",
+            "SfjrmClosedLoopEncoder.ssp", "fmi3/FlexibleJointPlant.fmu", "fmi3/SmcHgoController.fmu",
+            "fmi3/EncoderSensor.fmu"} <= set(first)
     assert sorted(first) == sorted(second)
     for name in first:
         assert first[name] == second[name], f"{name} differs between two packings"
