@@ -7,8 +7,14 @@
 //! does and runs the closed loop for 0.2 s from the paper's x(0), so that the state is a closed
 //! loop's and not a start value. Figures are medians over interleaved runs (`measure`), in ns per
 //! call; the sides' outputs are compared bit for bit at the end of each case.
+//!
+//! With `--plant3` and `--controller3` (the libraries of the FMI 3.0 archives), each case that
+//! FMI 3.0 can express (all but those with input derivatives) has a fourth side: the same calls
+//! through the FMI 3.0 C ABI (`api3`), timed in the same rounds; its outputs must equal the FMI
+//! 2.0 side's bit for bit (asserted after the timed calls).
 
 mod api;
+mod api3;
 mod drivers;
 mod me;
 mod measure;
@@ -33,6 +39,7 @@ use sfjrm::models::controller::{self, SmcHgoController, vr as cvr};
 use sfjrm::models::plant::{self, FlexibleJointPlant, vr as pvr};
 
 use api::{Ffi, Library};
+use api3::{Ffi3, Library3};
 use drivers::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, Config, Direct, Fmu, Inst, Loop};
 use drivers::{PLANT_INPUTS, PLANT_OUTPUTS};
 use pyfmu::{Mapped, PyPlant};
@@ -87,6 +94,11 @@ impl Case {
             Op::DoStepNs(ns) => Some(ns as f64 * 1e-9),
             _ => None,
         }
+    }
+
+    /// Whether FMI 3.0 has the calls of the case: all but the input derivatives.
+    fn fmi3(&self) -> bool {
+        !self.config.derivatives && !matches!(self.op, Op::InputDerivatives)
     }
 
     /// The step of the warm-up closed loop.
@@ -377,10 +389,12 @@ fn warmed<P: Fmu, C: Fmu>(plant: P, ctrl: C, case: &Case) -> Loop<P, C> {
 struct Prepared {
     case: Case,
     ffi: Loop<Ffi, Ffi>,
+    /// The same calls through the FMI 3.0 C ABI (side 3), when the case has them.
+    ffi3: Option<Loop<Ffi3, Ffi3>>,
     inst: Loop<Inst<FlexibleJointPlant>, Inst<SmcHgoController>>,
     direct: Loop<Direct<FlexibleJointPlant>, Direct<SmcHgoController>>,
     batch: u64,
-    samples: [Vec<f64>; 3],
+    samples: [Vec<f64>; 4],
     /// Allocations are counted once the batch is calibrated and every side warmed up.
     counting: bool,
     /// Heap allocations and calls counted on the runtime (1) and model (2) sides.
@@ -389,17 +403,31 @@ struct Prepared {
 }
 
 impl Prepared {
-    fn new(case: Case, plant_lib: Library, ctrl_lib: Library, target: Duration) -> Self {
+    fn new(
+        case: Case,
+        plant_lib: Library,
+        ctrl_lib: Library,
+        libs3: Option<(Library3, Library3)>,
+        target: Duration,
+    ) -> Self {
         let ffi = warmed(
             Ffi::new(plant_lib, "plant", plant::GUID),
             Ffi::new(ctrl_lib, "controller", controller::GUID),
             &case,
         );
+        let ffi3 = libs3.filter(|_| case.fmi3()).map(|(plant3, ctrl3)| {
+            warmed(
+                Ffi3::new(plant3, "plant", plant::INFO.instantiation_token),
+                Ffi3::new(ctrl3, "controller", controller::INFO.instantiation_token),
+                &case,
+            )
+        });
         let inst = warmed(Inst::new("plant"), Inst::new("controller"), &case);
         let direct = warmed(Direct::new(), Direct::new(), &case);
         let mut p = Prepared {
             case,
             ffi,
+            ffi3,
             inst,
             direct,
             batch: 0,
@@ -416,13 +444,14 @@ impl Prepared {
 
 impl measure::Sides for Prepared {
     fn sides(&self) -> usize {
-        3
+        3 + usize::from(self.ffi3.is_some())
     }
 
     fn run(&mut self, side: usize, n: u64) {
         let (op, unit) = (self.case.op, self.case.unit);
         match side {
             0 => run(op, unit, &mut self.ffi, n),
+            3 => run(op, unit, self.ffi3.as_mut().expect("an FMI 3.0 side"), n),
             1 if self.counting => {
                 self.allocations[1] += no_alloc::allocations(|| run(op, unit, &mut self.inst, n));
                 self.calls[1] += n;
@@ -515,6 +544,9 @@ const PASSES: usize = 10;
 struct Args {
     plant: PathBuf,
     controller: PathBuf,
+    /// The libraries of the FMI 3.0 archives: the cases' FMI 3.0 sides.
+    plant3: Option<PathBuf>,
+    controller3: Option<PathBuf>,
     out: Option<PathBuf>,
     runs: usize,
     target: Duration,
@@ -531,9 +563,10 @@ struct Args {
 
 fn usage() -> ! {
     eprintln!(
-        "usage: native --plant LIB.so --controller LIB.so [--out FILE.json] [--runs N] \
-         [--batch-ms MS] [--filter TEXT] [--only 'GROUP FMU CASE'] [--callgrind N [--callgrind-side ffi|model]]\n\
+        "usage: native --plant LIB.so --controller LIB.so [--plant3 LIB.so --controller3 LIB.so] \
+         [--out FILE.json] [--runs N] [--batch-ms MS] [--filter TEXT] [--only 'GROUP FMU CASE'] [--callgrind N [--callgrind-side ffi|model]]\n\
          [--pyfmu DIR --libpython LIB.so | --pyfmu-skip REASON]\n\
+         --plant3/--controller3: the libraries of the FMI 3.0 archives, timed through fmi3* beside fmi2*\n\
          --pyfmu DIR: the PythonFMU plant's extracted .fmu, measured against ours (doStep)\n\
          --callgrind N: run N calls of each selected case through the C ABI only, inside\n\
          `profiled`, for valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*profiled*';\n\
@@ -547,6 +580,8 @@ fn parse_args() -> Args {
     let mut args = Args {
         plant: PathBuf::new(),
         controller: PathBuf::new(),
+        plant3: None,
+        controller3: None,
         out: None,
         runs: 30,
         target: Duration::from_millis(2),
@@ -577,6 +612,8 @@ fn parse_args() -> Args {
         match flag.as_str() {
             "--plant" => args.plant = value.into(),
             "--controller" => args.controller = value.into(),
+            "--plant3" => args.plant3 = Some(value.into()),
+            "--controller3" => args.controller3 = Some(value.into()),
             "--out" => args.out = Some(value.into()),
             "--runs" => args.runs = (number(&value) as usize).max(1),
             "--batch-ms" => args.target = Duration::from_secs_f64(number(&value).max(0.01) / 1e3),
@@ -600,7 +637,10 @@ fn parse_args() -> Args {
             }
         }
     }
-    if args.plant.as_os_str().is_empty() || args.controller.as_os_str().is_empty() {
+    if args.plant.as_os_str().is_empty()
+        || args.controller.as_os_str().is_empty()
+        || args.plant3.is_some() != args.controller3.is_some()
+    {
         usage()
     }
     args
@@ -650,11 +690,21 @@ fn main() {
         })
     };
     let (plant_lib, ctrl_lib) = (open(&args.plant), open(&args.controller));
+    let open3 = |p: &PathBuf| {
+        Library3::open(p).unwrap_or_else(|e| {
+            eprintln!("native: {e}");
+            std::process::exit(1)
+        })
+    };
+    let libs3 = match (&args.plant3, &args.controller3) {
+        (Some(p), Some(c)) => Some((open3(p), open3(c))),
+        _ => None,
+    };
     let py_plant = python_plant(&args);
     let mut entries = Vec::new();
     println!(
-        "{:<26} {:<19} {:<40} {:>10} {:>10} {:>10} {:>6}",
-        "group", "fmu", "case", "C ABI ns", "runtime", "model ns", "ratio"
+        "{:<26} {:<19} {:<40} {:>10} {:>10} {:>10} {:>6} {:>10}",
+        "group", "fmu", "case", "C ABI ns", "runtime", "model ns", "ratio", "FMI 3.0 ns"
     );
     // The cases --filter (a part of the key) and --only (the whole key) leave in.
     let selected = |key: &str| {
@@ -680,7 +730,7 @@ fn main() {
             println!("{key}: {n} calls profiled");
             continue;
         }
-        prepared.push(Prepared::new(case, plant_lib, ctrl_lib, args.target));
+        prepared.push(Prepared::new(case, plant_lib, ctrl_lib, libs3, args.target));
     }
     let mut me_prepared = Vec::new();
     for case in me::cases() {
@@ -693,7 +743,13 @@ fn main() {
             println!("{key}: {n} evaluations profiled");
             continue;
         }
-        me_prepared.push(me::MePrepared::new(case, plant_lib, ctrl_lib, args.target));
+        me_prepared.push(me::MePrepared::new(
+            case,
+            plant_lib,
+            ctrl_lib,
+            libs3,
+            args.target,
+        ));
     }
     let mut py_prepared = Vec::new();
     if let (Ok(py), None) = (&py_plant, args.callgrind) {
@@ -738,12 +794,28 @@ fn main() {
                 .zip(&outputs[0])
                 .all(|(a, b)| a.to_bits() == b.to_bits())
         });
+        // The FMI 3.0 side made the same calls from the same start: the same numbers.
+        let fmi3_outputs = p.ffi3.as_mut().map(Loop::outputs);
+        if let Some(o3) = &fmi3_outputs {
+            assert!(
+                o3.iter()
+                    .zip(&outputs[0])
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "{} {} {}: the FMI 3.0 side's outputs {o3:?} differ from FMI 2.0's {:?}",
+                p.case.group,
+                p.case.unit.name(),
+                p.case.label,
+                outputs[0]
+            );
+        }
         let runs = p.samples[0].len();
-        let [ffi_ns, inst_ns, direct_ns] = std::mem::take(&mut p.samples).map(measure::median);
+        let [ffi_ns, inst_ns, direct_ns, fmi3_ns] =
+            std::mem::take(&mut p.samples).map(measure::median_of_some);
+        let (ffi_ns, inst_ns, direct_ns) = (ffi_ns.unwrap(), inst_ns.unwrap(), direct_ns.unwrap());
         let ratio = ffi_ns / direct_ns;
         let case = &p.case;
         println!(
-            "{:<26} {:<19} {:<40} {:>10.1} {:>10.1} {:>10.1} {:>6.2}{}",
+            "{:<26} {:<19} {:<40} {:>10.1} {:>10.1} {:>10.1} {:>6.2} {:>10}{}",
             case.group,
             case.unit.name(),
             case.label,
@@ -751,6 +823,7 @@ fn main() {
             inst_ns,
             direct_ns,
             ratio,
+            fmi3_ns.map_or("-".into(), |ns| format!("{ns:.1}")),
             if same { "" } else { "  (outputs differ!)" }
         );
         entries.push(json!({
@@ -769,6 +842,12 @@ fn main() {
             "allocations_model": p.allocations[2],
             "counted_calls": p.calls[1],
         }));
+        if let Some(fmi3_ns) = fmi3_ns {
+            let entry = entries.last_mut().expect("just pushed");
+            entry["fmi3_ns"] = json!(fmi3_ns);
+            entry["fmi3_ratio"] = json!(fmi3_ns / direct_ns);
+            entry["fmi3_same_outputs"] = json!(true);
+        }
         for (map, n) in [
             (&mut allocations, p.allocations[1] + p.allocations[2]),
             (&mut allocation_calls, (p.calls[1] + p.calls[2]) as usize),

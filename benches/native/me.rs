@@ -9,6 +9,10 @@
 //! continuous-time mode. The evaluations cycle through `POINTS` states taken along the paper's
 //! closed loop (co-simulated for `WARM_UP_TIME` + `POINTS` ms, model alone) while the time
 //! advances by `DT` per evaluation, so that no evaluation repeats the previous one.
+//!
+//! With the FMI 3.0 libraries, a fourth side makes the same evaluations through
+//! `fmi3SetTime` + `fmi3SetContinuousStates` + `fmi3GetContinuousStateDerivatives`; its last
+//! derivatives must equal the FMI 2.0 side's bit for bit (asserted after the timed calls).
 
 use std::hint::black_box;
 
@@ -18,6 +22,7 @@ use sfjrm::models::controller::{self, SmcHgoController, vr as cvr};
 use sfjrm::models::plant::{self, FlexibleJointPlant, vr as pvr};
 
 use crate::api::{Ffi, Library};
+use crate::api3::{Ffi3, Library3};
 use crate::drivers::{CONTROLLER_INPUTS, Config, Direct, Fmu, Inst};
 use crate::{Unit, closed_loop, measure, no_alloc};
 
@@ -31,6 +36,9 @@ const DT: f64 = 1e-7;
 const LOOP_STEP: f64 = 1e-3;
 /// What one evaluation is, for the report.
 pub const CALLS: &str = "fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives";
+/// The same evaluation through FMI 3.0.
+pub const CALLS3: &str =
+    "fmi3SetTime + fmi3SetContinuousStates + fmi3GetContinuousStateDerivatives";
 
 /// A model-exchange instance as the solver's right-hand side.
 pub trait Rhs {
@@ -162,12 +170,14 @@ pub struct MePrepared {
     case: MeCase,
     states: [[f64; STATES]; POINTS],
     ffi: Side<Ffi>,
+    /// The FMI 3.0 C ABI (side 3), when its libraries were given.
+    ffi3: Option<Side<Ffi3>>,
     inst: Side<Inst<FlexibleJointPlant>>,
     inst_c: Side<Inst<SmcHgoController>>,
     direct: Side<Direct<FlexibleJointPlant>>,
     direct_c: Side<Direct<SmcHgoController>>,
     pub batch: u64,
-    pub samples: [Vec<f64>; 3],
+    pub samples: [Vec<f64>; 4],
     counting: bool,
     allocations: [usize; 3],
     calls: [u64; 3],
@@ -180,11 +190,19 @@ fn ffi_of(case: &MeCase, plant_lib: Library, ctrl_lib: Library) -> Ffi {
     }
 }
 
+fn ffi3_of(case: &MeCase, (plant3, ctrl3): (Library3, Library3)) -> Ffi3 {
+    match case.unit {
+        Unit::Plant => Ffi3::model_exchange(plant3, "plant", plant::INFO.instantiation_token),
+        _ => Ffi3::model_exchange(ctrl3, "controller", controller::INFO.instantiation_token),
+    }
+}
+
 impl MePrepared {
     pub fn new(
         case: MeCase,
         plant_lib: Library,
         ctrl_lib: Library,
+        libs3: Option<(Library3, Library3)>,
         target: std::time::Duration,
     ) -> Self {
         let tr = trajectory(&case);
@@ -192,6 +210,7 @@ impl MePrepared {
         // Both models' runtime and model sides are made; the case's unit is the one run.
         let mut p = MePrepared {
             ffi: set_up(ffi_of(&case, plant_lib, ctrl_lib), &case, &tr),
+            ffi3: libs3.map(|libs| set_up(ffi3_of(&case, libs), &case, &tr)),
             inst: set_up(Inst::with_interface("plant", me), &case.as_plant(), &tr),
             inst_c: set_up(Inst::with_interface("controller", me), &case.as_ctrl(), &tr),
             direct: set_up(Direct::new(), &case.as_plant(), &tr),
@@ -236,12 +255,32 @@ impl MePrepared {
                     .zip(&results[0].0)
                     .all(|(a, b)| a.to_bits() == b.to_bits())
         });
+        // The FMI 3.0 side made the same evaluations: the same derivatives.
+        if let Some(side) = &self.ffi3 {
+            assert!(
+                side.k == self.ffi.k
+                    && side
+                        .dx
+                        .iter()
+                        .zip(&self.ffi.dx)
+                        .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "{}: the FMI 3.0 side's derivatives {:?} after {} evaluations differ from FMI 2.0's \
+                 {:?} after {}",
+                self.case.key(),
+                side.dx,
+                side.k,
+                self.ffi.dx,
+                self.ffi.k
+            );
+        }
         let runs = self.samples[0].len();
-        let [ffi_ns, inst_ns, direct_ns] = std::mem::take(&mut self.samples).map(measure::median);
+        let [ffi_ns, inst_ns, direct_ns, fmi3_ns] =
+            std::mem::take(&mut self.samples).map(measure::median_of_some);
+        let (ffi_ns, inst_ns, direct_ns) = (ffi_ns.unwrap(), inst_ns.unwrap(), direct_ns.unwrap());
         let ratio = ffi_ns / direct_ns;
         let case = &self.case;
         let line = format!(
-            "{:<26} {:<19} {:<40} {:>10.1} {:>10.1} {:>10.1} {:>6.2}{}",
+            "{:<26} {:<19} {:<40} {:>10.1} {:>10.1} {:>10.1} {:>6.2} {:>10}{}",
             "modelExchange",
             case.unit.name(),
             case.label,
@@ -249,6 +288,7 @@ impl MePrepared {
             inst_ns,
             direct_ns,
             ratio,
+            fmi3_ns.map_or("-".into(), |ns| format!("{ns:.1}")),
             if same { "" } else { "  (outputs differ!)" }
         );
         let mut entry = json!({
@@ -268,6 +308,12 @@ impl MePrepared {
             "allocations_model": self.allocations[2],
             "counted_calls": self.calls[1],
         });
+        if let Some(fmi3_ns) = fmi3_ns {
+            entry["calls_fmi3"] = json!(CALLS3);
+            entry["fmi3_ns"] = json!(fmi3_ns);
+            entry["fmi3_ratio"] = json!(fmi3_ns / direct_ns);
+            entry["fmi3_same_outputs"] = json!(true);
+        }
         if !self.plant() {
             entry["output_feedback"] = json!(case.output_feedback);
             entry["eps"] = json!(case.eps);
@@ -304,7 +350,7 @@ impl MeCase {
 
 impl measure::Sides for MePrepared {
     fn sides(&self) -> usize {
-        3
+        3 + usize::from(self.ffi3.is_some())
     }
 
     fn run(&mut self, side: usize, n: u64) {
@@ -312,12 +358,13 @@ impl measure::Sides for MePrepared {
         let states = &self.states;
         let mut go = |side: usize| match (side, plant) {
             (0, _) => run(&mut self.ffi, states, n),
+            (3, _) => run(self.ffi3.as_mut().expect("an FMI 3.0 side"), states, n),
             (1, true) => run(&mut self.inst, states, n),
             (1, false) => run(&mut self.inst_c, states, n),
             (_, true) => run(&mut self.direct, states, n),
             (_, false) => run(&mut self.direct_c, states, n),
         };
-        if side > 0 && self.counting {
+        if (1..3).contains(&side) && self.counting {
             let allocations = no_alloc::allocations(|| go(side));
             self.allocations[side] += allocations;
             self.calls[side] += n;

@@ -28,6 +28,11 @@ pub fn median(mut xs: Vec<f64>) -> f64 {
     }
 }
 
+/// The median of the samples of a side the case has (`None` for one it has not: no samples).
+pub fn median_of_some(xs: Vec<f64>) -> Option<f64> {
+    (!xs.is_empty()).then(|| median(xs))
+}
+
 /// A batch size for which side 0 takes about `target`; every side runs the same calls (so that
 /// all follow the same trajectory), then one batch each as a warm-up.
 pub fn calibrate(s: &mut dyn Sides, target: Duration) -> u64 {

@@ -1,6 +1,7 @@
 //! `cargo xtask bench [--native-only] [--dist DIR] [--out FILE] [BENCH ARGS]`: `dist`, then the native
 //! benchmark (`benches/native`, release) on the shared libraries taken out of the packed
-//! `dist/*.fmu`, writing `results/bench_native.json`; then, unless `--native-only`, the fmpy and
+//! `dist/*.fmu` (FMI 2.0) and `dist/fmi3/*.fmu` (FMI 3.0, the same cases through `fmi3*`), writing
+//! `results/bench_native.json`; then, unless `--native-only`, the fmpy and
 //! PythonFMU measurements of `python -m sfjrm_cosim bench`, which merge it into `results/bench.md` and
 //! `results/bench.json`. BENCH ARGS go to the native benchmark (`--runs N`, `--batch-ms MS`,
 //! `--filter TEXT`); `--out` writes the native figures elsewhere (with `--native-only`). Before
@@ -43,12 +44,17 @@ const CALLGRIND_ME_CASES: [&str; 3] = [
 ];
 const CALLGRIND_CALLS: u64 = 2000;
 
-/// The FMU's shared library as an importer finds it: `binaries/linux64/<id>.so` of the zip,
-/// written to `dir`.
-fn extract_library(fmu: &Path, model_identifier: &str, dir: &Path) -> Result<PathBuf> {
+/// The FMU's shared library as an importer finds it: `binaries/<platform>/<id>.so` of the zip
+/// (`linux64` in an FMI 2.0 archive, `x86_64-linux` in an FMI 3.0 one), written to `dir`.
+fn extract_library(
+    fmu: &Path,
+    platform: &str,
+    model_identifier: &str,
+    dir: &Path,
+) -> Result<PathBuf> {
     let file = fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", fmu.display()))?;
-    let entry = format!("binaries/linux64/{model_identifier}.so");
+    let entry = format!("binaries/{platform}/{model_identifier}.so");
     let mut bytes = Vec::new();
     zip.by_name(&entry)
         .map_err(|e| format!("{}: {entry}: {e}", fmu.display()))?
@@ -96,8 +102,16 @@ fn options(args: &[String]) -> Result<Options> {
     Ok(o)
 }
 
+/// The FMUs' libraries: those of the FMI 2.0 archives and, when the directory has them, of the
+/// FMI 3.0 archives (`fmi3/<Model>.fmu`).
+struct Libraries {
+    plant: PathBuf,
+    controller: PathBuf,
+    fmi3: Option<(PathBuf, PathBuf)>,
+}
+
 /// The FMUs' libraries, from `dist` (built now) or from the given directory of `.fmu` files.
-fn libraries(dist: Option<&Path>, tag: &str) -> Result<(PathBuf, PathBuf)> {
+fn libraries(dist: Option<&Path>, tag: &str) -> Result<Libraries> {
     let root = root();
     let dir = match dist {
         Some(d) => d.to_path_buf(),
@@ -112,12 +126,37 @@ fn libraries(dist: Option<&Path>, tag: &str) -> Result<(PathBuf, PathBuf)> {
     let libs = target.join("bench-fmus").join(tag);
     let library = |info: &sfjrm::fmi::ModelInfo| {
         let fmu = dir.join(format!("{}.fmu", info.model_identifier));
-        extract_library(&fmu, info.model_identifier, &libs)
+        extract_library(&fmu, "linux64", info.model_identifier, &libs)
     };
-    Ok((
-        library(&sfjrm::models::plant::INFO)?,
-        library(&sfjrm::models::controller::INFO)?,
-    ))
+    let library3 = |info: &sfjrm::fmi::ModelInfo| {
+        let fmu = dir
+            .join("fmi3")
+            .join(format!("{}.fmu", info.model_identifier));
+        extract_library(
+            &fmu,
+            "x86_64-linux",
+            info.model_identifier,
+            &libs.join("fmi3"),
+        )
+    };
+    let (plant, controller) = (
+        &sfjrm::models::plant::INFO,
+        &sfjrm::models::controller::INFO,
+    );
+    let fmi3 = if dir.join("fmi3").is_dir() {
+        Some((library3(plant)?, library3(controller)?))
+    } else {
+        eprintln!(
+            "xtask: {} has no fmi3/: the FMI 3.0 sides are not measured",
+            dir.display()
+        );
+        None
+    };
+    Ok(Libraries {
+        plant: library(plant)?,
+        controller: library(controller)?,
+        fmi3,
+    })
 }
 
 /// Packs the PythonFMU plant (`python/sfjrm_cosim/pyfmu/build.py`, `pythonfmu build` into target/pythonfmu),
@@ -176,7 +215,7 @@ pub fn bench(args: &[String]) -> Result {
     if o.callgrind {
         return callgrind(&o);
     }
-    let (plant, controller) = libraries(o.dist.as_deref(), "current")?;
+    let libs = libraries(o.dist.as_deref(), "current")?;
     let native = o
         .out
         .clone()
@@ -185,7 +224,13 @@ pub fn bench(args: &[String]) -> Result {
         eprintln!("xtask: the PythonFMU plant is not measured: {why}");
         vec!["--pyfmu-skip".into(), why]
     });
-    let mut cmd = native_bench(&plant, &controller);
+    let mut cmd = native_bench(&libs.plant, &libs.controller);
+    if let Some((plant3, controller3)) = &libs.fmi3 {
+        cmd.arg("--plant3")
+            .arg(plant3)
+            .arg("--controller3")
+            .arg(controller3);
+    }
     cmd.arg("--out").arg(&native).args(&pyfmu).args(&o.rest);
     run(&mut cmd)?;
     if o.native_only {
@@ -211,7 +256,9 @@ pub fn bench(args: &[String]) -> Result {
 /// `profiled` function only (the warm-up and the setup are not counted).
 fn callgrind(o: &Options) -> Result {
     let tag = if o.dist.is_some() { "other" } else { "current" };
-    let (plant, controller) = libraries(o.dist.as_deref(), tag)?;
+    let Libraries {
+        plant, controller, ..
+    } = libraries(o.dist.as_deref(), tag)?;
     // Build first, so that the runner below only runs the benchmark.
     run(cargo().args(["bench", "--quiet", "--bench", "native", "--no-run"]))?;
     let runner = "valgrind --tool=callgrind --callgrind-out-file=/dev/null \

@@ -1,0 +1,351 @@
+//! The same packaged FMU through its FMI 3.0 functions: the library of the FMI 3.0 archive
+//! (`binaries/x86_64-linux` of `dist/fmi3/<Model>.fmu`) `dlopen`ed and its `fmi3*` functions
+//! `dlsym`ed, called through C function pointers as an FMI 3.0 importer calls them. The calls
+//! mirror [`crate::api::Ffi`]'s one for one, so that the two C ABIs do the same work:
+//! `fmi3InstantiateCoSimulation` / `fmi3InstantiateModelExchange` with the instantiation token,
+//! `fmi3EnterInitializationMode` with the start time 0 and no stop time (FMI 2.0's
+//! `fmi2SetupExperiment`), `fmi3GetFloat64` / `fmi3SetFloat64`, `fmi3GetOutputDerivatives`,
+//! `fmi3DoStep`, and for model exchange `fmi3SetTime` + `fmi3SetContinuousStates` +
+//! `fmi3GetContinuousStateDerivatives`. FMI 3.0 has no input derivatives: the cases that pass
+//! them have no FMI 3.0 side.
+
+use std::ffi::{CString, c_char, c_int, c_void};
+use std::path::Path;
+
+use sfjrm::fmi::ValueRef;
+use sfjrm::fmi::ffi::{Boolean3, Component, LogMessage3};
+
+use crate::drivers::Fmu;
+use crate::me::{Rhs, STATES};
+
+type InstantiateCs = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    Boolean3,
+    Boolean3,
+    Boolean3,
+    Boolean3,
+    *const ValueRef,
+    usize,
+    *mut c_void,
+    Option<LogMessage3>,
+    *mut c_void,
+) -> Component;
+type InstantiateMe = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    Boolean3,
+    Boolean3,
+    *mut c_void,
+    Option<LogMessage3>,
+) -> Component;
+type FreeInstance = unsafe extern "C" fn(Component);
+type EnterInitializationMode =
+    unsafe extern "C" fn(Component, Boolean3, f64, f64, Boolean3, f64) -> c_int;
+type Simple = unsafe extern "C" fn(Component) -> c_int;
+type GetFloat64 = unsafe extern "C" fn(Component, *const ValueRef, usize, *mut f64, usize) -> c_int;
+type SetFloat64 =
+    unsafe extern "C" fn(Component, *const ValueRef, usize, *const f64, usize) -> c_int;
+type SetInt32 = unsafe extern "C" fn(Component, *const ValueRef, usize, *const i32, usize) -> c_int;
+type SetBoolean =
+    unsafe extern "C" fn(Component, *const ValueRef, usize, *const Boolean3, usize) -> c_int;
+type OutputDerivatives =
+    unsafe extern "C" fn(Component, *const ValueRef, usize, *const i32, *mut f64, usize) -> c_int;
+type DoStep = unsafe extern "C" fn(
+    Component,
+    f64,
+    f64,
+    Boolean3,
+    *mut Boolean3,
+    *mut Boolean3,
+    *mut Boolean3,
+    *mut f64,
+) -> c_int;
+type UpdateDiscreteStates = unsafe extern "C" fn(
+    Component,
+    *mut Boolean3,
+    *mut Boolean3,
+    *mut Boolean3,
+    *mut Boolean3,
+    *mut Boolean3,
+    *mut f64,
+) -> c_int;
+type SetTime = unsafe extern "C" fn(Component, f64) -> c_int;
+type SetStates = unsafe extern "C" fn(Component, *const f64, usize) -> c_int;
+type GetVector = unsafe extern "C" fn(Component, *mut f64, usize) -> c_int;
+
+/// The FMI 3.0 functions of one loaded FMU library.
+#[derive(Clone, Copy)]
+pub struct Library3 {
+    instantiate_co_simulation: InstantiateCs,
+    instantiate_model_exchange: InstantiateMe,
+    free_instance: FreeInstance,
+    enter_initialization_mode: EnterInitializationMode,
+    exit_initialization_mode: Simple,
+    get_float64: GetFloat64,
+    set_float64: SetFloat64,
+    set_int32: SetInt32,
+    set_boolean: SetBoolean,
+    get_output_derivatives: OutputDerivatives,
+    do_step: DoStep,
+    update_discrete_states: UpdateDiscreteStates,
+    enter_continuous_time_mode: Simple,
+    set_time: SetTime,
+    set_continuous_states: SetStates,
+    get_continuous_state_derivatives: GetVector,
+}
+
+/// FMI 3.0's logger has no varargs: the messages are not needed here.
+unsafe extern "C" fn quiet_logger(
+    _env: *mut c_void,
+    _status: c_int,
+    _category: *const c_char,
+    _message: *const c_char,
+) {
+}
+
+impl Library3 {
+    /// `dlopen` the library at `path` and resolve the FMI 3.0 functions the benchmark calls.
+    pub fn open(path: &Path) -> Result<Library3, String> {
+        let c_path = CString::new(path.as_os_str().as_encoded_bytes())
+            .map_err(|_| format!("{}: NUL in the path", path.display()))?;
+        // SAFETY: a valid C string; RTLD_LOCAL keeps the libraries' identical symbol names apart.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        if handle.is_null() {
+            return Err(format!("dlopen {} failed", path.display()));
+        }
+        let symbol = |name: &str| -> Result<*mut c_void, String> {
+            let c_name = CString::new(name).expect("no NUL in FMI names");
+            // SAFETY: a live handle and a valid C string.
+            let p = unsafe { libc::dlsym(handle, c_name.as_ptr()) };
+            if p.is_null() {
+                Err(format!("{}: no symbol {name}", path.display()))
+            } else {
+                Ok(p)
+            }
+        };
+        macro_rules! f {
+            ($name:literal as $ty:ty) => {
+                // SAFETY: each symbol is the FMI 3.0 function of that name, whose C signature is
+                // the pointer type it is cast to (the declarations of fmi3Functions.h).
+                unsafe { std::mem::transmute::<*mut c_void, $ty>(symbol($name)?) }
+            };
+        }
+        Ok(Library3 {
+            instantiate_co_simulation: f!("fmi3InstantiateCoSimulation" as InstantiateCs),
+            instantiate_model_exchange: f!("fmi3InstantiateModelExchange" as InstantiateMe),
+            free_instance: f!("fmi3FreeInstance" as FreeInstance),
+            enter_initialization_mode: f!("fmi3EnterInitializationMode" as EnterInitializationMode),
+            exit_initialization_mode: f!("fmi3ExitInitializationMode" as Simple),
+            get_float64: f!("fmi3GetFloat64" as GetFloat64),
+            set_float64: f!("fmi3SetFloat64" as SetFloat64),
+            set_int32: f!("fmi3SetInt32" as SetInt32),
+            set_boolean: f!("fmi3SetBoolean" as SetBoolean),
+            get_output_derivatives: f!("fmi3GetOutputDerivatives" as OutputDerivatives),
+            do_step: f!("fmi3DoStep" as DoStep),
+            update_discrete_states: f!("fmi3UpdateDiscreteStates" as UpdateDiscreteStates),
+            enter_continuous_time_mode: f!("fmi3EnterContinuousTimeMode" as Simple),
+            set_time: f!("fmi3SetTime" as SetTime),
+            set_continuous_states: f!("fmi3SetContinuousStates" as SetStates),
+            get_continuous_state_derivatives: f!("fmi3GetContinuousStateDerivatives" as GetVector),
+        })
+    }
+}
+
+/// One instance of a loaded FMU, driven through its FMI 3.0 functions.
+pub struct Ffi3 {
+    lib: Library3,
+    c: Component,
+    t: f64,
+}
+
+/// fmi3OK or fmi3Warning (the step-size warning), else the benchmark is broken.
+fn ok(call: &str, status: c_int) {
+    assert!(status <= 1, "{call} returned status {status}");
+}
+
+impl Ffi3 {
+    /// `fmi3InstantiateCoSimulation` (no event mode, no early return, no intermediate update).
+    pub fn new(lib: Library3, name: &str, token: &str) -> Ffi3 {
+        let (c_name, c_token) = strings(name, token);
+        // SAFETY: valid strings; the logger is a function without state.
+        let c = unsafe {
+            (lib.instantiate_co_simulation)(
+                c_name.as_ptr(),
+                c_token.as_ptr(),
+                c"".as_ptr(),
+                0,
+                0,
+                0,
+                0,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                Some(quiet_logger),
+                std::ptr::null_mut(),
+            )
+        };
+        assert!(
+            !c.is_null(),
+            "fmi3InstantiateCoSimulation of {name} returned NULL"
+        );
+        Ffi3 { lib, c, t: 0.0 }
+    }
+
+    /// `fmi3InstantiateModelExchange`.
+    pub fn model_exchange(lib: Library3, name: &str, token: &str) -> Ffi3 {
+        let (c_name, c_token) = strings(name, token);
+        // SAFETY: as in `new`.
+        let c = unsafe {
+            (lib.instantiate_model_exchange)(
+                c_name.as_ptr(),
+                c_token.as_ptr(),
+                c"".as_ptr(),
+                0,
+                0,
+                std::ptr::null_mut(),
+                Some(quiet_logger),
+            )
+        };
+        assert!(
+            !c.is_null(),
+            "fmi3InstantiateModelExchange of {name} returned NULL"
+        );
+        Ffi3 { lib, c, t: 0.0 }
+    }
+}
+
+fn strings(name: &str, token: &str) -> (CString, CString) {
+    (
+        CString::new(name).expect("no NUL"),
+        CString::new(token).expect("no NUL"),
+    )
+}
+
+impl Drop for Ffi3 {
+    fn drop(&mut self) {
+        // SAFETY: a live instance, freed once.
+        unsafe { (self.lib.free_instance)(self.c) }
+    }
+}
+
+// SAFETY (every call below): `self.c` is a live instance and the slices give the lengths.
+impl Fmu for Ffi3 {
+    fn enter_initialization_mode(&mut self) {
+        // FMI 2.0's fmi2SetupExperiment(t = 0, no tolerance, no stop time) and
+        // fmi2EnterInitializationMode in one call.
+        ok("fmi3EnterInitializationMode", unsafe {
+            (self.lib.enter_initialization_mode)(self.c, 0, 0.0, 0.0, 0, 0.0)
+        });
+    }
+
+    fn exit_initialization_mode(&mut self) {
+        ok("fmi3ExitInitializationMode", unsafe {
+            (self.lib.exit_initialization_mode)(self.c)
+        });
+    }
+
+    fn set_integer(&mut self, vr: ValueRef, value: i32) {
+        ok("fmi3SetInt32", unsafe {
+            (self.lib.set_int32)(self.c, &vr, 1, &value, 1)
+        });
+    }
+
+    fn set_boolean(&mut self, vr: ValueRef, value: bool) {
+        ok("fmi3SetBoolean", unsafe {
+            (self.lib.set_boolean)(self.c, &vr, 1, &Boolean3::from(value), 1)
+        });
+    }
+
+    #[inline(always)]
+    fn get_reals(&mut self, vrs: &[ValueRef], out: &mut [f64]) {
+        debug_assert_eq!(vrs.len(), out.len());
+        ok("fmi3GetFloat64", unsafe {
+            (self.lib.get_float64)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
+        });
+    }
+
+    #[inline(always)]
+    fn set_reals(&mut self, vrs: &[ValueRef], values: &[f64]) {
+        debug_assert_eq!(vrs.len(), values.len());
+        ok("fmi3SetFloat64", unsafe {
+            (self.lib.set_float64)(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        });
+    }
+
+    fn set_input_derivatives(&mut self, _vrs: &[ValueRef], _orders: &[i32], _values: &[f64]) {
+        panic!("FMI 3.0 has no input derivatives: this case has no FMI 3.0 side");
+    }
+
+    #[inline(always)]
+    fn output_derivatives(&mut self, vrs: &[ValueRef], orders: &[i32], out: &mut [f64]) {
+        ok("fmi3GetOutputDerivatives", unsafe {
+            (self.lib.get_output_derivatives)(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        });
+    }
+
+    #[inline(always)]
+    fn do_step_at(&mut self, t: f64, h: f64) {
+        let (mut event, mut terminate, mut early) = (0, 0, 0);
+        let mut reached = 0.0;
+        ok("fmi3DoStep", unsafe {
+            (self.lib.do_step)(
+                self.c,
+                t,
+                h,
+                1,
+                &mut event,
+                &mut terminate,
+                &mut early,
+                &mut reached,
+            )
+        });
+        self.t = t + h;
+    }
+
+    fn time(&self) -> f64 {
+        self.t
+    }
+}
+
+// SAFETY (every call below): `self.c` is a live instance and the arrays have `STATES` values.
+impl Rhs for Ffi3 {
+    fn enter_continuous_time_mode(&mut self) {
+        let mut flags: [Boolean3; 5] = [0; 5];
+        let mut next_event_time = 0.0;
+        let [a, b, c, d, e] = &mut flags;
+        ok("fmi3UpdateDiscreteStates", unsafe {
+            (self.lib.update_discrete_states)(self.c, a, b, c, d, e, &mut next_event_time)
+        });
+        ok("fmi3EnterContinuousTimeMode", unsafe {
+            (self.lib.enter_continuous_time_mode)(self.c)
+        });
+    }
+
+    #[inline(always)]
+    fn rhs(&mut self, t: f64, x: &[f64; STATES], dx: &mut [f64; STATES]) {
+        let lib = &self.lib;
+        ok("fmi3SetTime", unsafe { (lib.set_time)(self.c, t) });
+        ok("fmi3SetContinuousStates", unsafe {
+            (lib.set_continuous_states)(self.c, x.as_ptr(), STATES)
+        });
+        ok("fmi3GetContinuousStateDerivatives", unsafe {
+            (lib.get_continuous_state_derivatives)(self.c, dx.as_mut_ptr(), STATES)
+        });
+    }
+}
