@@ -36,6 +36,22 @@ def test_writes_markdown_and_json(report):
     assert (report / "pythonfmu" / "FlexibleJointPlantPy.fmu").is_file()
 
 
+def test_fmi3_rows_stand_beside_the_fmi2_rows(report):
+    """The fixture's FMI 3.0 figures reach both files: each C ABI target has its FMI 3.0 twin right after it,
+    and the markdown has the table of the cases measured through both ABIs."""
+    data = json.loads((report / "bench.json").read_text())
+    md = (report / "bench.md").read_text()
+    targets = [t["target"] for t in data["targets"]]
+    twins = [i for i, t in enumerate(targets) if t.startswith("FMI 3.0: ")]
+    assert len(twins) == 9 and all(not targets[i - 1].startswith("FMI 3.0: ") for i in twins)
+    plant = next(t for t in data["targets"] if t["target"] == "FMI 3.0: plant doStep, h = 1e-3")
+    assert plant["measured"] == 260.0 and plant["verdict"] == "met"
+    assert "| FMI 3.0: plant doStep, h = 1e-3 | <= 300 ns | 260 ns | met | h=1e-3; FMI 2.0 250 ns |" in md
+    assert "### FMI 3.0 beside FMI 2.0" in md
+    assert "| modelExchange | FlexibleJointPlant | RHS | - | 30 | 32 | 1.07 | 28 | 1.14 | True |" in md
+    assert any("FMI 3.0" in line for line in data["python"]["method"])
+
+
 def test_timed_calls_are_the_loops_calls(report):
     """Per run: each FMU steps STEPS times; outputs are read and inputs set at every communication point
     (STEPS + 1) plus once before the controller leaves initialization (plant outputs, controller y/xi)."""

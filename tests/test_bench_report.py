@@ -228,3 +228,95 @@ def test_identical_driver_outputs_meet_their_row(native, python_part):
         e["same_outputs"] = True
     row = verdict_of(bench_report.targets(same, python_part), "the C ABI, runtime and model drivers")
     assert row["measured"] == 0 and row["verdict"] == "met"
+
+
+def fmi3_rows(rows):
+    return [r for r in rows if r["target"].startswith(bench_report.FMI3)]
+
+
+def test_fmi3_rows_follow_their_fmi2_twins_with_the_same_limits(native, python_part):
+    """Every target of the C ABI has an FMI 3.0 twin right after it, with the same limit, unit and verdict
+    logic, computed from the fixture's fmi3_ns and fmi3_ratio of the same cases."""
+    rows = bench_report.targets(native, python_part)
+    twins = fmi3_rows(rows)
+    assert len(twins) == 9
+    for twin in twins:
+        i = rows.index(twin)
+        fmi2 = rows[i - 1]
+        assert not fmi2["target"].startswith(bench_report.FMI3)
+        assert (fmi2["limit"], fmi2["at_most"], fmi2["unit"], fmi2["source"]) == (
+            twin["limit"], twin["at_most"], twin["unit"], twin["source"])
+        assert twin["target"].removeprefix(bench_report.FMI3).replace(bench_report.RHS3, bench_report.RHS) == \
+            fmi2["target"] or "FMI 3.0 C ABI gives the FMI 2.0" in twin["target"]
+    fmi3 = [e for e in native["entries"] if e.get("fmi3_ns") is not None]
+    step_ratios = [e["fmi3_ratio"] for e in fmi3 if e["group"] == "doStep"]
+    median = verdict_of(rows, "FMI 3.0: FFI overhead over the direct call, doStep (median")
+    assert median["measured"] == pytest.approx(100 * (np.median(step_ratios) - 1)) and median["verdict"] == "met"
+    assert median["note"] == "9 doStep cases"  # the case with input derivatives has no FMI 3.0 side
+    worst = verdict_of(rows, "FMI 3.0: FFI overhead over the direct call, doStep (worst")
+    assert worst["measured"] == pytest.approx(100 * (1.1071 - 1)) and worst["verdict"] == "not met"
+    assert worst["note"] == "FlexibleJointPlant doStep h=1e-4: 155 ns against 140 ns"
+    assert verdict_of(rows, "FFI overhead over the direct call, doStep (worst")["verdict"] == "met"
+    assert verdict_of(rows, "FMI 3.0: FFI overhead over the direct call, get/set")["verdict"] == "not measured"
+    plant = verdict_of(rows, "FMI 3.0: plant doStep")
+    assert plant["measured"] == 260.0 and plant["verdict"] == "met" and plant["note"] == "h=1e-3; FMI 2.0 250 ns"
+    ctrl = verdict_of(rows, "FMI 3.0: controller doStep")
+    assert ctrl["measured"] == 490.0 and ctrl["note"] == "OFC eps=0.001 order=3 h=1e-3; FMI 2.0 480 ns"
+    rhs = verdict_of(rows, "FMI 3.0: Model Exchange, one right-hand-side evaluation (fmi3SetTime + "
+                           "fmi3SetContinuousStates + fmi3GetContinuousStateDerivatives) through the C ABI, "
+                           "FlexibleJointPlant")
+    assert rhs["measured"] == 32.0 and rhs["verdict"] == "met"
+    assert rhs["note"] == "RHS; the model alone 28 ns; FMI 2.0 30 ns"
+    ctrl_rhs = verdict_of(rows, "FMI 3.0: Model Exchange, one right-hand-side evaluation (fmi3SetTime + "
+                                "fmi3SetContinuousStates + fmi3GetContinuousStateDerivatives) through the C ABI, "
+                                "SmcHgoController")
+    assert ctrl_rhs["measured"] == 37.0 and ctrl_rhs["note"].startswith("RHS OFC eps=0.01")
+    overhead = verdict_of(rows, "FMI 3.0: FFI overhead over the direct call, Model Exchange")
+    assert overhead["measured"] == pytest.approx(100 * (32 / 28 - 1), abs=1e-2) and overhead["verdict"] == "not met"
+    same = verdict_of(rows, "FMI 3.0: the FMI 3.0 C ABI gives the FMI 2.0 C ABI's outputs bit for bit")
+    assert same["measured"] == 0 and same["verdict"] == "met" and same["note"] == f"{len(fmi3)} cases compared"
+
+
+def test_fmi3_verdicts_flip_with_their_numbers_and_an_absent_side_is_not_measured(native, python_part):
+    slow = copy.deepcopy(native)
+    for e in slow["entries"]:
+        if e.get("fmi3_ns") is not None and e["group"] == "modelExchange":
+            e["fmi3_ns"] = 41.0
+        if e["fmu"] == "FlexibleJointPlant" and e["group"] == "doStep" and e["h"] == 1e-3:
+            e["fmi3_ns"], e["fmi3_same_outputs"] = 301.0, False
+    rows = bench_report.targets(slow, python_part)
+    assert verdict_of(rows, "FMI 3.0: plant doStep")["verdict"] == "not met"
+    assert verdict_of(rows, "plant doStep")["verdict"] == "met"  # the FMI 2.0 figure is unchanged
+    assert {r["verdict"] for r in fmi3_rows(rows) if "one right-hand-side evaluation" in r["target"]} == {"not met"}
+    same = verdict_of(rows, "FMI 3.0: the FMI 3.0 C ABI gives")
+    assert same["measured"] == 1 and same["verdict"] == "not met"
+    assert same["note"].endswith("differ: FlexibleJointPlant doStep h=1e-3")
+    bare = copy.deepcopy(native)
+    for e in bare["entries"]:
+        for key in ("fmi3_ns", "fmi3_ratio", "fmi3_same_outputs", "calls_fmi3"):
+            e.pop(key, None)
+    rows = bench_report.targets(bare, python_part)
+    assert len(fmi3_rows(rows)) == 9
+    assert {r["verdict"] for r in fmi3_rows(rows)} == {"not measured"}
+    assert {r["note"] for r in fmi3_rows(rows)} == {"no FMI 3.0 side in the native file (no --plant3/--controller3)"}
+    assert [r["verdict"] for r in rows if not r["target"].startswith(bench_report.FMI3)] == \
+        [r["verdict"] for r in bench_report.targets(native, python_part)
+         if not r["target"].startswith(bench_report.FMI3)]
+
+
+def test_markdown_shows_fmi3_beside_fmi2(native, python_part):
+    report = {"date": "d", "command": "c", "machine": {"python": {}, "native": None},
+              "native": {"file": "f", "data": native, "reason": None}, "python": python_part,
+              "targets": bench_report.targets(native, python_part)}
+    md = bench_report.markdown(report)
+    assert "### FMI 3.0 beside FMI 2.0" in md
+    assert "| doStep | FlexibleJointPlant | h=1e-3 | 0.001 | 250 | 260 | 1.04 | 240 | 1.08 | True |" in md
+    assert "| modelExchange | SmcHgoController | RHS OFC eps=0.01 | - | 36 | 37 | 1.03 | 34 | 1.09 | True |" in md
+    assert "| getReal | SmcHgoController | all 7 outputs | - | 40 | 41 | 1.02 | - | - | True |" in md
+    assert "OFC eps=0.001 derivatives h=1e-3 | 0.001 | 480" not in md  # no FMI 3.0 side
+    assert "| FMI 3.0: plant doStep, h = 1e-3 | <= 300 ns | 260 ns | met | h=1e-3; FMI 2.0 250 ns |" in md
+    bare = copy.deepcopy(native)
+    for e in bare["entries"]:
+        e.pop("fmi3_ns", None)
+    md = bench_report.markdown({**report, "native": {"file": "f", "data": bare, "reason": None}})
+    assert "### FMI 3.0 beside FMI 2.0\n\nNot measured: no FMI 3.0 side in the native file." in md

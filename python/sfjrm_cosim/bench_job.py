@@ -236,6 +236,13 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
             "against the model's own set_continuous_states + derivatives (no runtime); the states cycle through 16 "
             "points of the closed loop and the time advances at every evaluation; `cargo xtask bench --callgrind` "
             "counts the instructions of both.",
+            "FMI 3.0 (native fmi3_ns, the rows prefixed \"FMI 3.0: \"): the same cases, steps and parameters "
+            "through the library of the FMI 3.0 archive (dist/fmi3/<Model>.fmu) and its fmi3* functions "
+            "(fmi3InstantiateCoSimulation / fmi3InstantiateModelExchange with the instantiation token, fmi3DoStep, "
+            "fmi3GetFloat64 / fmi3SetFloat64, fmi3GetOutputDerivatives, fmi3SetTime + fmi3SetContinuousStates + "
+            "fmi3GetContinuousStateDerivatives), a fourth side timed in the same rounds as the FMI 2.0 calls; each "
+            "case's outputs equal the FMI 2.0 side's bit for bit (asserted by the benchmark after the timed calls). "
+            "The cases with input derivatives have no FMI 3.0 side (FMI 3.0 has none).",
         ],
     }
     report = {

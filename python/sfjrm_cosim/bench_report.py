@@ -3,6 +3,10 @@
 
 A verdict follows from the numbers only: "met" when the measured value is within the limit, "not met"
 when it is not, "not measured" when the number is absent. Benchmarks report; they never fail a test.
+
+The targets measured through the C ABI are given twice, through FMI 2.0 and, on the same cases of the
+same native file (`fmi3_ns`, `fmi3_ratio`), through FMI 3.0: the FMI 3.0 row follows its FMI 2.0 twin,
+with the same limit and verdict logic, its target prefixed "FMI 3.0: ".
 """
 
 from __future__ import annotations
@@ -18,6 +22,16 @@ PLANT, CONTROLLER = "FlexibleJointPlant", "SmcHgoController"
 PYTHON_PLANT = "FlexibleJointPlantPy"  # the PythonFMU plant's entries in the native file
 MODEL_EXCHANGE = "modelExchange"  # the native group of one right-hand-side evaluation
 RHS = "fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivatives"
+RHS3 = "fmi3SetTime + fmi3SetContinuousStates + fmi3GetContinuousStateDerivatives"
+FMI3 = "FMI 3.0: "  # the prefix of the targets measured through the FMI 3.0 C ABI
+
+
+def fmi3_view(entries):
+    """The native entries that have an FMI 3.0 side, as entries of that side: its ns per call as ffi_ns
+    and its ratio over the model alone as ratio, the FMI 2.0 figure kept as fmi2_ns."""
+    return [{**e, "ffi_ns": e["fmi3_ns"], "ratio": e.get("fmi3_ratio"), "fmi2_ns": e["ffi_ns"],
+             "calls": e.get("calls_fmi3", e.get("calls"))}
+            for e in entries if e.get("fmi3_ns") is not None]
 
 
 def _row(target, limit, measured, unit, source, at_most=True, note=""):
@@ -39,43 +53,10 @@ def _strict(entries, group, fmu, h, **wanted):
 
 def targets(native: dict | None, python: dict | None) -> list[dict]:
     entries = native["entries"] if native else []
-    rows = []
-
-    # The overhead of the C ABI over the model alone: doStep (median and worst case) and get/set apart,
-    # since the floor of a get/set is a bare field access, the floor of a doStep the model's arithmetic.
-    steps = [e for e in entries if e.get("ratio") is not None and e["group"] == "doStep"]
-    accessors = [e for e in entries if e.get("ratio") is not None
-                 and e["group"] not in ("doStep", "closedLoop", MODEL_EXCHANGE)]
-    median = None if not steps else 100.0 * (float(np.median([e["ratio"] for e in steps])) - 1.0)
-    rows.append(_row("FFI overhead over the direct call, doStep (median over the cases)", 10.0, median, "%",
-                     "native", note=f"{len(steps)} doStep cases" if steps else ""))
-    for label, group in (("doStep (worst case)", steps), ("get/set and derivatives (worst entry)", accessors)):
-        worst = max(group, key=lambda e: e["ratio"], default=None)
-        note = "" if worst is None else (
-            f"{worst['fmu']} {worst['group']} {worst['case']}: {fmt(worst['ffi_ns'])} ns against "
-            f"{fmt(worst['direct_ns'])} ns")
-        rows.append(_row(f"FFI overhead over the direct call, {label}", 10.0,
-                         None if worst is None else 100.0 * (worst["ratio"] - 1.0), "%", "native", note=note))
-
-    # The comparisons mean something only if the drivers did the same work: their outputs, compared
-    # bit for bit after each case by the native benchmark.
-    checked = [e for e in entries if "same_outputs" in e]
-    differ = [e for e in checked if not e["same_outputs"]]
-    rows.append(_row("the C ABI, runtime and model drivers give bit-identical outputs (cases that differ)", 0,
-                     len(differ) if checked else None, "cases", "native",
-                     note=(f"{len(checked)} cases compared" + ("; differ: " + ", ".join(
-                         f"{e['fmu']} {e['group']} {e['case']}" for e in differ) if differ else ""))
-                     if checked else "no output comparison in the native file"))
-
-    plant, why = _strict(entries, "doStep", PLANT, 1e-3)
-    rows.append(_row("plant doStep, h = 1e-3", 300.0, plant and plant["ffi_ns"], "ns", "native",
-                     note=plant["case"] if plant else why))
-    ctrl, why = _strict(entries, "doStep", CONTROLLER, 1e-3, output_feedback=True, eps=0.001,
-                        y_extrapolation_order=3, derivatives=False)
-    rows.append(_row("controller doStep, output feedback, eps = 0.001, h = 1e-3", 500.0,
-                     ctrl and ctrl["ffi_ns"], "ns", "native", note=ctrl["case"] if ctrl else why))
-
-    rows += _model_exchange(entries)
+    # Each target of the C ABI twice: through FMI 2.0 and, on the same cases, through FMI 3.0, its row
+    # right after the FMI 2.0 one (same limit, same verdict logic).
+    rows = [row for pair in zip(_abi_rows(entries, fmi3=False), _abi_rows(fmi3_view(entries), fmi3=True))
+            for row in pair]
 
     comparisons = (python or {}).get("pythonfmu", [])
     for key, how in (("ratio", "in the fmpy master, both timed around ctypes"),
@@ -114,10 +95,67 @@ def targets(native: dict | None, python: dict | None) -> list[dict]:
     return rows
 
 
-def _model_exchange(entries):
+def _abi_rows(entries, fmi3):
+    """The targets measured through one C ABI, in order: the overhead over the model alone (doStep median
+    and worst case, get/set), the drivers' identical outputs, the plant and controller doStep, the Model
+    Exchange right-hand side. `entries` are those of that ABI (`fmi3_view` for FMI 3.0)."""
+    prefix = FMI3 if fmi3 else ""
+    rows = []
+
+    # The overhead of the C ABI over the model alone: doStep (median and worst case) and get/set apart,
+    # since the floor of a get/set is a bare field access, the floor of a doStep the model's arithmetic.
+    steps = [e for e in entries if e.get("ratio") is not None and e["group"] == "doStep"]
+    accessors = [e for e in entries if e.get("ratio") is not None
+                 and e["group"] not in ("doStep", "closedLoop", MODEL_EXCHANGE)]
+    median = None if not steps else 100.0 * (float(np.median([e["ratio"] for e in steps])) - 1.0)
+    rows.append(_row(f"{prefix}FFI overhead over the direct call, doStep (median over the cases)", 10.0, median, "%",
+                     "native", note=f"{len(steps)} doStep cases" if steps else ""))
+    for label, group in (("doStep (worst case)", steps), ("get/set and derivatives (worst entry)", accessors)):
+        worst = max(group, key=lambda e: e["ratio"], default=None)
+        note = "" if worst is None else (
+            f"{worst['fmu']} {worst['group']} {worst['case']}: {fmt(worst['ffi_ns'])} ns against "
+            f"{fmt(worst['direct_ns'])} ns")
+        rows.append(_row(f"{prefix}FFI overhead over the direct call, {label}", 10.0,
+                         None if worst is None else 100.0 * (worst["ratio"] - 1.0), "%", "native", note=note))
+
+    # The comparisons mean something only if the drivers did the same work: their outputs, compared
+    # bit for bit after each case by the native benchmark.
+    # Through FMI 3.0: the same calls as through FMI 2.0 give the same outputs (checked by the benchmark).
+    key, what = (("fmi3_same_outputs", "the FMI 3.0 C ABI gives the FMI 2.0 C ABI's outputs bit for bit") if fmi3
+                 else ("same_outputs", "the C ABI, runtime and model drivers give bit-identical outputs"))
+    checked = [e for e in entries if key in e]
+    differ = [e for e in checked if not e[key]]
+    rows.append(_row(f"{prefix}{what} (cases that differ)", 0,
+                     len(differ) if checked else None, "cases", "native",
+                     note=(f"{len(checked)} cases compared" + ("; differ: " + ", ".join(
+                         f"{e['fmu']} {e['group']} {e['case']}" for e in differ) if differ else ""))
+                     if checked else "no output comparison in the native file"))
+
+    def beside(entry):
+        """The note's FMI 2.0 figure of an FMI 3.0 entry."""
+        return f"; FMI 2.0 {fmt(entry['fmi2_ns'])} ns" if fmi3 else ""
+
+    plant, why = _strict(entries, "doStep", PLANT, 1e-3)
+    rows.append(_row(f"{prefix}plant doStep, h = 1e-3", 300.0, plant and plant["ffi_ns"], "ns", "native",
+                     note=plant["case"] + beside(plant) if plant else why))
+    ctrl, why = _strict(entries, "doStep", CONTROLLER, 1e-3, output_feedback=True, eps=0.001,
+                        y_extrapolation_order=3, derivatives=False)
+    rows.append(_row(f"{prefix}controller doStep, output feedback, eps = 0.001, h = 1e-3", 500.0,
+                     ctrl and ctrl["ffi_ns"], "ns", "native", note=ctrl["case"] + beside(ctrl) if ctrl else why))
+
+    rows += _model_exchange(entries, fmi3)
+    if fmi3 and not entries:
+        for row in rows:
+            row["note"] = "no FMI 3.0 side in the native file (no --plant3/--controller3)"
+    return rows
+
+
+def _model_exchange(entries, fmi3=False):
     """One evaluation of the right-hand side per FMU through the C ABI (<= 40 ns each) and its overhead
     over the model alone (<= 10 %, the worst FMU); the controller in output feedback (its default)
-    decides, its state-feedback entry is shown in the native table."""
+    decides, its state-feedback entry is shown in the native table. Through FMI 3.0 (`fmi3`) the same with
+    the FMI 3.0 calls and the FMI 2.0 figure in the note."""
+    prefix, calls = (FMI3, RHS3) if fmi3 else ("", RHS)
     rhs = [e for e in entries if e["group"] == MODEL_EXCHANGE]
     rows = []
     chosen = []
@@ -127,13 +165,14 @@ def _model_exchange(entries):
         if entry is not None:
             chosen.append(entry)
         what = "" if fmu == PLANT else ", output feedback"
-        rows.append(_row(f"Model Exchange, one right-hand-side evaluation ({RHS}) through the C ABI, {fmu}{what}",
-                         40.0, entry and entry["ffi_ns"], "ns", "native",
+        rows.append(_row(f"{prefix}Model Exchange, one right-hand-side evaluation ({calls}) through the C ABI, "
+                         f"{fmu}{what}", 40.0, entry and entry["ffi_ns"], "ns", "native",
                          note=f"{entry['case']}; the model alone {fmt(entry.get('direct_ns'))} ns"
+                         + (f"; FMI 2.0 {fmt(entry['fmi2_ns'])} ns" if fmi3 else "")
                          if entry else (unmatched[0] if unmatched else f"no {MODEL_EXCHANGE} entry")))
     with_floor = [e for e in chosen if e.get("ratio") is not None]
     worst = max(with_floor, key=lambda e: e["ratio"], default=None)
-    rows.append(_row("FFI overhead over the direct call, Model Exchange right-hand side (worst FMU)", 10.0,
+    rows.append(_row(f"{prefix}FFI overhead over the direct call, Model Exchange right-hand side (worst FMU)", 10.0,
                      None if worst is None else 100.0 * (worst["ratio"] - 1.0), "%", "native",
                      note="" if worst is None else (
                          f"{worst['fmu']} {worst['case']}: {fmt(worst['ffi_ns'])} ns against "
@@ -180,6 +219,26 @@ def _table(header, rows):
     return lines
 
 
+def _fmi3_section(entries) -> list[str]:
+    """The cases measured through both C ABIs, FMI 3.0 beside FMI 2.0."""
+    out = ["### FMI 3.0 beside FMI 2.0", ""]
+    both = fmi3_view(entries)
+    if not both:
+        return out + ["Not measured: no FMI 3.0 side in the native file.", ""]
+    out += ["The same cases through the library of the FMI 3.0 archive (`dist/fmi3/<Model>.fmu`): "
+            "`fmi3DoStep`, `fmi3GetFloat64`, `fmi3SetFloat64`, `fmi3GetOutputDerivatives`, and for Model "
+            f"Exchange {RHS3}, timed in the same rounds as the FMI 2.0 calls; the outputs of each case equal "
+            "the FMI 2.0 side's bit for bit (checked by the benchmark after the timed calls). FMI 3.0 has no "
+            "input derivatives: those cases have no FMI 3.0 side.", ""]
+    out += _table(["group", "fmu", "case", "h", "FMI 2.0 ns", "FMI 3.0 ns", "FMI 3.0 / FMI 2.0", "direct ns",
+                   "FMI 3.0 ratio", "same outputs"],
+                  [[e["group"], e["fmu"], e["case"], fmt(e.get("h")), fmt(e["fmi2_ns"]), fmt(e["ffi_ns"]),
+                    fmt(e["ffi_ns"] / e["fmi2_ns"], 3) if e["fmi2_ns"] else "-", fmt(e.get("direct_ns")),
+                    fmt(e.get("ratio"), 3), e.get("fmi3_same_outputs", "-")] for e in both])
+    out.append("")
+    return out
+
+
 def markdown(report: dict) -> str:
     out = ["# Benchmarks", ""]
     written = report.get("written_by") or f"Written {report['date']} by `{report['command']}`"
@@ -206,6 +265,8 @@ def markdown(report: dict) -> str:
                       [[e["group"], e["fmu"], e["case"], fmt(e.get("h")), fmt(e["ffi_ns"]), fmt(e.get("direct_ns")),
                         fmt(e.get("ratio"), 3), fmt(e.get("runs"))] for e in data["entries"]])
         out.append("")
+
+        out += _fmi3_section(data["entries"])
 
         py_entries = python_plant_entries(data)
         out += ["### The PythonFMU plant through the C ABI", ""]

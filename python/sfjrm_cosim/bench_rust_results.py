@@ -3,7 +3,9 @@ dlopens the packaged .so and calls it through the C ABI): loading, checking its 
 entry for a call.
 
 Shape (schema 1): {"schema": 1, "machine": {...}, "entries": [{"group", "fmu", "case", "h", "ffi_ns",
-"direct_ns", "ratio", "runs", ...}]}; ratio = ffi_ns / direct_ns, h and direct_ns may be null.
+"direct_ns", "ratio", "runs", ...}]}; ratio = ffi_ns / direct_ns, h and direct_ns may be null. An entry
+measured through the FMI 3.0 C ABI too has `fmi3_ns` (ns per call through `fmi3*`), `fmi3_ratio`
+(fmi3_ns / direct_ns) and `fmi3_same_outputs` (its outputs equal the FMI 2.0 side's bit for bit).
 
 What a controller entry was measured with is read from its extra fields when present
 (`output_feedback`, `eps`, `y_extrapolation_order`, `derivatives`, `n`), else from its `case` text:
@@ -52,7 +54,7 @@ def load(path: Path | None):
         missing = [k for k in REQUIRED if not isinstance(entry, dict) or k not in entry]
         if missing:
             raise NativeFileError(f"{path}: entry {i} lacks {', '.join(missing)}")
-        for key in ("ffi_ns", "direct_ns", "ratio", "h"):
+        for key in ("ffi_ns", "direct_ns", "ratio", "h", "fmi3_ns", "fmi3_ratio"):
             value = entry.get(key)
             if value is not None and (not isinstance(value, (int, float)) or not math.isfinite(value)):
                 raise NativeFileError(f"{path}: entry {i} ({entry['case']!r}): {key} = {value!r} is not a number")
