@@ -186,3 +186,114 @@ fn model_exchange_evaluations_allocate_nothing() {
     }
     assert_eq!(no_alloc::messages(), 0);
 }
+
+/// The FMI 3.0 entry points of the same library: co-simulation steps (fmi3SetFloat64,
+/// fmi3GetFloat64, fmi3DoStep) and model-exchange evaluations (fmi3SetTime,
+/// fmi3SetContinuousStates, fmi3GetContinuousStateDerivatives, fmi3GetEventIndicators) allocate
+/// nothing after a warm-up, as their FMI 2.0 twins do.
+#[test]
+fn fmi3_stepping_and_evaluations_allocate_nothing() {
+    use sfjrm::models::controller::INFO;
+    let token = std::ffi::CString::new(INFO.instantiation_token).unwrap();
+    // SAFETY (every call): valid strings, arrays of the given lengths, a live instance; no logger.
+    unsafe {
+        let cs = fmu::fmi3InstantiateCoSimulation(
+            c"controller3".as_ptr(),
+            token.as_ptr(),
+            c"".as_ptr(),
+            0,
+            0,
+            0,
+            0,
+            std::ptr::null(),
+            0,
+            std::ptr::null_mut(),
+            None,
+            std::ptr::null_mut(),
+        );
+        assert!(!cs.is_null());
+        assert_eq!(fmu::fmi3EnterInitializationMode(cs, 0, 0.0, 0.0, 0, 0.0), 0);
+        assert_eq!(fmu::fmi3ExitInitializationMode(cs), 0);
+        let mut out = [0.0; 7];
+        let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, 0.0);
+        let mut t = 0.0;
+        let mut step = |t: &mut f64, k: usize| {
+            let y = [0.1 * (k as f64 * 1e-3).cos(), 0.0, 0.0, 0.0, 0.0];
+            assert_eq!(
+                fmu::fmi3SetFloat64(cs, INPUTS.as_ptr(), 5, y.as_ptr(), 5),
+                0
+            );
+            assert_eq!(
+                fmu::fmi3GetFloat64(cs, OUTPUTS.as_ptr(), 7, out.as_mut_ptr(), 7),
+                0
+            );
+            let h = if k % 5 == 2 { 2e-3 } else { 1e-3 };
+            assert_eq!(
+                fmu::fmi3DoStep(
+                    cs,
+                    *t,
+                    h,
+                    1,
+                    &mut event,
+                    &mut terminate,
+                    &mut early,
+                    &mut last
+                ),
+                0
+            );
+            *t += h;
+            out[0]
+        };
+        let before = step(&mut t, 0);
+        let mut after = before;
+        let n = no_alloc::allocations(|| {
+            for k in 1..2000 {
+                after = step(&mut t, k);
+            }
+        });
+        assert_eq!(n, 0, "{n} heap allocations in 2000 FMI 3.0 steps");
+        assert!(
+            after != before && event == 0 && terminate == 0 && early == 0,
+            "u changed, no event"
+        );
+        fmu::fmi3FreeInstance(cs);
+
+        let me = fmu::fmi3InstantiateModelExchange(
+            c"controller3me".as_ptr(),
+            token.as_ptr(),
+            c"".as_ptr(),
+            0,
+            0,
+            std::ptr::null_mut(),
+            None,
+        );
+        assert!(!me.is_null());
+        assert_eq!(fmu::fmi3EnterInitializationMode(me, 0, 0.0, 0.0, 0, 0.0), 0);
+        assert_eq!(fmu::fmi3ExitInitializationMode(me), 0);
+        let (mut a, mut b, mut c, mut d, mut e, mut next) = (0u8, 0u8, 0u8, 0u8, 0u8, 0.0);
+        assert_eq!(
+            fmu::fmi3UpdateDiscreteStates(me, &mut a, &mut b, &mut c, &mut d, &mut e, &mut next),
+            0
+        );
+        assert_eq!(fmu::fmi3EnterContinuousTimeMode(me), 0);
+        let (mut x, mut dx, mut z) = ([0.05, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 6]);
+        let mut evaluate = |k: usize| {
+            assert_eq!(fmu::fmi3SetTime(me, k as f64 * 1e-4), 0);
+            assert_eq!(fmu::fmi3SetContinuousStates(me, x.as_ptr(), 4), 0);
+            assert_eq!(fmu::fmi3SetFloat64(me, &vr::y, 1, &0.1, 1), 0);
+            assert_eq!(
+                fmu::fmi3GetContinuousStateDerivatives(me, dx.as_mut_ptr(), 4),
+                0
+            );
+            assert_eq!(fmu::fmi3GetEventIndicators(me, z.as_mut_ptr(), 6), 0);
+            for (xi, di) in x.iter_mut().zip(dx) {
+                *xi += 1e-6 * di;
+            }
+        };
+        evaluate(0);
+        let n = no_alloc::allocations(|| (1..2000).for_each(&mut evaluate));
+        assert_eq!(n, 0, "{n} heap allocations in 2000 FMI 3.0 evaluations");
+        assert!(x[1] != 0.0, "the states moved");
+        fmu::fmi3FreeInstance(me);
+    }
+}
