@@ -198,18 +198,28 @@ def other_interface(function, kind):
 # --------------------------------------------------------------------------------------------
 
 class Model:
-    """What the cases need from modelDescription.xml."""
+    """What the cases need from modelDescription.xml, FMI 2.0 or FMI 3.0 (`fmi` is 2 or 3; the
+    FMI 3.0 types are named by their FMI 2.0 names: Float64 is "Real", Int32 "Integer")."""
 
     def __init__(self, unzip_dir):
         root = ET.parse(Path(unzip_dir) / "modelDescription.xml").getroot()
-        self.guid = root.get("guid")
+        self.fmi = 3 if root.get("fmiVersion", "").startswith("3") else 2
+        self.guid = root.get("guid") if self.fmi == 2 else root.get("instantiationToken")
         self.identifier = root.find("CoSimulation").get("modelIdentifier")
-        self.so = Path(unzip_dir) / "binaries" / "linux64" / f"{self.identifier}.so"
-        self.ni = int(root.get("numberOfEventIndicators", "0"))
-        self.nx = len(root.find("ModelStructure").findall("Derivatives/Unknown"))
+        platform = "linux64" if self.fmi == 2 else "x86_64-linux"
+        self.so = Path(unzip_dir) / "binaries" / platform / f"{self.identifier}.so"
         self.vars = []
-        for sv in root.iter("ScalarVariable"):
-            ty = next(ch.tag for ch in sv if ch.tag in ("Real", "Integer", "Boolean", "String"))
+        if self.fmi == 2:
+            self.ni = int(root.get("numberOfEventIndicators", "0"))
+            self.nx = len(root.find("ModelStructure").findall("Derivatives/Unknown"))
+            variables = [(sv, next(ch.tag for ch in sv if ch.tag in ("Real", "Integer", "Boolean", "String")))
+                         for sv in root.iter("ScalarVariable")]
+        else:
+            self.ni = len(root.find("ModelStructure").findall("EventIndicator"))
+            self.nx = len(root.find("ModelStructure").findall("ContinuousStateDerivative"))
+            names = {"Float64": "Real", "Int32": "Integer", "Boolean": "Boolean", "String": "String"}
+            variables = [(v, names[v.tag]) for v in root.find("ModelVariables")]
+        for sv, ty in variables:
             self.vars.append({"name": sv.get("name"), "vr": int(sv.get("valueReference")),
                               "causality": sv.get("causality", "local"),
                               "variability": sv.get("variability", "continuous"), "type": ty})
@@ -1237,14 +1247,23 @@ def _(ctx):
 
 # --------------------------------------------------------------------------------------------
 
+def registry(unzip_dir):
+    """(the Ctx class, the cases) for the unzipped archive: FMI 2.0 or FMI 3.0 (hostile_fmi3.py)."""
+    if Model(unzip_dir).fmi == 3:
+        import hostile_fmi3
+        return hostile_fmi3.Ctx3, hostile_fmi3.CASES3
+    return Ctx, CASES
+
+
 def main(argv):
     unzip_dir, names = argv[1], argv[2:]
-    ctx = Ctx(unzip_dir)
+    context, cases = registry(unzip_dir)
+    ctx = context(unzip_dir)
     for name in names:
         print(f"START {name}", file=sys.stderr, flush=True)
         global TRIED
         TRIED = 0
-        f, _ = CASES[name]
+        f, _ = cases[name]
         try:
             f(ctx)
             result = {"case": name, "ok": True, "detail": ""}
@@ -1257,4 +1276,6 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    main(sys.argv)
+    # run as the imported module, whose globals (TRIED) hostile_fmi3.py shares
+    import hostile_driver
+    hostile_driver.main(sys.argv)

@@ -4,7 +4,11 @@ bad steps, bad communication points, unknown log categories and double frees, in
 in model exchange (every function of each interface in every state where the standard forbids it,
 those of the other interface everywhere; nx/ni other than the model's; non-finite states and times;
 time set before the last accepted time; FMU states of one interface offered to the other)
-(tests/hostile_driver.py holds the cases and the FMI 2.0 state tables they are derived from).
+(tests/hostile_driver.py holds the cases and the FMI 2.0 state tables they are derived from). The
+same for the FMI 3.0 entry points of the FMI 3.0 archives dist/fmi3/<Model>.fmu (tests/hostile_fmi3.py:
+the FMI 3.0 state tables, fmi3Instantiate* with NULL or wrong tokens and no logger, nValues other
+than nValueReferences, fmi3DoStep's NULL outputs and lastSuccessfulTime, serialization into buffers
+too small, damaged bytes, and the functions for what the FMUs do not have).
 
 Every case runs in a child process (tests/hostile_driver.py), so that a crash (a signal) or a hang
 (a timeout) fails that case instead of killing pytest. Cases where a crash is unlikely share a
@@ -12,7 +16,8 @@ child; a case that could crash (NULL pointers, double frees) or hang (step sizes
 When a shared child dies, the case it was running is failed with the last call it announced and
 the remaining cases run in a new child.
 
-Each case asserts the contract of README.md ("How the FMUs behave towards a master"): fmi2Error,
+Each case asserts the contract of README.md ("How the FMUs behave towards a master"): fmi2Error
+(fmi3Error),
 an Error message through the logger naming the function, no change to the instance (its
 serialized FMU state is the same bytes before and after), and a later allowed call succeeds.
 
@@ -29,6 +34,7 @@ import fmpy
 import pytest
 
 import hostile_driver as driver
+import hostile_fmi3
 
 HERE = Path(__file__).resolve().parent
 FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
@@ -39,8 +45,8 @@ CASE_TIMEOUT = 10.0   # seconds for a child running one case
 KNOWN_BUGS = {}
 
 
-def _isolated(name):
-    return driver.CASES[name][1] or name.startswith("null[")
+def _isolated(name, cases=driver.CASES):
+    return cases[name][1] or name.split("[")[0].endswith("null")
 
 
 def _run_child(unzip_dir, names, timeout):
@@ -122,32 +128,52 @@ def hostile_counts(request):
     return counts
 
 
-@pytest.fixture(scope="module", params=FMUS)
-def hostile_results(request, tmp_path_factory, hostile_counts):
-    model = request.param
-    fmu = Path(request.config.getoption("--dist-dir")).resolve() / f"{model}.fmu"
+def _hostile_results(request, tmp_path_factory, hostile_counts, model, fmi):
+    """Every case of the standard's suite (hostile_driver.CASES, or hostile_fmi3.CASES3 on the FMI 3.0
+    archive dist/fmi3/<model>.fmu), the batched ones in one child, the isolated ones each in its own."""
+    dist = Path(request.config.getoption("--dist-dir")).resolve()
+    fmu = (dist / "fmi3" if fmi == 3 else dist) / f"{model}.fmu"
     if not fmu.is_file():
         pytest.fail(f"{fmu} does not exist: run `cargo xtask dist` first", pytrace=False)
-    unzip_dir = Path(fmpy.extract(str(fmu), str(tmp_path_factory.mktemp(f"hostile_{model}"))))
-    names = list(driver.CASES)
-    batched = [n for n in names if not _isolated(n)]
-    results = run_cases(unzip_dir, batched, BATCH_TIMEOUT)
+    unzip_dir = Path(fmpy.extract(str(fmu), str(tmp_path_factory.mktemp(f"hostile{fmi}_{model}"))))
+    cases = driver.CASES if fmi == 2 else hostile_fmi3.CASES3
+    names = list(cases)
+    results = run_cases(unzip_dir, [n for n in names if not _isolated(n, cases)], BATCH_TIMEOUT)
     for n in names:
-        if _isolated(n):
+        if _isolated(n, cases):
             results.update(run_cases(unzip_dir, [n], CASE_TIMEOUT))
-    hostile_counts.rows[model] = results
+    hostile_counts.rows[model if fmi == 2 else f"{model} (FMI 3.0)"] = results
     return model, results
 
 
-@pytest.mark.parametrize("case", list(driver.CASES))
-def test_hostile(hostile_results, case, request):
-    model, results = hostile_results
+@pytest.fixture(scope="module", params=FMUS)
+def hostile_results(request, tmp_path_factory, hostile_counts):
+    return _hostile_results(request, tmp_path_factory, hostile_counts, request.param, 2)
+
+
+@pytest.fixture(scope="module", params=FMUS)
+def hostile_results3(request, tmp_path_factory, hostile_counts):
+    return _hostile_results(request, tmp_path_factory, hostile_counts, request.param, 3)
+
+
+def _check(results, case, request):
+    model, results = results
     reason = KNOWN_BUGS.get((model, case)) or KNOWN_BUGS.get((None, case))
     if reason:
         request.applymarker(pytest.mark.xfail(reason=reason, strict=True))
     r = results.get(case)
     assert r is not None, f"{model} {case}: no result"
     assert r["ok"], f"{model} {case}: {r['detail']}"
+
+
+@pytest.mark.parametrize("case", list(driver.CASES))
+def test_hostile(hostile_results, case, request):
+    _check(hostile_results, case, request)
+
+
+@pytest.mark.parametrize("case", list(hostile_fmi3.CASES3))
+def test_hostile_fmi3(hostile_results3, case, request):
+    _check(hostile_results3, case, request)
 
 
 def test_state_table_covers_every_function():
@@ -163,3 +189,18 @@ def test_state_table_covers_every_function():
     assert all(not driver.ALLOWED_ME[f] for f in driver.CS_FUNCTIONS)
     assert set(driver.SIGNATURES) == every | {"fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"}
     assert driver.count_state_calls() > 0
+
+
+def test_fmi3_tables_cover_every_function():
+    """The FMI 3.0 suite names every one of the 75 functions of fmi3Functions.h (test_exports'
+    list): the state tables hold those that take an instance, but fmi3FreeInstance and the
+    functions for what the FMUs do not have (refused in every state); each interface allows the
+    other's functions in no state."""
+    from test_exports import FMI3_FUNCTIONS
+
+    t = hostile_fmi3
+    assert set(t.SIGNATURES3) == FMI3_FUNCTIONS
+    assert set(t.ALLOWED3) | set(t.UNSUPPORTED3) | set(t.NO_INSTANCE3) | {"fmi3FreeInstance"} == FMI3_FUNCTIONS
+    assert set(t.ALLOWED3) == set(t.ALLOWED3_ME)
+    assert all(not t.ALLOWED3[f] for f in t.ME_ONLY3) and all(not t.ALLOWED3_ME[f] for f in t.CS_ONLY3)
+    assert t.count_state_calls3() > 0

@@ -20,6 +20,7 @@ import re
 import shutil
 import struct
 import subprocess
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -191,25 +192,47 @@ def test_cycles_leak_nothing(fmus, driver, valgrind):
 
 # Cases that, by design, hand the FMU pointers to memory that is not (or no longer) what the FMU
 # expects: its best-effort check reads the magic tag there, which memcheck rightly reports.
-BY_DESIGN_INVALID_READS = {"misc[foreign FMU state pointers]", "free[double free of an instance, best-effort]",
-                           "free[double free of an FMU state, best-effort]"}
+BY_DESIGN_INVALID_READS = {f"{p}{n}" for p in ("", "fmi3_") for n in (
+    "misc[foreign FMU state pointers]", "free[double free of an instance, best-effort]",
+    "free[double free of an FMU state, best-effort]")}
 
 
+@pytest.fixture(scope="module")
+def all_fmus3(request, tmp_path_factory):
+    """The FMI 3.0 archives of the three FMUs, unzipped: {model: directory}."""
+    dist = Path(request.config.getoption("--dist-dir")).resolve() / "fmi3"
+    out = {}
+    for model in ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor"):
+        fmu = dist / f"{model}.fmu"
+        if not fmu.is_file():
+            pytest.fail(f"{fmu} does not exist: run `cargo xtask dist` first", pytrace=False)
+        out[model] = tmp_path_factory.mktemp(f"mem3_{model}")
+        with zipfile.ZipFile(fmu) as z:
+            z.extractall(out[model])
+    return out
+
+
+@pytest.mark.parametrize("fmi", [2, 3], ids=["fmi2", "fmi3"])
 @pytest.mark.parametrize("which", [0, 1, 2], ids=["plant", "controller", "sensor"])
-def test_hostile_suite_memcheck_clean(which, all_fmus, valgrind):
-    """Every case of tests/hostile_driver.py but those above, under memcheck: every case passes and
-    memcheck reports no error. CPython's own uninitialised-value reports inside libpython are
-    suppressed (tests/c_master/cpython.supp: only errors whose top frames are in libpython)."""
+def test_hostile_suite_memcheck_clean(which, fmi, all_fmus, all_fmus3, valgrind):
+    """Every case of tests/hostile_driver.py (fmi2) or tests/hostile_fmi3.py (fmi3, on the FMI 3.0
+    archive) but those above, under memcheck: every case passes and memcheck reports no error.
+    CPython's own uninitialised-value reports inside libpython are suppressed
+    (tests/c_master/cpython.supp: only errors whose top frames are in libpython)."""
     import json
     import sys
 
     import hostile_driver
+    import hostile_fmi3
 
-    names = [n for n in hostile_driver.CASES if n not in BY_DESIGN_INVALID_READS]
+    cases = hostile_driver.CASES if fmi == 2 else hostile_fmi3.CASES3
+    names = [n for n in cases if n not in BY_DESIGN_INVALID_READS]
+    unzipped = all_fmus[which].dir if fmi == 2 else all_fmus3[("FlexibleJointPlant", "SmcHgoController",
+                                                               "EncoderSensor")[which]]
     here = Path(__file__).resolve().parent
     run = subprocess.run(
         [*valgrind[:3], f"--suppressions={here / 'c_master' / 'cpython.supp'}", "--errors-for-leak-kinds=none",
-         sys.executable, str(here / "hostile_driver.py"), str(all_fmus[which].dir), *names],
+         sys.executable, str(here / "hostile_driver.py"), str(unzipped), *names],
         capture_output=True, text=True, timeout=600, cwd=here,
         env={"PYTHONMALLOC": "malloc", "PATH": "/usr/bin:/bin"})
     results = [json.loads(line) for line in run.stdout.splitlines() if line.startswith("{")]
