@@ -7,8 +7,9 @@ their states a master reaches (instantiated, initialization mode, step complete,
 continuous-time mode, terminated), each after the selector byte the target reads (bit 0 the plant or the
 controller, bit 7 the encoder, bit 1 the interface, bit 2 whether its own instance is initialized, bit 3 whether the target
 recomputes the CRC-32). call_sequence: a start, steps
-and an FMU-state round trip of each model and interface, in the target's encoding (see the doc
-comment of fuzz_targets/call_sequence.rs).
+and an FMU-state round trip of each model and interface, through FMI 2.0 and FMI 3.0 (selector bit 3),
+in the target's encoding (see the doc comment of fuzz_targets/call_sequence.rs). Existing files are
+kept (a file is named by the SHA-1 of its bytes).
 """
 
 import ctypes as C
@@ -85,6 +86,17 @@ def main(dist):
             write("call_sequence", bytes([model_bit]) + bytes(cs))
             write("call_sequence", bytes([model_bit | 2]) + bytes(me))
             write("call_sequence", bytes([model_bit | 2 | 4]) + bytes(me))
+            # FMI 3.0 (bit 3): fmi3EnterInitializationMode takes the experiment (op 0), a step reads
+            # one more byte (its NULL outputs), fmi3UpdateDiscreteStates six (its six outputs)
+            start3 = [0, 0, 0, 0, 2]
+            step3 = [11, 0, 0, 0, 0]
+            cs3 = start3 + step3 * 3 + round_trip + step3 + [3]
+            me3 = start3 + [19, 21, 1, 22, 0, *[1, 140] * nx, 0, 23, 0, 0, 24, 0, 0, 20, 0, 0,
+                            17, 18, 0, 0, 0, 0, 0, 0, 19] + round_trip + [21, 2, 20, 0, 0, 3]
+            write("call_sequence", bytes([model_bit | 8]) + bytes(cs3))
+            write("call_sequence", bytes([model_bit | 8 | 4]) + bytes(cs3))
+            write("call_sequence", bytes([model_bit | 8 | 2]) + bytes(me3))
+            write("call_sequence", bytes([model_bit | 8 | 2 | 4]) + bytes(me3))
     print(f"wrote {HERE / 'corpus'}")
 
 

@@ -12,6 +12,9 @@
   fmi2DoStep, calls in the wrong mode): no memcheck error, nothing lost, and the final theta1 and
   xi_hat1 bit-identical natively, under valgrind and in tests/test_threads.py's Python integrator of
   the same loop through ctypes.
+- fmi3 closed loop: the closed loop above through the FMI 3.0 functions (500 steps, FMU states through
+  bytes, 14 refused calls): bit for bit the FMI 2.0 run's final values, no memcheck error, nothing lost.
+- the hostile suites of FMI 2.0 and FMI 3.0 (tests/hostile_driver.py, tests/hostile_fmi3.py) under memcheck.
 
 valgrind is required: the tests fail (they do not skip) when it is missing.
 """
@@ -22,6 +25,7 @@ import struct
 import subprocess
 import zipfile
 from pathlib import Path
+from xml.etree import ElementTree
 
 import pytest
 
@@ -168,6 +172,46 @@ def test_closed_loop_memcheck_clean_and_same_result(feedback, fmus, driver, valg
     theta1, u = fmpy_final(plant, ctrl, feedback == "output")
     assert abs(float(want["theta1"][0]) - theta1) <= 1e-12, (want, theta1)
     assert abs(float(want["u"][0]) - u) <= 1e-12, (want, u)
+
+
+FMI3_STOP = 0.05  # 500 steps of STEP
+
+
+@pytest.mark.parametrize("feedback", ["output", "state"])
+def test_fmi3_closed_loop_memcheck_clean_and_equal_to_fmi2(feedback, fmus, all_fmus3, driver, valgrind):
+    """The C master's closed loop (FMU states through bytes mid-run, refused calls) through the FMI 3.0
+    functions of the FMI 3.0 archives' libraries (`api=fmi3`: the same loop code, adapters to fmi3*;
+    two refusals more, nValues other than nValueReferences and fmi3DoStep without lastSuccessfulTime):
+    theta1, u and xi_hat1 bit for bit those of the FMI 2.0 functions; under memcheck 0 errors, nothing
+    lost, the same bits."""
+    plant, ctrl = fmus
+    args2 = [a if not a.startswith("stop=") else f"stop={FMI3_STOP!r}" for a in closed_loop_args(plant, ctrl, feedback)]
+    fmi3 = {}
+    for label, model in (("plant", "FlexibleJointPlant"), ("ctrl", "SmcHgoController")):
+        root = ElementTree.parse(all_fmus3[model] / "modelDescription.xml").getroot()
+        so = all_fmus3[model] / "binaries" / "x86_64-linux" / f"{model}.so"
+        fmi3.update({f"{label}.guid": root.get("instantiationToken"), f"{label}.so": str(so)})
+    args3 = [f"{a.split('=', 1)[0]}={fmi3[a.split('=', 1)[0]]}" if a.split("=", 1)[0] in fmi3 else a
+             for a in args2] + ["api=fmi3"]
+    assert args3 != args2 + ["api=fmi3"]
+
+    native2 = run([str(driver), *args2])
+    native3 = run([str(driver), *args3])
+    for native, refused in ((native2, 12), (native3, 14)):
+        assert native.returncode == 0, native.stderr[-3000:]
+        assert "state-restore ok" in native.stdout
+        assert re.search(rf"^refused {refused}$", native.stdout, re.M), native.stdout
+    want = final_values(native2.stdout)
+    assert set(want) == {"theta1", "u", "xi_hat1"}, native2.stdout
+    assert final_values(native3.stdout) == want, (native3.stdout, native2.stdout)  # "%a": bit for bit
+
+    vg = run([*valgrind, str(driver), *args3])
+    assert memcheck_errors(vg.stderr) == 0 and vg.returncode == 0, vg.stderr[-6000:]
+    leaks = leak_summary(vg.stderr)
+    if "All heap blocks were freed -- no leaks are possible" in vg.stderr:
+        leaks = {"definitely lost": 0, "indirectly lost": 0}
+    assert leaks.get("definitely lost") == 0 and leaks.get("indirectly lost") == 0, (leaks, vg.stderr[-3000:])
+    assert final_values(vg.stdout) == want, (vg.stdout, native2.stdout)
 
 
 def test_cycles_leak_nothing(fmus, driver, valgrind):

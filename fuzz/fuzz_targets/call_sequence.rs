@@ -1,8 +1,12 @@
-//! Sequences of FMI 2.0 calls (co-simulation and model exchange) decoded from the input, on one
-//! instance of the plant, the controller or the encoder.
+//! Sequences of FMI 2.0 or FMI 3.0 calls (co-simulation and model exchange) decoded from the
+//! input, on one instance of the plant, the controller or the encoder.
 //!
 //! Input: a selector byte (bit 0: plant or controller; bit 7: the encoder instead; bit 1:
-//! co-simulation or model exchange; bit 2: logging on), then operations, each an opcode byte followed by the bytes its arguments
+//! co-simulation or model exchange; bit 2: logging on; bit 3: FMI 3.0, the instance made by
+//! `fmi3Instantiate...` and every operation through the `fmi3*` adapters: `fmi3EnterInitializationMode`
+//! for the experiment, `nValues` other than `nValueReferences` now and then, `fmi3DoStep`'s and
+//! `fmi3UpdateDiscreteStates`'s outputs NULL now and then, the numbers of states and indicators,
+//! the functions for what the FMUs do not have, instantiating without a logger), then operations, each an opcode byte followed by the bytes its arguments
 //! take (see [`Reader`]): lifecycle calls, getters and setters of any value reference with
 //! special or raw values, steps, times, continuous states of any length, NULL arrays and
 //! pointers, FMU states got, set, freed, serialized, damaged and deserialized, calls on a NULL
@@ -14,7 +18,9 @@
 //! valid `fmi2DoStep` is refused and the getters work); `fmi2SetTime` never accepts a
 //! non-finite time or one before the last accepted time; `fmi2SetContinuousStates` never a
 //! non-finite value or a count other than the model's; accepted serialized bytes deserialize
-//! into a state that serializes to the same bytes.
+//! into a state that serializes to the same bytes. FMI 3.0: an accepted `fmi3DoStep` returns no
+//! event, no termination, no early return and `lastSuccessfulTime` = t + h; a `nValues` other than
+//! `nValueReferences` and the functions the FMUs do not have give Error.
 
 #![no_main]
 #![feature(c_variadic)]
@@ -27,10 +33,10 @@ use std::ptr::{null, null_mut};
 use common::*;
 use libfuzzer_sys::fuzz_target;
 use sfjrm::fmi::Model;
-use sfjrm::fmi::ffi::calls;
-use sfjrm::fmi::ffi::{Component, EventInfo, FmuState};
+use sfjrm::fmi::ffi::{Boolean3, Component, EventInfo, FmuState};
+use sfjrm::fmi::ffi::{calls, fmi3};
 use sfjrm::fmi::instance::TIME_TOLERANCE;
-use sfjrm::fmi::state_machine::Call;
+use sfjrm::fmi::state_machine::{Call, Interface};
 
 const MAX_OPS: usize = 64;
 
@@ -45,6 +51,35 @@ fuzz_target!(|data: &[u8]| {
         Run::<Controller>::new(selector).go(&mut r);
     }
 });
+
+fn interface(kind: c_int) -> Interface {
+    if kind == ME {
+        Interface::ModelExchange
+    } else {
+        Interface::CoSimulation
+    }
+}
+
+/// The serialized state taken before a call that returned Error (for "changes nothing"); the
+/// snapshot freed either way.
+fn before_bytes<M: Model>(
+    api: &Api<M>,
+    c: Component,
+    before: Option<FmuState>,
+    status: c_int,
+) -> Option<Vec<u8>> {
+    before
+        .map(|mut s| {
+            let bytes = if status == ERROR {
+                api.serialize(c, s)
+            } else {
+                None
+            };
+            api.free_state(c, &mut s);
+            bytes
+        })
+        .flatten()
+}
 
 /// The input as arguments; past its end every read gives 0.
 struct Reader<'a> {
@@ -118,6 +153,8 @@ struct Run<M: Model> {
     c: Component,
     kind: c_int,
     logging: bool,
+    /// FMI 3.0: the `fmi3*` functions.
+    fmi3: bool,
     /// Live FMU states of `c`.
     states: Vec<FmuState>,
     /// Serialized states (valid across instances of this model).
@@ -147,18 +184,28 @@ impl<M: Model> Run<M> {
         let api = Api::<M>::new();
         let kind = if selector & 2 == 0 { CS } else { ME };
         let logging = selector & 4 != 0;
+        let fmi3 = selector & 8 != 0;
         let mut vrs: Vec<u32> = M::INFO.variables.iter().map(|v| v.vr).collect();
+        if fmi3 {
+            // `time` and the event indicators' variables (value references 1000 ...)
+            vrs.extend((0..=M::INFO.event_indicators as u32).map(|k| 1000 + k));
+        }
         vrs.extend([vrs.iter().max().copied().unwrap_or(0) + 1, u32::MAX]);
-        let c = api.instantiate(c"fuzzed", kind, &api.guid, logging);
+        let c = if fmi3 {
+            api.instantiate3(c"fuzzed", interface(kind), &api.token, logging, true)
+        } else {
+            api.instantiate(c"fuzzed", kind, &api.guid, logging)
+        };
         assert!(
             !c.is_null(),
-            "fmi2Instantiate with valid arguments returned NULL"
+            "instantiation with valid arguments returned NULL"
         );
         Run {
             api,
             c,
             kind,
             logging,
+            fmi3,
             states: Vec::new(),
             blobs: Vec::new(),
             t: 0.0,
@@ -222,13 +269,27 @@ impl<M: Model> Run<M> {
             match code {
                 0 => {
                     let (start, stop_def, stop) = (r.real(), c_int::from(r.flag()), r.real());
-                    let st = calls::setup_experiment::<M>(c, start, stop_def, stop);
+                    let (st, call) = if self.fmi3 {
+                        let st =
+                            fmi3::enter_initialization_mode::<M>(c, start, stop_def as u8, stop);
+                        (st, Call::EnterInitializationMode)
+                    } else {
+                        let st = calls::setup_experiment::<M>(c, start, stop_def, stop);
+                        (st, Call::SetupExperiment)
+                    };
                     if st == OK {
                         self.t = start;
                         self.start = Some(start);
                         self.accepted = Some(start);
                     }
-                    (st, Call::SetupExperiment)
+                    (st, call)
+                }
+                1 if self.fmi3 => {
+                    let st = fmi3::enter_initialization_mode::<M>(c, 0.0, 0, 0.0);
+                    if st == OK {
+                        (self.t, self.start, self.accepted) = (0.0, Some(0.0), Some(0.0));
+                    }
+                    (st, Call::EnterInitializationMode)
                 }
                 1 => (
                     calls::simple::<M>(c, Call::EnterInitializationMode),
@@ -254,7 +315,9 @@ impl<M: Model> Run<M> {
                     // fmi2GetReal / fmi2SetReal of up to 4 references
                     let n = (r.byte() % 5) as usize;
                     let vr: Vec<u32> = (0..n).map(|_| self.vr(r)).collect();
-                    let mut vals: Vec<f64> = (0..n).map(|_| r.real()).collect();
+                    // room for one more value: FMI 3.0 passes nValues = n + 1 now and then
+                    let mut vals: Vec<f64> = (0..=n).map(|_| r.real()).collect();
+                    let n_values = self.n_values(r, n);
                     let (pv, px) = (
                         if r.null() { null() } else { vr.as_ptr() },
                         if r.null() {
@@ -263,7 +326,15 @@ impl<M: Model> Run<M> {
                             vals.as_mut_ptr()
                         },
                     );
-                    if code == 5 {
+                    if self.fmi3 {
+                        let st = if code == 5 {
+                            fmi3::get::<M, f64>(c, Call::GetReal, pv, n, px, n_values)
+                        } else {
+                            fmi3::set::<M, f64>(c, Call::SetReal, pv, n, px, n_values)
+                        };
+                        self.expect_count(st, n, n_values);
+                        (st, [Call::GetReal, Call::SetReal][code as usize - 5])
+                    } else if code == 5 {
                         (
                             calls::get::<M, f64>(c, Call::GetReal, pv, n, px),
                             Call::GetReal,
@@ -278,7 +349,21 @@ impl<M: Model> Run<M> {
                 7 | 8 => {
                     let vr = [self.vr(r)];
                     let mut v = [r.u32() as i32];
-                    if code == 7 {
+                    if self.fmi3 {
+                        let st = if code == 7 {
+                            fmi3::get::<M, i32>(
+                                c,
+                                Call::GetInteger,
+                                vr.as_ptr(),
+                                1,
+                                v.as_mut_ptr(),
+                                1,
+                            )
+                        } else {
+                            fmi3::set::<M, i32>(c, Call::SetInteger, vr.as_ptr(), 1, v.as_ptr(), 1)
+                        };
+                        (st, [Call::GetInteger, Call::SetInteger][code as usize - 7])
+                    } else if code == 7 {
                         (
                             calls::get::<M, i32>(
                                 c,
@@ -299,7 +384,15 @@ impl<M: Model> Run<M> {
                 9 | 10 => {
                     let vr = [self.vr(r)];
                     let mut v = [c_int::from(r.byte()) - 1];
-                    if code == 9 {
+                    if self.fmi3 {
+                        let mut b: [Boolean3; 1] = [v[0] as u8];
+                        let st = if code == 9 {
+                            fmi3::get_boolean::<M>(c, vr.as_ptr(), 1, b.as_mut_ptr(), 1)
+                        } else {
+                            fmi3::set_boolean::<M>(c, vr.as_ptr(), 1, b.as_ptr(), 1)
+                        };
+                        (st, [Call::GetBoolean, Call::SetBoolean][code as usize - 9])
+                    } else if code == 9 {
                         (
                             calls::get_boolean::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr()),
                             Call::GetBoolean,
@@ -320,7 +413,11 @@ impl<M: Model> Run<M> {
                     let h = [1e-3, 1e-4, 1e-4, 1e-2][r.byte() as usize % 4];
                     let h = if r.byte() % 8 == 7 { r.real() } else { h };
                     expect.may_fail_into_error = true;
-                    let st = calls::do_step::<M>(c, t, h);
+                    let st = if self.fmi3 {
+                        self.step3(c, t, h, r.byte() % 16 == 15)
+                    } else {
+                        calls::do_step::<M>(c, t, h)
+                    };
                     if st == OK || st == WARNING {
                         self.t = t + h;
                     }
@@ -429,6 +526,30 @@ impl<M: Model> Run<M> {
                     calls::mode::<M>(c, Call::EnterEventMode),
                     Call::EnterEventMode,
                 ),
+                18 if self.fmi3 => {
+                    let mut flags: [Boolean3; 5] = [7; 5];
+                    let mut next = -1.0;
+                    let p: [*mut Boolean3; 5] = std::array::from_fn(|k| {
+                        if r.null() {
+                            null_mut()
+                        } else {
+                            &mut flags[k] as *mut Boolean3
+                        }
+                    });
+                    let pt = if r.null() {
+                        null_mut()
+                    } else {
+                        &mut next as *mut f64
+                    };
+                    let st = fmi3::update_discrete_states::<M>(c, p[0], p[1], p[2], p[3], p[4], pt);
+                    if st == OK {
+                        assert!(
+                            flags[..4] == [0; 4] && flags[4] <= 1,
+                            "fmi3UpdateDiscreteStates: flags {flags:?}"
+                        );
+                    }
+                    (st, Call::NewDiscreteStates)
+                }
                 18 => {
                     let mut info = EventInfo {
                         new_discrete_states_needed: 7,
@@ -452,6 +573,24 @@ impl<M: Model> Run<M> {
                     calls::mode::<M>(c, Call::EnterContinuousTimeMode),
                     Call::EnterContinuousTimeMode,
                 ),
+                20 if self.fmi3 => {
+                    let (mut e, mut s): (Boolean3, Boolean3) = (7, 7);
+                    let pe = if r.null() {
+                        null_mut()
+                    } else {
+                        &mut e as *mut Boolean3
+                    };
+                    let ps = if r.null() {
+                        null_mut()
+                    } else {
+                        &mut s as *mut Boolean3
+                    };
+                    let st = fmi3::completed_integrator_step::<M>(c, pe, ps);
+                    if st == OK {
+                        assert!(e == 0 && s == 0, "fmi3CompletedIntegratorStep: ({e}, {s})");
+                    }
+                    (st, Call::CompletedIntegratorStep)
+                }
                 20 => {
                     let (mut e, mut s) = (7, 7);
                     let pe = if r.null() {
@@ -524,6 +663,46 @@ impl<M: Model> Run<M> {
                     };
                     (calls::vector::<M>(c, call, p, n), call)
                 }
+                27 if self.fmi3 => {
+                    // no input derivatives in FMI 3.0: the numbers of states and indicators
+                    let call = if r.flag() {
+                        Call::GetNumberOfContinuousStates
+                    } else {
+                        Call::GetNumberOfEventIndicators
+                    };
+                    let mut n = usize::MAX;
+                    let p = if r.null() {
+                        null_mut()
+                    } else {
+                        &mut n as *mut usize
+                    };
+                    let st = fmi3::number_of::<M>(c, call, p);
+                    if st == OK {
+                        let want = if call == Call::GetNumberOfContinuousStates {
+                            self.api.nx()
+                        } else {
+                            self.api.ni()
+                        };
+                        assert_eq!(n, want, "{}", call.name());
+                    }
+                    (st, call)
+                }
+                28 if self.fmi3 => {
+                    let vr = [self.vr(r), self.vr(r)];
+                    let order = [c_int::from(r.byte() % 6) - 1; 2];
+                    let mut v = [r.real(); 2];
+                    let n_values = self.n_values(r, 1);
+                    let st = fmi3::get_output_derivatives::<M>(
+                        c,
+                        vr.as_ptr(),
+                        1,
+                        order.as_ptr(),
+                        v.as_mut_ptr(),
+                        n_values,
+                    );
+                    self.expect_count(st, 1, n_values);
+                    (st, Call::GetRealOutputDerivatives)
+                }
                 27 | 28 => {
                     let vr = [self.vr(r)];
                     let order = [c_int::from(r.byte() % 6) - 1];
@@ -563,6 +742,16 @@ impl<M: Model> Run<M> {
                     let pick = [cats[r.byte() as usize % 5].as_ptr()];
                     let on = c_int::from(r.flag() && self.logging);
                     let n = (r.byte() % 2) as usize;
+                    let cats = if n == 0 { null() } else { pick.as_ptr() };
+                    if self.fmi3 {
+                        let st = fmi3::set_debug_logging::<M>(c, on as u8, n, cats);
+                        return self.check(
+                            Call::SetDebugLogging,
+                            st,
+                            before_bytes(&self.api, c, before, st),
+                            expect,
+                        );
+                    }
                     (
                         calls::set_debug_logging::<M>(
                             c,
@@ -572,6 +761,20 @@ impl<M: Model> Run<M> {
                         ),
                         Call::SetDebugLogging,
                     )
+                }
+                30 | 32 if self.fmi3 => {
+                    // what the FMUs do not have: Error in every state
+                    let call = [
+                        Call::Unsupported("fmi3GetFloat32"),
+                        Call::EnterStepMode,
+                        Call::EnterConfigurationMode,
+                        Call::ExitConfigurationMode,
+                        Call::EvaluateDiscreteStates,
+                        Call::GetAdjointDerivative,
+                    ][r.byte() as usize % 6];
+                    let st = fmi3::unsupported::<M>(c, call, "not provided");
+                    assert_eq!(status_ok(call.name(), st), ERROR, "{}", call.name());
+                    (st, call)
                 }
                 30 => {
                     let kind = c_int::from(r.byte() % 6) - 1;
@@ -589,6 +792,10 @@ impl<M: Model> Run<M> {
                         )
                     }
                 }
+                31 if self.fmi3 => (
+                    fmi3::unsupported::<M>(c, Call::GetDirectionalDerivative, "not provided"),
+                    Call::GetDirectionalDerivative,
+                ),
                 31 => (
                     calls::unsupported::<M>(c, Call::GetDirectionalDerivative),
                     Call::GetDirectionalDerivative,
@@ -596,7 +803,15 @@ impl<M: Model> Run<M> {
                 32 => (calls::simple::<M>(c, Call::CancelStep), Call::CancelStep),
                 33 => {
                     // a call on a NULL instance
-                    let st = match r.byte() % 6 {
+                    let pick = r.byte() % 6;
+                    let st = match pick {
+                        0 if self.fmi3 => self.step3(null_mut(), 0.0, 1e-3, false),
+                        4 if self.fmi3 => {
+                            fmi3::enter_initialization_mode::<M>(null_mut(), 0.0, 0, 0.0)
+                        }
+                        5 if self.fmi3 => {
+                            fmi3::get::<M, f64>(null_mut(), Call::GetReal, null(), 0, null_mut(), 0)
+                        }
                         0 => calls::do_step::<M>(null_mut(), 0.0, 1e-3),
                         1 => calls::set_time::<M>(null_mut(), 0.0),
                         2 => calls::vector::<M>(null_mut(), Call::GetDerivatives, null_mut(), 0),
@@ -615,17 +830,42 @@ impl<M: Model> Run<M> {
                     // free and instantiate again, either interface, or a refused instantiation
                     let kind = c_int::from(r.byte() % 3) - (r.byte() % 2) as c_int;
                     let bad_guid = r.byte() % 8 == 7;
-                    let guid: &std::ffi::CStr = if bad_guid {
-                        c"{00000000-0000-0000-0000-000000000000}"
+                    let other = if self.fmi3 {
+                        // the FMI 2.0 GUID is a wrong token; no logger now and then
+                        let kind = if kind == ME { ME } else { CS };
+                        let token = if bad_guid {
+                            &self.api.guid
+                        } else {
+                            &self.api.token
+                        };
+                        let other = self.api.instantiate3(
+                            c"other",
+                            interface(kind),
+                            token,
+                            self.logging,
+                            !r.null(),
+                        );
+                        assert_eq!(
+                            other.is_null(),
+                            bad_guid,
+                            "fmi3Instantiate(bad token {bad_guid})"
+                        );
+                        (other, kind)
                     } else {
-                        &self.api.guid
+                        let guid: &std::ffi::CStr = if bad_guid {
+                            c"{00000000-0000-0000-0000-000000000000}"
+                        } else {
+                            &self.api.guid
+                        };
+                        let other = self.api.instantiate(c"other", kind, guid, self.logging);
+                        assert_eq!(
+                            other.is_null(),
+                            bad_guid || !(kind == ME || kind == CS),
+                            "fmi2Instantiate(kind {kind}, bad GUID {bad_guid})"
+                        );
+                        (other, kind)
                     };
-                    let other = self.api.instantiate(c"other", kind, guid, self.logging);
-                    assert_eq!(
-                        other.is_null(),
-                        bad_guid || !(kind == ME || kind == CS),
-                        "fmi2Instantiate(kind {kind}, bad GUID {bad_guid})"
-                    );
+                    let (other, kind) = other;
                     if !other.is_null() {
                         self.free_all();
                         self.c = other;
@@ -643,6 +883,19 @@ impl<M: Model> Run<M> {
                     } else {
                         Call::SetString
                     };
+                    if self.fmi3 {
+                        let n_values = self.n_values(r, 1);
+                        let p = v.as_ptr() as *const c_void;
+                        let st =
+                            fmi3::string_access::<M>(c, call, vr.as_ptr(), 1, p, n_values.min(1));
+                        self.expect_count(st, 1, n_values.min(1));
+                        return self.check(
+                            call,
+                            st,
+                            before_bytes(&self.api, c, before, st),
+                            expect,
+                        );
+                    }
                     (
                         calls::string_access::<M>(
                             c,
@@ -656,16 +909,54 @@ impl<M: Model> Run<M> {
                 }
             }
         };
-        let before = before.map(|mut s| {
-            let bytes = if status == ERROR {
-                self.api.serialize(c, s)
-            } else {
-                None
-            };
-            self.api.free_state(c, &mut s);
-            bytes
-        });
-        self.check(call, status, before.flatten(), expect);
+        let before = before_bytes(&self.api, c, before, status);
+        self.check(call, status, before, expect);
+    }
+
+    /// FMI 3.0: `nValues` for `n` value references, now and then another.
+    fn n_values(&self, r: &mut Reader, n: usize) -> usize {
+        if self.fmi3 && r.byte() % 8 == 7 {
+            [n + 1, n.wrapping_sub(1), 0, usize::MAX][r.byte() as usize % 4]
+        } else {
+            n
+        }
+    }
+
+    /// A `nValues` other than `nValueReferences` is refused.
+    fn expect_count(&self, status: c_int, n: usize, n_values: usize) {
+        if n != n_values {
+            assert_eq!(
+                status, ERROR,
+                "nValues = {n_values}, nValueReferences = {n}: accepted"
+            );
+        }
+    }
+
+    /// `fmi3DoStep` (its outputs NULL if `null_outputs`); an accepted step returns no event, no
+    /// termination, no early return and lastSuccessfulTime = t + h.
+    ///
+    /// # Safety
+    /// `c` NULL or an instance of this model.
+    unsafe fn step3(&self, c: Component, t: f64, h: f64, null_outputs: bool) -> c_int {
+        let mut flags: [Boolean3; 3] = [7; 3];
+        let mut last = f64::NAN;
+        let [a, b, e] = flags.each_mut().map(|f| f as *mut Boolean3);
+        let st = if null_outputs {
+            // SAFETY: NULL outputs, which the adapter refuses before writing.
+            unsafe { fmi3::do_step::<M>(c, t, h, a, null_mut(), e, &mut last) }
+        } else {
+            // SAFETY: writable outputs.
+            unsafe { fmi3::do_step::<M>(c, t, h, a, b, e, &mut last) }
+        };
+        if st == OK || st == WARNING {
+            assert!(!null_outputs, "fmi3DoStep accepted a NULL output");
+            assert_eq!(
+                flags, [0; 3],
+                "fmi3DoStep: an event, termination or early return"
+            );
+            assert_eq!(last, t + h, "fmi3DoStep: lastSuccessfulTime");
+        }
+        st
     }
 
     fn state(&mut self, r: &mut Reader) -> FmuState {
@@ -767,7 +1058,13 @@ impl<M: Model> Run<M> {
         );
         let probe = self.api.fingerprint(self.c);
         // SAFETY: an instance of this model.
-        let got = unsafe { calls::do_step::<M>(self.c, self.t, 1e-3) };
+        let got = unsafe {
+            if self.fmi3 {
+                self.step3(self.c, self.t, 1e-3, false)
+            } else {
+                calls::do_step::<M>(self.c, self.t, 1e-3)
+            }
+        };
         assert_eq!(
             got, ERROR,
             "fmi2DoStep failed and changed the instance, but a valid step returned {got}"

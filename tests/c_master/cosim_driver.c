@@ -8,6 +8,9 @@
  *   p.NAME=VR, c.NAME=VR                           value references from the modelDescription.xml
  *   p.unknown_vr=VR, c.unknown_vr=VR               a value reference that neither model declares
  *   closed-loop: stop=S h=H feedback=output|state  (the fmpy master's order of calls, cosim/master.py)
+ *                [api=fmi3: the same calls through the FMI 3.0 functions of the same libraries, plant.guid and
+ *                ctrl.guid then the instantiation tokens; two refusals more: nValues other than
+ *                nValueReferences, fmi3DoStep with lastSuccessfulTime NULL]
  *   cycles:      n=N
  *   me-loop:     n=STEPS h=H theta1_start=X eps=E c.ni=NI  (model exchange, output feedback, classical RK4 of
  *                fixed step H over the 8 states of both, the order of tests/test_threads.py's MeLoop)
@@ -89,7 +92,107 @@ typedef struct {
     fmi2Status (*GetContinuousStates)(fmi2Component, double *, size_t);
     fmi2Status (*GetNominalsOfContinuousStates)(fmi2Component, double *, size_t);
     const char *guid, *uri;
+    struct Fmi3 *fmi3; /* api=fmi3: the FMI 3.0 functions behind the pointers above */
 } Fmu;
+
+/* ---- FMI 3.0 (fmi3FunctionTypes.h): the co-simulation functions the closed loop calls, and adapters
+ * with the FMI 2.0 signatures above, so that the loop below is the same code for both standards. An
+ * FMI 3.0 "component" of the loop is an Inst3: the instance and the functions of its library. */
+typedef _Bool fmi3Boolean;
+typedef struct Fmi3 {
+    void *(*InstantiateCoSimulation)(const char *, const char *, const char *, fmi3Boolean, fmi3Boolean,
+                                     fmi3Boolean, fmi3Boolean, const unsigned int *, size_t, void *,
+                                     void (*)(void *, int, const char *, const char *), void *);
+    void (*FreeInstance)(void *);
+    int (*EnterInitializationMode)(void *, fmi3Boolean, double, double, fmi3Boolean, double);
+    int (*ExitInitializationMode)(void *);
+    int (*Terminate)(void *);
+    int (*GetFloat64)(void *, const unsigned int *, size_t, double *, size_t);
+    int (*SetFloat64)(void *, const unsigned int *, size_t, const double *, size_t);
+    int (*SetBoolean)(void *, const unsigned int *, size_t, const fmi3Boolean *, size_t);
+    int (*DoStep)(void *, double, double, fmi3Boolean, fmi3Boolean *, fmi3Boolean *, fmi3Boolean *, double *);
+    int (*GetFMUState)(void *, void **);
+    int (*SetFMUState)(void *, void *);
+    int (*FreeFMUState)(void *, void **);
+    int (*SerializedFMUStateSize)(void *, void *, size_t *);
+    int (*SerializeFMUState)(void *, void *, unsigned char *, size_t);
+    int (*DeserializeFMUState)(void *, const unsigned char *, size_t, void **);
+} Fmi3;
+
+typedef struct {
+    Fmi3 *f;
+    void *c;
+    double start, stop; /* fmi2SetupExperiment's times, for fmi3EnterInitializationMode */
+    fmi3Boolean stop_defined;
+} Inst3;
+#define I3 Inst3 *i = (Inst3 *)c
+
+static void log_message3(void *env, int status, const char *category, const char *message) {
+    fprintf(stderr, "[%s] %d %s: %s\n", env ? (const char *)env : "?", status, category ? category : "?",
+            message ? message : "(NULL)");
+}
+
+static void a3_FreeInstance(fmi2Component c) {
+    I3;
+    i->f->FreeInstance(i->c);
+    free(i);
+}
+static fmi2Status a3_SetupExperiment(fmi2Component c, fmi2Boolean tol_defined, double tol, double start,
+                                     fmi2Boolean stop_defined, double stop) {
+    I3;
+    (void)tol_defined, (void)tol;
+    i->start = start, i->stop = stop, i->stop_defined = stop_defined != 0;
+    return fmi2OK;
+}
+static fmi2Status a3_EnterInitializationMode(fmi2Component c) {
+    I3;
+    return i->f->EnterInitializationMode(i->c, 0, 0.0, i->start, i->stop_defined, i->stop);
+}
+static fmi2Status a3_ExitInitializationMode(fmi2Component c) { I3; return i->f->ExitInitializationMode(i->c); }
+static fmi2Status a3_Terminate(fmi2Component c) { I3; return i->f->Terminate(i->c); }
+static fmi2Status a3_GetReal(fmi2Component c, const fmi2ValueReference *vr, size_t n, double *v) {
+    I3;
+    return i->f->GetFloat64(i->c, vr, n, v, n);
+}
+static fmi2Status a3_SetReal(fmi2Component c, const fmi2ValueReference *vr, size_t n, const double *v) {
+    I3;
+    return i->f->SetFloat64(i->c, vr, n, v, n);
+}
+static fmi2Status a3_SetBoolean(fmi2Component c, const fmi2ValueReference *vr, size_t n, const fmi2Boolean *v) {
+    I3;
+    fmi3Boolean b[8];
+    if (n > 8) return fmi2Error;
+    for (size_t k = 0; k < n; k++) b[k] = v[k] != 0;
+    return i->f->SetBoolean(i->c, vr, n, b, n);
+}
+/* An accepted step must report no event, no termination, no early return and t + h reached. */
+static fmi2Status a3_DoStep(fmi2Component c, double t, double h, fmi2Boolean no_set_prior) {
+    I3;
+    fmi3Boolean event = 1, terminate = 1, early = 1;
+    double last = NAN;
+    int st = i->f->DoStep(i->c, t, h, no_set_prior != 0, &event, &terminate, &early, &last);
+    if (st == fmi2OK && (event || terminate || early || last != t + h)) {
+        fprintf(stderr, "cosim_driver: fmi3DoStep(%g, %g): event %d, terminate %d, early %d, last %a\n", t, h,
+                event, terminate, early, last);
+        exit(1);
+    }
+    return st;
+}
+static fmi2Status a3_GetFMUstate(fmi2Component c, fmi2FMUstate *s) { I3; return i->f->GetFMUState(i->c, s); }
+static fmi2Status a3_SetFMUstate(fmi2Component c, fmi2FMUstate s) { I3; return i->f->SetFMUState(i->c, s); }
+static fmi2Status a3_FreeFMUstate(fmi2Component c, fmi2FMUstate *s) { I3; return i->f->FreeFMUState(i->c, s); }
+static fmi2Status a3_SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) {
+    I3;
+    return i->f->SerializedFMUStateSize(i->c, s, n);
+}
+static fmi2Status a3_SerializeFMUstate(fmi2Component c, fmi2FMUstate s, char *b, size_t n) {
+    I3;
+    return i->f->SerializeFMUState(i->c, s, (unsigned char *)b, n);
+}
+static fmi2Status a3_DeSerializeFMUstate(fmi2Component c, const char *b, size_t n, fmi2FMUstate *s) {
+    I3;
+    return i->f->DeserializeFMUState(i->c, (const unsigned char *)b, n, s);
+}
 
 static int g_argc;
 static char **g_argv;
@@ -100,6 +203,13 @@ static const char *arg(const char *key) {
         if (strncmp(g_argv[i], key, n) == 0 && g_argv[i][n] == '=') return g_argv[i] + n + 1;
     fprintf(stderr, "cosim_driver: missing argument %s=...\n", key);
     exit(2);
+}
+
+static const char *opt_arg(const char *key) {
+    size_t n = strlen(key);
+    for (int i = 1; i < g_argc; i++)
+        if (strncmp(g_argv[i], key, n) == 0 && g_argv[i][n] == '=') return g_argv[i] + n + 1;
+    return NULL;
 }
 
 static fmi2ValueReference vr(const char *prefix, const char *name) {
@@ -184,9 +294,52 @@ static void load(Fmu *f, const char *label) {
     *(void **)&f->GetEventIndicators = sym(f, "fmi2GetEventIndicators");
     *(void **)&f->GetContinuousStates = sym(f, "fmi2GetContinuousStates");
     *(void **)&f->GetNominalsOfContinuousStates = sym(f, "fmi2GetNominalsOfContinuousStates");
+    const char *api = opt_arg("api");
+    if (api && strcmp(api, "fmi3") == 0) {
+        Fmi3 *g = calloc(1, sizeof *g);
+        f->fmi3 = g;
+        *(void **)&g->InstantiateCoSimulation = sym(f, "fmi3InstantiateCoSimulation");
+        *(void **)&g->FreeInstance = sym(f, "fmi3FreeInstance");
+        *(void **)&g->EnterInitializationMode = sym(f, "fmi3EnterInitializationMode");
+        *(void **)&g->ExitInitializationMode = sym(f, "fmi3ExitInitializationMode");
+        *(void **)&g->Terminate = sym(f, "fmi3Terminate");
+        *(void **)&g->GetFloat64 = sym(f, "fmi3GetFloat64");
+        *(void **)&g->SetFloat64 = sym(f, "fmi3SetFloat64");
+        *(void **)&g->SetBoolean = sym(f, "fmi3SetBoolean");
+        *(void **)&g->DoStep = sym(f, "fmi3DoStep");
+        *(void **)&g->GetFMUState = sym(f, "fmi3GetFMUState");
+        *(void **)&g->SetFMUState = sym(f, "fmi3SetFMUState");
+        *(void **)&g->FreeFMUState = sym(f, "fmi3FreeFMUState");
+        *(void **)&g->SerializedFMUStateSize = sym(f, "fmi3SerializedFMUStateSize");
+        *(void **)&g->SerializeFMUState = sym(f, "fmi3SerializeFMUState");
+        *(void **)&g->DeserializeFMUState = sym(f, "fmi3DeserializeFMUState");
+        f->FreeInstance = a3_FreeInstance;
+        f->SetupExperiment = a3_SetupExperiment;
+        f->EnterInitializationMode = a3_EnterInitializationMode;
+        f->ExitInitializationMode = a3_ExitInitializationMode;
+        f->Terminate = a3_Terminate;
+        f->GetReal = a3_GetReal;
+        f->SetReal = a3_SetReal;
+        f->SetBoolean = a3_SetBoolean;
+        f->DoStep = a3_DoStep;
+        f->GetFMUstate = a3_GetFMUstate;
+        f->SetFMUstate = a3_SetFMUstate;
+        f->FreeFMUstate = a3_FreeFMUstate;
+        f->SerializedFMUstateSize = a3_SerializedFMUstateSize;
+        f->SerializeFMUstate = a3_SerializeFMUstate;
+        f->DeSerializeFMUstate = a3_DeSerializeFMUstate;
+    }
 }
 
 static fmi2Component instantiate(Fmu *f, const char *name) {
+    if (f->fmi3) {
+        Inst3 *i = calloc(1, sizeof *i);
+        i->f = f->fmi3;
+        i->c = f->fmi3->InstantiateCoSimulation(name, f->guid, f->uri, 0, 0, 0, 0, NULL, 0, (void *)name,
+                                                log_message3, NULL);
+        if (!i->c) die("fmi3InstantiateCoSimulation returned NULL");
+        return i;
+    }
     fmi2Component c = f->Instantiate(name, 1 /* fmi2CoSimulation */, f->guid, f->uri, &callbacks, 0, 0);
     if (!c) die("fmi2Instantiate returned NULL");
     return c;
@@ -269,12 +422,20 @@ static int closed_loop(void) {
     REFUSED(Q.DoStep(L.q, 0.0, h, 1));
     REFUSED(P.GetReal(L.p, &p_unknown, 1, &x));
     REFUSED(Q.SetReal(L.q, &c_unknown, 1, &x));
+    if (P.fmi3) { /* nValues other than nValueReferences */
+        double two[2] = {0};
+        REFUSED(P.fmi3->GetFloat64(((Inst3 *)L.p)->c, L.vp_out, 1, two, 2));
+    }
 
     OK(P.ExitInitializationMode(L.p));
     OK(P.GetReal(L.p, L.vp_out, NP, L.po));
     OK(Q.SetReal(L.q, &L.v_y, 1, &L.po[0]));
     if (state_feedback) OK(Q.SetReal(L.q, L.v_xi_in, 4, &L.po[4]));
     OK(Q.ExitInitializationMode(L.q));
+    if (P.fmi3) { /* a step without lastSuccessfulTime, in step mode */
+        fmi3Boolean b[3];
+        REFUSED(P.fmi3->DoStep(((Inst3 *)L.p)->c, 0.0, h, 1, &b[0], &b[1], &b[2], NULL));
+    }
 
     long mid = n / 2;
     for (long k = 0; k < n; k++) {
@@ -326,6 +487,8 @@ static int closed_loop(void) {
     printf("refused %d\n", refused);
     P.FreeInstance(L.p);
     Q.FreeInstance(L.q);
+    free(P.fmi3);
+    free(Q.fmi3);
     dlclose(P.lib);
     dlclose(Q.lib);
     return 0;

@@ -1,7 +1,7 @@
-//! What the two fuzz targets share: the FMI 2.0 C API of a model called in-process through the
-//! adapters the exported `extern "C"` functions delegate to (`sfjrm::fmi::ffi::calls`, one line
-//! each in `export_fmu!`), a logger, and the invariants the standard and docs/fmi-behaviour.md
-//! guarantee for every call.
+//! What the two fuzz targets share: the FMI 2.0 and FMI 3.0 C APIs of a model called in-process
+//! through the adapters the exported `extern "C"` functions delegate to (`sfjrm::fmi::ffi::calls`
+//! and `sfjrm::fmi::ffi::fmi3`, one line each in `export_fmu!`), the loggers of both standards,
+//! and the invariants the standards and docs/fmi-behaviour.md guarantee for every call.
 //!
 //! A status outside 0..=4 or `fmi2Fatal` is a finding (`Fatal` means the runtime caught a panic;
 //! libFuzzer's panic hook also aborts on the panic itself, before it is caught). A call that
@@ -15,9 +15,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use sfjrm::fmi::Model;
 use sfjrm::fmi::description::{Causality, VarType};
-use sfjrm::fmi::ffi::calls;
-use sfjrm::fmi::ffi::{CallbackFunctions, Component, FmuState};
-use sfjrm::fmi::state_machine::Call;
+use sfjrm::fmi::ffi::{CallbackFunctions, Component, FmuState, LogMessage3};
+use sfjrm::fmi::ffi::{calls, fmi3};
+use sfjrm::fmi::state_machine::{Call, Interface};
 
 pub use sfjrm::models::controller::SmcHgoController as Controller;
 pub use sfjrm::models::plant::FlexibleJointPlant as Plant;
@@ -51,6 +51,24 @@ unsafe extern "C" fn logger(
     assert!(!message.is_null(), "the logger got a NULL message");
     // SAFETY: non-null, NUL-terminated by the runtime.
     let _ = unsafe { CStr::from_ptr(message) };
+}
+
+/// The FMI 3.0 master's `logMessage` (no varargs, the instance environment first).
+unsafe extern "C" fn log_message(
+    _env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    if status >= ERROR {
+        ERRORS_LOGGED.fetch_add(1, Ordering::Relaxed);
+    }
+    assert!(
+        !message.is_null() && !category.is_null(),
+        "logMessage got a NULL message or category"
+    );
+    // SAFETY: non-null, NUL-terminated by the runtime.
+    let _ = unsafe { (CStr::from_ptr(message), CStr::from_ptr(category)) };
 }
 
 unsafe extern "C" fn allocate(n: usize, size: usize) -> *mut c_void {
@@ -95,6 +113,8 @@ pub fn status_ok(what: &str, status: c_int) -> c_int {
 pub struct Api<M: Model> {
     pub callbacks: CallbackFunctions,
     pub guid: std::ffi::CString,
+    /// FMI 3.0's instantiationToken.
+    pub token: std::ffi::CString,
     /// A Real output (read before a fingerprint, so that lazily computed outputs are fresh).
     pub output: u32,
     _model: std::marker::PhantomData<M>,
@@ -111,6 +131,7 @@ impl<M: Model> Api<M> {
         Api {
             callbacks: callbacks(),
             guid: std::ffi::CString::new(M::INFO.guid).expect("GUID"),
+            token: std::ffi::CString::new(M::INFO.instantiation_token).expect("token"),
             output,
             _model: std::marker::PhantomData,
         }
@@ -133,6 +154,29 @@ impl<M: Model> Api<M> {
                 guid.as_ptr(),
                 &self.callbacks,
                 logging.into(),
+            )
+        }
+    }
+
+    /// `fmi3InstantiateCoSimulation` or `fmi3InstantiateModelExchange`, with or without a logger.
+    pub fn instantiate3(
+        &self,
+        name: &CStr,
+        interface: Interface,
+        token: &CStr,
+        logging: bool,
+        logger: bool,
+    ) -> Component {
+        let logger = logger.then_some(log_message as LogMessage3);
+        // SAFETY: valid strings, a callback that outlives the instance.
+        unsafe {
+            fmi3::instantiate::<M>(
+                interface,
+                name.as_ptr(),
+                token.as_ptr(),
+                logging.into(),
+                null_mut(),
+                logger,
             )
         }
     }
