@@ -31,8 +31,9 @@ import math
 import struct
 import sys
 
-from hostile_driver import (CS, CS_FUNCTIONS, DISCARD, ERROR, FATAL, ME, ME_FUNCTIONS, OK, WARNING, Callbacks, Ctx,
-                            EventInfo, c_bool, c_state, c_vr, reals, vrs)
+from hostile_driver import (CS, CS_FUNCTIONS, DISCARD, ERROR, FATAL, ME, ME_FUNCTIONS, OK, WARNING, Callbacks,
+                            EventInfo, c_bool, c_state, c_vr, reals, registry, vrs)
+from hostile_fmi3 import AUTO
 
 TIME_TOLERANCE = 1e-9  # relative, as the runtime's (README: fmi2SetTime may not go before the accepted time)
 
@@ -45,12 +46,126 @@ class Violation(AssertionError):
     pass
 
 
+class Fmi3Calls:
+    """The FMI 2.0 functions the Runner calls, each made of the FMI 3.0 function that does the same
+    (for an FMI 3.0 archive): the sequences, the builders and the oracle stay those of FMI 2.0.
+
+    fmi2SetupExperiment keeps the experiment for fmi3EnterInitializationMode (FMI 3.0 passes it
+    there; a NULL instance is refused); fmi2DoStep is fmi3DoStep, whose outputs an accepted step
+    must give as no event, no termination, no early return and lastSuccessfulTime = t + h; the
+    Booleans are converted between fmi2Boolean (int) and fmi3Boolean (bool); fmi2NewDiscreteStates
+    is fmi3UpdateDiscreteStates with the fields of the eventInfo. What FMI 3.0 does not have is
+    called as a function these FMUs refuse in every state: fmi2CancelStep as fmi3EnterStepMode, the
+    fmi2Get*Status functions as fmi3GetFloat32 ... and fmi2SetRealInputDerivatives as fmi3SetClock."""
+
+    def __init__(self, ctx):
+        self.ctx, self.L = ctx, ctx.lib
+        self.experiments = {}  # instance -> (start, stopDefined, stop)
+        L = self.L
+        same = {"fmi2GetFMUstate": "fmi3GetFMUState", "fmi2SetFMUstate": "fmi3SetFMUState",
+                "fmi2FreeFMUstate": "fmi3FreeFMUState", "fmi2SerializedFMUstateSize": "fmi3SerializedFMUStateSize",
+                "fmi2SerializeFMUstate": "fmi3SerializeFMUState", "fmi2DeSerializeFMUstate": "fmi3DeserializeFMUState",
+                "fmi2ExitInitializationMode": "fmi3ExitInitializationMode", "fmi2Terminate": "fmi3Terminate",
+                "fmi2EnterEventMode": "fmi3EnterEventMode", "fmi2EnterContinuousTimeMode": "fmi3EnterContinuousTimeMode",
+                "fmi2SetTime": "fmi3SetTime", "fmi2SetContinuousStates": "fmi3SetContinuousStates",
+                "fmi2GetDerivatives": "fmi3GetContinuousStateDerivatives",
+                "fmi2GetEventIndicators": "fmi3GetEventIndicators", "fmi2GetContinuousStates": "fmi3GetContinuousStates",
+                "fmi2GetNominalsOfContinuousStates": "fmi3GetNominalsOfContinuousStates",
+                "fmi2CancelStep": "fmi3EnterStepMode"}
+        for fmi2, fmi3 in same.items():
+            setattr(self, fmi2, getattr(L, fmi3))
+        for k, t in enumerate(("", "Real", "Integer", "Boolean", "String")):
+            unsupported = getattr(L, ("fmi3GetFloat32", "fmi3GetInt8", "fmi3GetUInt8", "fmi3GetInt16",
+                                      "fmi3GetUInt16")[k])
+            setattr(self, f"fmi2Get{t}Status", lambda c, kind, out, f=unsupported: f(c, None, 0, None, 0))
+        for t, t3 in (("Real", "Float64"), ("Integer", "Int32"), ("String", "String")):
+            for io in ("Get", "Set"):
+                f = getattr(L, f"fmi3{io}{t3}")
+                setattr(self, f"fmi2{io}{t}", lambda c, vr, n, values, f=f: f(c, vr, n, values, n))
+
+    def fmi2FreeInstance(self, c):
+        self.experiments.pop(c, None)
+        self.L.fmi3FreeInstance(c)
+
+    def fmi2SetDebugLogging(self, c, on, n, categories):
+        return self.L.fmi3SetDebugLogging(c, on != 0, n, categories)
+
+    def fmi2SetupExperiment(self, c, tol_defined, tol, start, stop_defined, stop):
+        if not c:
+            return ERROR
+        self.experiments[c] = (start, stop_defined != 0, stop)
+        return OK
+
+    def experiment(self, c):
+        return self.experiments.get(c, (0.0, False, 0.0))
+
+    def fmi2EnterInitializationMode(self, c):
+        start, stop_defined, stop = self.experiment(c)
+        return self.L.fmi3EnterInitializationMode(c, 0, 0.0, start, stop_defined, stop)
+
+    def fmi2Reset(self, c):
+        got = self.L.fmi3Reset(c)
+        if got == OK:
+            self.experiments.pop(c, None)
+        return got
+
+    def fmi2GetBoolean(self, c, vr, n, values):
+        out = None if values is None else (C.c_bool * len(values))()
+        got = self.L.fmi3GetBoolean(c, vr, n, out, n)
+        if got in (OK, WARNING) and out is not None:
+            for k in range(min(n, len(values))):
+                values[k] = int(out[k])
+        return got
+
+    def fmi2SetBoolean(self, c, vr, n, values):
+        arr = None if values is None else (C.c_bool * len(values))(*[v != 0 for v in values])
+        return self.L.fmi3SetBoolean(c, vr, n, arr, n)
+
+    def fmi2DoStep(self, c, t, h, no_set_prior):
+        flags, last = [C.c_bool(True) for _ in range(3)], C.c_double(math.nan)
+        got = self.L.fmi3DoStep(c, t, h, no_set_prior != 0, *map(C.byref, flags), C.byref(last))
+        if got in (OK, WARNING) and ([f.value for f in flags] != [False] * 3 or last.value != t + h):
+            raise Violation(f"fmi3DoStep({t}, {h}) returned {got} with eventHandlingNeeded, terminateSimulation, "
+                            f"earlyReturn {[f.value for f in flags]}, lastSuccessfulTime {last.value}")
+        return got
+
+    def fmi2SetRealInputDerivatives(self, c, vr, n, order, values):
+        return self.L.fmi3SetClock(c, vr, n, None)
+
+    def fmi2GetRealOutputDerivatives(self, c, vr, n, order, values):
+        return self.L.fmi3GetOutputDerivatives(c, vr, n, order, values, n)
+
+    def fmi2GetDirectionalDerivative(self, c, vu, nu, vz, nz, seed, out):
+        return self.L.fmi3GetDirectionalDerivative(c, vu, nu, vz, nz, seed, nz, out, nu)
+
+    def fmi2NewDiscreteStates(self, c, info):
+        if info is None:
+            return self.L.fmi3UpdateDiscreteStates(c, None, None, None, None, None, None)
+        flags, t = [C.c_bool() for _ in range(5)], C.c_double()
+        got = self.L.fmi3UpdateDiscreteStates(c, *map(C.byref, flags), C.byref(t))
+        e = info._obj
+        (e.newDiscreteStatesNeeded, e.terminateSimulation, e.nominalsOfContinuousStatesChanged,
+         e.valuesOfContinuousStatesChanged, e.nextEventTimeDefined) = [int(f.value) for f in flags]
+        e.nextEventTime = t.value
+        return got
+
+    def fmi2CompletedIntegratorStep(self, c, no_set_prior, enter, stop):
+        b = [None if p is None else C.c_bool() for p in (enter, stop)]
+        got = self.L.fmi3CompletedIntegratorStep(c, no_set_prior != 0, *[None if x is None else C.byref(x) for x in b])
+        for p, x in zip((enter, stop), b):
+            if p is not None:
+                p._obj.value = int(x.value)
+        return got
+
+
 class Runner:
     """Interprets sequences for one FMU; one Runner lives as long as its child process."""
 
     def __init__(self, unzip_dir):
-        self.ctx = Ctx(unzip_dir)
-        self.L = self.ctx.lib
+        self.ctx = registry(unzip_dir)[0](unzip_dir)
+        # an FMI 3.0 archive: the same sequences and oracle through the FMI 3.0 functions
+        self.fmi3 = self.ctx.md.fmi == 3
+        self.L = Fmi3Calls(self.ctx) if self.fmi3 else self.ctx.lib
         md = self.ctx.md
         self.all_vars = md.vars
         self.by_type = {t: [v["vr"] for v in md.vars if v["type"] == t]
@@ -180,8 +295,12 @@ class Runner:
         if name == "fmi2Instantiate":
             return self.instantiate(a)
         if name in ("fmi2GetTypesPlatform", "fmi2GetVersion"):
-            got = getattr(self.L, name)()
-            if got != {"fmi2GetTypesPlatform": b"default", "fmi2GetVersion": b"2.0"}[name]:
+            if self.fmi3:  # FMI 3.0 has no types platform
+                name, want = "fmi3GetVersion", b"3.0"
+            else:
+                want = {"fmi2GetTypesPlatform": b"default", "fmi2GetVersion": b"2.0"}[name]
+            got = getattr(self.ctx.lib, name)()
+            if got != want:
                 raise Violation(f"{name} returned {got!r}")
             self.record(None)
             return None
@@ -247,21 +366,30 @@ class Runner:
             None if a["callbacks"] == "null" else C.byref(Callbacks(
                 type(self.ctx.callbacks.logger)(), self.ctx._alloc, self.ctx._free,
                 type(self.ctx.callbacks.stepFinished)(), None)))
-        if name == "NULL":
-            c = self.L.fmi2Instantiate(None, a["kind"], self.ctx.md.guid.encode(), b"file:///x",
+        kind = a["kind"]
+        if self.fmi3:
+            # no fmuType: the function picks the interface; a NULL logMessage is allowed
+            kind = ME if kind == ME else CS
+            name = None if name == "NULL" else (AUTO if name is None else name)
+            c = self.ctx.instantiate(name, kind=kind, guid=guid, logging_on=a["logging"],
+                                     callbacks="default" if a["callbacks"] == "ok" else None)
+            valid = a["guid"] == "ok" and a["name"] == "ok"
+        elif name == "NULL":
+            c = self.L.fmi2Instantiate(None, kind, self.ctx.md.guid.encode(), b"file:///x",
                                        C.byref(self.ctx.callbacks), 0, a["logging"])
         else:
-            c = self.ctx.instantiate(name, kind=a["kind"], guid=guid, callbacks=cb,
+            c = self.ctx.instantiate(name, kind=kind, guid=guid, callbacks=cb,
                                      logging_on=a["logging"])
         self.record(None)
-        valid = (a["guid"] == "ok" and a["name"] == "ok" and a["callbacks"] == "ok" and a["kind"] in (ME, CS))
+        if not self.fmi3:
+            valid = (a["guid"] == "ok" and a["name"] == "ok" and a["callbacks"] == "ok" and kind in (ME, CS))
         if bool(c) != valid:
             if c:
                 self.L.fmi2FreeInstance(c)
             raise Violation(f"fmi2Instantiate({a}) returned {'an instance' if c else 'NULL'}")
         self.c = c or None
         self.t = self.start = self.accepted = 0.0
-        self.kind = a["kind"]
+        self.kind = kind
         return None
 
     # ---- building a call: (call, what to do after success), one builder per function (BUILDERS)
@@ -283,11 +411,14 @@ class Runner:
         args = (a["tol_def"], r(a["tol"]), r(a["start"]), a["stop_def"], r(a["stop"]))
 
         def ok():
-            self.t = self.start = self.accepted = args[2]
+            if not self.fmi3:  # FMI 3.0: when fmi3EnterInitializationMode takes them
+                self.t = self.start = self.accepted = args[2]
         return (lambda: self.L.fmi2SetupExperiment(c, *args)), ok
 
     def build_no_arguments(self, name, a, c):
         def ok():
+            if name == "fmi2EnterInitializationMode" and self.fmi3:
+                self.t = self.start = self.accepted = self.L.experiment(c)[0]
             if name == "fmi2ExitInitializationMode":
                 self.t = self.t if self.start is None else self.start
                 self.accepted = self.start

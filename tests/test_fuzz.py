@@ -1,4 +1,8 @@
-"""Fuzzing both FMUs with random sequences of FMI 2.0 calls (hypothesis).
+"""Fuzzing the FMUs with random sequences of FMI 2.0 calls (hypothesis), through the FMI 2.0
+functions of dist/<Model>.fmu and, the same sequences, through the FMI 3.0 functions of
+dist/fmi3/<Model>.fmu (tests/fuzz_driver.py's Fmi3Calls: each FMI 2.0 call made by the FMI 3.0
+function that does the same, fmi3DoStep's outputs checked, what FMI 3.0 lacks as functions the FMUs
+refuse).
 
 Each example is a random one of the two FMUs and a sequence of up to 60 calls of any of the 34
 co-simulation functions and the 10 of model exchange (half of the sequences instantiate for model
@@ -47,6 +51,7 @@ from hypothesis import strategies as st
 
 HERE = Path(__file__).resolve().parent
 FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
+STANDARDS = (2, 3)  # the FMI 2.0 archives and the FMI 3.0 ones (dist/fmi3), each EXAMPLES sequences
 CALL_TIMEOUT = 5.0  # seconds for one call (the child announces each call)
 MAX_CALLS = 60
 EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "200"))
@@ -161,16 +166,18 @@ def children(request, tmp_path_factory):
     dist = Path(request.config.getoption("--dist-dir")).resolve()
     out = {}
     for model in FMUS:
-        fmu = dist / f"{model}.fmu"
-        if not fmu.is_file():
-            pytest.fail(f"{fmu} does not exist: run `cargo xtask dist` first", pytrace=False)
-        out[model] = Child(Path(fmpy.extract(str(fmu), str(tmp_path_factory.mktemp(f"fuzz_{model}")))))
+        for fmi in STANDARDS:
+            fmu = (dist / "fmi3" if fmi == 3 else dist) / f"{model}.fmu"
+            if not fmu.is_file():
+                pytest.fail(f"{fmu} does not exist: run `cargo xtask dist` first", pytrace=False)
+            unzipped = fmpy.extract(str(fmu), str(tmp_path_factory.mktemp(f"fuzz{fmi}_{model}")))
+            out[model, fmi] = Child(Path(unzipped))
     totals = Totals()
     request.config.pluginmanager.register(totals, "fuzz_totals")
     yield out, totals
-    for model, child in out.items():
+    for (model, fmi), child in out.items():
         child.close()
-        totals.lines += [f"{model} child: {s}" for s in child.summaries]
+        totals.lines += [f"{model} (FMI {fmi}.0) child: {s}" for s in child.summaries]
     totals.lines.append(
         f"total: sequences={totals.sequences} calls={totals.calls} "
         f"statuses={json.dumps(dict(sorted(totals.statuses.items())))} "
@@ -358,14 +365,15 @@ def _settings(f):
     return seed(int(FUZZ_SEED))(f) if FUZZ_SEED is not None else f
 
 
-def test_fuzz(children):
+@pytest.mark.parametrize("fmi", STANDARDS, ids=["fmi2", "fmi3"])
+def test_fuzz(children, fmi):
     kids, totals = children
 
     @_settings
     @given(sequences)
     def check(example):
         model, ops = example
-        r = kids[model].run(ops)
+        r = kids[model, fmi].run(ops)
         totals.add(r)
         assert r["ok"], f"{model}: {r['detail']}\nreplay: {json.dumps(ops)}"
 
@@ -377,5 +385,5 @@ if KNOWN_BUGS:
     def test_known_bug(children, name, model, ops, reason, request):
         request.applymarker(pytest.mark.xfail(reason=reason, strict=True))
         kids, _ = children
-        r = kids[model].run(ops)
+        r = kids[model, 2].run(ops)
         assert r["ok"], f"{model}: {r['detail']}"
