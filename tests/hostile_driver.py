@@ -11,6 +11,9 @@ A case is a function of a Ctx. It raises AssertionError (the FMU broke its contr
 None. The expected behaviour is the contract of README.md, "How the FMUs behave towards a master",
 and the FMI 2.0.4 state tables as written below: co-simulation (section 4.2.4) in ALLOWED, model
 exchange (section 3.2.3) in ALLOWED_ME. An instance refuses every function of the other interface.
+
+UNZIP_DIR of an FMI 3.0 archive (dist/fmi3/<Model>.fmu) runs the FMI 3.0 cases instead
+(tests/hostile_fmi3.py: CASES3, its tables and Ctx3 over the fmi3* functions), see registry().
 """
 
 import ctypes as C
