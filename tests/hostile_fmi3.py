@@ -99,8 +99,8 @@ UNSUPPORTED3 = tuple(
 
 # --------------------------------------------------------------------------------------------
 # FMI 3.0.1 state tables, written from the standard for what these FMUs declare: co-simulation
-# (section 4.2.4: no event mode, no intermediate update, no configuration mode entered) and model
-# exchange (section 3.2.4). The error state allows the getters and the FMU-state functions.
+# (section 4.2: no event mode, no intermediate update, no configuration mode entered) and model
+# exchange (section 3.2). The error state allows the getters and the FMU-state functions.
 
 _all = {INST, INIT, STEP, EVENT, CONT, TERMINATED, ERR}
 _readable = {INIT, STEP, EVENT, CONT, TERMINATED, ERR}
