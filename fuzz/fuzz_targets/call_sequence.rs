@@ -36,7 +36,7 @@ use sfjrm::fmi::Model;
 use sfjrm::fmi::ffi::{Boolean3, Component, EventInfo, FmuState};
 use sfjrm::fmi::ffi::{calls, fmi3};
 use sfjrm::fmi::instance::TIME_TOLERANCE;
-use sfjrm::fmi::state_machine::{Call, Interface};
+use sfjrm::fmi::state_machine::{Call, Interface, Unsupported};
 
 const MAX_OPS: usize = 64;
 
@@ -765,7 +765,7 @@ impl<M: Model> Run<M> {
                 30 | 32 if self.fmi3 => {
                     // what the FMUs do not have: Error in every state
                     let call = [
-                        Call::Unsupported("fmi3GetFloat32"),
+                        Call::Unsupported(Unsupported::fmi3GetFloat32),
                         Call::EnterStepMode,
                         Call::EnterConfigurationMode,
                         Call::ExitConfigurationMode,

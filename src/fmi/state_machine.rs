@@ -145,9 +145,65 @@ pub enum Call {
     EvaluateDiscreteStates,
     GetAdjointDerivative,
     /// An FMI 3.0 function for something these FMUs do not have (other variable types, clocks,
-    /// scheduled execution, per-element dependencies), by its C name.
-    Unsupported(&'static str),
+    /// scheduled execution, per-element dependencies).
+    Unsupported(Unsupported),
 }
+
+/// Declares [`Unsupported`], one variant per C function, named as the function.
+macro_rules! unsupported_functions {
+    ($($name:ident),* $(,)?) => {
+        /// The FMI 3.0 functions these FMUs refuse whatever the state, named as in C (a fieldless
+        /// enum, so that [`Call`] stays a small `Copy` value on every call's path).
+        #[allow(non_camel_case_types)]
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum Unsupported {
+            $($name),*
+        }
+
+        impl Unsupported {
+            /// The C name.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(Unsupported::$name => stringify!($name)),*
+                }
+            }
+        }
+    };
+}
+
+unsupported_functions!(
+    fmi3ActivateModelPartition,
+    fmi3GetBinary,
+    fmi3GetClock,
+    fmi3GetFloat32,
+    fmi3GetInt16,
+    fmi3GetInt64,
+    fmi3GetInt8,
+    fmi3GetIntervalDecimal,
+    fmi3GetIntervalFraction,
+    fmi3GetNumberOfVariableDependencies,
+    fmi3GetShiftDecimal,
+    fmi3GetShiftFraction,
+    fmi3GetUInt16,
+    fmi3GetUInt32,
+    fmi3GetUInt64,
+    fmi3GetUInt8,
+    fmi3GetVariableDependencies,
+    fmi3SetBinary,
+    fmi3SetClock,
+    fmi3SetFloat32,
+    fmi3SetInt16,
+    fmi3SetInt64,
+    fmi3SetInt8,
+    fmi3SetIntervalDecimal,
+    fmi3SetIntervalFraction,
+    fmi3SetShiftDecimal,
+    fmi3SetShiftFraction,
+    fmi3SetUInt16,
+    fmi3SetUInt32,
+    fmi3SetUInt64,
+    fmi3SetUInt8,
+);
 
 impl Call {
     /// The C name, for messages.
@@ -201,7 +257,7 @@ impl Call {
             Call::ExitConfigurationMode => "fmi3ExitConfigurationMode",
             Call::EvaluateDiscreteStates => "fmi3EvaluateDiscreteStates",
             Call::GetAdjointDerivative => "fmi3GetAdjointDerivative",
-            Call::Unsupported(name) => name,
+            Call::Unsupported(function) => function.name(),
         }
     }
 

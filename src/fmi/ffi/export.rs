@@ -18,7 +18,7 @@ macro_rules! export_fmu {
         use $crate::fmi::ffi::{
             self, Boolean, Boolean3, CallbackFunctions, Component, EventInfo, FmuState, LogMessage3,
         };
-        use $crate::fmi::state_machine::{Call, Interface};
+        use $crate::fmi::state_machine::{Call, Interface, Unsupported};
 
         #[allow(unsafe_code)]
         #[unsafe(no_mangle)]
@@ -182,65 +182,65 @@ macro_rules! export_fmu {
             fmi3Reset(c: Component)
                 -> c_int = simple(c, Call::Reset);
             fmi3GetFloat32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut f32, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetFloat32"), "this FMU has no Float32 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetFloat32), "this FMU has no Float32 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetFloat64(c: Component, vr: *const ValueRef, n_vr: usize, values: *mut f64, n: usize)
                 -> c_int = get::<f64>(c, Call::GetReal, vr, n_vr, values, n);
             fmi3GetInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut i8, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetInt8"), "this FMU has no Int8 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetInt8), "this FMU has no Int8 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetUInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u8, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetUInt8"), "this FMU has no UInt8 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetUInt8), "this FMU has no UInt8 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetInt16(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut i16, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetInt16"), "this FMU has no Int16 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetInt16), "this FMU has no Int16 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetUInt16(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u16, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetUInt16"), "this FMU has no UInt16 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetUInt16), "this FMU has no UInt16 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetInt32(c: Component, vr: *const ValueRef, n_vr: usize, values: *mut i32, n: usize)
                 -> c_int = get::<i32>(c, Call::GetInteger, vr, n_vr, values, n);
             fmi3GetUInt32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u32, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetUInt32"), "this FMU has no UInt32 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetUInt32), "this FMU has no UInt32 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetInt64(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut i64, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetInt64"), "this FMU has no Int64 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetInt64), "this FMU has no Int64 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetUInt64(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u64, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetUInt64"), "this FMU has no UInt64 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetUInt64), "this FMU has no UInt64 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetBoolean(c: Component, vr: *const ValueRef, n_vr: usize, values: *mut Boolean3, n: usize)
                 -> c_int = get_boolean(c, vr, n_vr, values, n);
             fmi3GetString(c: Component, vr: *const ValueRef, n_vr: usize, values: *mut *const c_char, n: usize)
                 -> c_int = string_access(c, Call::GetString, vr, n_vr, values.cast::<c_void>(), n);
             fmi3GetBinary(c: Component, _vr: *const ValueRef, _n_vr: usize, _sizes: *mut usize, _values: *mut *const u8, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetBinary"), "this FMU has no Binary variables");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetBinary), "this FMU has no Binary variables");
             fmi3GetClock(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut Boolean3)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetClock"), "this FMU has no clocks");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetClock), "this FMU has no clocks");
             fmi3SetFloat32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const f32, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetFloat32"), "this FMU has no Float32 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetFloat32), "this FMU has no Float32 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetFloat64(c: Component, vr: *const ValueRef, n_vr: usize, values: *const f64, n: usize)
                 -> c_int = set::<f64>(c, Call::SetReal, vr, n_vr, values, n);
             fmi3SetInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const i8, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetInt8"), "this FMU has no Int8 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetInt8), "this FMU has no Int8 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetUInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u8, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetUInt8"), "this FMU has no UInt8 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetUInt8), "this FMU has no UInt8 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetInt16(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const i16, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetInt16"), "this FMU has no Int16 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetInt16), "this FMU has no Int16 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetUInt16(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u16, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetUInt16"), "this FMU has no UInt16 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetUInt16), "this FMU has no UInt16 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetInt32(c: Component, vr: *const ValueRef, n_vr: usize, values: *const i32, n: usize)
                 -> c_int = set::<i32>(c, Call::SetInteger, vr, n_vr, values, n);
             fmi3SetUInt32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u32, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetUInt32"), "this FMU has no UInt32 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetUInt32), "this FMU has no UInt32 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetInt64(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const i64, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetInt64"), "this FMU has no Int64 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetInt64), "this FMU has no Int64 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetUInt64(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u64, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetUInt64"), "this FMU has no UInt64 variables (its variables are Float64, Int32 and Boolean)");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetUInt64), "this FMU has no UInt64 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetBoolean(c: Component, vr: *const ValueRef, n_vr: usize, values: *const Boolean3, n: usize)
                 -> c_int = set_boolean(c, vr, n_vr, values, n);
             fmi3SetString(c: Component, vr: *const ValueRef, n_vr: usize, values: *const *const c_char, n: usize)
                 -> c_int = string_access(c, Call::SetString, vr, n_vr, values.cast::<c_void>(), n);
             fmi3SetBinary(c: Component, _vr: *const ValueRef, _n_vr: usize, _sizes: *const usize, _values: *const *const u8, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetBinary"), "this FMU has no Binary variables");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetBinary), "this FMU has no Binary variables");
             fmi3SetClock(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const Boolean3)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetClock"), "this FMU has no clocks");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetClock), "this FMU has no clocks");
             fmi3GetNumberOfVariableDependencies(c: Component, _vr: ValueRef, _n: *mut usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetNumberOfVariableDependencies"), "not provided (providesPerElementDependencies = false): the dependencies are those of ModelStructure");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetNumberOfVariableDependencies), "not provided (providesPerElementDependencies = false): the dependencies are those of ModelStructure");
             fmi3GetVariableDependencies(c: Component, _dependent: ValueRef, _element_of_dependent: *mut usize, _independents: *mut ValueRef, _elements_of_independents: *mut usize, _kinds: *mut c_int, _n: usize)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetVariableDependencies"), "not provided (providesPerElementDependencies = false): the dependencies are those of ModelStructure");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetVariableDependencies), "not provided (providesPerElementDependencies = false): the dependencies are those of ModelStructure");
             fmi3GetFMUState(c: Component, state: *mut FmuState)
                 -> c_int = get_fmu_state(c, state);
             fmi3SetFMUState(c: Component, state: FmuState)
@@ -262,21 +262,21 @@ macro_rules! export_fmu {
             fmi3ExitConfigurationMode(c: Component)
                 -> c_int = unsupported(c, Call::ExitConfigurationMode, "this FMU has no configuration mode");
             fmi3GetIntervalDecimal(c: Component, _vr: *const ValueRef, _n_vr: usize, _intervals: *mut f64, _qualifiers: *mut c_int)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetIntervalDecimal"), "this FMU has no clocks");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetIntervalDecimal), "this FMU has no clocks");
             fmi3GetIntervalFraction(c: Component, _vr: *const ValueRef, _n_vr: usize, _counters: *mut u64, _resolutions: *mut u64, _qualifiers: *mut c_int)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetIntervalFraction"), "this FMU has no clocks");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetIntervalFraction), "this FMU has no clocks");
             fmi3GetShiftDecimal(c: Component, _vr: *const ValueRef, _n_vr: usize, _shifts: *mut f64)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetShiftDecimal"), "this FMU has no clocks");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetShiftDecimal), "this FMU has no clocks");
             fmi3GetShiftFraction(c: Component, _vr: *const ValueRef, _n_vr: usize, _counters: *mut u64, _resolutions: *mut u64)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3GetShiftFraction"), "this FMU has no clocks");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetShiftFraction), "this FMU has no clocks");
             fmi3SetIntervalDecimal(c: Component, _vr: *const ValueRef, _n_vr: usize, _intervals: *const f64)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetIntervalDecimal"), "this FMU has no clocks");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetIntervalDecimal), "this FMU has no clocks");
             fmi3SetIntervalFraction(c: Component, _vr: *const ValueRef, _n_vr: usize, _counters: *const u64, _resolutions: *const u64)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetIntervalFraction"), "this FMU has no clocks");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetIntervalFraction), "this FMU has no clocks");
             fmi3SetShiftDecimal(c: Component, _vr: *const ValueRef, _n_vr: usize, _shifts: *const f64)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetShiftDecimal"), "this FMU has no clocks");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetShiftDecimal), "this FMU has no clocks");
             fmi3SetShiftFraction(c: Component, _vr: *const ValueRef, _n_vr: usize, _counters: *const u64, _resolutions: *const u64)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3SetShiftFraction"), "this FMU has no clocks");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetShiftFraction), "this FMU has no clocks");
             fmi3EvaluateDiscreteStates(c: Component)
                 -> c_int = unsupported(c, Call::EvaluateDiscreteStates, "not provided (providesEvaluateDiscreteStates = false)");
             fmi3UpdateDiscreteStates(c: Component, needs_update: *mut Boolean3, terminate: *mut Boolean3, nominals_changed: *mut Boolean3, values_changed: *mut Boolean3, next_defined: *mut Boolean3, next_time: *mut f64)
@@ -308,7 +308,7 @@ macro_rules! export_fmu {
             fmi3DoStep(c: Component, t: f64, h: f64, _no_set_prior: Boolean3, event_handling_needed: *mut Boolean3, terminate: *mut Boolean3, early_return: *mut Boolean3, last_successful_time: *mut f64)
                 -> c_int = do_step(c, t, h, event_handling_needed, terminate, early_return, last_successful_time);
             fmi3ActivateModelPartition(c: Component, _clock: ValueRef, _time: f64)
-                -> c_int = unsupported(c, Call::Unsupported("fmi3ActivateModelPartition"), "this FMU is not a scheduled-execution FMU");
+                -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3ActivateModelPartition), "this FMU is not a scheduled-execution FMU");
         }
     };
 }
