@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from sfjrm_cosim.sensor_study import analysis, grid, job, task
+from sfjrm_cosim.sensor_study import grid, job, task
 
 FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 
@@ -113,4 +113,3 @@ def test_the_report(study):
     assert json.loads((out / "summary.json").read_text())["runs"] == 112
     # The study's best eps for the ideal sensor in tracking is the smallest: no noise, no floor.
     assert summary["results"]["tracking"]["best"]["rms_error"]["ideal"] == min(grid.EPS)
-    assert analysis.CHATTER > 0

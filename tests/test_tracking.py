@@ -28,7 +28,8 @@ import numpy as np
 import pytest
 
 from sfjrm_cosim import closed_loop_reference as ref
-from sfjrm_cosim.master import XI, Case, cosimulate
+from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.metrics import estimate_limits
 from sfjrm_cosim.me_master import MECase, simulate
 from sfjrm_cosim.trajectory import RestToRest
 
@@ -58,8 +59,7 @@ def remedies(eps: float) -> tuple:
     """Observer started at y, estimates limited to twice the state-feedback loop's peaks of xi1..xi4
     (as the main job does), at eps."""
     sfc = reference(False)(np.linspace(0.0, STOP, 5001))
-    limits = {f"xi_hat_limit{i + 1}": 2.0 * float(np.abs(sfc[x]).max()) for i, x in enumerate(XI)}
-    return tuple(sorted({"eps": eps, "observer_init_from_y": True, **limits}.items()))
+    return tuple(sorted({"eps": eps, "observer_init_from_y": True, **estimate_limits(sfc)}.items()))
 
 
 CASES = [pytest.param(False, None, id="sfc"),
@@ -114,7 +114,7 @@ def test_co_simulation_converges_to_the_reference_at_first_order(dist, output_fe
     assert 1.7 <= errors[2e-4] / errors[1e-4] <= 2.3, errors
 
 
-def test_the_continuous_loop_stays_on_the_error_surface_and_holds_the_link(dist):
+def test_the_continuous_loop_stays_on_the_error_surface_and_holds_the_link():
     sol = reference(False)
     rows = sol(np.linspace(0.0, STOP, 5001))
     r = MOVE.table(rows.time)

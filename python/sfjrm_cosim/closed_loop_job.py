@@ -19,7 +19,7 @@ import numpy as np  # noqa: E402
 
 from sfjrm_cosim.master import Case, cosimulate  # noqa: E402
 from sfjrm_cosim.me_master import MECase, simulate  # noqa: E402
-from sfjrm_cosim.metrics import settling_time  # noqa: E402
+from sfjrm_cosim.metrics import estimate_limits, settling_time  # noqa: E402
 from sfjrm_cosim.provenance import Origin  # noqa: E402
 from sfjrm_cosim import tracking_job  # noqa: E402
 
@@ -32,11 +32,6 @@ def shown(path: Path) -> str:
     from the repository root, as `cargo xtask run` runs it), else absolute."""
     path = path.resolve()
     return str(path.relative_to(Path.cwd())) if path.is_relative_to(Path.cwd()) else str(path)
-
-
-def estimate_limits(sfc, factor=2.0):
-    """The controller's xi_hat_limit1..4: factor times the state-feedback run's peaks of xi1..xi4."""
-    return {f"xi_hat_limit{i + 1}": factor * float(np.abs(sfc[x]).max()) for i, x in enumerate(XI)}
 
 
 def summary(name, r, sfc):

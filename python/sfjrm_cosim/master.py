@@ -147,9 +147,6 @@ class Fmi3Slave:
     def setInteger(self, vr, values):
         self.fmu.setInt32(vr, values)
 
-    def getRealOutputDerivatives(self, vr, orders):
-        return self.fmu.getOutputDerivatives(vr, orders)
-
     def doStep(self, currentCommunicationPoint, communicationStepSize):
         event, terminate, early, last = self.fmu.doStep(currentCommunicationPoint, communicationStepSize)
         if event or terminate or early:

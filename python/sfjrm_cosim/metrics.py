@@ -46,3 +46,12 @@ def clamp_fraction(t, u, u_max, rel_tol=1e-9):
     dt = np.diff(t)
     at_clamp = np.abs(u[:-1]) >= u_max * (1 - rel_tol)
     return float(dt[at_clamp].sum() / (t[-1] - t[0]))
+
+
+XI = ("xi1", "xi2", "xi3", "xi4")
+
+
+def estimate_limits(sfc, factor=2.0):
+    """The controller's xi_hat_limit1..4: factor times the peaks of |xi1..xi4| of a state-feedback
+    run (a record array with those fields), the peaking remedy every job uses."""
+    return {f"xi_hat_limit{i + 1}": factor * float(np.abs(sfc[x]).max()) for i, x in enumerate(XI)}

@@ -15,7 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sfjrm_cosim.master import XI, Case, cosimulate  # noqa: E402
+from sfjrm_cosim.master import Case, cosimulate  # noqa: E402
+from sfjrm_cosim.metrics import estimate_limits  # noqa: E402
 from sfjrm_cosim.trajectory import RestToRest  # noqa: E402
 
 MOVE = RestToRest(r0=0.0, r1=1.0, start=0.5, duration=2.0)
@@ -39,8 +40,7 @@ def run(out: Path, stop_time: float = STOP) -> tuple[list[str], list[Path]]:
     stop = min(stop_time, STOP)
     common = dict(step=STEP, stop_time=stop, plant=AT_REST, reference=MOVE)
     sfc = cosimulate(Case(output_feedback=False, **common))
-    limits = {f"xi_hat_limit{i + 1}": 2.0 * float(np.abs(sfc[x]).max()) for i, x in enumerate(XI)}
-    remedies = {"observer_init_from_y": True, **limits}
+    remedies = {"observer_init_from_y": True, **estimate_limits(sfc)}
     runs = {
         "tracking_sfc": sfc,
         "tracking_ofc_ideal": cosimulate(Case(ctrl=remedies, **common)),

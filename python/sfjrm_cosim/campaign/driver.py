@@ -11,11 +11,11 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
-import numpy as np
 from distributed import Client, LocalCluster, progress
 
 from sfjrm_cosim.campaign.runner import simulate
-from sfjrm_cosim.master import XI, Case, cosimulate
+from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.metrics import estimate_limits as limits_of
 
 # The controller configurations. Steps: the largest at which verdicts and metrics agree with h/10
 # (`python -m sfjrm_cosim campaign --check-convergence 30`); see README, "Robustness campaign".
@@ -40,7 +40,7 @@ def estimate_limits(dist: Path, stop_time: float) -> dict[str, float]:
     sfc = CONTROLLERS["sfc"]
     r = cosimulate(Case(step=sfc["step"], stop_time=stop_time, output_feedback=False,
                         plant_fmu=dist / "FlexibleJointPlant.fmu", controller_fmu=dist / "SmcHgoController.fmu"))
-    return {f"xi_hat_limit{i + 1}": 2.0 * float(np.abs(r[x]).max()) for i, x in enumerate(XI)}
+    return limits_of(r)
 
 
 def configurations(dist: Path, stop_time: float, names=None, step_divisor: float = 1.0) -> dict:

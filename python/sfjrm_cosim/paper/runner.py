@@ -173,7 +173,7 @@ def run_all(scenarios: list[Scenario], stop_time: float, dist: Path, workers: in
     """Every scenario's runs (runs_of). Those needing estimate limits are submitted once the run
     `limits_from` at h is done. The co-simulation at h is compared with the reference the ME run
     solved. Returns ({(key, refine): Outcome}, limits)."""
-    from sfjrm_cosim.closed_loop_job import estimate_limits
+    from sfjrm_cosim.metrics import estimate_limits
 
     results: dict = {}
     limits: dict = {}

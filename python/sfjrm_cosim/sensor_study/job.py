@@ -11,11 +11,11 @@ import math
 import time
 from pathlib import Path
 
-import numpy as np
 from distributed import progress
 
 from sfjrm_cosim.campaign.driver import client_for
-from sfjrm_cosim.master import XI, Case, cosimulate
+from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.metrics import estimate_limits
 from sfjrm_cosim.provenance import Origin
 from sfjrm_cosim.sensor_study import analysis, figures, grid, report, task
 
@@ -30,8 +30,7 @@ def remedies(dist: Path, scenario: grid.Scenario) -> dict:
     r = cosimulate(Case(step=grid.STEP, stop_time=scenario.stop_time, output_feedback=False, plant=plant,
                         reference=scenario.reference, plant_fmu=dist / "FlexibleJointPlant.fmu",
                         controller_fmu=dist / "SmcHgoController.fmu"))
-    limits = {f"xi_hat_limit{i + 1}": 2.0 * float(np.abs(r[x]).max()) for i, x in enumerate(XI)}
-    return {"observer_init_from_y": True, **limits}
+    return {"observer_init_from_y": True, **estimate_limits(r)}
 
 
 def run(out: Path, dist: Path, seed: int = 1, workers: int = 2, scheduler: str | None = None,
