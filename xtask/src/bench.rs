@@ -117,7 +117,7 @@ fn libraries(dist: Option<&Path>, tag: &str) -> Result<Libraries> {
         Some(d) => d.to_path_buf(),
         None => {
             let d = root.join("dist");
-            crate::default_dist()?;
+            crate::host_dist()?;
             d
         }
     };

@@ -17,13 +17,12 @@
 use std::fs;
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use sfjrm::fmi::ModelInfo;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
-use crate::{Result, cargo, doc, root, run, ssp};
+use crate::{Result, cargo, doc, root, run, setup, ssp};
 
 /// The cargo package of an FMU: its model identifier in snake case.
 pub fn package_name(model_identifier: &str) -> String {
@@ -55,7 +54,7 @@ pub struct Platform {
 pub const WIN64: Platform = Platform {
     folder: "win64",
     folder3: "x86_64-windows",
-    target: Some("x86_64-pc-windows-gnu"),
+    target: Some(setup::WIN64_TARGET),
     prefix: "",
     extension: "dll",
 };
@@ -119,37 +118,13 @@ impl Platform {
         ))
     }
 
-    /// A cross build needs the target's standard library and the mingw-w64 linker: say how to get
-    /// them rather than let cargo fail deep inside the build.
+    /// A cross build needs the target's standard library and the mingw-w64 linker: install them
+    /// (`setup.rs`) or say how, rather than let cargo fail deep inside the build.
     fn check_tools(&self) -> Result {
-        let Some(target) = self.target else {
-            return Ok(());
-        };
-        let sysroot = Command::new("rustc")
-            .args(["--print", "sysroot"])
-            .output()
-            .map_err(|e| format!("rustc --print sysroot: {e}"))?;
-        let sysroot = String::from_utf8_lossy(&sysroot.stdout).trim().to_string();
-        if !Path::new(&sysroot)
-            .join("lib/rustlib")
-            .join(target)
-            .is_dir()
-        {
-            return Err(format!(
-                "the standard library for {target} is not installed: `rustup target add {target}` \
-                 (or `cargo xtask dist --platform {}`)",
-                host().folder
-            ));
+        match self.target {
+            Some(target) => setup::ensure(&[setup::MINGW], &[target]),
+            None => Ok(()),
         }
-        let linker = "x86_64-w64-mingw32-gcc";
-        if Command::new(linker).arg("--version").output().is_err() {
-            return Err(format!(
-                "{linker} not found: install mingw-w64 (Debian: `apt-get install \
-                 gcc-mingw-w64-x86-64`), or `cargo xtask dist --platform {}`",
-                host().folder
-            ));
-        }
-        Ok(())
     }
 }
 

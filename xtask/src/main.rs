@@ -4,8 +4,10 @@
 //!   mode for each platform (default `all`: the host's and win64) and pack `DIR/<Model>.fmu`
 //!   (default `dist/`), and the SSPs `DIR/SfjrmClosedLoop.ssp` (plant and controller) and
 //!   `DIR/SfjrmClosedLoopEncoder.ssp` (the same loop through the encoder).
-//! - `run [ARGS]`: the main job: `dist`, the Python venv, then the co-simulation job
-//!   (`python -m sfjrm_cosim ARGS`, default `closed-loop`), writing into `results/`.
+//! - `run [ARGS]`: the main job: `dist` for the host's platform only (all the jobs need), the
+//!   Python venv, then the co-simulation job (`python -m sfjrm_cosim ARGS`, default
+//!   `closed-loop`), writing into `results/`. `paper`, `campaign`, `sensor` and `bench` also pack
+//!   the host's platform only.
 //! - `paper [ARGS]`: `dist`, the venv, then the reproduction of the paper's section 5
 //!   (`python -m sfjrm_cosim paper ARGS`), writing `results/paper/`.
 //! - `campaign [ARGS]`: `dist`, the venv, then the robustness campaign on Dask
@@ -13,7 +15,10 @@
 //!   `--sweep disturbance_bound=V1,V2,...`: `results/campaign/sweep/`).
 //! - `sensor [ARGS]`: `dist`, the venv, then the sensor study on Dask (`python -m sfjrm_cosim
 //!   sensor ARGS`): every eps with every encoder, writing `results/sensor/`.
-//! - `test [PYTEST ARGS]`: everything CI checks: fmt, clippy, cargo tests, `dist`, the venv, pytest.
+//! - `test [PYTEST ARGS]`: everything CI checks: first installs what the tests need
+//!   (`setup.rs`: the win64 rustup target, and as root Debian's binutils, gcc, valgrind,
+//!   mingw-w64 and Wine), then fmt, clippy, cargo tests, `dist` (every platform), the venv, and
+//!   pytest on both cores (pytest-xdist).
 //! - `bench [--native-only] [ARGS]`: `dist`, the native benchmark of both FMUs through their C ABI
 //!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m sfjrm_cosim bench`) that
 //!   writes `results/bench.md` and `results/bench.json`. `bench --callgrind [--dist DIR]`:
@@ -30,6 +35,7 @@ mod doc;
 mod fuzz;
 mod publish;
 mod python;
+mod setup;
 mod ssp;
 
 use std::path::{Path, PathBuf};
@@ -62,6 +68,7 @@ fn cargo() -> Command {
 }
 
 fn test(pytest_args: &[String]) -> Result {
+    setup::ensure(setup::TEST_PROGRAMS, setup::TEST_TARGETS)?;
     run(cargo().args(["fmt", "--all", "--", "--check"]))?;
     run(cargo().args([
         "clippy",
@@ -72,7 +79,7 @@ fn test(pytest_args: &[String]) -> Result {
         "warnings",
     ]))?;
     run(cargo().args(["test", "--workspace"]))?;
-    default_dist()?;
+    dist::dist(&root().join("dist"), &dist::platforms("all")?)?;
     let python = python::venv()?;
     let mut pytest = Command::new(python);
     pytest.args(["-m", "pytest", "tests"]).args(pytest_args);
@@ -89,10 +96,10 @@ pub fn launcher(job: &mut Command, task: &str, args: &[String]) {
     job.env("SFJRM_COSIM_LAUNCHER", line);
 }
 
-/// `dist`, the venv, then `python -m sfjrm_cosim <default> ARGS` (with `prepend`), or
+/// `dist` (the host's platform), the venv, then `python -m sfjrm_cosim <default> ARGS` (with `prepend`), or
 /// `python -m sfjrm_cosim ARGS` (`default` alone when there are none).
 fn cosim_job(task: &str, default: &str, args: &[String], prepend: bool) -> Result {
-    default_dist()?;
+    host_dist()?;
     let python = python::venv()?;
     let mut job = Command::new(python);
     job.args(["-m", "sfjrm_cosim"]);
@@ -104,9 +111,10 @@ fn cosim_job(task: &str, default: &str, args: &[String], prepend: bool) -> Resul
     run(&mut job)
 }
 
-/// `cargo xtask dist` with its defaults: every platform, into `dist/`.
-pub fn default_dist() -> Result {
-    dist::dist(&root().join("dist"), &dist::platforms("all")?)
+/// `cargo xtask dist --platform <host>`: what the jobs run, into `dist/`. It needs nothing but
+/// Rust; `cargo xtask dist` without `--platform` packs every platform.
+pub fn host_dist() -> Result {
+    dist::dist(&root().join("dist"), &[dist::host()])
 }
 
 /// `dist [--out-dir DIR] [--platform NAME]`.
