@@ -10,6 +10,7 @@ Closed loop (tests/test_closed_loop.py), one case of your choice against the con
         [--cl-stop-time=10] [--cl-tol=3e-2] [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...]
 """
 
+import json
 import os
 import sys
 from pathlib import Path
@@ -201,19 +202,54 @@ def model(request):
     return request.param
 
 
-def pytest_terminal_summary(terminalreporter):
-    """Costs of the Model Exchange loops and timings of the closed-loop reference solutions computed
-    in this session (if any)."""
+def report_sections():
+    """[(title, lines)]: the costs of the Model Exchange loops and the timings of the closed-loop
+    reference solutions computed in this process (if any), reported, not asserted."""
+    sections = []
     me = sys.modules.get("test_closed_loop_me")
     if me is not None and me.COSTS:
-        terminalreporter.section("model exchange loops (sfjrm_cosim.me_master)")
-        for name, line in me.COSTS:
-            terminalreporter.write_line(f"{name}: {line}")
+        sections.append(("model exchange loops (sfjrm_cosim.me_master)", [f"{name}: {line}" for name, line in me.COSTS]))
     ref = sys.modules.get("sfjrm_cosim.closed_loop_reference")
-    if ref is None or not ref.SOLVED:
-        return
-    terminalreporter.section("closed-loop reference solutions")
-    for spec, sol in ref.SOLVED:
-        terminalreporter.write_line(f"{dict(spec.plant)} {dict(spec.ctrl)} 0..{spec.stop_time:g} s: {sol.summary()}")
-    total = sum(sol.seconds for _, sol in ref.SOLVED)
-    terminalreporter.write_line(f"{len(ref.SOLVED)} cases, {total:.1f} s in all")
+    if ref is not None and ref.SOLVED:
+        lines = [f"{dict(spec.plant)} {dict(spec.ctrl)} 0..{spec.stop_time:g} s: {sol.summary()}"
+                 for spec, sol in ref.SOLVED]
+        total = sum(sol.seconds for _, sol in ref.SOLVED)
+        sections.append(("closed-loop reference solutions", [*lines, f"{len(ref.SOLVED)} cases, {total:.1f} s in all"]))
+    return sections
+
+
+_WORKER_SECTIONS = pytest.StashKey[list]()
+
+
+def pytest_sessionfinish(session):
+    """On a pytest-xdist worker: hand this process's report sections to the controller."""
+    workeroutput = getattr(session.config, "workeroutput", None)
+    if workeroutput is not None:
+        workeroutput["report_sections"] = json.dumps(report_sections())
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node, error):
+    """On the pytest-xdist controller: collect the report sections of a worker that finished."""
+    sections = json.loads(getattr(node, "workeroutput", {}).get("report_sections", "[]"))
+    node.config.stash.setdefault(_WORKER_SECTIONS, []).extend(sections)
+
+
+def pytest_terminal_summary(terminalreporter, config):
+    """The report sections of this process and of every pytest-xdist worker."""
+    for title, lines in [*report_sections(), *config.stash.get(_WORKER_SECTIONS, [])]:
+        terminalreporter.section(title)
+        for line in lines:
+            terminalreporter.write_line(line)
+
+
+SLOWEST_FIRST = ("test_closed_loop", "test_win64", "test_tracking", "test_memory", "test_docs", "test_threads",
+                 "test_paper_job", "test_sensor_study", "test_plant_model_exchange")
+"""The modules that take longest (`pytest --durations`), run first: `cargo xtask test` hands whole modules
+to the pytest-xdist workers (--dist loadfile, each module's fixtures built once), and a long module
+started last would leave the other core idle at the end."""
+
+
+def pytest_collection_modifyitems(items):
+    rank = {name: i for i, name in enumerate(SLOWEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.module.__name__ if item.module else "", len(rank)))

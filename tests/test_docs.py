@@ -5,13 +5,16 @@ from results/ by `cargo xtask publish`), either as a quoted block between
 `<!-- quoted from docs/results/FILE (COMMAND) -->` and `<!-- end of quote -->`, whose every line must
 stand verbatim in FILE, or as a link whose text holds numbers, e.g. `[7.281 s](docs/results/FILE)`,
 whose every number must stand in FILE. The main job's output, which the README quotes, is run again
-here and compared with its results file.
+here and compared with its results file: the same text, each figure within its printed digits, the
+solver statistics of its Model Exchange lines within a band (they depend on the CPU, COUNT_BAND).
 """
 
 import re
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "docs" / "results"
@@ -112,8 +115,48 @@ def comparable(text: str):
             if line.strip() and not re.match(r"(wrote |written |wall time)", line.strip(), re.I)]
 
 
+COUNT = re.compile(r"(\d+) (?:solver steps|right-hand sides|events?)\b")
+COUNT_BAND = 0.25
+"""Solver statistics (the Model Exchange lines' steps, right-hand sides and events) come out of scipy's
+LSODA, whose linear algebra is OpenBLAS with a kernel chosen per CPU: the step control, and so the
+counts, differ from one CPU to the next (836 steps on one machine where docs/results/closed_loop.txt
+says 862; 1788 where it says 1958). They are compared within +-25 % (and +-1), the figures within their
+printed digits."""
+
+
+def printed_unit(number: str) -> float:
+    """One unit in the last printed digit of a number as the job prints it: 7.281 -> 1e-3,
+    -1.636e-04 -> 1e-7, 862 -> 1."""
+    mantissa, _, exponent = number.lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return 10.0 ** (int(exponent or 0) - decimals)
+
+
+def line_differences(fresh: str, quoted: str):
+    """How a freshly printed line of the main job differs from the line of the results file: the text
+    around the numbers must be the same (up to the padding of columns); a solver statistic may differ
+    by COUNT_BAND; every other number by at most one unit in its last printed digit (a value next to a
+    rounding boundary may print either way) or a relative 1e-6, whichever is larger."""
+    skeleton = [re.sub(r"\s+", " ", NUMBER.sub("#", line)).strip() for line in (fresh, quoted)]
+    if skeleton[0] != skeleton[1]:
+        return [f"the text differs: {fresh!r} against {quoted!r}"]
+    counts = [{m.start(1) for m in COUNT.finditer(line)} for line in (fresh, quoted)]
+    found = []
+    pairs = zip(NUMBER.finditer(fresh), NUMBER.finditer(quoted))
+    for a, b in pairs:
+        x, y = float(a.group()), float(b.group())
+        if a.start() in counts[0] and b.start() in counts[1]:
+            ok = abs(x - y) <= max(1.0, COUNT_BAND * abs(y))
+        else:
+            ok = abs(x - y) <= max(printed_unit(b.group()) * (1 + 1e-9), 1e-6 * abs(y))  # 1e-9: the decimal's binary rounding
+        if not ok:
+            found.append(f"{a.group()} where the file says {b.group()} in {quoted!r}")
+    return found
+
+
 def test_main_job_output_is_what_the_readme_quotes(tmp_path):
-    """`python -m sfjrm_cosim closed-loop` now prints what docs/results/closed_loop.txt holds."""
+    """`python -m sfjrm_cosim closed-loop` now prints what docs/results/closed_loop.txt holds, each
+    number within its tolerance (line_differences)."""
     run = subprocess.run([sys.executable, "-m", "sfjrm_cosim", "closed-loop", "--out", str(tmp_path)],
                          capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert run.returncode == 0, run.stderr[-2000:]
@@ -122,5 +165,30 @@ def test_main_job_output_is_what_the_readme_quotes(tmp_path):
     printed = [line.strip() for line in run.stdout.splitlines()]
     body = comparable(fresh.read_text())
     assert len(body) >= 3 and all(line.strip() in printed for line in body), "the results file is not what the job prints"
-    assert body == comparable((RESULTS / "closed_loop.txt").read_text()), \
-        "docs/results/closed_loop.txt is stale: run `cargo xtask run` then `cargo xtask publish`"
+    quoted = comparable((RESULTS / "closed_loop.txt").read_text())
+    assert len(body) == len(quoted), f"the job prints {len(body)} lines, docs/results/closed_loop.txt holds {len(quoted)}"
+    stale = [d for a, b in zip(body, quoted) for d in line_differences(a, b)]
+    assert not stale, ("docs/results/closed_loop.txt is stale (run `cargo xtask run` then `cargo xtask publish`): "
+                       + "; ".join(stale[:5]))
+
+
+@pytest.mark.parametrize("fresh, quoted, differs", [
+    ("at  8.189 s; max |u|  3.445 N.m", "at  8.189 s; max |u|  3.445 N.m", False),
+    ("at  8.190 s; max |u|  3.445 N.m", "at  8.189 s; max |u|  3.445 N.m", False),  # one unit: a rounding
+    ("at  8.191 s; max |u|  3.445 N.m", "at  8.189 s; max |u|  3.445 N.m", True),
+    ("at 10.189 s", "at  8.189 s", True),
+    ("theta1(end) -1.637e-04 rad", "theta1(end) -1.636e-04 rad", False),
+    ("theta1(end) -1.646e-04 rad", "theta1(end) -1.636e-04 rad", True),
+    ("theta1(end) -1.636e-05 rad", "theta1(end) -1.636e-04 rad", True),
+    ("836 solver steps, 1802 right-hand sides, 1 event", "862 solver steps, 1857 right-hand sides, 1 event", False),
+    ("1788 solver steps, 3987 right-hand sides, 12 events", "1958 solver steps, 4400 right-hand sides, 12 events",
+     False),
+    ("1200 solver steps, 1802 right-hand sides, 1 event", "862 solver steps, 1857 right-hand sides, 1 event", True),
+    ("862 solver steps, 1857 right-hand sides, 3 events", "862 solver steps, 1857 right-hand sides, 1 event", True),
+    ("settles not by the end", "settles at  8.189 s", True),
+    ("tracking_ofc_encoder12_eps0.1 max 1.998e-02", "tracking_ofc_encoder12_eps0.2 max 1.998e-02", True),
+])
+def test_a_stale_line_is_found_and_a_solvers_rounding_is_not(fresh, quoted, differs):
+    """The comparison above fails on a stale number and passes on another CPU's solver statistics
+    (the pairs 836/862 and 1788/1958 are two machines' runs of the same job)."""
+    assert bool(line_differences(fresh, quoted)) == differs, line_differences(fresh, quoted)

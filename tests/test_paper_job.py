@@ -89,12 +89,21 @@ def test_summary_names_the_choices_and_checks_convergence(quick_run):
     assert all(float(r[2]) == pytest.approx(float(r[1]) / 10) for r in fine)
 
 
-def test_replot_reuses_the_saved_runs(quick_run):
+def test_replot_reuses_the_saved_runs_and_the_robustness_row_reads_the_sweep(quick_run, sweep_file):
+    """One replot (figures and summary again from the saved runs, no FMU run) with a sweep's summary: the
+    figures are drawn again, every claim computed from the runs is judged as before, and the robustness
+    row now reads the sweep."""
     out, text = quick_run
     (out / "fig04_sfc_output.png").unlink()
-    job.run(out, out, replot=True, sweep_summary=out / "no_sweep.json")  # no FMUs needed: dist is not used
+    job.run(out, out, replot=True, sweep_summary=sweep_file)  # no FMUs needed: dist is not used
     assert (out / "fig04_sfc_output.png").is_file()
-    assert section((out / "summary.md").read_text(), "Claims") == section(text, "Claims")
+    before, after = section(text, "Claims"), section((out / "summary.md").read_text(), "Claims")
+    assert after[:-1] == before[:-1] and before[-1][0] == after[-1][0] == robustness.NAME
+    row = after[-1]
+    assert "L = 5 / 50 / 400" in row[2] and "L >= 135" in row[2]
+    assert row[3] == ("state feedback: does not hold with L = 5; holds with L >= 50 (cost: median peak \\|u\\| 3.5 "
+                      "N.m (max 7), time in the clamp 1 %, chattering 0.02 N.m); output feedback with the remedies: "
+                      "does not hold with L = 5; does not hold up to L = 400")
 
 
 def test_replot_without_saved_runs_says_how_to_get_them(tmp_path):
@@ -105,16 +114,6 @@ def test_replot_without_saved_runs_says_how_to_get_them(tmp_path):
 def test_refuses_more_than_two_workers(tmp_path):
     with pytest.raises(SystemExit, match="1 or 2"):
         job.run(tmp_path, tmp_path, workers=3)
-
-
-def test_the_robustness_row_reads_the_sweep(quick_run, sweep_file):
-    out, _ = quick_run
-    job.run(out, out, replot=True, sweep_summary=sweep_file)
-    row = section((out / "summary.md").read_text(), "Claims")[-1]
-    assert row[0] == robustness.NAME and "L = 5 / 50 / 400" in row[2] and "L >= 135" in row[2]
-    assert row[3] == ("state feedback: does not hold with L = 5; holds with L >= 50 (cost: median peak \\|u\\| 3.5 "
-                      "N.m (max 7), time in the clamp 1 %, chattering 0.02 N.m); output feedback with the remedies: "
-                      "does not hold with L = 5; does not hold up to L = 400")
 
 
 def test_without_a_sweep_the_row_says_how_to_measure_it(tmp_path):

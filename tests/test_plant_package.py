@@ -59,13 +59,21 @@ def _pack(repo_root, out_dir):
 
 
 @pytest.mark.slow
-def test_packing_twice_gives_identical_bytes(repo_root, tmp_path):
-    first = _pack(repo_root, tmp_path / "first")
-    time.sleep(2.1)  # zip timestamps have a 2 s resolution: a wall-clock timestamp would now differ
-    second = _pack(repo_root, tmp_path / "second")
+def test_packing_twice_gives_identical_bytes(request, repo_root, tmp_path):
+    """A packing now, into a new directory, gives the bytes of the archives packed before it (--dist-dir,
+    by `cargo xtask test` or `cargo xtask dist`): a wall-clock timestamp would differ (zip stores them at
+    2 s resolution), and so would any unsorted or machine-dependent entry."""
+    packed = Path(request.config.getoption("--dist-dir")).resolve()
+    first = {str(p.relative_to(packed)): p.read_bytes() for p in sorted(packed.rglob("*"))
+             if p.is_file() and p.suffix in (".fmu", ".ssp")}
+    newest = max(p.stat().st_mtime for p in packed.rglob("*.fmu"))
+    time.sleep(max(0.0, newest + 2.1 - time.time()))  # at least one zip timestamp tick since the first packing
+    second = _pack(repo_root, tmp_path / "again")
     assert {"FlexibleJointPlant.fmu", "SmcHgoController.fmu", "EncoderSensor.fmu", "SfjrmClosedLoop.ssp",
             "SfjrmClosedLoopEncoder.ssp", "fmi3/FlexibleJointPlant.fmu", "fmi3/SmcHgoController.fmu",
             "fmi3/EncoderSensor.fmu"} <= set(first)
     assert sorted(first) == sorted(second)
     for name in first:
-        assert first[name] == second[name], f"{name} differs between two packings"
+        assert first[name] == second[name], (
+            f"{name} differs between two packings (or {packed} was packed for other platforms or from other "
+            "sources: run `cargo xtask dist` again)")

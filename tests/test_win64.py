@@ -15,7 +15,7 @@
   tests/win64/libm_probe.rs measures, in ulps, how the math functions the models call differ
   between the two platforms, which bounds and explains the closed loop's difference.
 
-The tools come from Debian's packages gcc-mingw-w64-x86-64 and wine (`.ci/run` installs them); the
+The tools come from Debian's packages gcc-mingw-w64-x86-64 and wine (`cargo xtask test` installs them); the
 tests fail, with what to install, when they are missing.
 """
 
@@ -63,7 +63,7 @@ PROBE_N = 100_000
 def _tool(name, package):
     path = shutil.which(name)
     if path is None:
-        pytest.fail(f"{name} is needed: install Debian's {package} (`.ci/run` does)", pytrace=False)
+        pytest.fail(f"{name} is needed: install Debian's {package} (`cargo xtask test` installs it)", pytrace=False)
     return path
 
 
@@ -83,15 +83,22 @@ def wine(tmp_path_factory):
     path = shutil.which("wine") or shutil.which("wine64") or (
         "/usr/lib/wine/wine64" if Path("/usr/lib/wine/wine64").is_file() else None)
     if path is None:
-        pytest.fail("wine is needed: install Debian's wine and wine64 (`.ci/run` does)", pytrace=False)
+        pytest.fail("wine is needed: install Debian's wine and wine64 (`cargo xtask test` installs it)", pytrace=False)
     env = dict(os.environ, WINEPREFIX=str(tmp_path_factory.mktemp("wineprefix")), WINEDEBUG="-all",
                WINEDLLOVERRIDES="mscoree,mshtml=")  # no Mono/Gecko installer prompts
     env.pop("DISPLAY", None)
-    boot = subprocess.run([path, "wineboot", "--init"], env=env, capture_output=True, text=True,
-                          timeout=300)
-    assert boot.returncode == 0, boot.stderr[-3000:]
-    yield path, env
+    # A persistent server, and the prefix made with Wine's helper processes (services.exe, ...) writing
+    # to a file: a helper started by a program's run would inherit the program's stdout and hold it open
+    # until it exits, long after the program (subprocess.run waits for that end of file).
     server = shutil.which("wineserver") or "/usr/lib/wine/wineserver64"
+    subprocess.run([server, "-p"], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL, timeout=60, check=True)
+    log = Path(env["WINEPREFIX"]).parent / "wineboot.log"
+    with log.open("w") as out:
+        boot = subprocess.run([path, "wineboot", "--init"], env=env, stdin=subprocess.DEVNULL, stdout=out,
+                              stderr=subprocess.STDOUT, timeout=300)
+    assert boot.returncode == 0, log.read_text()[-3000:]
+    yield path, env
     subprocess.run([server, "-k"], env=env, capture_output=True, timeout=60)
 
 

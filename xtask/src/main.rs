@@ -70,6 +70,18 @@ fn cargo() -> Command {
 fn test(pytest_args: &[String]) -> Result {
     setup::ensure(setup::TEST_PROGRAMS, setup::TEST_TARGETS)?;
     run(cargo().args(["fmt", "--all", "--", "--check"]))?;
+    // The venv (pip, mostly unpacking wheels) is made while cargo compiles.
+    let venv = std::thread::spawn(python::venv);
+    let checked = cargo_checks();
+    let python = venv
+        .join()
+        .map_err(|_| "the venv thread panicked".to_string())?;
+    checked?;
+    pytest(python?, pytest_args)
+}
+
+/// clippy, the cargo tests and `dist` for every platform.
+fn cargo_checks() -> Result {
     run(cargo().args([
         "clippy",
         "--workspace",
@@ -79,10 +91,17 @@ fn test(pytest_args: &[String]) -> Result {
         "warnings",
     ]))?;
     run(cargo().args(["test", "--workspace"]))?;
-    dist::dist(&root().join("dist"), &dist::platforms("all")?)?;
-    let python = python::venv()?;
+    dist::dist(&root().join("dist"), &dist::platforms("all")?)
+}
+
+fn pytest(python: PathBuf, pytest_args: &[String]) -> Result {
+    // One worker per core (pytest-xdist), each module on one worker (its module fixtures built
+    // once), in the order of tests/conftest.py's SLOWEST_FIRST; `-n 0` in PYTEST ARGS runs serially.
     let mut pytest = Command::new(python);
-    pytest.args(["-m", "pytest", "tests"]).args(pytest_args);
+    pytest
+        .args(["-m", "pytest", "tests", "-n", "auto", "--dist", "loadfile"])
+        .arg("--no-loadscope-reorder")
+        .args(pytest_args);
     run(&mut pytest)
 }
 
