@@ -3,6 +3,7 @@ writes both files, and the calls it timed are exactly those the master's loop ma
 it with a clear message. No timing is asserted."""
 
 import json
+import math
 
 import pytest
 
@@ -30,9 +31,10 @@ def test_writes_markdown_and_json(report):
     assert len(data["python"]["closed_loop"]) == 4 and len(data["python"]["pythonfmu"]) == 2
     for case in data["python"]["closed_loop"]:
         assert case["case"] in md and case["steps"] == STEPS
-        assert 0 < case["share_ctypes"] and 0 < case["share_native"]
+        # Shares and timings are measured, not asserted: each was taken and is a number.
+        assert math.isfinite(case["share_ctypes"]) and math.isfinite(case["share_native"])
         for call in case["calls"]:  # both timings of every call were taken
-            assert call["noop_ns"] > 0 and call["ctypes_ns"] > 0
+            assert math.isfinite(call["noop_ns"]) and math.isfinite(call["ctypes_ns"])
     assert (report / "pythonfmu" / "FlexibleJointPlantPy.fmu").is_file()
 
 

@@ -1,5 +1,5 @@
 """The FMUs' icons: the committed modelDescription/icon/<model>.png, which `cargo xtask dist` packs as
-model.png, are what python/sfjrm_cosim/icons.py draws now (pixel for pixel), and every FMU in dist/
+model.png, are what python/sfjrm_cosim/icons.py draws now (to the rounding of antialiased edges), and every FMU in dist/
 carries its own."""
 
 import zipfile
@@ -26,9 +26,14 @@ def test_the_committed_icon_is_what_the_script_draws(model, drawn):
     committed = image.imread(icons.ICON_DIR / f"{model}.png")
     now = image.imread(drawn / f"{model}.png")
     assert committed.shape == now.shape == (128, 128, 4), (committed.shape, now.shape)
-    differing = int(np.count_nonzero(np.any(committed != now, axis=-1)))
-    assert differing == 0, (f"{differing} pixels of {model}.png differ from what the script draws: "
-                            "run `.venv/bin/python -m sfjrm_cosim.icons` and commit the result")
+    # Within the rounding of the drawing's coordinates, not bit for bit: numpy's sin and cos take a SIMD
+    # path chosen per CPU and may differ in the last bit, which can move an antialiased edge pixel by a
+    # level or two. A changed drawing moves whole strokes: many pixels, by far more.
+    step = np.abs(committed - now).max(axis=-1) * 255
+    differing = int(np.count_nonzero(step > 0.5))
+    assert step.max() <= 8 and differing <= 0.005 * step.size, (
+        f"{differing} pixels of {model}.png differ from what the script draws (by up to {step.max():.0f} levels): "
+        "run `.venv/bin/python -m sfjrm_cosim.icons` and commit the result")
 
 
 @pytest.mark.parametrize("model", FMUS)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import shutil
 import tempfile
+from ctypes import c_double, c_uint32
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -201,6 +202,46 @@ class Unit:
             else:
                 self.slave.setReal([var.valueReference], [float(value)])
 
+    def reader(self, names):
+        """A function that returns the current values of the Float64 (Real) variables ``names`` in one
+        ctypes buffer, reused by every call (read it before the next one): the call of fmpy's
+        getReal/getFloat64 (fmi2GetReal or fmi3GetFloat64, its status checked by fmpy), with the arrays
+        made once instead of at every call."""
+        n = len(names)
+        refs, values = (c_uint32 * n)(*self.vr(names)), (c_double * n)()
+        if self.fmi == 3:
+            get3, instance = self.slave.fmu.fmi3GetFloat64, self.slave.fmu.component
+
+            def read():
+                get3(instance, refs, n, values, n)
+                return values
+        else:
+            get2, component = self.slave.fmi2GetReal, self.slave.component
+
+            def read():
+                get2(component, refs, n, values)
+                return values
+        return read
+
+    def writer(self, names):
+        """A function that sets the Float64 (Real) variables ``names`` to a sequence of as many values:
+        fmpy's setReal/setFloat64 call, with the arrays made once."""
+        n = len(names)
+        refs, values = (c_uint32 * n)(*self.vr(names)), (c_double * n)()
+        if self.fmi == 3:
+            set3, instance = self.slave.fmu.fmi3SetFloat64, self.slave.fmu.component
+
+            def write(new):
+                values[:] = new
+                set3(instance, refs, n, values, n)
+        else:
+            set2, component = self.slave.fmi2SetReal, self.slave.component
+
+            def write(new):
+                values[:] = new
+                set2(component, refs, n, values)
+        return write
+
     def close(self):
         try:
             self.slave.terminate()
@@ -236,64 +277,62 @@ def run_units(case: Case, plant: Unit, ctrl: Unit, sensor: Unit | None = None) -
         unit.set(values)
         unit.slave.enterInitializationMode()
 
-    vr_plant_out = plant.vr(PLANT_OUTPUTS)
+    plant_outputs, ctrl_outputs = plant.reader(PLANT_OUTPUTS), ctrl.reader(CONTROLLER_OUTPUTS)
+    set_y, set_xi, set_tau = ctrl.writer(["y"]), ctrl.writer(XI), plant.writer(["tau"])
+    set_ref = ctrl.writer(REFERENCE_INPUTS)
     vr_theta1 = plant.vr(["theta1"]) * 3
-    vr_ctrl_out = ctrl.vr(CONTROLLER_OUTPUTS)
-    vr_y = ctrl.vr(["y"])
-    vr_y3 = vr_y * 3
-    vr_xi_in = ctrl.vr(XI)
-    vr_tau = plant.vr(["tau"])
-    vr_ref = ctrl.vr(REFERENCE_INPUTS)
+    vr_y3 = ctrl.vr(["y"]) * 3
     xi_index = [PLANT_OUTPUTS.index(n) for n in XI]
     orders = [1, 2, 3]
     if sensor is not None:
-        vr_theta, vr_measured = sensor.vr(["theta"]), sensor.vr(["theta_measured"])
+        set_theta, measured = sensor.writer(["theta"]), sensor.reader(["theta_measured"])
 
     def measure(theta1):
         """y as the controller gets it: theta1, or the sensor's reading of it now."""
         if sensor is None:
             return theta1
-        sensor.slave.setReal(vr_theta, [theta1])
-        return sensor.slave.getReal(vr_measured)[0]
+        set_theta([theta1])
+        return measured()[0]
 
     def set_reference(t):
         r = case.reference.at(t) if case.reference is not None else None
         if r is not None:
-            ctrl.slave.setReal(vr_ref, r)
+            set_ref(r)
         return 0.0 if r is None else r[0]
 
     rows = np.empty((len(steps) + 1, len(COLUMNS)))
+    n_p, n_c = len(PLANT_OUTPUTS), len(CONTROLLER_OUTPUTS)
 
     def exchange(t, k):
         """Plant outputs -> (sensor ->) controller inputs -> u -> plant input; record row k."""
-        p = plant.slave.getReal(vr_plant_out)
+        p = plant_outputs()
         zero = case.inputs_start_at_zero and k == 0
-        p_in = np.zeros(len(p)) if zero else p
+        p_in = np.zeros(n_p) if zero else p
         y = measure(p_in[0])
-        ctrl.slave.setReal(vr_y, [y])
+        set_y([y])
         if case.derivatives and not zero:
             ctrl.slave.setRealInputDerivatives(vr_y3, orders, plant.slave.getRealOutputDerivatives(vr_theta1, orders))
         if not case.output_feedback:
-            ctrl.slave.setReal(vr_xi_in, [p_in[i] for i in xi_index])
+            set_xi([p_in[i] for i in xi_index])
         r = set_reference(t)
-        c = ctrl.slave.getReal(vr_ctrl_out)
-        plant.slave.setReal(vr_tau, [0.0 if zero else c[0]])
+        c = ctrl_outputs()
+        set_tau([0.0 if zero else c[0]])
         rows[k, 0] = t
-        rows[k, 1 : 1 + len(p)] = p
-        rows[k, 1 + len(p) : 1 + len(p) + len(c)] = c
+        rows[k, 1 : 1 + n_p] = p
+        rows[k, 1 + n_p : 1 + n_p + n_c] = c
         rows[k, -2:] = (r, y)
 
     plant.slave.exitInitializationMode()
     # The controller reads y (and xi) before it leaves initialization: observer_init_from_y uses it.
-    p0 = plant.slave.getReal(vr_plant_out)
+    p0 = list(plant_outputs())
     if case.inputs_start_at_zero:
-        p0 = np.zeros(len(p0))
+        p0 = np.zeros(n_p)
     if sensor is not None:
-        sensor.slave.setReal(vr_theta, [p0[0]])
+        set_theta([p0[0]])
         sensor.slave.exitInitializationMode()
-    ctrl.slave.setReal(vr_y, [measure(p0[0])])
+    set_y([measure(p0[0])])
     if not case.output_feedback:
-        ctrl.slave.setReal(vr_xi_in, [p0[i] for i in xi_index])
+        set_xi([p0[i] for i in xi_index])
     set_reference(0.0)
     ctrl.slave.exitInitializationMode()
 
