@@ -135,7 +135,8 @@ def test_exports_exactly_the_fmi2_and_fmi3_apis(model, nm, tmp_path, request):
 @pytest.mark.parametrize("model", FMUS)
 def test_the_fmi3_archive_carries_the_same_binaries(model, request):
     """One binary per model and platform: the FMI 3.0 archive's libraries are the FMI 2.0 archive's
-    bytes, under the FMI 3.0 platform folders."""
+    bytes, under the FMI 3.0 platform folders; beside them only the aarch64-linux library, which FMI 2.0
+    has no folder for (test_aarch64.py)."""
     dist = Path(request.config.getoption("--dist-dir")).resolve()
     with zipfile.ZipFile(dist / f"{model}.fmu") as z2, zipfile.ZipFile(dist / "fmi3" / f"{model}.fmu") as z3:
         pairs = [(f"binaries/linux64/{model}.so", f"binaries/x86_64-linux/{model}.so"),
@@ -146,4 +147,5 @@ def test_the_fmi3_archive_carries_the_same_binaries(model, request):
                 assert z2.read(fmi2) == z3.read(fmi3), fmi3
                 compared += 1
         assert compared >= 1
-        assert not [n for n in z3.namelist() if n.startswith("binaries/") and n not in {p[1] for p in pairs}]
+        only3 = {f"binaries/aarch64-linux/{model}.so"}
+        assert not [n for n in z3.namelist() if n.startswith("binaries/") and n not in {p[1] for p in pairs} | only3]

@@ -23,6 +23,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "rk4.h"
 #ifdef _WIN32
 #include <windows.h>
 /* What this master uses of dlfcn.h, on LoadLibrary and GetProcAddress. */
@@ -568,16 +569,14 @@ static void me_rhs(MeLoop *L, double t, const double *x, double *dx, double *the
     OK(L->Q->GetDerivatives(L->q, dx + NXP, NXC));
 }
 
+static void me_derivatives(void *loop, double t, const double *x, double *dx) {
+    double th, u;
+    me_rhs((MeLoop *)loop, t, x, dx, &th, &u);
+}
+
 static void me_step(MeLoop *L, long k, double h, double *x) {
-    double k1[NX], k2[NX], k3[NX], k4[NX], y[NX], th, u, t = (double)k * h;
-    me_rhs(L, t, x, k1, &th, &u);
-    for (int i = 0; i < NX; i++) y[i] = x[i] + h / 2 * k1[i];
-    me_rhs(L, t + h / 2, y, k2, &th, &u);
-    for (int i = 0; i < NX; i++) y[i] = x[i] + h / 2 * k2[i];
-    me_rhs(L, t + h / 2, y, k3, &th, &u);
-    for (int i = 0; i < NX; i++) y[i] = x[i] + h * k3[i];
-    me_rhs(L, t + h, y, k4, &th, &u);
-    for (int i = 0; i < NX; i++) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    double k1[NX], th, u;
+    rk4_step(me_derivatives, L, (double)k * h, h, x, NX);
     me_rhs(L, (double)(k + 1) * h, x, k1, &th, &u); /* the accepted point */
     fmi2Boolean enter = 7, stop = 7;
     OK(L->P->CompletedIntegratorStep(L->p, 1, &enter, &stop));

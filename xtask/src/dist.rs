@@ -6,13 +6,15 @@
 //!
 //! Beside each FMI 2.0 archive `dist/<Model>.fmu`, an FMI 3.0 archive `dist/fmi3/<Model>.fmu` of the
 //! same binaries (each exports both standards' functions) with the FMI 3.0 description build.rs
-//! generated, its platform folders (`binaries/x86_64-linux`, `binaries/x86_64-windows`), the same
-//! documentation and the icon where FMI 3.0 puts it (`terminalsAndIcons/icon.png`).
+//! generated, its platform folders (`binaries/x86_64-linux`, `binaries/x86_64-windows`,
+//! `binaries/aarch64-linux`), the same documentation and the icon where FMI 3.0 puts it
+//! (`terminalsAndIcons/icon.png`).
 //!
-//! Platforms (`--platform linux64|win64|all`, default `all`): the host's, built by a plain
-//! `cargo build` (`linux64`, `.so`; on a macOS host `darwin64`, `.dylib`, untested), and `win64`,
-//! cross-built for `x86_64-pc-windows-gnu` with mingw-w64 (the linker and its flags are in
-//! `.cargo/config.toml`).
+//! Platforms (`--platform linux64|win64|aarch64-linux|all`, default `all`): the host's, built by a
+//! plain `cargo build` (`linux64`, `.so`; on a macOS host `darwin64`, `.dylib`, untested), `win64`,
+//! cross-built for `x86_64-pc-windows-gnu` with mingw-w64, and `aarch64-linux`, cross-built for
+//! `aarch64-unknown-linux-gnu` with Debian's gcc-aarch64-linux-gnu, which FMI 2.0 has no folder for:
+//! only the FMI 3.0 archives carry it (the linkers and their flags are in `.cargo/config.toml`).
 
 use std::fs;
 use std::io::{Cursor, Write};
@@ -39,32 +41,62 @@ pub fn package_name(model_identifier: &str) -> String {
 /// A platform an FMU carries a library for.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub struct Platform {
-    /// The folder under `binaries/` (FMI 2.0, section 2.2.4).
-    pub folder: &'static str,
+    /// Its name for `--platform`.
+    pub name: &'static str,
+    /// The folder under `binaries/` of an FMI 2.0 archive (FMI 2.0, section 2.2.4); `None`: FMI
+    /// 2.0 has no name for the platform, only the FMI 3.0 archives carry it.
+    pub folder: Option<&'static str>,
     /// The folder under `binaries/` of an FMI 3.0 archive (its platform tuple, FMI 3.0 section
     /// 2.5.1.4).
     pub folder3: &'static str,
-    /// The cargo target to cross-build for; `None`: the host's (`target/release`).
-    target: Option<&'static str>,
+    /// The cargo target to cross-build for, and its linker; `None`: the host's (`target/release`).
+    target: Option<(&'static str, setup::Program)>,
     /// The library's file name is `{prefix}{package}.{extension}` as cargo writes it.
     prefix: &'static str,
     pub extension: &'static str,
 }
 
 pub const WIN64: Platform = Platform {
-    folder: "win64",
+    name: "win64",
+    folder: Some("win64"),
     folder3: "x86_64-windows",
-    target: Some(setup::WIN64_TARGET),
+    target: Some((setup::WIN64_TARGET, setup::MINGW)),
     prefix: "",
     extension: "dll",
+};
+
+pub const LINUX64: Platform = Platform {
+    name: "linux64",
+    folder: Some("linux64"),
+    folder3: "x86_64-linux",
+    target: None,
+    prefix: "lib",
+    extension: "so",
+};
+
+/// aarch64 Linux (a Raspberry Pi, a Jetson, an ARM cloud machine): cross-built with Debian's
+/// gcc-aarch64-linux-gnu as the linker, in the FMI 3.0 archives only.
+pub const AARCH64_LINUX: Platform = Platform {
+    name: "aarch64-linux",
+    folder: None,
+    folder3: "aarch64-linux",
+    target: Some((setup::AARCH64_TARGET, setup::AARCH64_GCC)),
+    prefix: "lib",
+    extension: "so",
 };
 
 /// The host's platform, built without `--target`.
 pub fn host() -> Platform {
     if cfg!(target_os = "macos") {
+        let arm = cfg!(target_arch = "aarch64");
         Platform {
-            folder: "darwin64",
-            folder3: "x86_64-darwin",
+            name: if arm { "aarch64-darwin" } else { "darwin64" },
+            folder: if arm { None } else { Some("darwin64") },
+            folder3: if arm {
+                "aarch64-darwin"
+            } else {
+                "x86_64-darwin"
+            },
             target: None,
             prefix: "lib",
             extension: "dylib",
@@ -74,28 +106,35 @@ pub fn host() -> Platform {
             target: None,
             ..WIN64
         }
-    } else {
+    } else if cfg!(target_arch = "aarch64") {
         Platform {
-            folder: "linux64",
-            folder3: "x86_64-linux",
             target: None,
-            prefix: "lib",
-            extension: "so",
+            ..AARCH64_LINUX
         }
+    } else {
+        LINUX64
     }
 }
 
-/// The platforms named by `--platform`: `all` (the default) is the host's and win64.
+/// The platforms named by `--platform`: `all` (the default) is the host's, win64 and aarch64-linux
+/// (each once).
 pub fn platforms(name: &str) -> Result<Vec<Platform>> {
     let host = host();
-    match name {
-        "all" if host.folder == WIN64.folder => Ok(vec![host]),
-        "all" => Ok(vec![host, WIN64]),
-        _ if name == host.folder => Ok(vec![host]),
-        "win64" => Ok(vec![WIN64]),
-        _ => Err(format!(
-            "unknown platform {name:?}: one of {}, win64, all",
-            host.folder
+    let cross = [WIN64, AARCH64_LINUX];
+    if name == "all" {
+        let mut all = vec![host];
+        all.extend(cross.into_iter().filter(|p| p.name != host.name));
+        return Ok(all);
+    }
+    if name == host.name {
+        return Ok(vec![host]);
+    }
+    match cross.into_iter().find(|p| p.name == name) {
+        Some(p) => Ok(vec![p]),
+        None => Err(format!(
+            "unknown platform {name:?}: one of {}, {}, all",
+            host.name,
+            cross.map(|p| p.name).join(", ")
         )),
     }
 }
@@ -107,7 +146,7 @@ fn target_dir() -> PathBuf {
 impl Platform {
     fn library(&self, model_identifier: &str) -> PathBuf {
         let mut dir = target_dir();
-        if let Some(target) = self.target {
+        if let Some((target, _)) = self.target {
             dir.push(target);
         }
         dir.join("release").join(format!(
@@ -118,11 +157,11 @@ impl Platform {
         ))
     }
 
-    /// A cross build needs the target's standard library and the mingw-w64 linker: install them
+    /// A cross build needs the target's standard library and its linker: install them
     /// (`setup.rs`) or say how, rather than let cargo fail deep inside the build.
     fn check_tools(&self) -> Result {
         match self.target {
-            Some(target) => setup::ensure(&[setup::MINGW], &[target]),
+            Some((target, linker)) => setup::ensure(&[linker], &[target]),
             None => Ok(()),
         }
     }
@@ -132,9 +171,11 @@ pub fn dist(out_dir: &Path, platforms: &[Platform]) -> Result {
     let models = sfjrm::fmus();
     for p in platforms {
         p.check_tools()?;
+    }
+    for p in platforms {
         let mut build = cargo();
         build.args(["build", "--release"]);
-        if let Some(target) = p.target {
+        if let Some((target, _)) = p.target {
             build.args(["--target", target]);
         }
         for m in &models {
@@ -142,23 +183,32 @@ pub fn dist(out_dir: &Path, platforms: &[Platform]) -> Result {
         }
         run(&mut build)?;
     }
-    fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let fmi3_dir = out_dir.join("fmi3");
     fs::create_dir_all(&fmi3_dir).map_err(|e| format!("{}: {e}", fmi3_dir.display()))?;
+    let fmi2 = platforms.iter().any(|p| p.folder.is_some());
+    if !fmi2 {
+        eprintln!(
+            "xtask: FMI 2.0 has no platform folder for these platforms: FMI 3.0 archives only"
+        );
+    }
     let mut fmus = Vec::new();
     for m in &models {
-        let bytes = pack(m, platforms)?;
-        write(&out_dir.join(format!("{}.fmu", m.model_identifier)), &bytes)?;
-        fmus.push((m.model_identifier.to_string(), bytes));
+        if fmi2 {
+            let bytes = pack(m, platforms)?;
+            write(&out_dir.join(format!("{}.fmu", m.model_identifier)), &bytes)?;
+            fmus.push((m.model_identifier.to_string(), bytes));
+        }
         let bytes = pack_fmi3(m, platforms)?;
         write(
             &fmi3_dir.join(format!("{}.fmu", m.model_identifier)),
             &bytes,
         )?;
     }
-    for system in ssp::SYSTEMS {
-        let archive = zip(ssp::entries(system, &models, &fmus)?)?;
-        write(&out_dir.join(system.file_name), &archive)?;
+    if fmi2 {
+        for system in ssp::SYSTEMS {
+            let archive = zip(ssp::entries(system, &models, &fmus)?)?;
+            write(&out_dir.join(system.file_name), &archive)?;
+        }
     }
     Ok(())
 }
@@ -193,11 +243,9 @@ fn pack(m: &ModelInfo, platforms: &[Platform]) -> Result<Vec<u8>> {
         ("model.png".into(), read(&icon_path(m.model_identifier))?),
     ];
     for p in platforms {
+        let Some(folder) = p.folder else { continue };
         entries.push((
-            format!(
-                "binaries/{}/{}.{}",
-                p.folder, m.model_identifier, p.extension
-            ),
+            format!("binaries/{folder}/{}.{}", m.model_identifier, p.extension),
             read(&p.library(m.model_identifier))?,
         ));
     }

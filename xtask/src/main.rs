@@ -1,7 +1,8 @@
 //! Project tasks: `cargo xtask <command>`.
 //!
-//! - `dist [--out-dir DIR] [--platform linux64|win64|all]`: build the FMU libraries in release
-//!   mode for each platform (default `all`: the host's and win64) and pack `DIR/<Model>.fmu`
+//! - `dist [--out-dir DIR] [--platform linux64|win64|aarch64-linux|all]`: build the FMU libraries
+//!   in release mode for each platform (default `all`: the host's, win64 and aarch64-linux, the
+//!   last in the FMI 3.0 archives only) and pack `DIR/<Model>.fmu`
 //!   (default `dist/`), and the SSPs `DIR/SfjrmClosedLoop.ssp` (plant and controller) and
 //!   `DIR/SfjrmClosedLoopEncoder.ssp` (the same loop through the encoder).
 //! - `run [ARGS]`: the main job: `dist` for the host's platform only (all the jobs need), the
@@ -16,8 +17,8 @@
 //! - `sensor [ARGS]`: `dist`, the venv, then the sensor study on Dask (`python -m sfjrm_cosim
 //!   sensor ARGS`): every eps with every encoder, writing `results/sensor/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: first installs what the tests need
-//!   (`setup.rs`: the win64 rustup target, and as root Debian's binutils, gcc, valgrind,
-//!   mingw-w64 and Wine), then fmt, clippy, cargo tests, `dist` (every platform), the venv, and
+//!   (`setup.rs`: the win64 and aarch64 rustup targets, and as root Debian's binutils, gcc,
+//!   valgrind, mingw-w64, Wine, gcc-aarch64-linux-gnu and qemu-user), then fmt, clippy, cargo tests, `dist` (every platform), the venv, and
 //!   pytest on both cores (pytest-xdist).
 //! - `bench [--native-only] [ARGS]`: `dist`, the native benchmark of both FMUs through their C ABI
 //!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m sfjrm_cosim bench`) that
@@ -138,7 +139,8 @@ pub fn host_dist() -> Result {
 
 /// `dist [--out-dir DIR] [--platform NAME]`.
 fn dist_command(args: &[String]) -> Result {
-    let usage = "usage: cargo xtask dist [--out-dir DIR] [--platform linux64|win64|all]";
+    let usage =
+        "usage: cargo xtask dist [--out-dir DIR] [--platform linux64|win64|aarch64-linux|all]";
     let (mut out_dir, mut platform) = (root().join("dist"), "all".to_string());
     let mut rest = args.iter();
     while let Some(flag) = rest.next() {
@@ -167,7 +169,7 @@ fn main() -> ExitCode {
         Some("publish") => publish::publish(),
         Some("fuzz") => fuzz::fuzz(rest),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] [--platform linux64|win64|all] | run [ARGS] | paper [ARGS] | campaign [ARGS] | sensor [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish | fuzz [--seconds N | --runs N] [TARGET ...]>"
+            "usage: cargo xtask <dist [--out-dir DIR] [--platform linux64|win64|aarch64-linux|all] | run [ARGS] | paper [ARGS] | campaign [ARGS] | sensor [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish | fuzz [--seconds N | --runs N] [TARGET ...]>"
                 .into(),
         ),
     };

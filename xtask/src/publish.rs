@@ -52,6 +52,7 @@ const FILES: &[(&str, &str, &str)] = &[
         "cargo xtask test",
     ),
     ("win64.md", "win64.md", "cargo xtask test"),
+    ("aarch64.md", "aarch64.md", "cargo xtask test"),
     ("encoder_sensor.md", "encoder_sensor.md", "cargo xtask test"),
 ];
 

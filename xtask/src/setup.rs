@@ -1,9 +1,11 @@
 //! What a command needs on the machine beyond Rust and Python, and its installation: the one place
 //! that knows which tool comes from which package.
 //!
-//! `cargo xtask dist` for win64 needs the target's standard library and mingw-w64;
-//! `cargo xtask test` needs the win64 standard library (`rustup target add`), and the programs the
-//! tests call: `nm` (binutils), `gcc`, `valgrind`, `x86_64-w64-mingw32-gcc` (mingw-w64) and Wine.
+//! `cargo xtask dist` for win64 needs the target's standard library and mingw-w64, for aarch64-linux
+//! the target's standard library and Debian's gcc-aarch64-linux-gnu; `cargo xtask test` needs both
+//! standard libraries (`rustup target add`), and the programs the tests call: `nm` (binutils),
+//! `gcc`, `valgrind`, `x86_64-w64-mingw32-gcc` (mingw-w64), Wine, `aarch64-linux-gnu-gcc` and
+//! `qemu-aarch64` (qemu-user).
 //! What is missing is installed before anything is built: the rustup target with rustup, the
 //! programs with one `apt-get update` and one `apt-get install` when the xtask runs as root on a
 //! machine with apt-get. When it cannot install something (not root, no apt-get, no rustup), it
@@ -15,6 +17,7 @@ use std::process::{Command, Stdio};
 use crate::{Result, run};
 
 /// A program a command calls, and the Debian packages that provide it.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub struct Program {
     pub name: &'static str,
     /// Other names or paths under which the program counts as installed.
@@ -27,6 +30,14 @@ pub const MINGW: Program = Program {
     name: "x86_64-w64-mingw32-gcc",
     also: &[],
     packages: &["gcc-mingw-w64-x86-64"],
+};
+
+/// The aarch64-linux cross linker (`.cargo/config.toml`); its binutils (`aarch64-linux-gnu-nm`,
+/// `-readelf`) come with it.
+pub const AARCH64_GCC: Program = Program {
+    name: "aarch64-linux-gnu-gcc",
+    also: &[],
+    packages: &["gcc-aarch64-linux-gnu"],
 };
 
 /// The programs the tests call (tests/test_exports.py, test_memory.py, test_win64.py), the cross
@@ -53,13 +64,22 @@ pub const TEST_PROGRAMS: &[Program] = &[
         also: &["wine64", "/usr/lib/wine/wine64"],
         packages: &["wine", "wine64"],
     },
+    AARCH64_GCC,
+    Program {
+        name: "qemu-aarch64",
+        also: &[],
+        packages: &["qemu-user"],
+    },
 ];
 
 /// The rustup target of the win64 archives.
 pub const WIN64_TARGET: &str = "x86_64-pc-windows-gnu";
 
+/// The rustup target of the aarch64-linux libraries (FMI 3.0 archives only).
+pub const AARCH64_TARGET: &str = "aarch64-unknown-linux-gnu";
+
 /// The rustup targets whose standard library the tests' `dist` needs.
-pub const TEST_TARGETS: &[&str] = &[WIN64_TARGET];
+pub const TEST_TARGETS: &[&str] = &[WIN64_TARGET, AARCH64_TARGET];
 
 fn found(program: &str) -> bool {
     if program.contains('/') {

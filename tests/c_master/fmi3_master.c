@@ -1,0 +1,403 @@
+/* A small FMI 3.0 master in C for FlexibleJointPlant, SmcHgoController and EncoderSensor, through the
+ * fmi3* functions only: tests/test_aarch64.py builds it natively (x86_64) and with
+ * aarch64-linux-gnu-gcc, runs it on both platforms' libraries (the aarch64 one under qemu-aarch64)
+ * and compares what it prints. Built with -ffp-contract=off, so that its own arithmetic (the RK4 of
+ * the Model Exchange loop) is the same on both.
+ *
+ * Every argument is KEY=VALUE:
+ *   mode=cs|me
+ *   plant.so=PATH plant.token=TOKEN plant.res=DIR   (and ctrl.*, and sensor.* with a sensor)
+ *   p.NAME=VR, c.NAME=VR, s.NAME=VR                   value references from the modelDescription.xml
+ *   start=F:T:VR:VALUE (repeatable)                   a start value set before initialization: F one of
+ *                                                     p c s, T one of f (Float64) i (Int32) b (Boolean)
+ *   every=K                                           print the trajectory every K steps (and the end)
+ *   cs: stop=S h=H feedback=output|state [sensor=1] [reference=FILE]
+ *       The loop of python/sfjrm_cosim/master.py: at each communication point, plant outputs ->
+ *       (sensor theta -> theta_measured ->) controller y (and xi1..xi4 in state feedback), the
+ *       reference r..r'''' (FILE: 5 doubles per communication point, native byte order), u -> plant
+ *       tau; then fmi3DoStep of plant, controller (and sensor). Prints
+ *       "k theta1 u xi_hat1 y" in %a at every K-th point.
+ *   me: n=STEPS h=H c.ni=NI
+ *       Output feedback in continuous time: both FMUs' 8 states integrated together by the classical
+ *       RK4 of fixed step H (rk4.h, as tests/c_master/cosim_driver.c me-loop, through fmi3SetTime,
+ *       fmi3SetContinuousStates, fmi3GetContinuousStateDerivatives, fmi3CompletedIntegratorStep).
+ *       Prints "k theta1 u xi_hat1 x" in %a at every K-th step.
+ * Any status other than fmi3OK makes it exit with status 1, naming the call.
+ */
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <dlfcn.h>
+#include "rk4.h"
+
+typedef void *Inst;
+typedef unsigned int Vr;
+typedef void (*LogMessage)(void *, int, const char *, const char *);
+
+typedef struct {
+    const char *label;
+    void *lib;
+    Inst (*InstantiateCoSimulation)(const char *, const char *, const char *, bool, bool, bool, bool,
+                                    const Vr *, size_t, void *, LogMessage, void *);
+    Inst (*InstantiateModelExchange)(const char *, const char *, const char *, bool, bool, void *, LogMessage);
+    void (*FreeInstance)(Inst);
+    int (*EnterInitializationMode)(Inst, bool, double, double, bool, double);
+    int (*ExitInitializationMode)(Inst);
+    int (*Terminate)(Inst);
+    int (*GetFloat64)(Inst, const Vr *, size_t, double *, size_t);
+    int (*SetFloat64)(Inst, const Vr *, size_t, const double *, size_t);
+    int (*SetInt32)(Inst, const Vr *, size_t, const int *, size_t);
+    int (*SetBoolean)(Inst, const Vr *, size_t, const bool *, size_t);
+    int (*DoStep)(Inst, double, double, bool, bool *, bool *, bool *, double *);
+    int (*UpdateDiscreteStates)(Inst, bool *, bool *, bool *, bool *, bool *, double *);
+    int (*EnterContinuousTimeMode)(Inst);
+    int (*CompletedIntegratorStep)(Inst, bool, bool *, bool *);
+    int (*SetTime)(Inst, double);
+    int (*SetContinuousStates)(Inst, const double *, size_t);
+    int (*GetContinuousStateDerivatives)(Inst, double *, size_t);
+    int (*GetContinuousStates)(Inst, double *, size_t);
+    int (*GetEventIndicators)(Inst, double *, size_t);
+    Inst inst;
+} Fmu;
+
+static int g_argc;
+static char **g_argv;
+
+static const char *opt_arg(const char *key) {
+    size_t n = strlen(key);
+    for (int i = 1; i < g_argc; i++)
+        if (strncmp(g_argv[i], key, n) == 0 && g_argv[i][n] == '=') return g_argv[i] + n + 1;
+    return NULL;
+}
+
+static const char *arg(const char *key) {
+    const char *v = opt_arg(key);
+    if (!v) {
+        fprintf(stderr, "fmi3_master: missing argument %s=...\n", key);
+        exit(2);
+    }
+    return v;
+}
+
+static Vr vr(const char *prefix, const char *name) {
+    char key[128];
+    snprintf(key, sizeof key, "%s.%s", prefix, name);
+    return (Vr)strtoul(arg(key), NULL, 10);
+}
+
+static void check(int status, const char *what) {
+    if (status != 0) {
+        fprintf(stderr, "fmi3_master: %s returned %d\n", what, status);
+        exit(1);
+    }
+}
+#define OK(call) check((call), #call)
+
+static void log_message(void *env, int status, const char *category, const char *message) {
+    fprintf(stderr, "[%s] %d %s: %s\n", env ? (const char *)env : "?", status, category ? category : "?",
+            message ? message : "(NULL)");
+}
+
+static void *sym(Fmu *f, const char *name) {
+    void *p = dlsym(f->lib, name);
+    if (!p) {
+        fprintf(stderr, "fmi3_master: %s: no symbol %s\n", f->label, name);
+        exit(2);
+    }
+    return p;
+}
+
+#define LOAD(f, field) (*(void **)&(f)->field = sym((f), "fmi3" #field))
+
+static void load(Fmu *f, const char *label) {
+    char key[64];
+    memset(f, 0, sizeof *f);
+    f->label = label;
+    snprintf(key, sizeof key, "%s.so", label);
+    f->lib = dlopen(arg(key), RTLD_NOW | RTLD_LOCAL);
+    if (!f->lib) {
+        fprintf(stderr, "fmi3_master: dlopen: %s\n", dlerror());
+        exit(2);
+    }
+    LOAD(f, InstantiateCoSimulation);
+    LOAD(f, InstantiateModelExchange);
+    LOAD(f, FreeInstance);
+    LOAD(f, EnterInitializationMode);
+    LOAD(f, ExitInitializationMode);
+    LOAD(f, Terminate);
+    LOAD(f, GetFloat64);
+    LOAD(f, SetFloat64);
+    LOAD(f, SetInt32);
+    LOAD(f, SetBoolean);
+    LOAD(f, DoStep);
+    LOAD(f, UpdateDiscreteStates);
+    LOAD(f, EnterContinuousTimeMode);
+    LOAD(f, CompletedIntegratorStep);
+    LOAD(f, SetTime);
+    LOAD(f, SetContinuousStates);
+    LOAD(f, GetContinuousStateDerivatives);
+    LOAD(f, GetContinuousStates);
+    LOAD(f, GetEventIndicators);
+}
+
+static void instantiate(Fmu *f, const char *label, int model_exchange) {
+    char token[64], res[64];
+    snprintf(token, sizeof token, "%s.token", label);
+    snprintf(res, sizeof res, "%s.res", label);
+    if (model_exchange)
+        f->inst = f->InstantiateModelExchange(label, arg(token), arg(res), false, false, (void *)f->label,
+                                              log_message);
+    else
+        f->inst = f->InstantiateCoSimulation(label, arg(token), arg(res), false, false, false, false, NULL, 0,
+                                             (void *)f->label, log_message, NULL);
+    if (!f->inst) {
+        fprintf(stderr, "fmi3_master: %s: instantiation returned NULL\n", label);
+        exit(1);
+    }
+}
+
+/* The start values of the arguments start=F:T:VR:VALUE that name this FMU (prefix p, c or s). */
+static void set_starts(Fmu *f, char prefix) {
+    for (int i = 1; i < g_argc; i++) {
+        const char *a = g_argv[i];
+        if (strncmp(a, "start=", 6) != 0 || a[6] != prefix || a[7] != ':' || a[9] != ':') continue;
+        char type = a[8];
+        char *end;
+        Vr ref = (Vr)strtoul(a + 10, &end, 10);
+        if (*end != ':') {
+            fprintf(stderr, "fmi3_master: bad %s\n", a);
+            exit(2);
+        }
+        const char *value = end + 1;
+        if (type == 'f') {
+            double v = strtod(value, NULL);
+            OK(f->SetFloat64(f->inst, &ref, 1, &v, 1));
+        } else if (type == 'i') {
+            int v = atoi(value);
+            OK(f->SetInt32(f->inst, &ref, 1, &v, 1));
+        } else if (type == 'b') {
+            bool v = atoi(value) != 0;
+            OK(f->SetBoolean(f->inst, &ref, 1, &v, 1));
+        } else {
+            fprintf(stderr, "fmi3_master: bad type in %s\n", a);
+            exit(2);
+        }
+    }
+}
+
+static void print_row(long k, double a, double b, double c, double d) {
+    printf("%ld %a %a %a %a\n", k, a, b, c, d);
+}
+
+/* ---------------------------------------------------------------------------------------------- */
+
+#define NP 9
+#define NC 7
+static const char *PLANT_OUT[NP] = {"theta1", "omega1", "theta2", "omega2", "xi1", "xi2", "xi3", "xi4", "d"};
+static const char *CTRL_OUT[NC] = {"u", "u_smc", "s", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4"};
+static const char *XI[4] = {"xi1", "xi2", "xi3", "xi4"};
+static const char *REF[5] = {"theta1_ref", "theta1_ref_d1", "theta1_ref_d2", "theta1_ref_d3", "theta1_ref_d4"};
+
+static void do_step(Fmu *f, double t, double h) {
+    bool event = true, terminate = true, early = true;
+    double last = NAN;
+    OK(f->DoStep(f->inst, t, h, true, &event, &terminate, &early, &last));
+    if (event || terminate || early || last != t + h) {
+        fprintf(stderr, "fmi3_master: %s fmi3DoStep(%a, %a): event %d, terminate %d, early %d, last %a\n",
+                f->label, t, h, event, terminate, early, last);
+        exit(1);
+    }
+}
+
+static int co_simulation(void) {
+    Fmu P, Q, S;
+    int with_sensor = opt_arg("sensor") && atoi(arg("sensor"));
+    load(&P, "plant");
+    load(&Q, "ctrl");
+    if (with_sensor) load(&S, "sensor");
+    double h = atof(arg("h"));
+    long n = lround(atof(arg("stop")) / h), every = atol(arg("every"));
+    int state_feedback = strcmp(arg("feedback"), "state") == 0;
+    double *reference = NULL;
+    const char *ref_path = opt_arg("reference");
+    if (ref_path) {
+        FILE *file = fopen(ref_path, "rb");
+        if (!file) {
+            fprintf(stderr, "fmi3_master: cannot open %s\n", ref_path);
+            exit(2);
+        }
+        reference = malloc(sizeof(double) * 5 * (size_t)(n + 1));
+        if (fread(reference, sizeof(double) * 5, (size_t)(n + 1), file) != (size_t)(n + 1)) {
+            fprintf(stderr, "fmi3_master: %s holds fewer than %ld rows\n", ref_path, n + 1);
+            exit(2);
+        }
+        fclose(file);
+    }
+    Vr vp_out[NP], vq_out[NC], v_xi[4], v_ref[5], v_y = vr("c", "y"), v_tau = vr("p", "tau");
+    Vr v_of = vr("c", "output_feedback"), v_theta = 0, v_measured = 0;
+    for (int i = 0; i < NP; i++) vp_out[i] = vr("p", PLANT_OUT[i]);
+    for (int i = 0; i < NC; i++) vq_out[i] = vr("c", CTRL_OUT[i]);
+    for (int i = 0; i < 4; i++) v_xi[i] = vr("c", XI[i]);
+    if (reference)
+        for (int i = 0; i < 5; i++) v_ref[i] = vr("c", REF[i]);
+    if (with_sensor) v_theta = vr("s", "theta"), v_measured = vr("s", "theta_measured");
+
+    double stop = (double)n * h, stop_time = stop * (1 + 1e-12) + 1e-12;
+    instantiate(&P, "plant", 0);
+    instantiate(&Q, "ctrl", 0);
+    if (with_sensor) instantiate(&S, "sensor", 0);
+    bool of = !state_feedback;
+    set_starts(&P, 'p');
+    OK(P.EnterInitializationMode(P.inst, false, 0.0, 0.0, true, stop_time));
+    OK(Q.SetBoolean(Q.inst, &v_of, 1, &of, 1));
+    set_starts(&Q, 'c');
+    OK(Q.EnterInitializationMode(Q.inst, false, 0.0, 0.0, true, stop_time));
+    if (with_sensor) {
+        set_starts(&S, 's');
+        OK(S.EnterInitializationMode(S.inst, false, 0.0, 0.0, true, stop_time));
+    }
+
+    double po[NP], co[NC], y;
+    OK(P.ExitInitializationMode(P.inst));
+    OK(P.GetFloat64(P.inst, vp_out, NP, po, NP));
+    y = po[0];
+    if (with_sensor) {
+        OK(S.SetFloat64(S.inst, &v_theta, 1, &po[0], 1));
+        OK(S.ExitInitializationMode(S.inst));
+        OK(S.SetFloat64(S.inst, &v_theta, 1, &po[0], 1));
+        OK(S.GetFloat64(S.inst, &v_measured, 1, &y, 1));
+    }
+    OK(Q.SetFloat64(Q.inst, &v_y, 1, &y, 1));
+    if (state_feedback) OK(Q.SetFloat64(Q.inst, v_xi, 4, &po[4], 4));
+    if (reference) OK(Q.SetFloat64(Q.inst, v_ref, 5, reference, 5));
+    OK(Q.ExitInitializationMode(Q.inst));
+
+    for (long k = 0;; k++) {
+        double t = (double)k * h;
+        OK(P.GetFloat64(P.inst, vp_out, NP, po, NP));
+        y = po[0];
+        if (with_sensor) {
+            OK(S.SetFloat64(S.inst, &v_theta, 1, &po[0], 1));
+            OK(S.GetFloat64(S.inst, &v_measured, 1, &y, 1));
+        }
+        OK(Q.SetFloat64(Q.inst, &v_y, 1, &y, 1));
+        if (state_feedback) OK(Q.SetFloat64(Q.inst, v_xi, 4, &po[4], 4));
+        if (reference) OK(Q.SetFloat64(Q.inst, v_ref, 5, reference + 5 * k, 5));
+        OK(Q.GetFloat64(Q.inst, vq_out, NC, co, NC));
+        OK(P.SetFloat64(P.inst, &v_tau, 1, &co[0], 1));
+        if (k % every == 0 || k == n) print_row(k, po[0], co[0], co[3], y);
+        if (k == n) break;
+        do_step(&P, t, h);
+        do_step(&Q, t, h);
+        if (with_sensor) do_step(&S, t, h);
+    }
+    Fmu *all[3] = {&P, &Q, &S};
+    for (int i = 0; i < 2 + with_sensor; i++) {
+        OK(all[i]->Terminate(all[i]->inst));
+        all[i]->FreeInstance(all[i]->inst);
+        dlclose(all[i]->lib);
+    }
+    free(reference);
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Model exchange: the closed loop as one ODE over both FMUs' states, classical RK4 of fixed step. */
+
+#define NXP 4
+#define NXC 4
+#define NX (NXP + NXC)
+#define NZ_MAX 16
+
+typedef struct {
+    Fmu *P, *Q;
+    Vr v_theta1, v_tau, v_y, v_u;
+} MeLoop;
+
+static void me_rhs(MeLoop *L, double t, const double *x, double *dx, double *theta1, double *u) {
+    OK(L->P->SetTime(L->P->inst, t));
+    OK(L->P->SetContinuousStates(L->P->inst, x, NXP));
+    OK(L->Q->SetTime(L->Q->inst, t));
+    OK(L->Q->SetContinuousStates(L->Q->inst, x + NXP, NXC));
+    OK(L->P->GetFloat64(L->P->inst, &L->v_theta1, 1, theta1, 1));
+    OK(L->Q->SetFloat64(L->Q->inst, &L->v_y, 1, theta1, 1));
+    OK(L->Q->GetFloat64(L->Q->inst, &L->v_u, 1, u, 1));
+    OK(L->P->SetFloat64(L->P->inst, &L->v_tau, 1, u, 1));
+    OK(L->P->GetContinuousStateDerivatives(L->P->inst, dx, NXP));
+    OK(L->Q->GetContinuousStateDerivatives(L->Q->inst, dx + NXP, NXC));
+}
+
+static void me_derivatives(void *loop, double t, const double *x, double *dx) {
+    double theta1, u;
+    me_rhs((MeLoop *)loop, t, x, dx, &theta1, &u);
+}
+
+static void me_step(MeLoop *L, long k, double h, double *x, double *theta1, double *u) {
+    double dx[NX];
+    rk4_step(me_derivatives, L, (double)k * h, h, x, NX);
+    me_rhs(L, (double)(k + 1) * h, x, dx, theta1, u); /* the accepted point */
+    bool enter = true, stop = true;
+    OK(L->P->CompletedIntegratorStep(L->P->inst, true, &enter, &stop));
+    if (enter || stop) check(1, "plant: fmi3CompletedIntegratorStep asked for an event or to stop");
+    OK(L->Q->CompletedIntegratorStep(L->Q->inst, true, &enter, &stop));
+    if (enter || stop) check(1, "controller: fmi3CompletedIntegratorStep asked for an event or to stop");
+}
+
+static void initial_event(Fmu *f) {
+    bool update = true, terminate = true, nominals = false, values = false, next_defined = false;
+    double next = 0.0;
+    OK(f->UpdateDiscreteStates(f->inst, &update, &terminate, &nominals, &values, &next_defined, &next));
+    if (update || terminate) check(1, "fmi3UpdateDiscreteStates asked for another iteration or to stop");
+    OK(f->EnterContinuousTimeMode(f->inst));
+}
+
+static int model_exchange(void) {
+    Fmu P, Q;
+    load(&P, "plant");
+    load(&Q, "ctrl");
+    long n = atol(arg("n")), every = atol(arg("every"));
+    double h = atof(arg("h"));
+    size_t ni = (size_t)atol(arg("c.ni"));
+    if (ni > NZ_MAX) check(1, "c.ni too large");
+    MeLoop L = {&P, &Q, vr("p", "theta1"), vr("p", "tau"), vr("c", "y"), vr("c", "u")};
+    instantiate(&P, "plant", 1);
+    instantiate(&Q, "ctrl", 1);
+    set_starts(&P, 'p');
+    OK(P.EnterInitializationMode(P.inst, false, 0.0, 0.0, false, 0.0));
+    set_starts(&Q, 'c');
+    OK(Q.EnterInitializationMode(Q.inst, false, 0.0, 0.0, false, 0.0));
+    double x[NX], z[NZ_MAX], theta1, u = 0.0;
+    OK(P.ExitInitializationMode(P.inst));
+    OK(P.GetFloat64(P.inst, &L.v_theta1, 1, &theta1, 1));
+    OK(Q.SetFloat64(Q.inst, &L.v_y, 1, &theta1, 1));
+    OK(Q.ExitInitializationMode(Q.inst));
+    initial_event(&P);
+    initial_event(&Q);
+    OK(P.GetContinuousStates(P.inst, x, NXP));
+    OK(Q.GetContinuousStates(Q.inst, x + NXP, NXC));
+    print_row(0, theta1, u, x[NXP], x[0]);
+    for (long k = 0; k < n; k++) {
+        me_step(&L, k, h, x, &theta1, &u);
+        if ((k + 1) % every == 0 || k + 1 == n) print_row(k + 1, theta1, u, x[NXP], x[0]);
+    }
+    OK(Q.GetEventIndicators(Q.inst, z, ni));
+    OK(P.Terminate(P.inst));
+    OK(Q.Terminate(Q.inst));
+    P.FreeInstance(P.inst);
+    Q.FreeInstance(Q.inst);
+    dlclose(P.lib);
+    dlclose(Q.lib);
+    return 0;
+}
+
+int main(int argc, char **argv) {
+    g_argc = argc;
+    g_argv = argv;
+    const char *mode = arg("mode");
+    if (strcmp(mode, "cs") == 0) return co_simulation();
+    if (strcmp(mode, "me") == 0) return model_exchange();
+    fprintf(stderr, "fmi3_master: unknown mode %s\n", mode);
+    return 2;
+}
