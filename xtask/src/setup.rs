@@ -32,12 +32,13 @@ pub const MINGW: Program = Program {
     packages: &["gcc-mingw-w64-x86-64"],
 };
 
-/// The aarch64-linux cross linker (`.cargo/config.toml`); its binutils (`aarch64-linux-gnu-nm`,
-/// `-readelf`) come with it.
+/// The aarch64-linux cross linker (`.cargo/config.toml`) and the aarch64 C library it links against
+/// (a recommendation of the compiler's package only, which `--no-install-recommends` leaves out; QEMU
+/// runs the tests' programs on it); its binutils (`aarch64-linux-gnu-nm`, `-readelf`) come with it.
 pub const AARCH64_GCC: Program = Program {
     name: "aarch64-linux-gnu-gcc",
     also: &[],
-    packages: &["gcc-aarch64-linux-gnu"],
+    packages: &["gcc-aarch64-linux-gnu", "libc6-dev-arm64-cross"],
 };
 
 /// The programs the tests call (tests/test_exports.py, test_memory.py, test_win64.py), the cross
