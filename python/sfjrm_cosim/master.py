@@ -17,6 +17,7 @@ import shutil
 import tempfile
 from ctypes import c_double, c_uint32
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -202,44 +203,33 @@ class Unit:
             else:
                 self.slave.setReal([var.valueReference], [float(value)])
 
-    def reader(self, names):
-        """A function that returns the current values of the Float64 (Real) variables ``names`` in one
-        ctypes buffer, reused by every call (read it before the next one): the call of fmpy's
-        getReal/getFloat64 (fmi2GetReal or fmi3GetFloat64, its status checked by fmpy), with the arrays
-        made once instead of at every call."""
+    def _bound_call(self, names, fmi2_function, fmi3_function):
+        """(values, call): a ctypes buffer for the Float64 (Real) variables ``names`` and fmpy's function
+        (its status checked by fmpy) bound to the instance, their value references and that buffer, the
+        arrays made once instead of at every call as fmpy's getReal/setReal make them."""
         n = len(names)
         refs, values = (c_uint32 * n)(*self.vr(names)), (c_double * n)()
         if self.fmi == 3:
-            get3, instance = self.slave.fmu.fmi3GetFloat64, self.slave.fmu.component
+            return values, partial(getattr(self.slave.fmu, fmi3_function), self.slave.fmu.component, refs, n, values, n)
+        return values, partial(getattr(self.slave, fmi2_function), self.slave.component, refs, n, values)
 
-            def read():
-                get3(instance, refs, n, values, n)
-                return values
-        else:
-            get2, component = self.slave.fmi2GetReal, self.slave.component
+    def reader(self, names):
+        """A function that returns the current values of ``names`` (fmi2GetReal or fmi3GetFloat64) in one
+        buffer, reused by every call: read it before the next one."""
+        values, get = self._bound_call(names, "fmi2GetReal", "fmi3GetFloat64")
 
-            def read():
-                get2(component, refs, n, values)
-                return values
+        def read():
+            get()
+            return values
         return read
 
     def writer(self, names):
-        """A function that sets the Float64 (Real) variables ``names`` to a sequence of as many values:
-        fmpy's setReal/setFloat64 call, with the arrays made once."""
-        n = len(names)
-        refs, values = (c_uint32 * n)(*self.vr(names)), (c_double * n)()
-        if self.fmi == 3:
-            set3, instance = self.slave.fmu.fmi3SetFloat64, self.slave.fmu.component
+        """A function that sets ``names`` to a sequence of as many values (fmi2SetReal or fmi3SetFloat64)."""
+        values, put = self._bound_call(names, "fmi2SetReal", "fmi3SetFloat64")
 
-            def write(new):
-                values[:] = new
-                set3(instance, refs, n, values, n)
-        else:
-            set2, component = self.slave.fmi2SetReal, self.slave.component
-
-            def write(new):
-                values[:] = new
-                set2(component, refs, n, values)
+        def write(new):
+            values[:] = new
+            put()
         return write
 
     def close(self):

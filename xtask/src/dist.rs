@@ -49,8 +49,8 @@ pub struct Platform {
     /// The folder under `binaries/` of an FMI 3.0 archive (its platform tuple, FMI 3.0 section
     /// 2.5.1.4).
     pub folder3: &'static str,
-    /// The cargo target to cross-build for, and its linker; `None`: the host's (`target/release`).
-    target: Option<(&'static str, setup::Program)>,
+    /// The cargo target to cross-build for, and its linker (with what it links against); `None`: the host's (`target/release`).
+    target: Option<(&'static str, &'static [setup::Program])>,
     /// The library's file name is `{prefix}{package}.{extension}` as cargo writes it.
     prefix: &'static str,
     pub extension: &'static str,

@@ -18,8 +18,9 @@
 //!   sensor ARGS`): every eps with every encoder, writing `results/sensor/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: first installs what the tests need
 //!   (`setup.rs`: the win64 and aarch64 rustup targets, and as root Debian's binutils, gcc,
-//!   valgrind, mingw-w64, Wine, gcc-aarch64-linux-gnu and qemu-user), then fmt, clippy, cargo tests, `dist` (every platform), the venv, and
-//!   pytest on both cores (pytest-xdist).
+//!   valgrind, mingw-w64, Wine, the aarch64 cross gcc and C library, and qemu-user), then fmt,
+//!   clippy, cargo tests, `dist` (every platform), the venv, and pytest on every core
+//!   (pytest-xdist).
 //! - `bench [--native-only] [ARGS]`: `dist`, the native benchmark of both FMUs through their C ABI
 //!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m sfjrm_cosim bench`) that
 //!   writes `results/bench.md` and `results/bench.json`. `bench --callgrind [--dist DIR]`:

@@ -26,51 +26,61 @@ pub struct Program {
 }
 
 /// The win64 cross linker (`.cargo/config.toml`).
-pub const MINGW: Program = Program {
+pub const MINGW: &[Program] = &[Program {
     name: "x86_64-w64-mingw32-gcc",
     also: &[],
     packages: &["gcc-mingw-w64-x86-64"],
-};
+}];
 
-/// The aarch64-linux cross linker (`.cargo/config.toml`) and the aarch64 C library it links against
-/// (a recommendation of the compiler's package only, which `--no-install-recommends` leaves out; QEMU
-/// runs the tests' programs on it); its binutils (`aarch64-linux-gnu-nm`, `-readelf`) come with it.
-pub const AARCH64_GCC: Program = Program {
-    name: "aarch64-linux-gnu-gcc",
-    also: &[],
-    packages: &["gcc-aarch64-linux-gnu", "libc6-dev-arm64-cross"],
-};
+/// The aarch64-linux cross linker (`.cargo/config.toml`), its binutils (`aarch64-linux-gnu-nm`,
+/// `-readelf`) with it, and the aarch64 C library it links against and QEMU runs the tests'
+/// programs on: a recommendation of the compiler's package only, which `--no-install-recommends`
+/// leaves out, so it is looked for by one of its files.
+pub const AARCH64_GCC: &[Program] = &[
+    Program {
+        name: "aarch64-linux-gnu-gcc",
+        also: &[],
+        packages: &["gcc-aarch64-linux-gnu"],
+    },
+    Program {
+        name: "/usr/aarch64-linux-gnu/lib/crti.o",
+        also: &[],
+        packages: &["libc6-dev-arm64-cross"],
+    },
+];
 
 /// The programs the tests call (tests/test_exports.py, test_memory.py, test_win64.py), the cross
 /// linker of the win64 archives among them.
-pub const TEST_PROGRAMS: &[Program] = &[
-    Program {
-        name: "nm",
-        also: &[],
-        packages: &["binutils"],
-    },
-    Program {
-        name: "gcc",
-        also: &[],
-        packages: &["gcc"],
-    },
-    Program {
-        name: "valgrind",
-        also: &[],
-        packages: &["valgrind"],
-    },
+pub const TEST_PROGRAMS: &[&[Program]] = &[
+    &[
+        Program {
+            name: "nm",
+            also: &[],
+            packages: &["binutils"],
+        },
+        Program {
+            name: "gcc",
+            also: &[],
+            packages: &["gcc"],
+        },
+        Program {
+            name: "valgrind",
+            also: &[],
+            packages: &["valgrind"],
+        },
+        Program {
+            name: "wine",
+            also: &["wine64", "/usr/lib/wine/wine64"],
+            packages: &["wine", "wine64"],
+        },
+        Program {
+            name: "qemu-aarch64",
+            also: &[],
+            packages: &["qemu-user"],
+        },
+    ],
     MINGW,
-    Program {
-        name: "wine",
-        also: &["wine64", "/usr/lib/wine/wine64"],
-        packages: &["wine", "wine64"],
-    },
     AARCH64_GCC,
-    Program {
-        name: "qemu-aarch64",
-        also: &[],
-        packages: &["qemu-user"],
-    },
 ];
 
 /// The rustup target of the win64 archives.
@@ -115,9 +125,9 @@ fn missing_targets(wanted: &[&'static str]) -> Option<Vec<&'static str>> {
 
 /// Makes sure `programs` and `targets` are installed, installing what is missing, or stops with
 /// the commands that would install it.
-pub fn ensure(programs: &[Program], targets: &[&'static str]) -> Result {
+pub fn ensure(programs: &[&[Program]], targets: &[&'static str]) -> Result {
     let mut packages: Vec<&str> = Vec::new();
-    for p in programs {
+    for p in programs.iter().copied().flatten() {
         if !found(p.name) && !p.also.iter().any(|a| found(a)) {
             packages.extend(p.packages);
         }
