@@ -107,6 +107,12 @@ def packed_fmu(request, model):
 
 
 @pytest.fixture(scope="session")
+def dist_dir(request, plant_fmu, controller_fmu, sensor_fmu):
+    """The folder of the packed archives (FMI 2.0; FMI 3.0 under fmi3/), each checked to exist."""
+    return plant_fmu.parent
+
+
+@pytest.fixture(scope="session")
 def plant_fmu(request):
     return packed_fmu(request, MODELS["plant"])
 

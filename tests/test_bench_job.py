@@ -10,13 +10,15 @@ import pytest
 from sfjrm_cosim.__main__ import main
 
 FIXTURE = "fixtures/bench_native_sample.json"
+MASTER_FIXTURE = "fixtures/bench_master_sample.json"
 STEPS = 200
 
 
 @pytest.fixture(scope="module")
 def report(repo_root, plant_fmu, tmp_path_factory):
     out = tmp_path_factory.mktemp("bench")
-    main(["bench", "--native", str(repo_root / "tests" / FIXTURE), "--out-dir", str(out), "--runs", "1",
+    main(["bench", "--native", str(repo_root / "tests" / FIXTURE), "--master", str(repo_root / "tests" / MASTER_FIXTURE),
+          "--out-dir", str(out), "--runs", "1",
           "--steps", str(STEPS), "--dist", str(plant_fmu.parent), "--build-dir", str(out / "pythonfmu")])
     return out
 
@@ -36,6 +38,27 @@ def test_writes_markdown_and_json(report):
         for call in case["calls"]:  # both timings of every call were taken
             assert math.isfinite(call["noop_ns"]) and math.isfinite(call["ctypes_ns"])
     assert (report / "pythonfmu" / "FlexibleJointPlantPy.fmu").is_file()
+
+
+def test_the_native_master_is_judged_from_its_file_and_timed_against_fmpy(report):
+    """The fixture's worst ratio (1.6, over the 1.5 limit) and its one allocation are "not met"; the fmpy
+    master is timed against the native one on the three cases of the Rust benchmark."""
+    data = json.loads((report / "bench.json").read_text())
+    md = (report / "bench.md").read_text()
+    by = {t["target"]: t for t in data["targets"] if t["source"] == "master"}
+    ratio = by["native master per communication step over the FMUs' own calls (worst case)"]
+    assert ratio["measured"] == 1.6 and ratio["verdict"] == "not met" and "FMI 3.0 tracking" in ratio["note"]
+    alloc = by["heap allocations in the native master's loop"]
+    assert alloc["measured"] == 1 and alloc["verdict"] == "not met"
+    fmpy = by["fmpy master per communication step over the native master (smallest)"]
+    timed = data["master"]["python"]
+    assert [e["case"] for e in timed] == ["sfc h=1e-3", "ofc_remedies eps=0.01 h=5e-4", "tracking through the encoder h=1e-3"]
+    assert fmpy["measured"] == min(e["fmpy_over_native"] for e in timed)
+    steps = {"sfc h=1e-3": 10_000, "ofc_remedies eps=0.01 h=5e-4": 20_000, "tracking through the encoder h=1e-3": 10_000}
+    for e in timed:  # measured, not asserted: each timing was taken
+        assert math.isfinite(e["fmpy_ns_per_step"]) and math.isfinite(e["native_ns_per_step"])
+        assert e["steps"] == steps[e["case"]] and f"| {e['case']} | {e['steps']} |" in md
+    assert "## The native master (`master/`)" in md and "| 3.0 | tracking through the encoder h=1e-3 | 10000 | 1200 | 750 | 1.600 | 1 |" in md
 
 
 def test_fmi3_rows_stand_beside_the_fmi2_rows(report):

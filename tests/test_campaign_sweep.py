@@ -39,10 +39,11 @@ def test_parse_sorts_and_deduplicates_the_values():
 
 
 def test_the_tasks_cover_every_set_controller_and_value_once(configs):
-    assert [(c["controller"], c["value"]) for c in configs.values()] == \
-        [("sfc", 5.0), ("ofc_remedies", 5.0), ("sfc", 100.0), ("ofc_remedies", 100.0)]
+    controllers = ["sfc", "ofc_remedies", "ofc_remedies_eps0.001"]
+    assert [(c["controller"], c["value"]) for c in configs.values()] == [(c, v) for v in (5.0, 100.0) for c in controllers]
     assert all(c["ctrl"]["disturbance_bound"] == c["value"] for c in configs.values())
     assert configs["ofc_remedies disturbance_bound=5"]["ctrl"]["eps"] == 0.01
+    assert configs["ofc_remedies_eps0.001 disturbance_bound=5"]["ctrl"]["eps"] == 0.001
 
 
 def test_two_workers_give_the_tasks_run_in_this_process_in_index_order(dist, configs):

@@ -64,7 +64,7 @@ def test_one_row_per_claim_with_a_verdict(quick_run):
     expected = [c.__name__ for c in (claims.sfc_settles, claims.sat_removes_chattering, claims.peaking_grows,
                                      claims.deviation_grows, *claims.CLAMP_CLAIMS)]
     assert len(rows) == len(expected) + 1
-    assert rows[-1][0] == robustness.NAME and rows[-1][3] == f"not measured: run `{robustness.COMMAND}`"
+    assert rows[-1][0] == robustness.NAME and rows[-1][3] == f"not measured: run `{robustness.COMMAND}` (without --quick)"
     for row in rows[:-1]:
         assert len(row) == 7 and VERDICT.match(row[3]) and VERDICT.match(row[5]), row  # co-simulation, ME
         assert re.search(r"\d", row[2]), row  # a measured number behind every claim
@@ -118,7 +118,7 @@ def test_refuses_more_than_two_workers(tmp_path):
 
 def test_without_a_sweep_the_row_says_how_to_measure_it(tmp_path):
     row = robustness.row(tmp_path / "absent.json")
-    assert row[2] == row[3] == "not measured: run `cargo xtask campaign --sweep disturbance_bound=5,10,20,50,100,200,400`"
+    assert row[2] == row[3] == "not measured: run `cargo xtask paper` (without --quick)"
 
 
 def test_a_claim_that_fails_again_at_a_larger_bound_says_where():
@@ -164,3 +164,23 @@ def test_sgn_is_not_run_in_model_exchange(request):
     s = next(s for s in families(quick=True)["sfc_sgn"])
     o = runner.simulate_me(s, 1.0, None, dist, reference=False)
     assert o.na == runner.SGN_NA and o.trace is None and not o.ok
+
+
+def test_the_job_measures_the_robustness_row_itself(tmp_path, request):
+    """The sweep the paper job runs (here on 6 sets instead of sweep.DEFAULT_N), read back by the row: its
+    fractions are the sweep's own, counted from its sweep.csv, at every L of robustness.SWEEP."""
+    import csv
+
+    dist = Path(request.config.getoption("--dist-dir")).resolve()
+    path = robustness.measure(tmp_path, dist, 2, None, n=6)
+    assert path == tmp_path / robustness.OWN_SWEEP and path.is_file()
+    row = robustness.row(path)
+    with (path.parent / "sweep.csv").open() as f:
+        runs = list(csv.DictReader(f))
+    values = [5, 10, 20, 50, 100, 200, 400]
+    for controller, label in robustness.LABELS.items():
+        counted = [sum(r["stabilized"] == "True" for r in runs
+                       if r["controller"] == controller and float(r["disturbance_bound"]) == v) / 6 for v in values]
+        assert f"{label}: stabilized " + " / ".join(f"{100 * x:.3g} %" for x in counted) in row[2]
+    assert row[2].startswith("6 sets within +-20 %") and "robustness/sweep/summary.json" in row[2]
+    assert row[3].startswith("state feedback: ") and "not measured" not in row[3]

@@ -10,7 +10,7 @@ line and wall time (sfjrm_cosim.provenance).
                               [--out FILE.csv]      one loop; --interface me: Model Exchange, no step
     python -m sfjrm_cosim step-table [--tolerance TOL] [--eps EPS ...]  error vs step per eps (results/step_table.md)
     python -m sfjrm_cosim plant [--step H] [--stop-time T]         the plant alone, open loop
-    python -m sfjrm_cosim bench [--native FILE.json] [--out-dir DIR] [--runs N] [--steps N]
+    python -m sfjrm_cosim bench [--native FILE.json] [--master FILE.json] [--out-dir DIR] [--runs N] [--steps N]
                                                                     fmpy closed-loop throughput, share inside our
                                                                     FMUs, PythonFMU plant; results/bench.{md,json}
     python -m sfjrm_cosim paper [--out-dir DIR] [--quick] [--workers N] [--save-runs] [--replot]
@@ -18,9 +18,11 @@ line and wall time (sfjrm_cosim.provenance).
     python -m sfjrm_cosim campaign [--n 1000] [--seed 1] [--workers 2] [--scheduler tcp://host:port]
                               [--out-dir results/campaign] [--stop-time 10] [--controller NAME ...]
                               [--check-convergence K] [--sweep disturbance_bound=5,10,...]
+                              [--master native|fmpy] [--no-progress]
                                                                     Monte-Carlo robustness on Dask
+                                                                    (an interrupted run resumes)
     python -m sfjrm_cosim sensor [--seed 1] [--workers 2] [--scheduler tcp://host:port] [--out-dir results/sensor]
-                                                                    which eps each encoder allows, on Dask
+                              [--master native|fmpy]             which eps each encoder allows, on Dask
 """
 
 import argparse
@@ -29,7 +31,7 @@ from pathlib import Path
 from fmpy.fmi1 import FMICallException
 
 from sfjrm_cosim import ROOT, closed_loop_job, plant_job, provenance
-from sfjrm_cosim.master import DIST, Case, cosimulate, write_csv
+from sfjrm_cosim.master import DIST, MASTERS, Case, cosimulate, write_csv
 
 
 
@@ -115,6 +117,8 @@ def main(argv=None):
 
     bench = sub.add_parser("bench", help="closed-loop throughput in the fmpy master, the PythonFMU plant, the report")
     bench.add_argument("--native", type=Path, help="the native benchmark's results (results/bench_native.json)")
+    bench.add_argument("--master", type=Path, dest="master_results",
+                       help="the native master's benchmark (results/bench_master.json)")
     bench.add_argument("--out-dir", type=Path, default=ROOT / "results", help="where bench.md and bench.json go")
     bench.add_argument("--runs", type=int, default=9, help="repetitions of each loop (default 9)")
     bench.add_argument("--steps", type=int, default=20_000, help="communication steps per loop (default 20000)")
@@ -130,11 +134,11 @@ def main(argv=None):
     paper.add_argument("--save-runs", action="store_true",
                        help="keep every run (every trace) in DIR/runs.pkl for --replot")
     paper.add_argument("--replot", action="store_true", help="redraw figures and summary from the runs kept by --save-runs")
-    paper.add_argument("--sweep-summary", type=Path, default=ROOT / "results" / "campaign" / "sweep" / "summary.json",
-                       help="the campaign sweep's summary.json, which judges the robustness claim "
-                            "(default results/campaign/sweep/summary.json)")
+    paper.add_argument("--sweep-summary", type=Path,
+                       help="judge the robustness claim by this campaign sweep's summary.json instead of "
+                            "running the sweep (OUT_DIR/robustness/sweep/)")
     camp = sub.add_parser("campaign", help="Monte-Carlo robustness campaign on Dask (results/campaign/)")
-    camp.add_argument("--n", type=int, help="number of parameter sets (default 1000; with --sweep 300)")
+    camp.add_argument("--n", type=int, help="number of parameter sets (default 1000)")
     camp.add_argument("--seed", type=int, default=1, help="seed of numpy's default_rng (default 1)")
     camp.add_argument("--workers", type=int, default=2, help="worker processes of the embedded LocalCluster (default 2)")
     camp.add_argument("--scheduler", metavar="tcp://host:port", help="use this existing Dask cluster instead")
@@ -149,6 +153,9 @@ def main(argv=None):
                            "sfc and ofc_remedies by default, into OUT_DIR/sweep/")
     camp.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")
     camp.add_argument("--dist", type=Path, default=DIST)
+    camp.add_argument("--no-progress", action="store_true", help="no progress bar")
+    camp.add_argument("--master", choices=MASTERS, default="native",
+                      help="the co-simulation master: native (Rust, default) or fmpy (the reference); the same results")
 
     study = sub.add_parser("sensor", help="which eps each encoder allows: eps x sensors on Dask (results/sensor/)")
     study.add_argument("--seed", type=int, default=1, help="the noise seeds follow from it (default 1)")
@@ -158,6 +165,8 @@ def main(argv=None):
     study.add_argument("--out-dir", type=Path, default=ROOT / "results" / "sensor")
     study.add_argument("--no-progress", action="store_true", help="no progress bar")
     study.add_argument("--dist", type=Path, default=DIST)
+    study.add_argument("--master", choices=MASTERS, default="native",
+                       help="the co-simulation master: native (Rust, default) or fmpy (the reference); the same results")
 
     args = parser.parse_args(argv)
     origin = provenance.Origin(provenance.command(argv))
@@ -203,7 +212,8 @@ def main(argv=None):
 
         if args.runs < 1 or args.steps < 1:
             parser.error("--runs and --steps must be >= 1")
-        bench_job.run(args.native, args.out_dir, args.runs, args.steps, args.dist, args.build_dir, origin=origin)
+        bench_job.run(args.native, args.out_dir, args.runs, args.steps, args.dist, args.build_dir, origin=origin,
+                      master_path=args.master_results)
     elif args.job == "campaign":
         from sfjrm_cosim.campaign import job  # needs dask.distributed and scipy
 
@@ -215,17 +225,20 @@ def main(argv=None):
             parser.error("--n and --workers must be >= 1, --check-convergence >= 0")
         try:
             job.run(args.n, args.seed, args.workers, args.scheduler, args.out_dir, args.stop_time, args.dist,
-                    args.controller, args.check_convergence, connect_timeout=args.connect_timeout, origin=origin,
-                    sweep_text=args.sweep)
+                    args.controller, args.check_convergence, show_progress=not args.no_progress,
+                    connect_timeout=args.connect_timeout, origin=origin, sweep_text=args.sweep, master=args.master)
         except ValueError as e:
             parser.error(str(e))
+        except KeyboardInterrupt:
+            raise SystemExit("campaign: interrupted; the runs finished so far are kept in the journal "
+                             "(OUT_DIR/.journal/): the same command resumes from them") from None
     elif args.job == "sensor":
         from sfjrm_cosim.sensor_study import job as sensor_job  # needs dask.distributed and scipy
 
         if args.workers < 1:
             parser.error("--workers must be >= 1")
         sensor_job.run(args.out_dir, args.dist, args.seed, args.workers, args.scheduler, not args.no_progress,
-                       args.connect_timeout, origin=origin)
+                       args.connect_timeout, origin=origin, master=args.master)
     else:
         plant_job.run(args.fmu, args.out, args.stop_time, args.step)
 

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sfjrm_cosim import ROOT, bench_probe, bench_report, bench_rust_results
+from sfjrm_cosim import ROOT, bench_master, bench_probe, bench_report, bench_rust_results
 from sfjrm_cosim.master import DIST, Case, Unit, run_units
 from sfjrm_cosim.provenance import Origin
 
@@ -165,7 +165,9 @@ def machine_info():
 
 
 def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_000, dist: Path = DIST,
-        build_dir: Path = ROOT / "target" / "pythonfmu", origin: Origin | None = None):
+        build_dir: Path = ROOT / "target" / "pythonfmu", origin: Origin | None = None,
+        master_path: Path | None = None):
+    """``master_path``: the native master's benchmark (master/benches/closed_loop.rs), merged in."""
     origin = Origin.of(origin, "bench")
     from sfjrm_cosim.pyfmu.build import build  # pythonfmu is needed only here
 
@@ -206,6 +208,9 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
     closed = [summarize(name, case, walls[name], probed[name], probed_walls[name], overhead, entries, noop)
               for name, case in loops]
     comparison = [compare(name, ours, case, walls, probed, overhead, entries, noop) for name, ours, case in swapped]
+    master_rust, master_reason = bench_master.load(master_path)
+    master = {"file": None if master_path is None else str(master_path), "rust": master_rust, "reason": master_reason,
+              "python": bench_master.measure(dist, runs)}
     info["load_after"] = " ".join(f"{x:.2f}" for x in os.getloadavg())
 
     python = {
@@ -253,8 +258,10 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
         "machine": {"python": info, "native": (native or {}).get("machine")},
         "native": {"file": None if native_path is None else str(native_path), "data": native, "reason": reason},
         "python": python,
+        "master": master,
     }
-    report["targets"] = bench_report.targets(native, python)
+    report["targets"] = bench_report.targets(native, python) + bench_master.targets(master_rust, master["python"],
+                                                                                    master_reason)
     report["written_by"] = origin.line()
     md, js = bench_report.write(out_dir, report)
     for t in report["targets"]:

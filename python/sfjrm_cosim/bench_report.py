@@ -317,6 +317,10 @@ def markdown(report: dict) -> str:
                     fmt(c.get("ctypes_call_ns")), fmt(c.get("ratio_without_ctypes"), 3),
                     fmt(c["ours_steps_per_s"]), fmt(c["python_steps_per_s"])] for c in python["pythonfmu"]])
     out.append("")
+    if report.get("master"):
+        from sfjrm_cosim.bench_master import section
+
+        out += section(report["master"])
     out += ["## Method", ""] + [f"- {line}" for line in python["method"]] + [""]
     return "\n".join(out)
 

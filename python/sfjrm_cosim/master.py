@@ -36,6 +36,7 @@ LOOP_SIGNALS = ["theta1_ref", "y"]
 """The reference r(t) the controller is given (0 when regulating) and the y it is given (theta1, or
 the sensor's theta_measured)."""
 COLUMNS = ["time"] + PLANT_OUTPUTS + CONTROLLER_OUTPUTS + LOOP_SIGNALS
+MASTERS = ("fmpy", "native")
 
 
 @dataclass
@@ -55,6 +56,8 @@ class Case:
     ``fmi``: 2, or 3 for the FMI 3.0 archives beside the given ones (``DIR/fmi3/<Model>.fmu``); the
     master reads each archive's standard from its model description, so FMI 3.0 archives given
     explicitly work with either. FMI 3.0 has no input derivatives: ``derivatives`` needs FMI 2.0.
+    ``master``: "fmpy" (this module's loop, the reference) or "native" (the Rust master of
+    `sfjrm_cosim.native`: the same FMI calls in the same order, the same array bit for bit).
     """
 
     step: float | list[float] = 1e-4
@@ -70,8 +73,11 @@ class Case:
     controller_fmu: Path = DIST / "SmcHgoController.fmu"
     sensor_fmu: Path = DIST / "EncoderSensor.fmu"
     fmi: int = 2
+    master: str = "fmpy"
 
     def __post_init__(self):
+        if self.master not in MASTERS:
+            raise ValueError(f"master must be one of {MASTERS}, got {self.master!r}")
         if self.fmi not in (2, 3):
             raise ValueError(f"fmi must be 2 or 3, got {self.fmi!r}")
         if self.fmi == 3:
@@ -243,7 +249,11 @@ class Unit:
 
 def cosimulate(case: Case, logger=None) -> np.ndarray:
     """Run the closed loop; returns a structured array with one row per communication point.
-    ``logger``: fmi2CallbackFunctions for every instance (e.g. ``fmu_log.sink().callbacks``)."""
+    ``logger``: fmi2CallbackFunctions for every instance (e.g. ``fmu_log.sink().callbacks``; the
+    native master keeps the messages itself and attaches them to its error)."""
+    if case.master == "native":
+        from sfjrm_cosim import native
+        return native.cosimulate(case)
     units = [Unit(case.plant_fmu, "plant", logger), Unit(case.controller_fmu, "controller", logger)]
     try:
         if case.sensor is not None:

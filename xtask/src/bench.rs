@@ -3,7 +3,8 @@
 //! `dist/*.fmu` (FMI 2.0) and `dist/fmi3/*.fmu` (FMI 3.0, the same cases through `fmi3*`), writing
 //! `results/bench_native.json`; then, unless `--native-only`, the fmpy and
 //! PythonFMU measurements of `python -m sfjrm_cosim bench`, which merge it into `results/bench.md` and
-//! `results/bench.json`. BENCH ARGS go to the native benchmark (`--runs N`, `--batch-ms MS`,
+//! `results/bench.json`, with the native master's benchmark (`master/benches/closed_loop.rs` on the
+//! packed archives, `results/bench_master.json`). BENCH ARGS go to the native benchmark (`--runs N`, `--batch-ms MS`,
 //! `--filter TEXT`); `--out` writes the native figures elsewhere (with `--native-only`). Before
 //! the native benchmark the PythonFMU plant is packed (`python/sfjrm_cosim/pyfmu/build.py` through the venv)
 //! and extracted, so that the benchmark also steps it through its C ABI; if that fails, the
@@ -236,10 +237,29 @@ pub fn bench(args: &[String]) -> Result {
     if o.native_only {
         return Ok(());
     }
+    // The native master's loop against the FMUs' own calls, on the packed archives.
+    let master = root().join("results/bench_master.json");
+    let dist = o.dist.clone().unwrap_or_else(|| root().join("dist"));
+    run(cargo()
+        .current_dir(root())
+        .args([
+            "bench",
+            "--quiet",
+            "-p",
+            "sfjrm_master",
+            "--bench",
+            "closed_loop",
+            "--",
+        ])
+        .arg(&dist)
+        .arg("--out")
+        .arg(&master))?;
     let python = python::venv()?;
     let mut job = Command::new(python);
     job.args(["-m", "sfjrm_cosim", "bench", "--native"])
         .arg(&native)
+        .arg("--master")
+        .arg(&master)
         .arg("--out-dir")
         .arg(root().join("results"));
     crate::launcher(&mut job, "bench", args);

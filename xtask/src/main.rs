@@ -82,7 +82,8 @@ fn test(pytest_args: &[String]) -> Result {
     pytest(python?, pytest_args)
 }
 
-/// clippy, the cargo tests and `dist` for every platform.
+/// clippy, the cargo tests, `dist` for every platform and the native master's command (which the
+/// tests run).
 fn cargo_checks() -> Result {
     run(cargo().args([
         "clippy",
@@ -93,7 +94,8 @@ fn cargo_checks() -> Result {
         "warnings",
     ]))?;
     run(cargo().args(["test", "--workspace"]))?;
-    dist::dist(&root().join("dist"), &dist::platforms("all")?)
+    dist::dist(&root().join("dist"), &dist::platforms("all")?)?;
+    run(cargo().args(["build", "--release", "-p", "sfjrm_master", "--bin", "sfjrm-master"]))
 }
 
 fn pytest(python: PathBuf, pytest_args: &[String]) -> Result {

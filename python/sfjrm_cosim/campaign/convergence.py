@@ -29,12 +29,12 @@ def compare(coarse, fine, names):
 
 
 def run(out: Path, sets, dist: Path, stop_time: float, workers: int, scheduler, names=None, divisor=10.0,
-        origin: Origin | None = None):
+        origin: Origin | None = None, master: str = "native"):
     origin = Origin.of(origin, "campaign --check-convergence")
     coarse_cfg = driver.configurations(dist, stop_time, names)
     fine_cfg = driver.configurations(dist, stop_time, names, step_divisor=divisor)
-    coarse, info_c = driver.run(sets, coarse_cfg, stop_time, dist, workers, scheduler)
-    fine, info_f = driver.run(sets, fine_cfg, stop_time, dist, workers, scheduler)
+    coarse, info_c = driver.run(sets, coarse_cfg, stop_time, dist, workers, scheduler, master=master)
+    fine, info_f = driver.run(sets, fine_cfg, stop_time, dist, workers, scheduler, master=master)
     result = compare(coarse, fine, list(coarse_cfg))
     out.mkdir(parents=True, exist_ok=True)
     (out / "convergence.json").write_text(json.dumps(

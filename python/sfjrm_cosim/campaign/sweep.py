@@ -19,8 +19,8 @@ from sfjrm_cosim.campaign.theory import REACHING_GAIN
 from sfjrm_cosim.closed_loop_reference import CTRL_DEFAULTS, PLANT_DEFAULTS
 
 SWEEPABLE = ("disturbance_bound",)  # L of eq 24: beta = disturbance_bound + reaching_gain
-CONTROLLERS = ["sfc", "ofc_remedies"]
-DEFAULT_N = 300  # 7 values x 2 controllers x 300 sets fit in 15 min on 2 cores
+CONTROLLERS = ["sfc", "ofc_remedies", "ofc_remedies_eps0.001"]
+DEFAULT_N = 1000  # 7 values x 3 controllers x 1000 sets, on the native master
 STABILIZED = 0.99  # the smallest value needs this fraction stabilized...
 LOWER = 0.95  # ...and this lower bound of its 95 % interval
 NOMINAL_SET = {**sampling.NOMINAL, **{k: PLANT_DEFAULTS[k] for k in sampling.DISTURBANCE}}  # no disturbance

@@ -1,22 +1,24 @@
 """The paper's robustness claim (section 5, in the text, no figure), judged by the campaign's sweep of
-the disturbance bound L (``python -m sfjrm_cosim campaign --sweep disturbance_bound=...``): its
-summary.json, when present, gives the verdict at the controller's L = 5 and the smallest L at which
-the claim holds, with what that L costs."""
+the disturbance bound L: the paper job runs it itself (`measure`, on the native master, into
+OUT/robustness/sweep/), or takes the summary.json of a sweep run before (``--sweep-summary``); it
+gives the verdict at the controller's L = 5 and the smallest L at which the claim holds, with what
+that L costs."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-from sfjrm_cosim import ROOT
 from sfjrm_cosim.campaign.sweep import holding_range, holds
 
-SWEEP_SUMMARY = ROOT / "results" / "campaign" / "sweep" / "summary.json"
-COMMAND = "cargo xtask campaign --sweep disturbance_bound=5,10,20,50,100,200,400"
+SWEEP = "disturbance_bound=5,10,20,50,100,200,400"
+OWN_SWEEP = Path("robustness") / "sweep" / "summary.json"  # under the paper job's folder
+COMMAND = "cargo xtask paper"
 DEFAULT_L = 5.0  # the controller's disturbance_bound
 NAME = "robust to parameter variations of up to +-20 % with a matched disturbance"
 FIGURE = "text"
-LABELS = {"sfc": "state feedback", "ofc_remedies": "output feedback with the remedies"}
+LABELS = {"sfc": "state feedback", "ofc_remedies": "output feedback with the remedies",
+          "ofc_remedies_eps0.001": "output feedback with the remedies at eps = 0.001"}
 
 
 def _pct(x: float) -> str:
@@ -46,11 +48,24 @@ ME_NOT_RUN = ["not run: the sweep co-simulates", "n/a (the sweep co-simulates)",
               "the campaign's sweep runs co-simulations only"]
 
 
+def measure(out: Path, dist: Path, workers: int, origin, n: int | None = None) -> Path:
+    """The campaign's sweep of L (its first ``n`` sets, sweep.DEFAULT_N by default; state feedback and
+    output feedback with the remedies) on the native master into OUT/robustness/sweep/; returns its
+    summary.json."""
+    from sfjrm_cosim.campaign import job, sweep  # Dask: only here
+
+    print(f"robustness: the sweep {SWEEP} into {out / OWN_SWEEP.parent}", flush=True)
+    job.run(n or sweep.DEFAULT_N, 1, workers, None, out / OWN_SWEEP.parent.parent, 10.0, dist, show_progress=False,
+            origin=origin, sweep_text=SWEEP, master="native")
+    return out / OWN_SWEEP
+
+
 def row(path: Path) -> list[str]:
     """The claims table's row: claim, figure, measured, verdict (co-simulation), and the Model Exchange
     columns (the sweep is not run there)."""
     if not path.is_file():
-        return [NAME, FIGURE, f"not measured: run `{COMMAND}`", f"not measured: run `{COMMAND}`", *ME_NOT_RUN]
+        why = f"not measured: run `{COMMAND}` (without --quick)"
+        return [NAME, FIGURE, why, why, *ME_NOT_RUN]
     s = json.loads(path.read_text())
     measured, verdicts = [], []
     for controller, c in s["controllers"].items():
@@ -60,5 +75,5 @@ def row(path: Path) -> list[str]:
     values = " / ".join(f"{v:g}" for v in s["values"])
     return [NAME, FIGURE,
             f"{s['n']} sets within +-20 % (the campaign's), L = {values}: " + "; ".join(measured)
-            + f"; the theory asks L >= {s['theory']['sup']:.3g} ({path.name} of the sweep)",
+            + f"; the theory asks L >= {s['theory']['sup']:.3g} ({'/'.join(path.parts[-3:])})",
             "; ".join(verdicts), *ME_NOT_RUN]

@@ -201,9 +201,9 @@ def choices_rows(a: Analysis):
 
 
 def write(path, a: Analysis, limits: dict, written_by: str, wall: float, workers: int, quick: bool,
-          sweep_summary=robustness.SWEEP_SUMMARY):
+          sweep_summary):
     """``written_by``: the line with the command and the job's wall time (provenance.Origin.line);
-    ``sweep_summary``: the campaign sweep's summary.json, which judges the robustness claim."""
+    ``sweep_summary``: the sweep's summary.json, which judges the robustness claim."""
     lines = ["# The paper's section 5, reproduced through the FMUs", "", written_by + ".", ""]
     if quick:
         lines += ["**Quick mode (smoke test): short stop time and large steps; the numbers are not the "
@@ -227,7 +227,8 @@ def write(path, a: Analysis, limits: dict, written_by: str, wall: float, workers
     lines += [f"Each claim measured and judged on each interface: the co-simulations at their step h ({CS_H}) "
               f"and the continuous-time loop ({ME_COL}); the last column says why, where the two verdicts "
               "differ. The robustness claim (the last row) is judged by the campaign's sweep of the "
-              "disturbance bound L (docs/campaign.md), co-simulated.", ""]
+              "disturbance bound L (docs/campaign.md), co-simulated on the native master, which the job "
+              "runs itself (robustness/sweep/).", ""]
     lines += table(["claim", "Fig.", f"measured: {CS_H}", f"verdict: {CS_H}", f"measured: {ME_COL}",
                     f"verdict: {ME_COL}", "where the verdicts differ: why"],
                    claims_rows(a) + [robustness.row(sweep_summary)])

@@ -34,7 +34,8 @@ def remedies(dist: Path, scenario: grid.Scenario) -> dict:
 
 
 def run(out: Path, dist: Path, seed: int = 1, workers: int = 2, scheduler: str | None = None,
-        show_progress: bool = True, connect_timeout: float = 10.0, origin: Origin | None = None) -> dict:
+        show_progress: bool = True, connect_timeout: float = 10.0, origin: Origin | None = None,
+        master: str = "native") -> dict:
     origin = Origin.of(origin, "sensor")
     for name in FMUS.values():
         if not (dist / f"{name}.fmu").is_file():
@@ -48,7 +49,8 @@ def run(out: Path, dist: Path, seed: int = 1, workers: int = 2, scheduler: str |
         with client_for(workers, scheduler, connect_timeout) as client:
             n_workers = len(client.scheduler_info(n_workers=-1)["workers"])
             fmus = {k: client.scatter(v, broadcast=True) for k, v in blobs.items()}
-            futures = client.map(task.run, tasks, [ctrl[t.scenario] for t in tasks], pure=False, **fmus)
+            futures = client.map(task.run, tasks, [ctrl[t.scenario] for t in tasks], pure=False, master=master,
+                                 **fmus)
             if show_progress:
                 progress(futures)
             rows = client.gather(futures)

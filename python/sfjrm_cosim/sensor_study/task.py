@@ -8,9 +8,8 @@ import math
 
 import numpy as np
 
-from sfjrm_cosim import fmu_log
-from sfjrm_cosim.campaign.runner import fmu_file
-from sfjrm_cosim.master import XI, Case, cosimulate
+from sfjrm_cosim.campaign.runner import fmu_file, run_case
+from sfjrm_cosim.master import XI, Case
 from sfjrm_cosim.sensor_study import grid
 
 MEASURES = ["rms_error", "max_error", "rms_u", "rms_du", "clamp_fraction",
@@ -41,24 +40,23 @@ def measures(r, window, u_max: float) -> dict:
     return out
 
 
-def run(task: grid.Task, ctrl: dict, plant_fmu: bytes, controller_fmu: bytes, sensor_fmu: bytes) -> dict:
-    """The row of runs.csv for ``task``; ``ctrl``: the controller's start values besides eps."""
+def run(task: grid.Task, ctrl: dict, plant_fmu: bytes, controller_fmu: bytes, sensor_fmu: bytes,
+        master: str = "native") -> dict:
+    """The row of runs.csv for ``task``; ``ctrl``: the controller's start values besides eps; ``master``:
+    "native" (the default) or "fmpy", the same rows."""
     scenario, sensor = grid.scenario(task.scenario), grid.sensor(task.sensor)
-    sink = fmu_log.sink()
     ctrl = {**ctrl, "eps": task.eps}
     case = Case(step=grid.STEP, stop_time=scenario.stop_time, output_feedback=True, ctrl=ctrl,
                 plant=dict(scenario.plant), reference=scenario.reference, sensor=sensor.values(task.seed),
                 plant_fmu=fmu_file(plant_fmu, "FlexibleJointPlant.fmu"),
                 controller_fmu=fmu_file(controller_fmu, "SmcHgoController.fmu"),
-                sensor_fmu=fmu_file(sensor_fmu, "EncoderSensor.fmu"))
+                sensor_fmu=fmu_file(sensor_fmu, "EncoderSensor.fmu"), master=master)
     row = {"index": task.index, "scenario": task.scenario, "sensor": task.sensor, "eps": task.eps,
            "noise_seed": task.seed}
-    try:
-        r = cosimulate(case, logger=sink.callbacks)
-    except Exception as e:  # noqa: BLE001 - an FMU error is a result of the study, not its crash
-        logged = [str(m) for m in sink.records if m.status >= 2]
+    r, error = run_case(case)
+    if r is None:
         row.update({m: math.nan for m in MEASURES})
-        row["error"] = " | ".join([f"{type(e).__name__}: {e}"] + logged[-3:])
+        row["error"] = error
         return row
     row.update(measures(r, scenario.window, ctrl.get("u_max", 10.0)))
     finite = all(math.isfinite(row[m]) for m in MEASURES)
