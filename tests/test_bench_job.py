@@ -58,6 +58,9 @@ def test_the_native_master_is_judged_from_its_file_and_timed_against_fmpy(report
     for e in timed:  # measured, not asserted: each timing was taken
         assert math.isfinite(e["fmpy_ns_per_step"]) and math.isfinite(e["native_ns_per_step"])
         assert e["steps"] == steps[e["case"]] and f"| {e['case']} | {e['steps']} |" in md
+    for e in data["master"]["campaign"]:  # where a campaign run's time goes: both parts taken
+        assert math.isfinite(e["cosimulate_ms"]) and math.isfinite(e["measures_ms"]) and f"| {e['controller']} |" in md
+    assert [e["controller"] for e in data["master"]["campaign"]] == ["sfc", "ofc_remedies", "ofc_eps0.1"]
     assert "## The native master (`master/`)" in md and "| 3.0 | tracking through the encoder h=1e-3 | 10000 | 1200 | 750 | 1.600 | 1 |" in md
 
 

@@ -210,7 +210,7 @@ def run(native_path: Path | None, out_dir: Path, runs: int = 9, steps: int = 20_
     comparison = [compare(name, ours, case, walls, probed, overhead, entries, noop) for name, ours, case in swapped]
     master_rust, master_reason = bench_master.load(master_path)
     master = {"file": None if master_path is None else str(master_path), "rust": master_rust, "reason": master_reason,
-              "python": bench_master.measure(dist, runs)}
+              "python": bench_master.measure(dist, runs), "campaign": bench_master.campaign_runs(dist, max(runs, 3))}
     info["load_after"] = " ".join(f"{x:.2f}" for x in os.getloadavg())
 
     python = {

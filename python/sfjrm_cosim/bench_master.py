@@ -51,6 +51,33 @@ def measure(dist: Path, runs: int) -> list[dict]:
     return out
 
 
+def campaign_runs(dist: Path, runs: int) -> list[dict]:
+    """Where a campaign run's time goes, per configuration of the campaign: the co-simulation on the
+    native master (`cosimulate`) and the measures taken of its trace (`metrics.evaluate`,
+    `effort.measures`), medians over ``runs`` parameter sets of the campaign, in this process."""
+    from sfjrm_cosim.campaign import driver, effort, metrics, sampling
+
+    configs = driver.configurations(dist, 10.0)
+    out = []
+    for name, config in configs.items():
+        simulate, measure = [], []
+        for params in sampling.draw(runs, 1):
+            case = Case(step=config["step"], output_feedback=config["output_feedback"], plant=dict(params),
+                        ctrl=dict(config["ctrl"]), plant_fmu=dist / "FlexibleJointPlant.fmu",
+                        controller_fmu=dist / "SmcHgoController.fmu", master="native")
+            t0 = time.perf_counter()
+            r = cosimulate(case)
+            t1 = time.perf_counter()
+            metrics.evaluate(r.time, r.theta1, r.u)
+            effort.measures(r, config)
+            t2 = time.perf_counter()
+            simulate.append(t1 - t0)
+            measure.append(t2 - t1)
+        out.append({"controller": name, "steps": len(case.steps()), "runs": runs,
+                    "cosimulate_ms": 1e3 * float(np.median(simulate)), "measures_ms": 1e3 * float(np.median(measure))})
+    return out
+
+
 def load(path: Path | None) -> tuple[list | None, str]:
     """The Rust benchmark's entries, or None and why not."""
     if path is None or not Path(path).is_file():
@@ -112,4 +139,11 @@ def section(master: dict) -> list[str]:
     out += ["| case | steps | fmpy master ns/step | native master ns/step | fmpy / native |", "|---|---|---|---|---|"]
     out += [f"| {e['case']} | {e['steps']} | {f(e['fmpy_ns_per_step'])} | {f(e['native_ns_per_step'])} | "
             f"{e['fmpy_over_native']:.3g} |" for e in master.get("python", [])]
+    if master.get("campaign"):
+        c0 = master["campaign"][0]
+        out += ["", f"A campaign run, per configuration (medians over {c0['runs']} of the campaign's sets, 10 s, in one "
+                "process): the co-simulation on the native master and the measures of its trace.", "",
+                "| controller | steps | co-simulation ms | measures ms |", "|---|---|---|---|"]
+        out += [f"| {e['controller']} | {e['steps']} | {f(e['cosimulate_ms'])} | {f(e['measures_ms'])} |"
+                for e in master["campaign"]]
     return out + [""]

@@ -95,7 +95,14 @@ fn cargo_checks() -> Result {
     ]))?;
     run(cargo().args(["test", "--workspace"]))?;
     dist::dist(&root().join("dist"), &dist::platforms("all")?)?;
-    run(cargo().args(["build", "--release", "-p", "sfjrm_master", "--bin", "sfjrm-master"]))
+    run(cargo().args([
+        "build",
+        "--release",
+        "-p",
+        "sfjrm_master",
+        "--bin",
+        "sfjrm-master",
+    ]))
 }
 
 fn pytest(python: PathBuf, pytest_args: &[String]) -> Result {

@@ -28,11 +28,20 @@ const FILES: &[(&str, &str, &str)] = &[
         ".venv/bin/python -m sfjrm_cosim step-table",
     ),
     ("paper/summary.md", "paper.md", "cargo xtask paper"),
-    ("campaign/summary.md", "campaign.md", "cargo xtask campaign"),
+    (
+        "campaign/summary.md",
+        "campaign.md",
+        "cargo xtask campaign --n 10000",
+    ),
     (
         "campaign/verdicts.png",
         "campaign_verdicts.png",
-        "cargo xtask campaign",
+        "cargo xtask campaign --n 10000",
+    ),
+    (
+        "campaign/convergence.md",
+        "campaign_convergence.md",
+        "cargo xtask campaign --check-convergence 30 --controller sfc --controller ofc_remedies --controller ofc_eps0.1 --controller ofc_remedies_eps0.001",
     ),
     (
         "campaign/sweep/summary.md",

@@ -70,9 +70,8 @@ def configurations(dist: Path, stop_time: float, names=None, step_divisor: float
 
 # Dask's nanny starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which also fixes glibc's mmap
 # threshold at 128 KiB: every run's few MB of trace and every numpy temporary of a metric is then
-# mapped, faulted in and unmapped again, 25 % of a native run's time (12 -> 15 ms). The embedded
-# cluster's workers keep freed memory for the next run instead (a cluster of the user's: see
-# docs/campaign.md).
+# mapped, faulted in and unmapped again, on every run. The embedded cluster's workers keep freed
+# memory for the next run instead (a cluster of the user's: see docs/campaign.md).
 WORKER_MALLOC = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": str(64 << 20),
                  "distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": str(32 << 20)}
 
@@ -150,7 +149,7 @@ def run(sets: list[dict], configs: dict, stop_time: float, dist: Path, workers: 
             t2 = time.perf_counter()
     finally:
         if book:
-            book.close(finished=False)
+            book.close()
     ordered = [rows[Journal.task([i, name])] for i, name in tasks]
     info = {"workers": n_workers, "scheduler": scheduler or "embedded LocalCluster", "master": master,
             "wall_time_s": time.perf_counter() - t0, "compute_time_s": t2 - t1, "runs": len(tasks),

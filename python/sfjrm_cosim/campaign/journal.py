@@ -2,7 +2,7 @@
 resumes where it stopped: every finished row is appended to a JSON-lines file named by a digest of
 everything that decides the rows (the sets, the configurations, the stop time, the FMUs' bytes);
 started again with the same arguments, the run skips the rows the file holds and computes only the
-others. The file is removed once the run's own files are written.
+others. The job removes the file once the run's own files are written (`driver.forget`).
 
 Floats are written as Python's ``repr`` (``json``), so a row read back is the row that was written,
 bit for bit (inf and nan included).
@@ -51,8 +51,6 @@ class Journal:
         self._file.write(json.dumps({"task": task, "row": row}) + "\n")
         self._file.flush()
 
-    def close(self, finished: bool):
-        """Close the file; remove it when the run has finished (its results are written)."""
+    def close(self):
+        """Close the file (it stays for the next run until the job forgets it)."""
         self._file.close()
-        if finished:
-            self.path.unlink(missing_ok=True)
