@@ -23,6 +23,12 @@ def campaign(out: Path, dist: Path, *args) -> list[str]:
             "--out-dir", str(out), "--no-progress", *args]
 
 
+def default_sigint():
+    """In the child, before Python starts: SIGINT to its default, so that Python turns it into
+    KeyboardInterrupt (a pytest-xdist worker ignores SIGINT, and an ignored signal is inherited)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def journal_rows(out: Path) -> int:
     return sum(len(p.read_text().splitlines()) for p in out.glob(".journal/*.jsonl"))
 
@@ -102,7 +108,7 @@ def test_a_worker_killed_mid_run_loses_no_run(cluster, tmp_path, dist, uninterru
 def test_an_interrupted_campaign_resumes_where_it_stopped(how, tmp_path, dist, uninterrupted):
     out = tmp_path / "resumed"
     job = subprocess.Popen(campaign(out, dist), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                           start_new_session=True)
+                           start_new_session=True, preexec_fn=default_sigint)
     wait_for(lambda: journal_rows(out) >= N // 2 or job.poll() is not None, 120, "some runs in the journal")
     assert job.poll() is None, "the campaign finished before it could be interrupted: raise N"
     if how == "Ctrl-C":

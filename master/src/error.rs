@@ -3,7 +3,7 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use crate::log::Record;
+use crate::log::{Record, Sink};
 
 #[derive(Debug)]
 pub enum Error {
@@ -30,6 +30,19 @@ impl Error {
     pub(crate) fn case(text: impl Into<String>) -> Self {
         Error::Case(text.into())
     }
+}
+
+/// Ok for OK and Warning; above (Discard too, as fmpy), the failed call with the run's messages.
+pub(crate) fn checked(sink: &Sink, function: &'static str, status: i32) -> Result<(), Error> {
+    if status <= 1 {
+        return Ok(());
+    }
+    Err(Error::Call {
+        instance: sink.instance.clone(),
+        function,
+        status: Some(status),
+        logged: sink.take(),
+    })
 }
 
 /// fmpy's names of the statuses (its FMICallException says "failed with status 3 (error)").

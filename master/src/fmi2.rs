@@ -3,9 +3,8 @@
 
 use std::ffi::{CString, c_char, c_int, c_void};
 
-use libloading::Library;
-
-use crate::error::Error;
+use crate::api::api;
+use crate::error::{Error, checked};
 use crate::log::{Log, Sink, sfjrm_master_fmi2_logger};
 
 type Component = *mut c_void;
@@ -33,25 +32,8 @@ unsafe extern "C" fn release(p: *mut c_void) {
     unsafe { libc::free(p) }
 }
 
-macro_rules! api {
-    ($($field:ident = $symbol:literal : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        /// The loaded functions (valid while the library that they came from is loaded).
-        pub(crate) struct Api { $($field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)* }
-
-        impl Api {
-            pub(crate) fn load(library: &Library) -> Result<Self, String> {
-                // SAFETY: each symbol is read as the type the FMI 2.0 header gives it.
-                unsafe {
-                    Ok(Api { $($field: *library
-                        .get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>(concat!($symbol, "\0").as_bytes())
-                        .map_err(|e| format!("lacks {}: {e}", $symbol))?,)* })
-                }
-            }
-        }
-    };
-}
-
 api! {
+    "FMI 2.0";
     instantiate = "fmi2Instantiate": fn(*const c_char, c_int, *const c_char, *const c_char, *const Callbacks, c_int, c_int) -> Component;
     free_instance = "fmi2FreeInstance": fn(Component);
     setup_experiment = "fmi2SetupExperiment": fn(Component, c_int, f64, f64, c_int, f64) -> Status;
@@ -126,15 +108,7 @@ impl<'a> Instance<'a> {
     }
 
     fn check(&self, function: &'static str, status: Status) -> Result<(), Error> {
-        if status <= 1 {
-            return Ok(());
-        }
-        Err(Error::Call {
-            instance: self.sink.instance.clone(),
-            function,
-            status: Some(status),
-            logged: self.sink.take(),
-        })
+        checked(&self.sink, function, status)
     }
 
     /// fmi2SetupExperiment without a tolerance, from `start` to `stop`.

@@ -3,9 +3,8 @@
 
 use std::ffi::{CString, c_char, c_int, c_void};
 
-use libloading::Library;
-
-use crate::error::Error;
+use crate::api::api;
+use crate::error::{Error, checked};
 use crate::log::{Log, Sink, fmi3_log_message};
 
 type Instance3 = *mut c_void;
@@ -14,25 +13,8 @@ type LogMessage = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const
 type IntermediateUpdate =
     Option<unsafe extern "C" fn(*mut c_void, f64, bool, bool, bool, bool, *mut bool, *mut f64)>;
 
-macro_rules! api {
-    ($($field:ident = $symbol:literal : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        /// The loaded functions (valid while the library that they came from is loaded).
-        pub(crate) struct Api { $($field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)* }
-
-        impl Api {
-            pub(crate) fn load(library: &Library) -> Result<Self, String> {
-                // SAFETY: each symbol is read as the type the FMI 3.0 header gives it.
-                unsafe {
-                    Ok(Api { $($field: *library
-                        .get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>(concat!($symbol, "\0").as_bytes())
-                        .map_err(|e| format!("lacks {}: {e}", $symbol))?,)* })
-                }
-            }
-        }
-    };
-}
-
 api! {
+    "FMI 3.0";
     instantiate = "fmi3InstantiateCoSimulation": fn(*const c_char, *const c_char, *const c_char, bool, bool, bool, bool,
         *const u32, usize, *mut c_void, LogMessage, IntermediateUpdate) -> Instance3;
     free_instance = "fmi3FreeInstance": fn(Instance3);
@@ -102,15 +84,7 @@ impl<'a> Instance<'a> {
     }
 
     fn check(&self, function: &'static str, status: Status) -> Result<(), Error> {
-        if status <= 1 {
-            return Ok(());
-        }
-        Err(Error::Call {
-            instance: self.sink.instance.clone(),
-            function,
-            status: Some(status),
-            logged: self.sink.take(),
-        })
+        checked(&self.sink, function, status)
     }
 
     /// fmi3EnterInitializationMode without a tolerance, from `start` to `stop`.

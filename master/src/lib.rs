@@ -8,8 +8,10 @@
 //!   one of the Python package's fmpy master (`sfjrm_cosim.master.run_units`), so that both give the
 //!   same numbers bit for bit.
 //!
-//! The only `unsafe` code is in `fmi2.rs` and `fmi3.rs`, where the loaded C functions are called.
+//! The `unsafe` code is where C meets Rust: the loaded functions (`api.rs`) and their calls
+//! (`fmi2.rs`, `fmi3.rs`), the logger callbacks (`log.rs`) and the loading of a binary (`archive.rs`).
 
+mod api;
 mod archive;
 mod case;
 mod cosim;
