@@ -165,6 +165,14 @@ def test_clear_errors_for_bad_archives(tmp_path, dist_dir):
     text = native_error(dataclasses.replace(base, plant_fmu=other_guid))
     assert "fmi2Instantiate returned no instance [plant]" in text and "[plant|Error|" in text and "GUID" in text.upper()
 
+    # The same through FMI 3.0: an instantiation token the binary does not know.
+    plant3 = dist_dir / "fmi3" / "FlexibleJointPlant.fmu"
+    other_token = copy_with(plant3, tmp_path / "other_token.fmu",
+                            replace=lambda text: re.sub(r'instantiationToken="\{[^}]*\}"',
+                                                        'instantiationToken="{00000000-0000-0000-0000-000000000000}"', text))
+    text = native_error(dataclasses.replace(base, plant_fmu=other_token, controller_fmu=dist_dir / "fmi3" / ctrl.name))
+    assert "fmi3InstantiateCoSimulation returned no instance [plant]" in text and "[plant|Error|" in text, text
+
     unparsable = copy_with(ctrl, tmp_path / "unparsable.fmu",
                            replace=lambda text: text.replace('valueReference="', 'valueReference="x', 1))
     text = native_error(dataclasses.replace(base, controller_fmu=unparsable))
