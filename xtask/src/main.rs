@@ -19,14 +19,16 @@
 //! - `test [PYTEST ARGS]`: everything CI checks: first installs what the tests need
 //!   (`setup.rs`: the win64 and aarch64 rustup targets, and as root Debian's binutils, gcc,
 //!   valgrind, mingw-w64, Wine, the aarch64 cross gcc and C library, and qemu-user), then fmt,
-//!   clippy, cargo tests, `dist` (every platform), the venv, and pytest on every core
-//!   (pytest-xdist).
+//!   clippy, cargo tests, `dist` (every platform), the native master's command, the venv, and
+//!   pytest on every core (pytest-xdist).
 //! - `bench [--native-only] [ARGS]`: `dist`, the native benchmark of both FMUs through their C ABI
 //!   (`results/bench_native.json`), then the fmpy/PythonFMU part (`python -m sfjrm_cosim bench`) that
-//!   writes `results/bench.md` and `results/bench.json`. `bench --callgrind [--dist DIR]`:
+//!   writes `results/bench.md` and `results/bench.json`, with the native master's benchmark
+//!   (`results/bench_master.json`). `bench --callgrind [--dist DIR]`:
 //!   instructions per call of the key cases (`results/bench_callgrind.json`).
 //! - `venv`: create or refresh `.venv` from `tests/requirements.txt` and install the package
-//!   `python/` (`sfjrm_cosim`) in it, editable.
+//!   `python/` (`sfjrm_cosim`) in it, editable, and the native master's binding (`master/python`,
+//!   `sfjrm_native`, built by maturin; again when a source of the master changes).
 //! - `publish`: copy the results files the docs quote from `results/` into `docs/results/`.
 //! - `fuzz [--seconds N | --runs N] [TARGET ...]`: coverage-guided fuzzing of the C API with
 //!   cargo fuzz (nightly), every target of `fuzz/` for N seconds each (default 25), see `fuzz.rs`.
