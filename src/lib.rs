@@ -1,6 +1,6 @@
-//! FMI 2.0 FMUs of a single-link flexible-joint robot manipulator (SFJRM), of its sliding-mode
-//! controller with a high-gain observer (Ullah et al., Sensors 2021, 21, 3252) and of a link
-//! encoder between them.
+//! FMI 2.0 and FMI 3.0 FMUs (Co-Simulation and Model Exchange) of a single-link flexible-joint
+//! robot manipulator (SFJRM), of its sliding-mode controller with a high-gain observer (Ullah et
+//! al., Sensors 2021, 21, 3252) and of a link encoder between them.
 //!
 //! `fmi` is the runtime, `models` the models (plain Rust), `numerics` their integrators. The only
 //! `unsafe` code is the C boundary `fmi::ffi`, and the compiler holds to that: the crate denies

@@ -4,6 +4,10 @@ chattering, differences between runs sampled at the same times."""
 import numpy as np
 from scipy.ndimage import uniform_filter1d
 
+SETTLE_BAND = 1e-3  # rad: the paper job's settling band for theta1, 1 % of theta1(0)
+REACHING_BAND = 0.05  # rad/s3: |s| at which the sliding phase starts (the default boundary layer)
+HIGH_PASS_WINDOW = 0.05  # s: the moving average that the chattering's high-pass RMS takes off u
+
 
 def settling_time(t, y, band):
     """First time after which |y| stays within band (t[0] if always, inf if not by the end)."""
@@ -55,3 +59,14 @@ def estimate_limits(sfc, factor=2.0):
     """The controller's xi_hat_limit1..4: factor times the peaks of |xi1..xi4| of a state-feedback
     run (a record array with those fields), the peaking remedy every job uses."""
     return {f"xi_hat_limit{i + 1}": factor * float(np.abs(sfc[x]).max()) for i, x in enumerate(XI)}
+
+
+def chattering(r) -> dict:
+    """Chattering of u over the sliding phase of a co-simulation's record array (from the first
+    |s| <= REACHING_BAND to the end): its total variation per second and its high-pass RMS."""
+    t_reach = first_time_within(r.time, r.s, REACHING_BAND)
+    if not np.isfinite(t_reach) or t_reach >= r.time[-1] - 1e-9:
+        return {"t_reach": np.inf, "tv_rate": np.nan, "hp_rms": np.nan}
+    w = r.time >= t_reach
+    return {"t_reach": t_reach, "tv_rate": total_variation_rate(r.time[w], r.u[w]),
+            "hp_rms": high_pass_rms(r.time[w], r.u[w], HIGH_PASS_WINDOW)}

@@ -1,15 +1,13 @@
 """What a run costs in control effort, measured in the worker (the trajectory never leaves it): the
 fraction of time u sits at the clamp, the chattering of u in the sliding phase (the paper job's
-high-pass RMS, ``paper.runner.chattering``) and the settling time of theta1 into the paper job's band
-(``paper.claims.SETTLE_BAND``, 1e-3 rad). What is not measured (no sliding phase, a failed run) is
+high-pass RMS, ``metrics.chattering``) and the settling time of theta1 into the paper job's band
+(``metrics.SETTLE_BAND``, 1e-3 rad). What is not measured (no sliding phase, a failed run) is
 None, so that rows compare equal (a NaN never does)."""
 
 import math
 
 from sfjrm_cosim import metrics
 from sfjrm_cosim.closed_loop_reference import CTRL_DEFAULTS
-from sfjrm_cosim.paper.claims import SETTLE_BAND
-from sfjrm_cosim.paper.runner import chattering
 
 def u_max(config) -> float:
     """The clamp of a configuration (inf when it does not saturate)."""
@@ -20,10 +18,10 @@ def u_max(config) -> float:
 
 def measures(r, config) -> dict:
     """The effort measures of one co-simulation result (master.cosimulate's record array)."""
-    hp_rms = chattering(r)["hp_rms"]
+    hp_rms = metrics.chattering(r)["hp_rms"]
     return {"clamp_fraction": metrics.clamp_fraction(r.time, r.u, u_max(config)),
             "hp_rms": None if math.isnan(hp_rms) else hp_rms,
-            "settling_time_paper": metrics.settling_time(r.time, r.theta1, SETTLE_BAND)}
+            "settling_time_paper": metrics.settling_time(r.time, r.theta1, metrics.SETTLE_BAND)}
 
 
 def failed() -> dict:

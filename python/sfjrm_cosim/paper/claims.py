@@ -12,10 +12,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from sfjrm_cosim import metrics
+from sfjrm_cosim.metrics import SETTLE_BAND
 from sfjrm_cosim.paper.runner import ME, SGN_NA
 from sfjrm_cosim.paper.scenarios import EPS_CLAMP, EPS_NO_CLAMP
 
-SETTLE_BAND = 1e-3  # rad: |theta1| within 1 % of theta1(0)
 STATE_BAND = 0.01  # settled / converged: within 1 % of the state-feedback run's peak of that state
 FEW_SECONDS = 5.0  # s: "a few seconds" read as at most 5 s (half the 10 s the paper plots)
 INDISTINGUISHABLE = 5e-3  # rad: 5 % of theta1(0), about a line width on the paper's scale

@@ -17,12 +17,11 @@ import numpy as np
 
 from sfjrm_cosim import metrics
 from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.metrics import chattering
 from sfjrm_cosim.paper.scenarios import Scenario
 
 TRACE_DENSE_UNTIL = 0.2  # s: the peaking transient, kept at every point
 TRACE_SPACING = 1e-4  # s
-REACHING_BAND = 0.05  # rad/s3: |s| at which the sliding phase starts (the default boundary layer)
-HIGH_PASS_WINDOW = 0.05  # s
 REFINE = 10
 ME = "me"  # the key of a Model Exchange run, in place of a refinement of the step
 SGN_NA = "n/a (sgn: Filippov sliding)"
@@ -77,16 +76,6 @@ def measures(out: Outcome, r) -> None:
                  **{f"xi_hat{i}": float(np.abs(r[f"xi_hat{i}"]).max()) for i in range(1, 5)},
                  **{f"xi{i}": float(np.abs(r[f"xi{i}"]).max()) for i in range(1, 5)}}
     out.chatter = chattering(r)
-
-
-def chattering(r) -> dict:
-    """Chattering of u over the sliding phase: from the first |s| <= REACHING_BAND to the end."""
-    t_reach = metrics.first_time_within(r.time, r.s, REACHING_BAND)
-    if not np.isfinite(t_reach) or t_reach >= r.time[-1] - 1e-9:
-        return {"t_reach": np.inf, "tv_rate": np.nan, "hp_rms": np.nan}
-    w = r.time >= t_reach
-    return {"t_reach": t_reach, "tv_rate": metrics.total_variation_rate(r.time[w], r.u[w]),
-            "hp_rms": metrics.high_pass_rms(r.time[w], r.u[w], HIGH_PASS_WINDOW)}
 
 
 def case_of(s: Scenario, refine: int, stop_time: float, limits: dict | None, dist: Path) -> Case:

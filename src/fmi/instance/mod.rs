@@ -1,5 +1,5 @@
-//! The generic FMI 2.0 co-simulation instance: owns a model, the state machine, the argument
-//! and value checks, and the status logging. Safe Rust; the C boundary is in `ffi`.
+//! The generic FMU instance of both standards, FMI 2.0 and 3.0, Co-Simulation and Model Exchange:
+//! owns a model, the state machine, the argument and value checks, and the status logging. Safe Rust; the C boundary is in `ffi`.
 //!
 //! Every entry point (one public method per FMI function) runs its body through one gate,
 //! `Instance::entry`: the state machine's check of the call ([`Call::allowed_in`]), then the body.
