@@ -107,7 +107,7 @@ def packed_fmu(request, model):
 
 
 @pytest.fixture(scope="session")
-def dist_dir(request, plant_fmu, controller_fmu, sensor_fmu):
+def dist_dir(plant_fmu, controller_fmu, sensor_fmu):
     """The folder of the packed archives (FMI 2.0; FMI 3.0 under fmi3/), each checked to exist."""
     return plant_fmu.parent
 

@@ -18,8 +18,8 @@ N = 120  # sets: 360 runs of 10 s, about 4 s on 2 workers; long enough to interr
 DASK = Path(sys.executable).parent / "dask"
 
 
-def campaign(out: Path, dist: Path, *args) -> list[str]:
-    return [sys.executable, "-m", "sfjrm_cosim", "campaign", "--n", str(N), "--seed", "3", "--dist", str(dist),
+def campaign(out: Path, dist_dir: Path, *args) -> list[str]:
+    return [sys.executable, "-m", "sfjrm_cosim", "campaign", "--n", str(N), "--seed", "3", "--dist", str(dist_dir),
             "--out-dir", str(out), "--no-progress", *args]
 
 
@@ -53,15 +53,10 @@ def tables(summary: Path) -> list[str]:
 
 
 @pytest.fixture(scope="module")
-def dist(request):
-    return Path(request.config.getoption("--dist-dir")).resolve()
-
-
-@pytest.fixture(scope="module")
-def uninterrupted(tmp_path_factory, dist):
+def uninterrupted(tmp_path_factory, dist_dir):
     """The campaign on the embedded LocalCluster, never interrupted: what the others must equal."""
     out = tmp_path_factory.mktemp("uninterrupted")
-    subprocess.run(campaign(out, dist), check=True, capture_output=True, text=True)
+    subprocess.run(campaign(out, dist_dir), check=True, capture_output=True, text=True)
     assert not (out / ".journal").exists()  # removed once the files are written
     return out
 
@@ -88,10 +83,10 @@ def cluster(tmp_path):
             p.wait()
 
 
-def test_a_worker_killed_mid_run_loses_no_run(cluster, tmp_path, dist, uninterrupted):
+def test_a_worker_killed_mid_run_loses_no_run(cluster, tmp_path, dist_dir, uninterrupted):
     address, workers = cluster
     out = tmp_path / "cluster"
-    job = subprocess.Popen(campaign(out, dist, "--scheduler", address), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+    job = subprocess.Popen(campaign(out, dist_dir, "--scheduler", address), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                            text=True)
     wait_for(lambda: journal_rows(out) >= N // 2 or job.poll() is not None, 120, "a quarter of the runs")
     assert job.poll() is None, "the campaign finished before a worker could be killed: raise N"
@@ -105,9 +100,9 @@ def test_a_worker_killed_mid_run_loses_no_run(cluster, tmp_path, dist, uninterru
 
 
 @pytest.mark.parametrize("how", ["Ctrl-C", "SIGKILL of the client and its cluster"])
-def test_an_interrupted_campaign_resumes_where_it_stopped(how, tmp_path, dist, uninterrupted):
+def test_an_interrupted_campaign_resumes_where_it_stopped(how, tmp_path, dist_dir, uninterrupted):
     out = tmp_path / "resumed"
-    job = subprocess.Popen(campaign(out, dist), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+    job = subprocess.Popen(campaign(out, dist_dir), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                            start_new_session=True, preexec_fn=default_sigint)
     wait_for(lambda: journal_rows(out) >= N // 2 or job.poll() is not None, 120, "some runs in the journal")
     assert job.poll() is None, "the campaign finished before it could be interrupted: raise N"
@@ -122,7 +117,7 @@ def test_an_interrupted_campaign_resumes_where_it_stopped(how, tmp_path, dist, u
     assert 0 < kept < 3 * N
     assert not (out / "runs.csv").exists()
 
-    again = subprocess.run(campaign(out, dist), capture_output=True, text=True, timeout=300)
+    again = subprocess.run(campaign(out, dist_dir), capture_output=True, text=True, timeout=300)
     assert again.returncode == 0, again.stdout + again.stderr
     done, todo = map(int, re.search(r": (\d+) of \d+ runs done before, (\d+) to run", again.stdout).groups())
     # Every kept run is reused and only the others are computed (none lost, none repeated).
@@ -132,11 +127,11 @@ def test_an_interrupted_campaign_resumes_where_it_stopped(how, tmp_path, dist, u
     assert not (out / ".journal").exists()
 
 
-def test_an_interrupted_sweep_resumes_to_the_same_files(tmp_path, dist):
+def test_an_interrupted_sweep_resumes_to_the_same_files(tmp_path, dist_dir):
     sweep = ["--sweep", "disturbance_bound=10,50", "--n", "40"]
 
     def command(out):
-        return [a for a in campaign(out, dist) if a not in ("--n", str(N))] + sweep
+        return [a for a in campaign(out, dist_dir) if a not in ("--n", str(N))] + sweep
 
     whole = tmp_path / "whole"
     subprocess.run(command(whole), check=True, capture_output=True)

@@ -31,6 +31,8 @@ def limits(dist_dir):
 
 
 def cases(limits):
+    # The FMI 3.0 tracking move lasts 1.7 s: its duration**k are inexact (pow rounds), as the
+    # default move's 2**k are not.
     encoder = {"counts_per_rev": 4096, "noise_std": 1e-4, "noise_seed": 3}
     return {
         "state feedback": Case(step=1e-3, output_feedback=False),
@@ -42,7 +44,7 @@ def cases(limits):
         "tracking through the encoder": Case(step=1e-3, stop_time=4.0, reference=RestToRest(), sensor=encoder,
                                              ctrl={"eps": 0.05}),
         "FMI 3.0 state feedback": Case(step=1e-3, stop_time=3.0, fmi=3, output_feedback=False),
-        "FMI 3.0 tracking through the encoder": Case(step=1e-3, stop_time=4.0, fmi=3, reference=RestToRest(0.2, -0.3, 0.1, 1.5),
+        "FMI 3.0 tracking through the encoder": Case(step=1e-3, stop_time=4.0, fmi=3, reference=RestToRest(0.2, -0.3, 0.13, 1.7),
                                                      sensor={"counts_per_rev": 4096.0}, ctrl={"eps": 0.05}),
         "perturbed plant of the campaign": Case(step=1e-3, output_feedback=False, plant=PERTURBED,
                                                 ctrl={"disturbance_bound": 50}),

@@ -54,11 +54,11 @@ const WIDTH: usize = COLUMNS.len();
 
 /// One row per communication point, `COLUMNS` in each, row after row.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Result {
+pub struct Trace {
     pub values: Vec<f64>,
 }
 
-impl Result {
+impl Trace {
     pub fn rows(&self) -> impl Iterator<Item = &[f64]> {
         self.values.chunks_exact(WIDTH)
     }
@@ -69,11 +69,6 @@ impl Result {
 
     pub fn is_empty(&self) -> bool {
         self.values.is_empty()
-    }
-
-    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        let i = COLUMNS.iter().position(|c| *c == name)?;
-        Some(self.rows().map(|r| r[i]).collect())
     }
 }
 
@@ -107,7 +102,7 @@ impl<'a> Loop<'a> {
         ctrl: &'a Archive,
         sensor: Option<&'a Archive>,
         log: &Log,
-    ) -> Result2<Self> {
+    ) -> Result<Self> {
         case.check()?;
         match (&case.sensor, sensor) {
             (Some(_), None) => {
@@ -163,7 +158,7 @@ impl<'a> Loop<'a> {
         Ok(this)
     }
 
-    fn initialize(&mut self) -> Result2<()> {
+    fn initialize(&mut self) -> Result<()> {
         let case = self.case;
         let stop = *self.times.last().expect("at least the start time");
         let stop_time = stop * (1.0 + 1e-12) + 1e-12;
@@ -210,7 +205,7 @@ impl<'a> Loop<'a> {
 
     /// y as the controller gets it: theta1, or the sensor's reading of it now.
     #[inline]
-    fn measure(&mut self, theta1: f64) -> Result2<f64> {
+    fn measure(&mut self, theta1: f64) -> Result<f64> {
         let Some(sensor) = &mut self.sensor else {
             return Ok(theta1);
         };
@@ -222,7 +217,7 @@ impl<'a> Loop<'a> {
 
     /// Set r(t) and its derivatives on the controller (when tracking); r(t), 0 when regulating.
     #[inline]
-    fn set_reference(&mut self, t: f64) -> Result2<f64> {
+    fn set_reference(&mut self, t: f64) -> Result<f64> {
         let Some(reference) = &self.case.reference else {
             return Ok(0.0);
         };
@@ -233,7 +228,7 @@ impl<'a> Loop<'a> {
 
     /// Plant outputs -> (sensor ->) controller inputs -> u -> plant input, at point k; writes the row.
     #[inline]
-    fn exchange(&mut self, k: usize, row: &mut [f64]) -> Result2<()> {
+    fn exchange(&mut self, k: usize, row: &mut [f64]) -> Result<()> {
         let t = self.times[k];
         let mut p = [0.0; N_P];
         self.plant.get_real(&self.vr_plant_outputs, &mut p)?;
@@ -277,7 +272,7 @@ impl<'a> Loop<'a> {
     /// Exchange at point k (writing row k) and step every unit over [t_k, t_k + h_k]; at k = len(),
     /// the last exchange only (the outputs at the stop time).
     #[inline]
-    pub fn step(&mut self, k: usize, row: &mut [f64]) -> Result2<()> {
+    pub fn step(&mut self, k: usize, row: &mut [f64]) -> Result<()> {
         self.exchange(k, row)?;
         if k == self.steps.len() {
             return Ok(());
@@ -292,7 +287,7 @@ impl<'a> Loop<'a> {
     }
 
     /// Every step into `values` (len() + 1 rows of `COLUMNS`); no allocation.
-    pub fn run_into(&mut self, values: &mut [f64]) -> Result2<()> {
+    pub fn run_into(&mut self, values: &mut [f64]) -> Result<()> {
         assert_eq!(values.len(), (self.steps.len() + 1) * WIDTH);
         for (k, row) in values.chunks_exact_mut(WIDTH).enumerate() {
             self.step(k, row)?;
@@ -301,7 +296,7 @@ impl<'a> Loop<'a> {
     }
 }
 
-type Result2<T> = std::result::Result<T, Error>;
+type Result<T> = std::result::Result<T, Error>;
 
 /// Run the closed loop of `case` on the archives (the sensor's when the case has one); one row per
 /// communication point. The instances are freed at the end, also after an error.
@@ -310,20 +305,20 @@ pub fn cosimulate(
     plant: &Archive,
     ctrl: &Archive,
     sensor: Option<&Archive>,
-) -> Result2<Result> {
+) -> Result<Trace> {
     let mut values = Vec::new();
     complete(|log| {
         let mut run = Loop::new(case, plant, ctrl, sensor, log)?;
         values = vec![0.0; (run.len() + 1) * WIDTH];
         run.run_into(&mut values)
     })?;
-    Ok(Result { values })
+    Ok(Trace { values })
 }
 
 /// Run `body` with a fresh log; after a failed FMI call, once `body` has freed its instances, the
 /// error holds every message of the run, those logged while freeing included (as the Python
 /// master's log holds them).
-pub fn complete(body: impl FnOnce(&Log) -> Result2<()>) -> Result2<()> {
+pub fn complete(body: impl FnOnce(&Log) -> Result<()>) -> Result<()> {
     let log = Log::default();
     let mut outcome = body(&log);
     if let Err(Error::Call { logged, .. }) = &mut outcome {

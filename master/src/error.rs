@@ -41,7 +41,7 @@ pub(crate) fn checked(sink: &Sink, function: &'static str, status: i32) -> Resul
         instance: sink.instance.clone(),
         function,
         status: Some(status),
-        logged: sink.take(),
+        logged: sink.records(),
     })
 }
 

@@ -96,7 +96,7 @@ impl<'a> Instance<'a> {
                 instance: name.into(),
                 function: "fmi2Instantiate",
                 status: None,
-                logged: sink.take(),
+                logged: sink.records(),
             });
         }
         Ok(Instance {

@@ -73,7 +73,7 @@ impl<'a> Instance<'a> {
                 instance: name.into(),
                 function: "fmi3InstantiateCoSimulation",
                 status: None,
-                logged: sink.take(),
+                logged: sink.records(),
             });
         }
         Ok(Instance {

@@ -25,7 +25,7 @@ mod unit;
 
 pub use archive::{Archive, platform_folder};
 pub use case::{Case, Start, Steps};
-pub use cosim::{COLUMNS, Loop, Result as Trace, complete, cosimulate};
+pub use cosim::{COLUMNS, Loop, Trace, complete, cosimulate};
 pub use description::{Description, Standard, VarType, Variable};
 pub use error::Error;
 pub use log::{Log, Record};

@@ -77,7 +77,7 @@ impl Sink {
     }
 
     /// The run's messages so far.
-    pub(crate) fn take(&self) -> Vec<Record> {
+    pub(crate) fn records(&self) -> Vec<Record> {
         self.log.records()
     }
 }

@@ -24,17 +24,21 @@ pub struct Unit<'a> {
     instance: Instance<'a>,
 }
 
-/// `file:///...` of a folder (fmpy's `Path.as_uri()`: the path's bytes, percent-encoded).
+/// `file:///...` of a folder, as Python's `Path.as_uri()` gives it to fmpy: the path's bytes
+/// percent-encoded but for letters, digits, `/-_.~` (and a Windows drive's colon).
 fn file_uri(path: &Path) -> String {
     let text = path.to_string_lossy().replace('\\', "/");
-    let mut uri = String::from(if text.starts_with('/') {
-        "file://"
-    } else {
-        "file:///"
-    });
-    for byte in text.bytes() {
+    let (prefix, rest) = match text.strip_prefix('/') {
+        Some(_) => ("file://".to_string(), text.as_str()),
+        None => match text.split_once(':') {
+            Some((drive, rest)) => (format!("file:///{drive}:"), rest),
+            None => ("file:///".to_string(), text.as_str()),
+        },
+    };
+    let mut uri = prefix;
+    for byte in rest.bytes() {
         match byte {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' | b':' => {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
                 uri.push(byte as char)
             }
             _ => uri.push_str(&format!("%{byte:02X}")),
@@ -205,5 +209,25 @@ impl<'a> Unit<'a> {
 
     pub fn is_fmi3(&self) -> bool {
         matches!(self.instance, Instance::Fmi3 { .. })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::file_uri;
+    use std::path::Path;
+
+    #[test]
+    fn resource_uris_are_pythons() {
+        // pathlib.PurePosixPath("/tmp/a b:c/resources").as_uri()
+        assert_eq!(
+            file_uri(Path::new("/tmp/a b:c/resources")),
+            "file:///tmp/a%20b%3Ac/resources"
+        );
+        // pathlib.PureWindowsPath("C:/x y/resources").as_uri()
+        assert_eq!(
+            file_uri(Path::new("C:/x y/resources")),
+            "file:///C:/x%20y/resources"
+        );
     }
 }

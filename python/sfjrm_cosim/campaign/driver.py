@@ -114,7 +114,7 @@ def run(sets: list[dict], configs: dict, stop_time: float, dist: Path, workers: 
 
     ``master``: "native" (the Rust master) or "fmpy", the same rows. ``journal_dir``: keep every
     finished row there (`journal.Journal`) and skip those a previous, interrupted run of the same
-    arguments finished; the journal is removed when the run completes."""
+    arguments finished; the job removes it (`forget`) once its files are written."""
     blobs = {k: (dist / f"{m}.fmu").read_bytes() for k, m in
              (("plant_fmu", "FlexibleJointPlant"), ("controller_fmu", "SmcHgoController"))}
     tasks = [(i, name) for i in range(len(sets)) for name in configs]
@@ -152,8 +152,7 @@ def run(sets: list[dict], configs: dict, stop_time: float, dist: Path, workers: 
             book.close()
     ordered = [rows[Journal.task([i, name])] for i, name in tasks]
     info = {"workers": n_workers, "scheduler": scheduler or "embedded LocalCluster", "master": master,
-            "wall_time_s": time.perf_counter() - t0, "compute_time_s": t2 - t1, "runs": len(tasks),
-            "resumed_runs": resumed}
+            "wall_time_s": time.perf_counter() - t0, "compute_time_s": t2 - t1, "runs": len(tasks)}
     return ordered, info
 
 
