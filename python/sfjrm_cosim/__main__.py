@@ -23,6 +23,11 @@ line and wall time (sfjrm_cosim.provenance).
                                                                     (an interrupted run resumes)
     python -m sfjrm_cosim sensor [--seed 1] [--workers 2] [--scheduler tcp://host:port] [--out-dir results/sensor]
                               [--master native|fmpy]             which eps each encoder allows, on Dask
+    python -m sfjrm_cosim design (--sensor NAME|all|continuous ... | --counts-per-rev N --noise-std S)
+                              [--sample-period T] [--u-max U] [--uncertainty U] [--space NAME=LOW:HIGH ...]
+                              [--grid K] [--search-sets 100] [--verify-sets 1000] [--seed 1] [--workers 2]
+                                                                    the controller settings that work with
+                                                                    that hardware (results/design/)
 """
 
 import argparse
@@ -168,6 +173,38 @@ def main(argv=None):
     study.add_argument("--master", choices=MASTERS, default="native",
                        help="the co-simulation master: native (Rust, default) or fmpy (the reference); the same results")
 
+    des = sub.add_parser("design", help="the controller settings that work with an encoder, sample rate and "
+                                        "uncertainty: searched on Dask, verified on fresh sets (results/design/)")
+    des.add_argument("--sensor", action="append", metavar="NAME",
+                     help="a sensor of the sensor study (ideal, enc16, enc12, enc10, noise1e-5, noise1e-4, noise1e-3), "
+                          "all (those seven) or continuous (the paper's measurement: no encoder, h = 2e-4 s); repeatable")
+    des.add_argument("--counts-per-rev", type=int, help="your encoder's counts per revolution (instead of --sensor)")
+    des.add_argument("--noise-std", type=float, help="your encoder's noise [rad] (instead of --sensor)")
+    des.add_argument("--name", default="custom", help="the folder of --counts-per-rev/--noise-std's design (custom)")
+    des.add_argument("--sample-period", type=float, help="T [s]: the sensor's period and the controller's step (1e-3)")
+    des.add_argument("--u-max", type=float, help="the clamp [N.m] (10)")
+    des.add_argument("--uncertainty", type=float, help="U: M, L, K, I, J within +-U of nominal (0.2)")
+    des.add_argument("--space", action="append", metavar="NAME=LOW:HIGH|NAME=V1,V2,...|NAME=V",
+                     help="a searched range (log-uniform), a set of values, or a fixed value, for eps, "
+                          "disturbance_bound, boundary_layer, limit_factor, surface_pole (repeatable)")
+    des.add_argument("--grid", type=int, metavar="K", help="instead of the search: every point of the space, "
+                                                           "K log-spaced values per range")
+    des.add_argument("--generations", type=int, default=12, help="differential evolution's generations (12)")
+    des.add_argument("--population", type=int, default=6, help="its population per dimension (6)")
+    des.add_argument("--search-sets", type=int, default=100, help="parameter sets each setting is scored on (100)")
+    des.add_argument("--verify-sets", type=int, default=1000, help="fresh sets of the verification (1000)")
+    des.add_argument("--sensitivity-points", type=int, default=7, help="values per parameter around the best (7; 0: none)")
+    des.add_argument("--seed", type=int, default=1, help="the search's seed and sets; the verification's are seed + 1000")
+    des.add_argument("--workers", type=int, default=2, help="worker processes of the embedded LocalCluster (default 2)")
+    des.add_argument("--scheduler", metavar="tcp://host:port", help="use this existing Dask cluster instead")
+    des.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")
+    des.add_argument("--out-dir", type=Path, default=ROOT / "results" / "design")
+    des.add_argument("--no-progress", action="store_true", help="no progress bar")
+    des.add_argument("--replot", action="store_true",
+                     help="instead: redraw every OUT_DIR/<hardware>/ (figures, summary.md) and the table from "
+                          "its summary.json and trials.csv, running nothing")
+    des.add_argument("--dist", type=Path, default=DIST)
+
     args = parser.parse_args(argv)
     origin = provenance.Origin(provenance.command(argv))
     if args.job == "closed-loop":
@@ -239,6 +276,26 @@ def main(argv=None):
             parser.error("--workers must be >= 1")
         sensor_job.run(args.out_dir, args.dist, args.seed, args.workers, args.scheduler, not args.no_progress,
                        args.connect_timeout, origin=origin, master=args.master)
+    elif args.job == "design":
+        from sfjrm_cosim.design import cli, job as design_job  # needs dask.distributed and scipy
+
+        if args.replot:
+            from sfjrm_cosim.design import report as design_report
+
+            print(f"redrew {design_report.replot(args.out_dir)} design(s) in {args.out_dir}")
+            return
+        try:
+            hardwares = cli.hardwares(args)
+            design_job.run(hardwares, args.out_dir, args.dist, args.space, seed=args.seed, search_sets=args.search_sets,
+                           verify_sets=args.verify_sets, generations=args.generations, population=args.population,
+                           grid_per_range=args.grid, sensitivity_points=args.sensitivity_points, workers=args.workers,
+                           scheduler=args.scheduler, connect_timeout=args.connect_timeout,
+                           show_progress=not args.no_progress, origin=origin)
+        except ValueError as e:
+            parser.error(str(e))
+        except KeyboardInterrupt:
+            raise SystemExit("design: interrupted; the settings evaluated so far are kept in the journal "
+                             "(OUT_DIR/<hardware>/.journal/): the same command resumes from them") from None
     else:
         plant_job.run(args.fmu, args.out, args.stop_time, args.step)
 

@@ -1,5 +1,6 @@
 """How a results file was made: its command line and wall time, written at the top of every summary
-so that the numbers quoted from it never need a hand-copied command or time.
+so that the numbers quoted from it never need a hand-copied command or time; and ``finite``, which
+makes a summary strict JSON.
 
 ``cargo xtask run|paper|campaign|bench`` sets ``SFJRM_COSIM_LAUNCHER`` to its own command line; the
 line then names both: "Written by `cargo xtask paper --quick` (`python -m sfjrm_cosim paper --quick`)
@@ -9,6 +10,7 @@ in 1 min 12 s on 2026-12-15 02:10 UTC".
 from __future__ import annotations
 
 import datetime
+import math
 import os
 import shlex
 import sys
@@ -58,3 +60,14 @@ class Origin:
         how = f"`{self.launcher}` (`{self.command}`)" if self.launcher else f"`{self.command}`"
         now = datetime.datetime.now(datetime.timezone.utc)
         return f"Written by {how} in {duration(self.wall())} on {now:%Y-%m-%d %H:%M} UTC"
+
+
+def finite(x):
+    """x with inf and NaN as None, recursively (a summary.json that strict JSON readers take)."""
+    if isinstance(x, dict):
+        return {str(k): finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [finite(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x

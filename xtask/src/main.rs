@@ -7,7 +7,7 @@
 //!   `DIR/SfjrmClosedLoopEncoder.ssp` (the same loop through the encoder).
 //! - `run [ARGS]`: the main job: `dist` for the host's platform only (all the jobs need), the
 //!   Python venv, then the co-simulation job (`python -m sfjrm_cosim ARGS`, default
-//!   `closed-loop`), writing into `results/`. `paper`, `campaign`, `sensor` and `bench` also pack
+//!   `closed-loop`), writing into `results/`. `paper`, `campaign`, `sensor`, `design` and `bench` also pack
 //!   the host's platform only.
 //! - `paper [ARGS]`: `dist`, the venv, then the reproduction of the paper's section 5
 //!   (`python -m sfjrm_cosim paper ARGS`), writing `results/paper/`.
@@ -16,6 +16,9 @@
 //!   `--sweep disturbance_bound=V1,V2,...`: `results/campaign/sweep/`).
 //! - `sensor [ARGS]`: `dist`, the venv, then the sensor study on Dask (`python -m sfjrm_cosim
 //!   sensor ARGS`): every eps with every encoder, writing `results/sensor/`.
+//! - `design [ARGS]`: `dist`, the venv, then the controller design on Dask (`python -m sfjrm_cosim
+//!   design ARGS`, e.g. `--sensor enc12` or `--sensor all`): the settings that work with an encoder,
+//!   sample rate and uncertainty, verified on fresh sets, writing `results/design/`.
 //! - `test [PYTEST ARGS]`: everything CI checks: first installs what the tests need
 //!   (`setup.rs`: the win64 and aarch64 rustup targets, and as root Debian's binutils, gcc,
 //!   valgrind, mingw-w64, Wine, the aarch64 cross gcc and C library, and qemu-user), then fmt,
@@ -175,13 +178,14 @@ fn main() -> ExitCode {
         Some("paper") => cosim_job("paper", "paper", rest, true),
         Some("campaign") => cosim_job("campaign", "campaign", rest, true),
         Some("sensor") => cosim_job("sensor", "sensor", rest, true),
+        Some("design") => cosim_job("design", "design", rest, true),
         Some("test") => test(rest),
         Some("bench") => bench::bench(rest),
         Some("venv") => python::venv().map(|_| ()),
         Some("publish") => publish::publish(),
         Some("fuzz") => fuzz::fuzz(rest),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] [--platform linux64|win64|aarch64-linux|all] | run [ARGS] | paper [ARGS] | campaign [ARGS] | sensor [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish | fuzz [--seconds N | --runs N] [TARGET ...]>"
+            "usage: cargo xtask <dist [--out-dir DIR] [--platform linux64|win64|aarch64-linux|all] | run [ARGS] | paper [ARGS] | campaign [ARGS] | sensor [ARGS] | design [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish | fuzz [--seconds N | --runs N] [TARGET ...]>"
                 .into(),
         ),
     };

@@ -65,18 +65,63 @@ const FILES: &[(&str, &str, &str)] = &[
     ("encoder_sensor.md", "encoder_sensor.md", "cargo xtask test"),
 ];
 
+/// The hardware of `cargo xtask design` whose folders `results/design/<name>/` are published whole
+/// (summary.md, pareto.png, sensitivity.png) beside the table `design/summary.md`.
+const DESIGNS: &[(&str, &str)] = &[
+    ("ideal", "cargo xtask design --sensor all"),
+    ("enc16", "cargo xtask design --sensor all"),
+    ("enc12", "cargo xtask design --sensor all"),
+    ("enc10", "cargo xtask design --sensor all"),
+    ("noise1e-5", "cargo xtask design --sensor all"),
+    ("noise1e-4", "cargo xtask design --sensor all"),
+    ("noise1e-3", "cargo xtask design --sensor all"),
+    (
+        "continuous",
+        "cargo xtask design --sensor continuous --grid 2 --space ... (docs/design.md)",
+    ),
+    (
+        "enc14",
+        "cargo xtask design --counts-per-rev 16384 --name enc14",
+    ),
+    (
+        "enc12_T0.0005",
+        "cargo xtask design --sensor enc12 --sample-period 5e-4",
+    ),
+];
+
+/// Every (from, to, command) to copy: `FILES` and the design's folders.
+fn files() -> Vec<(String, String, String)> {
+    let mut out: Vec<_> = FILES
+        .iter()
+        .map(|(a, b, c)| (a.to_string(), b.to_string(), c.to_string()))
+        .collect();
+    out.push((
+        "design/summary.md".into(),
+        "design/summary.md".into(),
+        "cargo xtask design --sensor all".into(),
+    ));
+    for (name, command) in DESIGNS {
+        for file in ["summary.md", "pareto.png", "sensitivity.png"] {
+            let path = format!("design/{name}/{file}");
+            out.push((path.clone(), path, command.to_string()));
+        }
+    }
+    out
+}
+
 pub fn publish() -> Result {
     let root = root();
     let to = root.join("docs/results");
-    fs::create_dir_all(&to).map_err(|e| format!("{}: {e}", to.display()))?;
     let mut missing = Vec::new();
-    for (from, name, command) in FILES {
-        let source = root.join("results").join(from);
+    for (from, name, command) in files() {
+        let source = root.join("results").join(&from);
         if !source.is_file() {
             missing.push(format!("results/{from} (run `{command}`)"));
             continue;
         }
-        let target = to.join(name);
+        let target = to.join(&name);
+        let folder = target.parent().unwrap_or(&to);
+        fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
         fs::copy(&source, &target).map_err(|e| format!("{}: {e}", source.display()))?;
         eprintln!("xtask: results/{from} -> docs/results/{name}");
     }

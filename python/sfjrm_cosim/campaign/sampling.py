@@ -15,19 +15,20 @@ DISTURBANCE = {"d_amplitude": (0.0, 0.05), "d_frequency": (0.5, 10.0)}
 NAMES = list(NOMINAL) + list(DISTURBANCE)
 
 
-def ranges():
-    """(low, high) of every drawn parameter, by name."""
-    out = {n: (v * (1 - RELATIVE_SPREAD), v * (1 + RELATIVE_SPREAD)) for n, v in NOMINAL.items()}
+def ranges(spread: float = RELATIVE_SPREAD):
+    """(low, high) of every drawn parameter, by name (M, L, K, I, J within +-``spread``)."""
+    out = {n: (v * (1 - spread), v * (1 + spread)) for n, v in NOMINAL.items()}
     out.update(DISTURBANCE)
     return out
 
 
-def draw(n: int, seed: int) -> list[dict[str, float]]:
-    """n parameter sets (plant start values by name), reproducible from seed."""
+def draw(n: int, seed: int, spread: float = RELATIVE_SPREAD) -> list[dict[str, float]]:
+    """n parameter sets (plant start values by name), reproducible from seed; M, L, K, I, J within
+    +-``spread`` (the design's uncertainty U; the campaign's 20 % by default)."""
     if n < 1:
         raise ValueError(f"the number of parameter sets must be >= 1, got {n}")
     rng = np.random.default_rng(seed)
-    bounds = ranges()
+    bounds = ranges(spread)
     low = np.array([bounds[k][0] for k in NAMES])
     high = np.array([bounds[k][1] for k in NAMES])
     values = rng.uniform(low, high, size=(n, len(NAMES)))

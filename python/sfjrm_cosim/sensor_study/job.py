@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import csv
 import json
-import math
 import time
 from pathlib import Path
 
@@ -16,7 +15,7 @@ from distributed import progress
 from sfjrm_cosim.campaign.driver import client_for
 from sfjrm_cosim.master import Case, cosimulate
 from sfjrm_cosim.metrics import estimate_limits
-from sfjrm_cosim.provenance import Origin
+from sfjrm_cosim.provenance import Origin, finite
 from sfjrm_cosim.sensor_study import analysis, figures, grid, report, task
 
 FMUS = {"plant_fmu": "FlexibleJointPlant", "controller_fmu": "SmcHgoController", "sensor_fmu": "EncoderSensor"}
@@ -65,23 +64,12 @@ def run(out: Path, dist: Path, seed: int = 1, workers: int = 2, scheduler: str |
                         "limits": ctrl[s.name]} for s in grid.SCENARIOS}
     pngs = figures.draw(out, rows, results)
     summary = {"written_by": origin.line(), **info, "results": results}
-    (out / "summary.json").write_text(json.dumps(_finite(summary), indent=1, allow_nan=False) + "\n")
+    (out / "summary.json").write_text(json.dumps(finite(summary), indent=1, allow_nan=False) + "\n")
     report.write(out / "summary.md", rows, summary, pngs)
     for line in report.lines(summary):
         print(line)
     print(f"{info['runs']} runs on {n_workers} worker(s) in {info['wall_time_s']:.1f} s; wrote {out}/summary.md")
     return summary
-
-
-def _finite(x):
-    """x with NaN as null (strict JSON)."""
-    if isinstance(x, dict):
-        return {str(k): _finite(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_finite(v) for v in x]
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
 
 
 def write_runs(path: Path, rows):
