@@ -34,7 +34,7 @@ from fmpy.fmi3 import FMU3Model, FMU3Slave
 from fmpy.validation import validate_fmu
 
 from package_checks import fmutool_check
-from sfjrm_cosim import master
+from sfjrm_cosim import descriptions, master
 from sfjrm_cosim.me_master import MECase, simulate
 from sfjrm_cosim.trajectory import RestToRest
 
@@ -124,6 +124,21 @@ def test_the_fmi3_description_has_the_fmi2_variables(dist, model):
 
 
 # --- each FMU alone ----------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_the_jobs_defaults_are_the_start_values_of_the_fmi3_archive(dist, model):
+    """The package's defaults (read from modelDescription/) against what fmpy reads from the FMI 3.0
+    archive, whose description build.rs generates: every parameter's start value, as its type."""
+    md = read_model_description(str(fmi3_fmu(dist, model)))
+    packed = {v.name: v.start for v in md.modelVariables if v.causality == "parameter" and v.start is not None}
+    ours = descriptions.start_values(model)
+    assert set(ours) == set(packed)
+    for name, value in ours.items():
+        if isinstance(value, bool):
+            assert packed[name] in ("true", "false") and value == (packed[name] == "true"), name
+        else:
+            assert value == type(value)(packed[name]), name
 
 
 @pytest.mark.parametrize("model", MODELS)

@@ -58,28 +58,25 @@ import time
 from dataclasses import dataclass, field
 from functools import lru_cache
 
+from sfjrm_cosim import descriptions
 from sfjrm_cosim.trajectory import RestToRest
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-PLANT_DEFAULTS = {
-    "M": 1.0, "L": 1.0, "g": 9.8, "K": 0.3, "I": 0.5, "J": 0.008,
-    "theta1_start": 0.1, "omega1_start": 0.0, "theta2_start": 0.0, "omega2_start": 0.0,
-    "d_amplitude": 0.0, "d_frequency": 2.0,
-}
-"""Table 1 of the paper, the paper's x(0) and no disturbance (spec defaults)."""
+PLANT_DEFAULTS = descriptions.defaults("FlexibleJointPlant", (
+    "M", "L", "g", "K", "I", "J", "theta1_start", "omega1_start", "theta2_start", "omega2_start",
+    "d_amplitude", "d_frequency"))
+"""The plant's parameters the reference takes, at their start values in the model description: Table 1
+of the paper, the paper's x(0) and no disturbance."""
 
-CTRL_DEFAULTS = {
-    "M": 1.0, "L": 1.0, "g": 9.8, "K": 0.3, "I": 0.5, "J": 0.008,
-    "c1": 6.0, "c2": 11.0, "c3": 6.0, "reaching_gain": 10.0, "disturbance_bound": 5.0,
-    "boundary_layer": 0.05, "saturate": True, "u_max": 10.0, "output_feedback": True, "eps": 0.01,
-    "alpha1": 4.0, "alpha2": 6.0, "alpha3": 4.0, "alpha4": 1.0,
-    "xi_hat1_start": 0.0, "xi_hat2_start": 0.0, "xi_hat3_start": 0.0, "xi_hat4_start": 0.0,
-    "observer_init_from_y": False,
-    "xi_hat_limit1": 0.0, "xi_hat_limit2": 0.0, "xi_hat_limit3": 0.0, "xi_hat_limit4": 0.0,
-}
-"""Controller defaults of the spec (Tables 1 and 2 of the paper, clamp +-10 as in Fig. 9)."""
+CTRL_DEFAULTS = descriptions.defaults("SmcHgoController", (
+    "M", "L", "g", "K", "I", "J", "c1", "c2", "c3", "reaching_gain", "disturbance_bound",
+    "boundary_layer", "saturate", "u_max", "output_feedback", "eps", "alpha1", "alpha2", "alpha3", "alpha4",
+    "xi_hat1_start", "xi_hat2_start", "xi_hat3_start", "xi_hat4_start", "observer_init_from_y",
+    "xi_hat_limit1", "xi_hat_limit2", "xi_hat_limit3", "xi_hat_limit4"))
+"""The controller's parameters the reference takes, at their start values in the model description
+(Tables 1 and 2 of the paper, clamp +-10 as in Fig. 9)."""
 
 CTRL_SAMPLING_ONLY = {"y_extrapolation_order"}
 """Controller parameters that only concern how a sampled controller sees y inside a step: the

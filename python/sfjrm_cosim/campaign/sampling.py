@@ -9,7 +9,10 @@ uniform in [0, 0.05] N.m, the torque the controller's disturbance_bound = 5 rad/
 
 import numpy as np
 
-NOMINAL = {"M": 1.0, "L": 1.0, "K": 0.3, "I": 0.5, "J": 0.008}
+from sfjrm_cosim import descriptions
+
+NOMINAL = descriptions.defaults("SmcHgoController", ("M", "L", "K", "I", "J"))
+"""The controller's nominal model (its start values, Table 1)."""
 RELATIVE_SPREAD = 0.2
 DISTURBANCE = {"d_amplitude": (0.0, 0.05), "d_frequency": (0.5, 10.0)}
 NAMES = list(NOMINAL) + list(DISTURBANCE)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+from sfjrm_cosim import descriptions
 from sfjrm_cosim.sensor_study import grid
 
 CONTINUOUS_STEP = 2e-4
@@ -23,7 +24,8 @@ class Hardware:
     """0: no quantization."""
     noise_std: float = 0.0
     sample_period: float = grid.SAMPLE_PERIOD
-    u_max: float = 10.0
+    u_max: float = descriptions.defaults("SmcHgoController", ("u_max",))["u_max"]
+    """The clamp [N.m]; the controller's start value (the paper's Fig. 9) unless given."""
     uncertainty: float = 0.2
     """U: M, L, K, I, J uniform within +-U of the nominal values."""
     continuous: bool = False

@@ -19,11 +19,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from sfjrm_cosim import descriptions
+
 NAMES = ("eps", "disturbance_bound", "boundary_layer", "limit_factor", "surface_pole")
 UNITS = {"eps": "s", "disturbance_bound": "rad/s4", "boundary_layer": "rad/s3", "limit_factor": "",
          "surface_pole": "1/s"}
-PAPER = {"eps": 0.01, "disturbance_bound": 5.0, "boundary_layer": 0.05, "limit_factor": 2.0, "surface_pole": None}
-"""The paper's setting (Table 2), with the remedies' limits at twice the peaks (the campaign's)."""
+PAPER = {**descriptions.defaults("SmcHgoController", ("eps", "disturbance_bound", "boundary_layer")),
+         "limit_factor": 2.0, "surface_pole": None}
+"""The paper's setting (Table 2, the controller's start values), with the remedies' limits at twice the
+peaks (the campaign's)."""
+PAPER_SURFACE = descriptions.defaults("SmcHgoController", ("c1", "c2", "c3"))
 
 
 @dataclass(frozen=True)
@@ -148,7 +153,7 @@ def coordinates(space, s: dict) -> list[float]:
 def surface(pole: float | None) -> dict:
     """c1, c2, c3 of (s + pole)^3 (the paper's 6, 11, 6 for None)."""
     if pole is None:
-        return {"c1": 6.0, "c2": 11.0, "c3": 6.0}
+        return dict(PAPER_SURFACE)
     return {"c1": pole**3, "c2": 3 * pole**2, "c3": 3 * pole}
 
 
