@@ -11,7 +11,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::boundary::{CLogger, free_component, new_component, slice, slice_mut, text, with};
 use super::fmu_state_box::{self, snapshot_arg, state_slot, store};
-use super::{Boolean, CallbackFunctions, Component, FmuState};
+use super::{Boolean, CallbackFunctions, Component, FmuState, Outcome};
 use crate::fmi::description::ValueRef;
 use crate::fmi::instance::{Instance, Scalar};
 use crate::fmi::logging::{Sink, Status};
@@ -21,10 +21,6 @@ use crate::fmi::state_machine::{Call, Interface};
 pub use super::model_exchange::{
     completed_integrator_step, mode, new_discrete_states, set_continuous_states, set_time, vector,
 };
-
-/// What an adapter's body gives: the entry point's status, or the status of a refused argument
-/// (already logged).
-type Outcome = Result<Status, Status>;
 
 /// `fmi2ModelExchange` and `fmi2CoSimulation` of `fmi2Type`.
 const MODEL_EXCHANGE: c_int = 0;

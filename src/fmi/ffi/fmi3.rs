@@ -13,7 +13,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::boundary::{CLogger3, NullSink, new_component, text, with};
 use super::calls::{get_as, set_as};
-use super::{Boolean3, Component, LogMessage3};
+use super::{Boolean3, Component, LogMessage3, Outcome};
 use crate::fmi::description::ValueRef;
 use crate::fmi::instance::{Instance, Scalar};
 use crate::fmi::logging::{Sink, Status};
@@ -25,8 +25,6 @@ pub use super::calls::{
     serialized_fmu_state_size, set_fmu_state, simple,
 };
 pub use super::model_exchange::{mode, set_continuous_states, set_time, vector};
-
-type Outcome = Result<Status, Status>;
 
 /// `fmi3InstantiateCoSimulation` and `fmi3InstantiateModelExchange`: NULL when the strings or the
 /// instance are refused (logged through `logMessage` when there is one; FMI 3.0 allows NULL).

@@ -32,6 +32,10 @@ pub mod model_exchange;
 
 use std::ffi::{CStr, c_char, c_int, c_void};
 
+/// What an adapter's body gives: the entry point's status, or the status of a refused argument
+/// (already logged).
+type Outcome = Result<crate::fmi::logging::Status, crate::fmi::logging::Status>;
+
 /// `fmi2Component`.
 pub type Component = *mut c_void;
 /// `fmi2FMUstate`.

@@ -4,13 +4,11 @@
 use std::ffi::c_int;
 
 use super::boundary::{slice, slice_mut, with};
-use super::{Boolean, Component, EventInfo};
+use super::{Boolean, Component, EventInfo, Outcome};
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::Status;
 use crate::fmi::model::Model;
 use crate::fmi::state_machine::Call;
-
-type Outcome = Result<Status, Status>;
 
 /// A mode change without arguments: `fmi2EnterEventMode`, `fmi2EnterContinuousTimeMode`.
 ///
