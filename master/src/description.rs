@@ -3,8 +3,8 @@
 
 use std::collections::HashMap;
 
-use quick_xml::XmlVersion;
 use quick_xml::events::{BytesStart, Event};
+use sfjrm_codegen::xml::attribute;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Standard {
@@ -36,19 +36,6 @@ pub struct Description {
     /// The `modelIdentifier` of `<CoSimulation>`.
     pub model_identifier: String,
     pub variables: HashMap<String, Variable>,
-}
-
-fn attribute(e: &BytesStart, key: &str) -> Result<Option<String>, String> {
-    for a in e.attributes() {
-        let a = a.map_err(|err| err.to_string())?;
-        if a.key.as_ref() == key {
-            let v = a
-                .normalized_value(XmlVersion::Implicit1_0)
-                .map_err(|err| err.to_string())?;
-            return Ok(Some(v.into_owned()));
-        }
-    }
-    Ok(None)
 }
 
 fn required(e: &BytesStart, key: &str, line: usize) -> Result<String, String> {
