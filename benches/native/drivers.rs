@@ -7,7 +7,7 @@
 use sfjrm::fmi::description::VariableStore;
 use sfjrm::fmi::logging::{Sink, Status};
 use sfjrm::fmi::state_machine::{Call, Interface};
-use sfjrm::fmi::{Instance, Model, Report, ValueRef};
+use sfjrm::fmi::{ContinuousStates, Instance, Model, Report, ValueRef};
 use sfjrm::models::controller::vr as cvr;
 use sfjrm::models::plant::vr as pvr;
 
@@ -259,7 +259,7 @@ impl<M: Model> Fmu for Direct<M> {
 }
 
 /// The model's own arithmetic of one evaluation: the states set, the derivatives at `t`.
-impl<M: Model> Rhs for Direct<M> {
+impl<M: ContinuousStates> Rhs for Direct<M> {
     fn enter_continuous_time_mode(&mut self) {}
 
     #[inline(always)]

@@ -248,6 +248,16 @@ pub fn rust(text: &str, desc: &Description, version: &str) -> Result<String, Err
         vrs(&der_vars),
         nominals.join(", ")
     );
+    let interfaces = match (desc.model_exchange, desc.derivatives.is_empty()) {
+        (false, _) => "CoSimulationOnly",
+        (true, true) => "WithEvents",
+        (true, false) => "WithContinuousStates",
+    };
+    let _ = writeln!(
+        w,
+        "/// The interfaces the description declares (the model's `type Interfaces`).\n\
+         pub type Interfaces = crate::fmi::model::{interfaces};\n"
+    );
 
     let _ = writeln!(
         w,

@@ -25,4 +25,4 @@ pub use description::{ModelInfo, ValueRef, Variable, VariableStore};
 pub use fmu_state::{Persist, Reader, Snapshot, Writer};
 pub use instance::Instance;
 pub use logging::Status;
-pub use model::{Model, Report, Value};
+pub use model::{ContinuousStates, Model, ModelExchange, Report, Value};

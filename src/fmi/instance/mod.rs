@@ -23,7 +23,7 @@ use std::fmt::Display;
 
 use crate::fmi::description::{ValueRef, VarType, Variable};
 use crate::fmi::logging::{Category, Filter, Sink, Status};
-use crate::fmi::model::{Model, Report};
+use crate::fmi::model::{Interfaces, Model, Report};
 use crate::fmi::state_machine::{Call, Interface, Standard, State};
 
 mod fmu_states;
@@ -149,6 +149,16 @@ impl<M: Model> Instance<M> {
         logging_on: bool,
         sink: Box<dyn Sink>,
     ) -> Result<Self, (Box<dyn Sink>, String)> {
+        // The model's `type Interfaces` is the one its description declares (checked when the
+        // FMU's crate instantiates this function, i.e. at compile time).
+        const {
+            assert!(
+                <M::Interfaces as Interfaces<M>>::MODEL_EXCHANGE == M::INFO.model_exchange
+                    && <M::Interfaces as Interfaces<M>>::CONTINUOUS_STATES
+                        != M::INFO.states.is_empty(),
+                "the model's `type Interfaces` is not the generated `Interfaces` of its description"
+            )
+        };
         let info = M::INFO;
         let function = match (standard, interface) {
             (Standard::Fmi2, _) => "fmi2Instantiate",
@@ -310,7 +320,7 @@ impl<M: Model> Instance<M> {
             None => self.time,
             Some(k) => {
                 let mut z = vec![0.0; M::INFO.event_indicators];
-                self.model.event_indicators(self.time, &mut z);
+                M::Interfaces::event_indicators(&self.model, self.time, &mut z);
                 z[k]
             }
         }
@@ -415,7 +425,7 @@ impl<M: Model> Instance<M> {
         Self::entry(self, call, |inst| {
             let start_time = inst.start_time;
             if inst.interface == Interface::ModelExchange {
-                let refused = inst.model.check_model_exchange();
+                let refused = M::Interfaces::check_model_exchange(&inst.model);
                 refused.map_err(|why| inst.error(call, why))?;
             }
             let (result, status) =

@@ -10,7 +10,7 @@
 //! completed integrator step.
 
 use crate::fmi::logging::Status;
-use crate::fmi::model::Model;
+use crate::fmi::model::{Interfaces, Model};
 use crate::fmi::state_machine::{Call, State};
 
 use super::{Instance, TIME_TOLERANCE, ToStatus};
@@ -73,11 +73,11 @@ impl<M: Model> Instance<M> {
         let call = Call::NewDiscreteStates;
         Self::entry(self, call, |inst| {
             let time = inst.time;
-            let updated = inst.model.event_update(time);
+            let updated = M::Interfaces::event_update(&mut inst.model, time);
             updated.map_err(|why| inst.error(call, why))?;
             inst.dirty = true;
             Ok(EventInfo {
-                next_event_time: inst.model.next_event_time(),
+                next_event_time: M::Interfaces::next_event_time(&inst.model),
                 ..EventInfo::default()
             })
         })
@@ -141,7 +141,7 @@ impl<M: Model> Instance<M> {
                     format_args!("x[{i}] (state \"{name}\") = {} is not finite", x[i]),
                 ));
             }
-            inst.model.set_continuous_states(x);
+            M::Interfaces::set_continuous_states(&mut inst.model, x);
             inst.dirty = true;
             Ok(())
         })
@@ -153,7 +153,7 @@ impl<M: Model> Instance<M> {
         let call = Call::GetDerivatives;
         Self::entry(self, call, |inst| {
             inst.check_length(call, "nx", dx.len(), M::INFO.states.len())?;
-            inst.model.derivatives(inst.time, dx);
+            M::Interfaces::derivatives(&inst.model, inst.time, dx);
             Ok(())
         })
         .to_status()
@@ -164,7 +164,7 @@ impl<M: Model> Instance<M> {
         let call = Call::GetEventIndicators;
         Self::entry(self, call, |inst| {
             inst.check_length(call, "ni", z.len(), M::INFO.event_indicators)?;
-            inst.model.event_indicators(inst.time, z);
+            M::Interfaces::event_indicators(&inst.model, inst.time, z);
             Ok(())
         })
         .to_status()
@@ -175,7 +175,7 @@ impl<M: Model> Instance<M> {
         let call = Call::GetContinuousStates;
         Self::entry(self, call, |inst| {
             inst.check_length(call, "nx", x.len(), M::INFO.states.len())?;
-            inst.model.continuous_states(x);
+            M::Interfaces::continuous_states(&inst.model, x);
             Ok(())
         })
         .to_status()
@@ -186,7 +186,7 @@ impl<M: Model> Instance<M> {
         let call = Call::GetNominalsOfContinuousStates;
         Self::entry(self, call, |inst| {
             inst.check_length(call, "nx", x.len(), M::INFO.states.len())?;
-            inst.model.nominals(x);
+            M::Interfaces::nominals(&inst.model, x);
             Ok(())
         })
         .to_status()

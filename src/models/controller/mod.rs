@@ -13,13 +13,13 @@ mod observer_tests;
 pub mod reconstruction;
 pub mod smc;
 
-pub use generated::{GUID, INFO, MODEL_DESCRIPTION, Variables, vr};
+pub use generated::{GUID, INFO, Interfaces, MODEL_DESCRIPTION, Variables, vr};
 
 use nalgebra::Vector4;
 
 use crate::fmi::description::{ModelInfo, ValueRef};
 use crate::fmi::fmu_state::{Persist, Reader, Writer};
-use crate::fmi::model::{Model, Report, Value};
+use crate::fmi::model::{ContinuousStates, Model, ModelExchange, Report, Value};
 use crate::models::dynamics::{Parameters, parameters_of};
 use observer::{Gains, Observer};
 use reconstruction::{Samples, trusted_step};
@@ -229,6 +229,7 @@ impl Persist for SmcHgoController {
 impl Model for SmcHgoController {
     type Variables = Variables;
     const INFO: &'static ModelInfo = &INFO;
+    type Interfaces = Interfaces;
 
     fn new(v: Variables) -> Self {
         SmcHgoController {
@@ -360,35 +361,16 @@ impl Model for SmcHgoController {
         Ok(())
     }
 
-    fn continuous_states(&self, x: &mut [f64]) {
-        x.copy_from_slice(self.xi_hat().as_slice());
-    }
-
-    fn set_continuous_states(&mut self, x: &[f64]) {
-        let xi_hat = Vector4::from_column_slice(x);
-        match self.observer.as_mut() {
-            Some(observer) => observer.set_xi_hat(xi_hat),
-            None => {
-                self.observer = Some(Observer::new(self.gains(), self.parameters(), xi_hat));
-            }
+    fn set_input_derivative(&mut self, vr: ValueRef, order: i32, value: f64) {
+        if vr == vr::y {
+            let k = (order - 1) as usize;
+            self.y_derivatives[k] = value;
+            self.y_derivative_order = self.y_derivative_order.max(k + 1);
         }
     }
+}
 
-    /// eps^-(i-1) for xi_hat_i: the scale of the observer's transient (its peaking), which is
-    /// also the scaling that makes its dynamics O(1/eps) in every row. With these, a solver's
-    /// error control and Newton iteration see well-scaled states for any eps (the XML's nominal
-    /// attributes are these at the default eps = 0.01).
-    fn nominals(&self, x: &mut [f64]) {
-        let eps = self.v.eps;
-        for (i, nominal) in x.iter_mut().enumerate() {
-            *nominal = eps.powi(-(i as i32));
-        }
-    }
-
-    fn derivatives(&self, _time: f64, dx: &mut [f64]) {
-        dx.copy_from_slice(self.law_and_rate().1.as_slice());
-    }
-
+impl ModelExchange for SmcHgoController {
     /// The kinks of the law, in the XML's order: |s| = boundary_layer (s = 0 for sgn),
     /// |u_smc| = u_max, |xi_hat_i| = xi_hat_limit_i; 1 for a kink not in use.
     fn event_indicators(&self, _time: f64, z: &mut [f64]) {
@@ -419,12 +401,35 @@ impl Model for SmcHgoController {
             };
         }
     }
+}
 
-    fn set_input_derivative(&mut self, vr: ValueRef, order: i32, value: f64) {
-        if vr == vr::y {
-            let k = (order - 1) as usize;
-            self.y_derivatives[k] = value;
-            self.y_derivative_order = self.y_derivative_order.max(k + 1);
+impl ContinuousStates for SmcHgoController {
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(self.xi_hat().as_slice());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        let xi_hat = Vector4::from_column_slice(x);
+        match self.observer.as_mut() {
+            Some(observer) => observer.set_xi_hat(xi_hat),
+            None => {
+                self.observer = Some(Observer::new(self.gains(), self.parameters(), xi_hat));
+            }
         }
+    }
+
+    /// eps^-(i-1) for xi_hat_i: the scale of the observer's transient (its peaking), which is
+    /// also the scaling that makes its dynamics O(1/eps) in every row. With these, a solver's
+    /// error control and Newton iteration see well-scaled states for any eps (the XML's nominal
+    /// attributes are these at the default eps = 0.01).
+    fn nominals(&self, x: &mut [f64]) {
+        let eps = self.v.eps;
+        for (i, nominal) in x.iter_mut().enumerate() {
+            *nominal = eps.powi(-(i as i32));
+        }
+    }
+
+    fn derivatives(&self, _time: f64, dx: &mut [f64]) {
+        dx.copy_from_slice(self.law_and_rate().1.as_slice());
     }
 }

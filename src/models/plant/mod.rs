@@ -8,13 +8,13 @@ mod generated {
 mod derivatives;
 mod torque;
 
-pub use generated::{GUID, INFO, MODEL_DESCRIPTION, Variables, vr};
+pub use generated::{GUID, INFO, Interfaces, MODEL_DESCRIPTION, Variables, vr};
 
 use nalgebra::Vector4;
 
 use crate::fmi::description::{ModelInfo, ValueRef};
 use crate::fmi::fmu_state::{Persist, Reader, Writer};
-use crate::fmi::model::{Model, Report, Value};
+use crate::fmi::model::{ContinuousStates, Model, ModelExchange, Report, Value};
 use crate::models::dynamics::{Parameters, parameters_of};
 use crate::numerics::rk4;
 use torque::Torque;
@@ -88,6 +88,7 @@ impl Persist for FlexibleJointPlant {
 impl Model for FlexibleJointPlant {
     type Variables = Variables;
     const INFO: &'static ModelInfo = &INFO;
+    type Interfaces = Interfaces;
 
     fn new(v: Variables) -> Self {
         FlexibleJointPlant {
@@ -174,6 +175,21 @@ impl Model for FlexibleJointPlant {
         self.torque.set_derivative(vr, order, value);
     }
 
+    fn output_derivative(&self, vr: ValueRef, order: i32) -> Option<f64> {
+        let torque = |k| self.torque.total_rate(&self.v, self.t, k);
+        let disturbance = |k| self.torque.disturbance_rate(&self.v, self.t, k);
+        let u = [torque(0), torque(1), torque(2)];
+        let d = [disturbance(1), disturbance(2), disturbance(3)];
+        derivatives::of_output(&self.parameters(), &self.state(), u, d, vr, order)
+    }
+}
+
+impl ModelExchange for FlexibleJointPlant {
+    /// The plant declares no event indicators: its right-hand side is smooth.
+    fn event_indicators(&self, _time: f64, _z: &mut [f64]) {}
+}
+
+impl ContinuousStates for FlexibleJointPlant {
     fn continuous_states(&self, x: &mut [f64]) {
         x.copy_from_slice(self.state().as_slice());
     }
@@ -187,14 +203,6 @@ impl Model for FlexibleJointPlant {
         let torque = self.torque.total(&self.v, time, 0.0);
         let rate = self.parameters().rhs(&self.state(), torque);
         dx.copy_from_slice(rate.as_slice());
-    }
-
-    fn output_derivative(&self, vr: ValueRef, order: i32) -> Option<f64> {
-        let torque = |k| self.torque.total_rate(&self.v, self.t, k);
-        let disturbance = |k| self.torque.disturbance_rate(&self.v, self.t, k);
-        let u = [torque(0), torque(1), torque(2)];
-        let d = [disturbance(1), disturbance(2), disturbance(3)];
-        derivatives::of_output(&self.parameters(), &self.state(), u, d, vr, order)
     }
 }
 

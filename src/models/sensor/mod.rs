@@ -10,11 +10,11 @@ mod generated {
 }
 pub mod noise;
 
-pub use generated::{GUID, INFO, MODEL_DESCRIPTION, Variables, vr};
+pub use generated::{GUID, INFO, Interfaces, MODEL_DESCRIPTION, Variables, vr};
 
 use crate::fmi::description::{ModelInfo, ValueRef};
 use crate::fmi::fmu_state::{Persist, Reader, Writer};
-use crate::fmi::model::{Model, Report};
+use crate::fmi::model::{Model, ModelExchange, Report};
 
 /// A time within this fraction of a sample period of k `sample_period` (relative to
 /// max(1, |k|), at most 1e-3 of a period) is sample k's time: so that k T computed in floating
@@ -249,6 +249,7 @@ impl Persist for EncoderSensor {
 impl Model for EncoderSensor {
     type Variables = Variables;
     const INFO: &'static ModelInfo = &INFO;
+    type Interfaces = Interfaces;
 
     fn new(v: Variables) -> Self {
         EncoderSensor {
@@ -351,7 +352,9 @@ impl Model for EncoderSensor {
             self.theta_rates = [0.0; 3];
         }
     }
+}
 
+impl ModelExchange for EncoderSensor {
     fn check_model_exchange(&self) -> Result<(), String> {
         if !self.sampled() && self.quantum().is_none() {
             return Err("sample_period = 0 with counts_per_rev = 0 makes the encoder a continuous pass-through of theta, which its discrete output cannot be in Model Exchange: connect plant theta1 directly to controller y (or set sample_period > 0 or counts_per_rev > 0)".into());
