@@ -15,11 +15,31 @@ pub mod models;
 #[forbid(unsafe_code)]
 pub mod numerics;
 
-/// Every model this crate exports as an FMU, for packaging.
-pub fn fmus() -> [&'static fmi::ModelInfo; 3] {
-    [
-        &models::plant::INFO,
-        &models::controller::INFO,
-        &models::sensor::INFO,
-    ]
+/// Every model this crate exports as an FMU, for packaging ([`models::ALL`]).
+pub fn fmus() -> &'static [&'static fmi::ModelInfo] {
+    models::ALL
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every description in `modelDescription/` is a model of the list, and the reverse.
+    #[test]
+    fn the_model_list_is_the_set_of_model_descriptions() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
+        let mut described: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .filter_map(|e| {
+                let path = e.unwrap().path();
+                let xml = path.extension().is_some_and(|x| x == "xml");
+                xml.then(|| path.file_stem().unwrap().to_string_lossy().into_owned())
+            })
+            .collect();
+        let mut listed: Vec<String> = super::fmus()
+            .iter()
+            .map(|m| m.model_identifier.to_string())
+            .collect();
+        described.sort();
+        listed.sort();
+        assert_eq!(listed, described);
+    }
 }

@@ -250,7 +250,7 @@ def pytest_terminal_summary(terminalreporter, config):
 
 
 SLOWEST_FIRST = ("test_closed_loop", "test_win64", "test_tracking", "test_memory", "test_campaign_cluster",
-                 "test_docs", "test_threads", "test_paper_job", "test_sensor_study", "test_design", "test_plant_model_exchange")
+                 "test_docs", "test_new_model", "test_threads", "test_paper_job", "test_sensor_study", "test_design", "test_plant_model_exchange")
 """The modules that take longest (`pytest --durations`), run first: `cargo xtask test` hands whole modules
 to the pytest-xdist workers (--dist loadfile, each module's fixtures built once), and a long module
 started last would leave the other core idle at the end."""

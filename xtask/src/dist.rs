@@ -178,7 +178,7 @@ pub fn dist(out_dir: &Path, platforms: &[Platform]) -> Result {
         if let Some((target, _)) = p.target {
             build.args(["--target", target]);
         }
-        for m in &models {
+        for m in models {
             build.args(["--package", &package_name(m.model_identifier)]);
         }
         run(&mut build)?;
@@ -192,7 +192,7 @@ pub fn dist(out_dir: &Path, platforms: &[Platform]) -> Result {
         );
     }
     let mut fmus = Vec::new();
-    for m in &models {
+    for m in models {
         if fmi2 {
             let bytes = pack(m, platforms)?;
             write(&out_dir.join(format!("{}.fmu", m.model_identifier)), &bytes)?;
@@ -206,7 +206,7 @@ pub fn dist(out_dir: &Path, platforms: &[Platform]) -> Result {
     }
     if fmi2 {
         for system in ssp::SYSTEMS {
-            let archive = zip(ssp::entries(system, &models, &fmus)?)?;
+            let archive = zip(ssp::entries(system, models, &fmus)?)?;
             write(&out_dir.join(system.file_name), &archive)?;
         }
     }
@@ -219,7 +219,8 @@ fn write(path: &Path, bytes: &[u8]) -> Result {
     Ok(())
 }
 
-/// The model's icon, drawn by `python -m sfjrm_cosim.icons` and committed beside its description.
+/// The model's icon, drawn by `python -m sfjrm_cosim.icons` and committed beside its description
+/// (optional: without it the archives have none).
 pub fn icon_path(model_identifier: &str) -> PathBuf {
     root()
         .join("modelDescription/icon")
@@ -228,6 +229,15 @@ pub fn icon_path(model_identifier: &str) -> PathBuf {
 
 fn read(path: &Path) -> Result<Vec<u8>> {
     fs::read(path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// `(entry, icon)` when the model has an icon (it is optional: an archive without one is valid).
+fn icon_entry(m: &ModelInfo, entry: &str) -> Result<Option<(String, Vec<u8>)>> {
+    let path = icon_path(m.model_identifier);
+    if !path.exists() {
+        return Ok(None);
+    }
+    Ok(Some((entry.to_string(), read(&path)?)))
 }
 
 fn pack(m: &ModelInfo, platforms: &[Platform]) -> Result<Vec<u8>> {
@@ -240,8 +250,8 @@ fn pack(m: &ModelInfo, platforms: &[Platform]) -> Result<Vec<u8>> {
             "documentation/index.html".into(),
             doc::index_html(m)?.into_bytes(),
         ),
-        ("model.png".into(), read(&icon_path(m.model_identifier))?),
     ];
+    entries.extend(icon_entry(m, "model.png")?);
     for p in platforms {
         let Some(folder) = p.folder else { continue };
         entries.push((
@@ -264,11 +274,8 @@ fn pack_fmi3(m: &ModelInfo, platforms: &[Platform]) -> Result<Vec<u8>> {
             "documentation/index.html".into(),
             doc::index_html(m)?.into_bytes(),
         ),
-        (
-            "terminalsAndIcons/icon.png".into(),
-            read(&icon_path(m.model_identifier))?,
-        ),
     ];
+    entries.extend(icon_entry(m, "terminalsAndIcons/icon.png")?);
     for p in platforms {
         entries.push((
             format!(

@@ -35,11 +35,15 @@
 //! - `publish`: copy the results files the docs quote from `results/` into `docs/results/`.
 //! - `fuzz [--seconds N | --runs N] [TARGET ...]`: coverage-guided fuzzing of the C API with
 //!   cargo fuzz (nightly), every target of `fuzz/` for N seconds each (default 25), see `fuzz.rs`.
+//! - `new-model NAME`: the scaffold of a model (description, documentation page, Rust model, FMU
+//!   crate, its line in the models' list) that builds, packs and validates as it is, see
+//!   `new_model.rs` and `docs/adding-a-model.md`.
 
 mod bench;
 mod dist;
 mod doc;
 mod fuzz;
+mod new_model;
 mod publish;
 mod python;
 mod setup;
@@ -184,8 +188,9 @@ fn main() -> ExitCode {
         Some("venv") => python::venv().map(|_| ()),
         Some("publish") => publish::publish(),
         Some("fuzz") => fuzz::fuzz(rest),
+        Some("new-model") => new_model::new_model(rest),
         _ => Err(
-            "usage: cargo xtask <dist [--out-dir DIR] [--platform linux64|win64|aarch64-linux|all] | run [ARGS] | paper [ARGS] | campaign [ARGS] | sensor [ARGS] | design [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish | fuzz [--seconds N | --runs N] [TARGET ...]>"
+            "usage: cargo xtask <dist [--out-dir DIR] [--platform linux64|win64|aarch64-linux|all] | run [ARGS] | paper [ARGS] | campaign [ARGS] | sensor [ARGS] | design [ARGS] | test [PYTEST ARGS] | bench [--native-only | --callgrind] [ARGS] | venv | publish | fuzz [--seconds N | --runs N] [TARGET ...] | new-model NAME>"
                 .into(),
         ),
     };

@@ -355,10 +355,10 @@ mod tests {
     #[test]
     fn binds_every_parameter_of_the_runtime_tables_and_connects_output_feedback() {
         for system in SYSTEMS {
-            let ssd = system_structure(system, &sfjrm::fmus()).unwrap();
+            let ssd = system_structure(system, sfjrm::fmus()).unwrap();
             for &(name, identifier) in system.components {
                 let m = sfjrm::fmus()
-                    .into_iter()
+                    .iter()
                     .find(|m| m.model_identifier == identifier)
                     .unwrap();
                 let start = ssd
@@ -395,11 +395,11 @@ mod tests {
             assert!(ssd.contains(&format!("name=\"{}\"", system.name)));
             assert!(ssd.contains("<ssd:DefaultExperiment startTime=\"0\" stopTime=\"10\">"));
         }
-        let ssd = system_structure(&CLOSED_LOOP, &sfjrm::fmus()).unwrap();
+        let ssd = system_structure(&CLOSED_LOOP, sfjrm::fmus()).unwrap();
         assert!(connection(&ssd, &("plant", "theta1", "controller", "y")));
         assert!(connection(&ssd, &("controller", "u", "plant", "tau")));
         assert_eq!(ssd.matches("<ssd:Connection ").count(), 2);
-        let ssd = system_structure(&CLOSED_LOOP_ENCODER, &sfjrm::fmus()).unwrap();
+        let ssd = system_structure(&CLOSED_LOOP_ENCODER, sfjrm::fmus()).unwrap();
         assert!(connection(&ssd, &("plant", "theta1", "sensor", "theta")));
         assert!(connection(
             &ssd,
@@ -416,7 +416,7 @@ mod tests {
             .map(|m| (m.model_identifier.to_string(), vec![1]))
             .collect();
         let names = |system| {
-            let entries = entries(system, &sfjrm::fmus(), &fmus).unwrap();
+            let entries = entries(system, sfjrm::fmus(), &fmus).unwrap();
             entries.into_iter().map(|e| e.0).collect::<Vec<_>>()
         };
         assert_eq!(
@@ -442,7 +442,7 @@ mod tests {
     fn a_connection_to_an_unknown_variable_is_an_error_naming_it() {
         let err = system_structure_with(
             &CLOSED_LOOP,
-            &sfjrm::fmus(),
+            sfjrm::fmus(),
             &[("plant", "theta9", "controller", "y")],
         )
         .unwrap_err();
