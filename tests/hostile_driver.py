@@ -443,6 +443,35 @@ def ints(*x):
 # --------------------------------------------------------------------------------------------
 # A valid call of every instance function (valid pointers, sensible values), to test states.
 
+def plausible_call(f, c):
+    """`f(c, ...)` with plausible arguments, none NULL: sizes and counts 1, numbers 0, and room for 64
+    bytes behind every pointer (for a call refused before it reads its arguments)."""
+    args = []
+    for t in f.argtypes[1:]:
+        if t is C.c_size_t:
+            args.append(1)
+        elif issubclass(t, C._SimpleCData) and t._type_ in "bBhHiIlLqQfd?":
+            args.append(t(0))
+        else:
+            args.append(C.cast(C.create_string_buffer(64), t))
+    return lambda: f(c, *args)
+
+
+def refuses_the_other_standard(ctx, c, name, functions, made_by):
+    """Every function of `functions` (the other standard's, each taking an instance) with the instance
+    `c`: refused with Error (the free function: nothing freed), the reason logged through the
+    instance's own logger, the instance unchanged (its serialized state) and still usable."""
+    before = ctx.fingerprint(c)
+    for function in functions:
+        since = len(ctx.log)
+        trace(f"{function}({name}, ...)")
+        got = plausible_call(getattr(ctx.lib, function), c)()
+        if not function.endswith("FreeInstance"):
+            expect(got, ERROR, f"{function} of an instance made by {made_by}")
+        ctx.expect_logged(name, function, since, also=f"made by {made_by}")
+    assert ctx.fingerprint(c) == before, "a refused call of the other standard changed the instance"
+
+
 def valid_call(ctx, c, function):
     L = ctx.lib
     o, i = ctx.real_output, ctx.real_input
@@ -1246,6 +1275,23 @@ def _(ctx):
     c, name = ctx.new(EVENT, kind=ME)
     ctx.refused(c, name, "fmi2DoStep", lambda: ctx.lib.fmi2DoStep(c, 0.0, 1e-3, 1), also="model exchange")
     ctx.free(c)
+
+
+@case("other_standard[fmi3 functions]")
+def _(ctx):
+    """An instance made by fmi2Instantiate given to every fmi3* function that takes an instance (the
+    library exports both standards): each refuses it and says why, the instance is left as it was."""
+    import hostile_fmi3
+    functions = sorted(set(hostile_fmi3.SIGNATURES3) - set(hostile_fmi3.NO_INSTANCE3))
+    for function in functions:
+        res, args = hostile_fmi3.SIGNATURES3[function]
+        f = getattr(ctx.lib.dll, function)
+        f.restype, f.argtypes = res, args
+        setattr(ctx.lib, function, f)
+    for kind, state in ((CS, COMPLETE), (ME, EVENT)):
+        c, name = ctx.new(state, kind=kind)
+        refuses_the_other_standard(ctx, c, name, functions, "fmi2Instantiate")
+        ctx.free(c)
 
 
 # --------------------------------------------------------------------------------------------

@@ -994,6 +994,18 @@ def _(ctx):
     ctx.free(c)
 
 
+@case3("fmi3_other_standard[fmi2 functions]")
+def _(ctx):
+    """An instance made by fmi3Instantiate... given to every fmi2* function that takes an instance:
+    each refuses it and says why through the FMI 3.0 logger, the instance is left as it was."""
+    no_instance = ("fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate")
+    functions = sorted(f for f in H.SIGNATURES if f not in no_instance)
+    for kind, state in ((CS, STEP), (ME, EVENT)):
+        c, name = ctx.new(state, kind=kind)
+        H.refuses_the_other_standard(ctx, c, name, functions, "fmi3Instantiate")
+        ctx.free(c)
+
+
 def _isolated3(name):
     return CASES3[name][1]
 

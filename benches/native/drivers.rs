@@ -92,8 +92,8 @@ impl<M: Model> Fmu for Inst<M> {
 
     fn set_integer(&mut self, vr: ValueRef, value: i32) {
         ok(
-            Call::SetInteger,
-            self.inst.set_with(Call::SetInteger, &[vr], |_| value),
+            Call::SetInt32,
+            self.inst.set_with(Call::SetInt32, &[vr], |_| value),
         );
     }
 
@@ -107,23 +107,23 @@ impl<M: Model> Fmu for Inst<M> {
     #[inline(always)]
     fn get_reals(&mut self, vrs: &[ValueRef], out: &mut [f64]) {
         ok(
-            Call::GetReal,
-            self.inst.get_with(Call::GetReal, vrs, |i, x| out[i] = x),
+            Call::GetFloat64,
+            self.inst.get_with(Call::GetFloat64, vrs, |i, x| out[i] = x),
         );
     }
 
     #[inline(always)]
     fn set_reals(&mut self, vrs: &[ValueRef], values: &[f64]) {
         ok(
-            Call::SetReal,
-            self.inst.set_with(Call::SetReal, vrs, |i| values[i]),
+            Call::SetFloat64,
+            self.inst.set_with(Call::SetFloat64, vrs, |i| values[i]),
         );
     }
 
     #[inline(always)]
     fn set_input_derivatives(&mut self, vrs: &[ValueRef], orders: &[i32], values: &[f64]) {
         ok(
-            Call::SetRealInputDerivatives,
+            Call::SetInputDerivatives,
             self.inst.set_real_input_derivatives(vrs, orders, values),
         );
     }
@@ -131,7 +131,7 @@ impl<M: Model> Fmu for Inst<M> {
     #[inline(always)]
     fn output_derivatives(&mut self, vrs: &[ValueRef], orders: &[i32], out: &mut [f64]) {
         ok(
-            Call::GetRealOutputDerivatives,
+            Call::GetOutputDerivatives,
             self.inst.get_real_output_derivatives(vrs, orders, out),
         );
     }
@@ -164,7 +164,10 @@ impl<M: Model> Rhs for Inst<M> {
             Call::SetContinuousStates,
             self.inst.set_continuous_states(x),
         );
-        ok(Call::GetDerivatives, self.inst.get_derivatives(dx));
+        ok(
+            Call::GetContinuousStateDerivatives,
+            self.inst.get_derivatives(dx),
+        );
     }
 }
 

@@ -328,21 +328,21 @@ impl<M: Model> Run<M> {
                     );
                     if self.fmi3 {
                         let st = if code == 5 {
-                            fmi3::get::<M, f64>(c, Call::GetReal, pv, n, px, n_values)
+                            fmi3::get::<M, f64>(c, Call::GetFloat64, pv, n, px, n_values)
                         } else {
-                            fmi3::set::<M, f64>(c, Call::SetReal, pv, n, px, n_values)
+                            fmi3::set::<M, f64>(c, Call::SetFloat64, pv, n, px, n_values)
                         };
                         self.expect_count(st, n, n_values);
-                        (st, [Call::GetReal, Call::SetReal][code as usize - 5])
+                        (st, [Call::GetFloat64, Call::SetFloat64][code as usize - 5])
                     } else if code == 5 {
                         (
-                            calls::get::<M, f64>(c, Call::GetReal, pv, n, px),
-                            Call::GetReal,
+                            calls::get::<M, f64>(c, Call::GetFloat64, pv, n, px),
+                            Call::GetFloat64,
                         )
                     } else {
                         (
-                            calls::set::<M, f64>(c, Call::SetReal, pv, n, px),
-                            Call::SetReal,
+                            calls::set::<M, f64>(c, Call::SetFloat64, pv, n, px),
+                            Call::SetFloat64,
                         )
                     }
                 }
@@ -353,31 +353,31 @@ impl<M: Model> Run<M> {
                         let st = if code == 7 {
                             fmi3::get::<M, i32>(
                                 c,
-                                Call::GetInteger,
+                                Call::GetInt32,
                                 vr.as_ptr(),
                                 1,
                                 v.as_mut_ptr(),
                                 1,
                             )
                         } else {
-                            fmi3::set::<M, i32>(c, Call::SetInteger, vr.as_ptr(), 1, v.as_ptr(), 1)
+                            fmi3::set::<M, i32>(c, Call::SetInt32, vr.as_ptr(), 1, v.as_ptr(), 1)
                         };
-                        (st, [Call::GetInteger, Call::SetInteger][code as usize - 7])
+                        (st, [Call::GetInt32, Call::SetInt32][code as usize - 7])
                     } else if code == 7 {
                         (
                             calls::get::<M, i32>(
                                 c,
-                                Call::GetInteger,
+                                Call::GetInt32,
                                 vr.as_ptr(),
                                 1,
                                 v.as_mut_ptr(),
                             ),
-                            Call::GetInteger,
+                            Call::GetInt32,
                         )
                     } else {
                         (
-                            calls::set::<M, i32>(c, Call::SetInteger, vr.as_ptr(), 1, v.as_ptr()),
-                            Call::SetInteger,
+                            calls::set::<M, i32>(c, Call::SetInt32, vr.as_ptr(), 1, v.as_ptr()),
+                            Call::SetInt32,
                         )
                     }
                 }
@@ -520,7 +520,7 @@ impl<M: Model> Run<M> {
                         }
                         st
                     };
-                    (st, Call::DeSerializeFmuState)
+                    (st, Call::DeserializeFmuState)
                 }
                 17 => (
                     calls::mode::<M>(c, Call::EnterEventMode),
@@ -548,7 +548,7 @@ impl<M: Model> Run<M> {
                             "fmi3UpdateDiscreteStates: flags {flags:?}"
                         );
                     }
-                    (st, Call::NewDiscreteStates)
+                    (st, Call::UpdateDiscreteStates)
                 }
                 18 => {
                     let mut info = EventInfo {
@@ -566,7 +566,7 @@ impl<M: Model> Run<M> {
                     };
                     (
                         calls::new_discrete_states::<M>(c, p),
-                        Call::NewDiscreteStates,
+                        Call::UpdateDiscreteStates,
                     )
                 }
                 19 => (
@@ -644,7 +644,7 @@ impl<M: Model> Run<M> {
                 }
                 23..=26 => {
                     let call = [
-                        Call::GetDerivatives,
+                        Call::GetContinuousStateDerivatives,
                         Call::GetEventIndicators,
                         Call::GetContinuousStates,
                         Call::GetNominalsOfContinuousStates,
@@ -701,7 +701,7 @@ impl<M: Model> Run<M> {
                         n_values,
                     );
                     self.expect_count(st, 1, n_values);
-                    (st, Call::GetRealOutputDerivatives)
+                    (st, Call::GetOutputDerivatives)
                 }
                 27 | 28 => {
                     let vr = [self.vr(r)];
@@ -716,7 +716,7 @@ impl<M: Model> Run<M> {
                                 order.as_ptr(),
                                 v.as_ptr(),
                             ),
-                            Call::SetRealInputDerivatives,
+                            Call::SetInputDerivatives,
                         )
                     } else {
                         (
@@ -727,7 +727,7 @@ impl<M: Model> Run<M> {
                                 order.as_ptr(),
                                 v.as_mut_ptr(),
                             ),
-                            Call::GetRealOutputDerivatives,
+                            Call::GetOutputDerivatives,
                         )
                     }
                 }
@@ -810,11 +810,11 @@ impl<M: Model> Run<M> {
                             fmi3::enter_initialization_mode::<M>(null_mut(), 0.0, 0, 0.0)
                         }
                         5 if self.fmi3 => {
-                            fmi3::get::<M, f64>(null_mut(), Call::GetReal, null(), 0, null_mut(), 0)
+                            fmi3::get::<M, f64>(null_mut(), Call::GetFloat64, null(), 0, null_mut(), 0)
                         }
                         0 => calls::do_step::<M>(null_mut(), 0.0, 1e-3),
                         1 => calls::set_time::<M>(null_mut(), 0.0),
-                        2 => calls::vector::<M>(null_mut(), Call::GetDerivatives, null_mut(), 0),
+                        2 => calls::vector::<M>(null_mut(), Call::GetContinuousStateDerivatives, null_mut(), 0),
                         3 => calls::mode::<M>(null_mut(), Call::EnterEventMode),
                         4 => calls::simple::<M>(null_mut(), Call::Reset),
                         _ => calls::set_fmu_state::<M>(null_mut(), null_mut()),
@@ -1051,7 +1051,7 @@ impl<M: Model> Run<M> {
         let mut x = 0.0;
         // SAFETY: one value reference, one value.
         let got =
-            unsafe { calls::get::<M, f64>(self.c, Call::GetReal, &self.api.output, 1, &mut x) };
+            unsafe { calls::get::<M, f64>(self.c, Call::GetFloat64, &self.api.output, 1, &mut x) };
         assert!(
             got == OK || got == WARNING,
             "fmi2GetReal in the error state returned {got}"

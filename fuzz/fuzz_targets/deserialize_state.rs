@@ -124,8 +124,8 @@ fn exercise<M: Model>(api: &Api<M>, c: Component) {
         // SAFETY: one value reference and one value each.
         let st = unsafe {
             match v.ty {
-                VarType::Real => calls::get::<M, f64>(c, Call::GetReal, &v.vr, 1, &mut x),
-                VarType::Integer => calls::get::<M, i32>(c, Call::GetInteger, &v.vr, 1, &mut i),
+                VarType::Real => calls::get::<M, f64>(c, Call::GetFloat64, &v.vr, 1, &mut x),
+                VarType::Integer => calls::get::<M, i32>(c, Call::GetInt32, &v.vr, 1, &mut i),
                 _ => calls::get_boolean::<M>(c, &v.vr, 1, &mut i),
             }
         };
@@ -135,7 +135,7 @@ fn exercise<M: Model>(api: &Api<M>, c: Component) {
     let mut buf = vec![0.0; nx.max(ni).max(1)];
     for call in [
         Call::GetContinuousStates,
-        Call::GetDerivatives,
+        Call::GetContinuousStateDerivatives,
         Call::GetEventIndicators,
     ] {
         let n = if call == Call::GetEventIndicators {

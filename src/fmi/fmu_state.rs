@@ -221,7 +221,7 @@ impl<'a> Reader<'a> {
 const STATES: [State; 11] = [
     State::Instantiated,
     State::InitializationMode,
-    State::StepComplete,
+    State::StepMode,
     State::StepInProgress,
     State::StepFailed,
     State::StepCanceled,

@@ -35,7 +35,7 @@ fn reals<M: Model>(inst: &mut Instance<M>) -> Vec<u64> {
         .map(|v| v.vr)
         .collect();
     let mut out = vec![0; vrs.len()];
-    let status = inst.get_with(Call::GetReal, &vrs, |i, x: f64| out[i] = x.to_bits());
+    let status = inst.get_with(Call::GetFloat64, &vrs, |i, x: f64| out[i] = x.to_bits());
     assert_eq!(status, Status::Ok);
     out
 }
@@ -60,9 +60,11 @@ impl Master for FlexibleJointPlant {
         use plant::vr;
         let (mut inst, log) = instance::<Self>(name);
         assert_eq!(inst.setup_experiment(0.0, Some(10.0)), Status::Ok);
-        let status = inst.set_with(Call::SetReal, &[vr::d_amplitude, vr::theta1_start], |i| {
-            [0.05, 0.2][i]
-        });
+        let status = inst.set_with(
+            Call::SetFloat64,
+            &[vr::d_amplitude, vr::theta1_start],
+            |i| [0.05, 0.2][i],
+        );
         assert_eq!(status, Status::Ok);
         assert_eq!(inst.enter_initialization_mode(), Status::Ok);
         assert_eq!(inst.exit_initialization_mode(), Status::Ok);
@@ -75,7 +77,7 @@ impl Master for FlexibleJointPlant {
         let t = k as f64 * Self::H;
         let tau = 0.3 * (5.0 * t).sin();
         assert_eq!(
-            inst.set_with(Call::SetReal, &[vr::tau], |_| tau),
+            inst.set_with(Call::SetFloat64, &[vr::tau], |_| tau),
             Status::Ok
         );
         if k % 2 == 1 {
@@ -94,7 +96,7 @@ impl Master for SmcHgoController {
         let (mut inst, log) = instance::<Self>(name);
         assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
         assert_eq!(
-            inst.set_with(Call::SetReal, &[vr::eps], |_| 0.001),
+            inst.set_with(Call::SetFloat64, &[vr::eps], |_| 0.001),
             Status::Ok
         );
         assert_eq!(inst.enter_initialization_mode(), Status::Ok);
@@ -108,7 +110,7 @@ impl Master for SmcHgoController {
         use controller::vr;
         let t = k as f64 * Self::H;
         let y = 0.1 * (3.0 * t).cos();
-        assert_eq!(inst.set_with(Call::SetReal, &[vr::y], |_| y), Status::Ok);
+        assert_eq!(inst.set_with(Call::SetFloat64, &[vr::y], |_| y), Status::Ok);
         if k % 3 == 2 {
             let d = [-0.3 * (3.0 * t).sin(), -0.9 * (3.0 * t).cos()];
             let status = inst.set_real_input_derivatives(&[vr::y, vr::y], &[1, 2], &d);
@@ -151,7 +153,7 @@ fn restored_state_continues_bit_for_bit<M: Master>() -> (Snapshot<M>, Vec<Record
     assert_eq!(run(&mut a, 5..15), original, "redo in the same instance");
     let (mut b, _) = instance::<M>("b");
     assert_eq!(b.set_fmu_state(&snapshot), Status::Ok);
-    assert_eq!(b.state(), State::StepComplete);
+    assert_eq!(b.state(), State::StepMode);
     assert_eq!(
         run(&mut b, 5..15),
         original,
@@ -241,11 +243,11 @@ fn a_state_taken_before_initialization_restores_the_state_machine() {
     run(&mut stepped, 0..3);
     let later = stepped.get_fmu_state().unwrap();
     assert_eq!(inst.set_fmu_state(&later), Status::Ok);
-    assert_eq!(inst.state(), State::StepComplete);
+    assert_eq!(inst.state(), State::StepMode);
     assert_eq!(inst.set_fmu_state(&fresh), Status::Ok);
     assert_eq!(inst.state(), State::Instantiated);
     assert_eq!(
-        inst.set_with(Call::SetReal, &[plant::vr::K], |_| 0.4),
+        inst.set_with(Call::SetFloat64, &[plant::vr::K], |_| 0.4),
         Status::Ok,
         "fixed parameters may be set again"
     );
@@ -257,7 +259,7 @@ fn a_state_rolls_back_out_of_the_error_state() {
     let (mut inst, log) = FlexibleJointPlant::start("p");
     run(&mut inst, 0..2);
     let before = inst.get_fmu_state().unwrap();
-    let status = inst.set_with(Call::SetReal, &[plant::vr::tau], |_| 1e308);
+    let status = inst.set_with(Call::SetFloat64, &[plant::vr::tau], |_| 1e308);
     assert_eq!(status, Status::Ok);
     assert_eq!(inst.do_step(2.0 * PLANT_H, PLANT_H), Status::Error);
     assert!(log.last().contains("non-finite"), "{}", log.last());
@@ -266,7 +268,7 @@ fn a_state_rolls_back_out_of_the_error_state() {
     let bytes = encode(&failed);
     assert!(inst.deserialize_fmu_state(&bytes).is_ok());
     assert_eq!(inst.set_fmu_state(&before), Status::Ok);
-    assert_eq!(inst.state(), State::StepComplete);
+    assert_eq!(inst.state(), State::StepMode);
     let (mut twin, _) = FlexibleJointPlant::start("q");
     run(&mut twin, 0..2);
     assert_eq!(run(&mut inst, 2..4), run(&mut twin, 2..4));

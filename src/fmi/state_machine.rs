@@ -12,13 +12,14 @@
 //! configuration mode is never entered (no structural parameters), so `fmi3ExitConfigurationMode`
 //! is allowed in no state.
 
-/// An instance's state; each is one bit so that a set of states is a mask.
+/// An instance's state; each is one bit so that a set of states is a mask. `StepMode` is FMI
+/// 2.0's step complete.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u16)]
 pub enum State {
     Instantiated = 1 << 0,
     InitializationMode = 1 << 1,
-    StepComplete = 1 << 2,
+    StepMode = 1 << 2,
     StepInProgress = 1 << 3,
     StepFailed = 1 << 4,
     StepCanceled = 1 << 5,
@@ -58,7 +59,7 @@ impl State {
         match self {
             State::Instantiated => "instantiated",
             State::InitializationMode => "initialization mode",
-            State::StepComplete => "step complete",
+            State::StepMode => "step complete",
             State::StepInProgress => "step in progress",
             State::StepFailed => "step failed",
             State::StepCanceled => "step canceled",
@@ -73,7 +74,7 @@ impl State {
     /// The state's name in the standard's words.
     pub const fn name_in(self, standard: Standard) -> &'static str {
         match (standard, self) {
-            (Standard::Fmi3, State::StepComplete) => "step mode",
+            (Standard::Fmi3, State::StepMode) => "step mode",
             _ => self.name(),
         }
     }
@@ -81,7 +82,7 @@ impl State {
 
 const INSTANTIATED: u16 = State::Instantiated as u16;
 const INIT: u16 = State::InitializationMode as u16;
-const COMPLETE: u16 = State::StepComplete as u16;
+const COMPLETE: u16 = State::StepMode as u16;
 const IN_PROGRESS: u16 = State::StepInProgress as u16;
 const FAILED: u16 = State::StepFailed as u16;
 const CANCELED: u16 = State::StepCanceled as u16;
@@ -91,8 +92,9 @@ const EVENT: u16 = State::EventMode as u16;
 const CONTINUOUS: u16 = State::ContinuousTimeMode as u16;
 const FATAL: u16 = State::Fatal as u16;
 
-/// Every instance function of the FMI 2.0 API (both interfaces), and those of FMI 3.0 that
-/// FMI 2.0 does not have.
+/// Every instance function of both standards and both interfaces, one variant for a function the
+/// two share, named after FMI 3.0 where their names differ (`GetFloat64` is `fmi2GetReal` and
+/// `fmi3GetFloat64`; [`Call::name_in`] gives the C name of each standard).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Call {
     SetDebugLogging,
@@ -102,12 +104,12 @@ pub enum Call {
     Terminate,
     Reset,
     FreeInstance,
-    GetReal,
-    GetInteger,
+    GetFloat64,
+    GetInt32,
     GetBoolean,
     GetString,
-    SetReal,
-    SetInteger,
+    SetFloat64,
+    SetInt32,
     SetBoolean,
     SetString,
     GetFmuState,
@@ -115,10 +117,10 @@ pub enum Call {
     FreeFmuState,
     SerializedFmuStateSize,
     SerializeFmuState,
-    DeSerializeFmuState,
+    DeserializeFmuState,
     GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
+    SetInputDerivatives,
+    GetOutputDerivatives,
     DoStep,
     CancelStep,
     GetStatus,
@@ -127,12 +129,12 @@ pub enum Call {
     GetBooleanStatus,
     GetStringStatus,
     EnterEventMode,
-    NewDiscreteStates,
+    UpdateDiscreteStates,
     EnterContinuousTimeMode,
     CompletedIntegratorStep,
     SetTime,
     SetContinuousStates,
-    GetDerivatives,
+    GetContinuousStateDerivatives,
     GetEventIndicators,
     GetContinuousStates,
     GetNominalsOfContinuousStates,
@@ -216,12 +218,12 @@ impl Call {
             Call::Terminate => "fmi2Terminate",
             Call::Reset => "fmi2Reset",
             Call::FreeInstance => "fmi2FreeInstance",
-            Call::GetReal => "fmi2GetReal",
-            Call::GetInteger => "fmi2GetInteger",
+            Call::GetFloat64 => "fmi2GetReal",
+            Call::GetInt32 => "fmi2GetInteger",
             Call::GetBoolean => "fmi2GetBoolean",
             Call::GetString => "fmi2GetString",
-            Call::SetReal => "fmi2SetReal",
-            Call::SetInteger => "fmi2SetInteger",
+            Call::SetFloat64 => "fmi2SetReal",
+            Call::SetInt32 => "fmi2SetInteger",
             Call::SetBoolean => "fmi2SetBoolean",
             Call::SetString => "fmi2SetString",
             Call::GetFmuState => "fmi2GetFMUstate",
@@ -229,10 +231,10 @@ impl Call {
             Call::FreeFmuState => "fmi2FreeFMUstate",
             Call::SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
             Call::SerializeFmuState => "fmi2SerializeFMUstate",
-            Call::DeSerializeFmuState => "fmi2DeSerializeFMUstate",
+            Call::DeserializeFmuState => "fmi2DeSerializeFMUstate",
             Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            Call::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Call::SetInputDerivatives => "fmi2SetRealInputDerivatives",
+            Call::GetOutputDerivatives => "fmi2GetRealOutputDerivatives",
             Call::DoStep => "fmi2DoStep",
             Call::CancelStep => "fmi2CancelStep",
             Call::GetStatus => "fmi2GetStatus",
@@ -241,12 +243,12 @@ impl Call {
             Call::GetBooleanStatus => "fmi2GetBooleanStatus",
             Call::GetStringStatus => "fmi2GetStringStatus",
             Call::EnterEventMode => "fmi2EnterEventMode",
-            Call::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Call::UpdateDiscreteStates => "fmi2NewDiscreteStates",
             Call::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
             Call::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
             Call::SetTime => "fmi2SetTime",
             Call::SetContinuousStates => "fmi2SetContinuousStates",
-            Call::GetDerivatives => "fmi2GetDerivatives",
+            Call::GetContinuousStateDerivatives => "fmi2GetDerivatives",
             Call::GetEventIndicators => "fmi2GetEventIndicators",
             Call::GetContinuousStates => "fmi2GetContinuousStates",
             Call::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
@@ -274,12 +276,12 @@ impl Call {
             Call::Terminate => "fmi3Terminate",
             Call::Reset => "fmi3Reset",
             Call::FreeInstance => "fmi3FreeInstance",
-            Call::GetReal => "fmi3GetFloat64",
-            Call::GetInteger => "fmi3GetInt32",
+            Call::GetFloat64 => "fmi3GetFloat64",
+            Call::GetInt32 => "fmi3GetInt32",
             Call::GetBoolean => "fmi3GetBoolean",
             Call::GetString => "fmi3GetString",
-            Call::SetReal => "fmi3SetFloat64",
-            Call::SetInteger => "fmi3SetInt32",
+            Call::SetFloat64 => "fmi3SetFloat64",
+            Call::SetInt32 => "fmi3SetInt32",
             Call::SetBoolean => "fmi3SetBoolean",
             Call::SetString => "fmi3SetString",
             Call::GetFmuState => "fmi3GetFMUState",
@@ -287,17 +289,17 @@ impl Call {
             Call::FreeFmuState => "fmi3FreeFMUState",
             Call::SerializedFmuStateSize => "fmi3SerializedFMUStateSize",
             Call::SerializeFmuState => "fmi3SerializeFMUState",
-            Call::DeSerializeFmuState => "fmi3DeserializeFMUState",
+            Call::DeserializeFmuState => "fmi3DeserializeFMUState",
             Call::GetDirectionalDerivative => "fmi3GetDirectionalDerivative",
-            Call::GetRealOutputDerivatives => "fmi3GetOutputDerivatives",
+            Call::GetOutputDerivatives => "fmi3GetOutputDerivatives",
             Call::DoStep => "fmi3DoStep",
             Call::EnterEventMode => "fmi3EnterEventMode",
-            Call::NewDiscreteStates => "fmi3UpdateDiscreteStates",
+            Call::UpdateDiscreteStates => "fmi3UpdateDiscreteStates",
             Call::EnterContinuousTimeMode => "fmi3EnterContinuousTimeMode",
             Call::CompletedIntegratorStep => "fmi3CompletedIntegratorStep",
             Call::SetTime => "fmi3SetTime",
             Call::SetContinuousStates => "fmi3SetContinuousStates",
-            Call::GetDerivatives => "fmi3GetContinuousStateDerivatives",
+            Call::GetContinuousStateDerivatives => "fmi3GetContinuousStateDerivatives",
             Call::GetEventIndicators => "fmi3GetEventIndicators",
             Call::GetContinuousStates => "fmi3GetContinuousStates",
             Call::GetNominalsOfContinuousStates => "fmi3GetNominalsOfContinuousStates",
@@ -311,7 +313,7 @@ impl Call {
             (Standard::Fmi2, _) => self.interface(),
             // FMI 3.0: event mode and its discrete-state update are co-simulation's too (when it
             // has event mode).
-            (Standard::Fmi3, Call::EnterEventMode | Call::NewDiscreteStates) => None,
+            (Standard::Fmi3, Call::EnterEventMode | Call::UpdateDiscreteStates) => None,
             (Standard::Fmi3, Call::EnterStepMode | Call::EvaluateDiscreteStates) => {
                 Some(Interface::CoSimulation)
             }
@@ -336,11 +338,11 @@ impl Call {
             Call::ExitInitializationMode => INIT,
             Call::Terminate => COMPLETE | me,
             Call::FreeInstance => any_but_fatal | FATAL,
-            Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => readable,
+            Call::GetFloat64 | Call::GetInt32 | Call::GetBoolean | Call::GetString => readable,
             // Continuous-time mode changes only continuous inputs (Float64); the other types
             // change in event mode, or in step mode (FMI 3.0, sections 3.2.1 and 4.2.1).
-            Call::SetReal => INSTANTIATED | INIT | COMPLETE | me,
-            Call::SetInteger | Call::SetBoolean | Call::SetString => {
+            Call::SetFloat64 => INSTANTIATED | INIT | COMPLETE | me,
+            Call::SetInt32 | Call::SetBoolean | Call::SetString => {
                 INSTANTIATED | INIT | COMPLETE | EVENT
             }
             Call::GetFmuState
@@ -348,19 +350,19 @@ impl Call {
             | Call::FreeFmuState
             | Call::SerializedFmuStateSize
             | Call::SerializeFmuState
-            | Call::DeSerializeFmuState => any_but_fatal,
+            | Call::DeserializeFmuState => any_but_fatal,
             Call::GetDirectionalDerivative | Call::GetAdjointDerivative => readable,
-            Call::GetRealOutputDerivatives => COMPLETE | TERMINATED | ERROR,
+            Call::GetOutputDerivatives => COMPLETE | TERMINATED | ERROR,
             Call::DoStep => COMPLETE,
             // Only from event mode, which a co-simulation instance never enters.
             Call::EnterStepMode => EVENT,
             Call::EnterEventMode => me,
-            Call::NewDiscreteStates | Call::EnterContinuousTimeMode => EVENT,
+            Call::UpdateDiscreteStates | Call::EnterContinuousTimeMode => EVENT,
             Call::CompletedIntegratorStep | Call::SetContinuousStates => CONTINUOUS,
             Call::SetTime => me,
-            Call::GetDerivatives | Call::GetEventIndicators | Call::GetContinuousStates => {
-                INIT | me | TERMINATED | ERROR
-            }
+            Call::GetContinuousStateDerivatives
+            | Call::GetEventIndicators
+            | Call::GetContinuousStates => INIT | me | TERMINATED | ERROR,
             Call::GetNominalsOfContinuousStates => INSTANTIATED | INIT | me | TERMINATED | ERROR,
             // The numbers never change: any state.
             Call::GetNumberOfContinuousStates | Call::GetNumberOfEventIndicators => any_but_fatal,
@@ -369,7 +371,7 @@ impl Call {
             Call::ExitConfigurationMode => 0,
             Call::EvaluateDiscreteStates | Call::Unsupported(_) => any_but_fatal,
             Call::SetupExperiment
-            | Call::SetRealInputDerivatives
+            | Call::SetInputDerivatives
             | Call::CancelStep
             | Call::GetStatus
             | Call::GetRealStatus
@@ -391,8 +393,8 @@ impl Call {
     /// The interface this call belongs to; `None` for the functions both share.
     pub const fn interface(self) -> Option<Interface> {
         match self {
-            Call::SetRealInputDerivatives
-            | Call::GetRealOutputDerivatives
+            Call::SetInputDerivatives
+            | Call::GetOutputDerivatives
             | Call::DoStep
             | Call::CancelStep
             | Call::GetStatus
@@ -401,12 +403,12 @@ impl Call {
             | Call::GetBooleanStatus
             | Call::GetStringStatus => Some(Interface::CoSimulation),
             Call::EnterEventMode
-            | Call::NewDiscreteStates
+            | Call::UpdateDiscreteStates
             | Call::EnterContinuousTimeMode
             | Call::CompletedIntegratorStep
             | Call::SetTime
             | Call::SetContinuousStates
-            | Call::GetDerivatives
+            | Call::GetContinuousStateDerivatives
             | Call::GetEventIndicators
             | Call::GetContinuousStates
             | Call::GetNominalsOfContinuousStates => Some(Interface::ModelExchange),
@@ -436,12 +438,12 @@ impl Call {
             Call::Reset => settled,
             // Freeing is always possible, so that no state can leak an instance.
             Call::FreeInstance => any_but_fatal | State::Fatal as u16,
-            Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => readable,
+            Call::GetFloat64 | Call::GetInt32 | Call::GetBoolean | Call::GetString => readable,
             Call::GetDirectionalDerivative => readable,
             // Continuous-time mode changes only continuous inputs, which are Real: Integer,
             // Boolean and String values change at events (FMI 2.0.4, section 3.2.3).
-            Call::SetReal => INSTANTIATED | INIT | COMPLETE | me,
-            Call::SetInteger | Call::SetBoolean | Call::SetString => {
+            Call::SetFloat64 => INSTANTIATED | INIT | COMPLETE | me,
+            Call::SetInt32 | Call::SetBoolean | Call::SetString => {
                 INSTANTIATED | INIT | COMPLETE | EVENT
             }
             Call::GetFmuState
@@ -449,9 +451,9 @@ impl Call {
             | Call::FreeFmuState
             | Call::SerializedFmuStateSize
             | Call::SerializeFmuState
-            | Call::DeSerializeFmuState => settled,
-            Call::SetRealInputDerivatives => INSTANTIATED | INIT | COMPLETE,
-            Call::GetRealOutputDerivatives => COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
+            | Call::DeserializeFmuState => settled,
+            Call::SetInputDerivatives => INSTANTIATED | INIT | COMPLETE,
+            Call::GetOutputDerivatives => COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
             Call::DoStep => COMPLETE,
             Call::CancelStep => IN_PROGRESS,
             Call::GetStatus
@@ -460,10 +462,10 @@ impl Call {
             | Call::GetBooleanStatus
             | Call::GetStringStatus => COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED,
             Call::EnterEventMode => me,
-            Call::NewDiscreteStates | Call::EnterContinuousTimeMode => EVENT,
+            Call::UpdateDiscreteStates | Call::EnterContinuousTimeMode => EVENT,
             Call::CompletedIntegratorStep | Call::SetContinuousStates => CONTINUOUS,
             Call::SetTime => me,
-            Call::GetDerivatives => me | TERMINATED | ERROR,
+            Call::GetContinuousStateDerivatives => me | TERMINATED | ERROR,
             Call::GetEventIndicators | Call::GetContinuousStates => INIT | me | TERMINATED | ERROR,
             Call::GetNominalsOfContinuousStates => INSTANTIATED | me | TERMINATED | ERROR,
             // FMI 3.0 functions: not in the FMI 2.0 table.
@@ -489,7 +491,7 @@ mod tests {
 
     #[test]
     fn do_step_only_after_initialization() {
-        assert!(Call::DoStep.allowed_in(State::StepComplete));
+        assert!(Call::DoStep.allowed_in(State::StepMode));
         for s in [
             State::Instantiated,
             State::InitializationMode,
@@ -505,7 +507,7 @@ mod tests {
         for call in [
             Call::SetDebugLogging,
             Call::Reset,
-            Call::GetReal,
+            Call::GetFloat64,
             Call::DoStep,
         ] {
             assert!(!call.allowed_in(State::Fatal), "{call:?}");
@@ -517,43 +519,46 @@ mod tests {
     fn model_exchange_calls_follow_the_modes() {
         assert!(Call::SetContinuousStates.allowed_in(State::ContinuousTimeMode));
         assert!(!Call::SetContinuousStates.allowed_in(State::EventMode));
-        assert!(Call::NewDiscreteStates.allowed_in(State::EventMode));
-        assert!(!Call::NewDiscreteStates.allowed_in(State::ContinuousTimeMode));
+        assert!(Call::UpdateDiscreteStates.allowed_in(State::EventMode));
+        assert!(!Call::UpdateDiscreteStates.allowed_in(State::ContinuousTimeMode));
         assert!(Call::GetNominalsOfContinuousStates.allowed_in(State::Instantiated));
-        assert!(!Call::GetDerivatives.allowed_in(State::InitializationMode));
-        assert!(Call::SetReal.allowed_in(State::ContinuousTimeMode));
-        for call in [Call::SetInteger, Call::SetBoolean, Call::SetString] {
+        assert!(!Call::GetContinuousStateDerivatives.allowed_in(State::InitializationMode));
+        assert!(Call::SetFloat64.allowed_in(State::ContinuousTimeMode));
+        for call in [Call::SetInt32, Call::SetBoolean, Call::SetString] {
             assert!(call.allowed_in(State::EventMode), "{call:?}");
             assert!(!call.allowed_in(State::ContinuousTimeMode), "{call:?}");
         }
         assert_eq!(Call::DoStep.interface(), Some(Interface::CoSimulation));
         assert_eq!(Call::SetTime.interface(), Some(Interface::ModelExchange));
-        assert_eq!(Call::GetReal.interface(), None);
+        assert_eq!(Call::GetFloat64.interface(), None);
     }
 
     #[test]
     fn the_fmi3_table_has_its_own_rows() {
         let fmi3 = |call: Call, s: State| call.allowed_in_standard(Standard::Fmi3, s);
-        assert!(fmi3(Call::DoStep, State::StepComplete));
+        assert!(fmi3(Call::DoStep, State::StepMode));
         assert!(!fmi3(Call::DoStep, State::InitializationMode));
         // FMI 3.0 reads the model-exchange vectors in initialization mode, FMI 2.0 does not.
-        assert!(fmi3(Call::GetDerivatives, State::InitializationMode));
-        assert!(!Call::GetDerivatives.allowed_in(State::InitializationMode));
+        assert!(fmi3(
+            Call::GetContinuousStateDerivatives,
+            State::InitializationMode
+        ));
+        assert!(!Call::GetContinuousStateDerivatives.allowed_in(State::InitializationMode));
         // FMI 2.0-only functions are allowed in no FMI 3.0 state, and the reverse.
-        for s in [State::Instantiated, State::StepComplete, State::EventMode] {
+        for s in [State::Instantiated, State::StepMode, State::EventMode] {
             assert!(!fmi3(Call::SetupExperiment, s));
-            assert!(!fmi3(Call::SetRealInputDerivatives, s));
+            assert!(!fmi3(Call::SetInputDerivatives, s));
             assert!(!fmi3(Call::ExitConfigurationMode, s));
             assert!(!Call::GetNumberOfEventIndicators.allowed_in(s));
         }
         assert!(fmi3(Call::FreeInstance, State::Fatal));
         assert!(!fmi3(Call::Reset, State::Fatal));
-        assert_eq!(Call::GetReal.name_in(Standard::Fmi3), "fmi3GetFloat64");
+        assert_eq!(Call::GetFloat64.name_in(Standard::Fmi3), "fmi3GetFloat64");
         assert_eq!(
-            Call::NewDiscreteStates.name_in(Standard::Fmi3),
+            Call::UpdateDiscreteStates.name_in(Standard::Fmi3),
             "fmi3UpdateDiscreteStates"
         );
-        assert_eq!(State::StepComplete.name_in(Standard::Fmi3), "step mode");
+        assert_eq!(State::StepMode.name_in(Standard::Fmi3), "step mode");
         assert_eq!(Call::EnterEventMode.interface_in(Standard::Fmi3), None);
         assert_eq!(
             Call::EnterEventMode.interface_in(Standard::Fmi2),

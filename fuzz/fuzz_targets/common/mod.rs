@@ -191,7 +191,7 @@ impl<M: Model> Api<M> {
     pub fn fingerprint(&self, c: Component) -> Option<Vec<u8>> {
         let mut x = 0.0;
         // SAFETY: one value reference, one value.
-        let _ = unsafe { calls::get::<M, f64>(c, Call::GetReal, &self.output, 1, &mut x) };
+        let _ = unsafe { calls::get::<M, f64>(c, Call::GetFloat64, &self.output, 1, &mut x) };
         let mut s: FmuState = null_mut();
         // SAFETY: a writable slot.
         if unsafe { calls::get_fmu_state::<M>(c, &mut s) } != OK {
@@ -206,7 +206,7 @@ impl<M: Model> Api<M> {
     pub fn snapshot(&self, c: Component) -> Option<FmuState> {
         let mut x = 0.0;
         // SAFETY: one value reference, one value.
-        let _ = unsafe { calls::get::<M, f64>(c, Call::GetReal, &self.output, 1, &mut x) };
+        let _ = unsafe { calls::get::<M, f64>(c, Call::GetFloat64, &self.output, 1, &mut x) };
         let mut s: FmuState = null_mut();
         // SAFETY: a writable slot.
         (unsafe { calls::get_fmu_state::<M>(c, &mut s) } == OK).then_some(s)

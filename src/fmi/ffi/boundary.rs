@@ -9,7 +9,7 @@ use super::{Component, LogMessage3, LoggerFn};
 use crate::fmi::instance::{Instance, ToStatus};
 use crate::fmi::logging::{Sink, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state_machine::Call;
+use crate::fmi::state_machine::{Call, Standard};
 
 const ERROR: c_int = Status::Error as c_int;
 /// Marks a live instance; cleared when it is freed.
@@ -131,6 +131,35 @@ unsafe fn instance<'a, M: Model>(c: Component) -> Option<&'a mut Instance<M>> {
     // magic tells a freed instance from a live one.
     let handle = unsafe { &mut *handle };
     (handle.magic == MAGIC).then_some(&mut handle.instance)
+}
+
+/// Refuses, logged through the instance's own logger, a live instance of the other standard: an
+/// instance made by `fmi2Instantiate` given to an `fmi3*` function, or one made by
+/// `fmi3Instantiate...` given to an `fmi2*` function. `true` when refused; NULL and foreign
+/// pointers are left to the function (which refuses them as before).
+///
+/// # Safety
+/// As [`instance`].
+pub unsafe fn refuses_standard<M: Model>(c: Component, standard: Standard, function: &str) -> bool {
+    // SAFETY: forwarded contract.
+    let Some(inst) = (unsafe { instance::<M>(c) }) else {
+        return false;
+    };
+    let made = inst.standard();
+    if made == standard {
+        return false;
+    }
+    let (made_by, prefix) = match made {
+        Standard::Fmi2 => ("fmi2Instantiate (an FMI 2.0 instance)", "fmi2"),
+        Standard::Fmi3 => ("fmi3Instantiate... (an FMI 3.0 instance)", "fmi3"),
+    };
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        let text = format!(
+            "{function}: refused: this instance was made by {made_by}, which takes the {prefix}* functions only"
+        );
+        inst.log(Status::Error, &text);
+    }));
+    true
 }
 
 /// `fmi2FreeInstance`: frees the instance behind `c`; NULL and foreign pointers are ignored.

@@ -300,7 +300,7 @@ pub unsafe fn set_input_derivatives<M: Model>(
     order: *const c_int,
     values: *const f64,
 ) -> c_int {
-    let call = Call::SetRealInputDerivatives;
+    let call = Call::SetInputDerivatives;
     let body = |inst: &mut Instance<M>| -> Outcome {
         // SAFETY: NULL or `n` value references, by the contract.
         let vrs = unsafe { slice(inst, call, "vr[]", vr, n) };
@@ -327,7 +327,7 @@ pub unsafe fn get_output_derivatives<M: Model>(
     order: *const c_int,
     out: *mut f64,
 ) -> c_int {
-    let call = Call::GetRealOutputDerivatives;
+    let call = Call::GetOutputDerivatives;
     let body = |inst: &mut Instance<M>| -> Outcome {
         // SAFETY: NULL or `n` value references, by the contract.
         let vrs = unsafe { slice(inst, call, "vr[]", vr, n) };
@@ -490,7 +490,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut FmuState,
 ) -> c_int {
-    let call = Call::DeSerializeFmuState;
+    let call = Call::DeserializeFmuState;
     let body = |inst: &mut Instance<M>| -> Outcome {
         inst.trace(call, || format!("size={size}, FMUstate*={state:p}"));
         // SAFETY: NULL or `size` readable bytes, by the contract.

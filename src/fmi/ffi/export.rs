@@ -60,17 +60,17 @@ macro_rules! export_fmu {
             fmi2Terminate(c: Component) -> c_int = simple(c, Call::Terminate);
             fmi2Reset(c: Component) -> c_int = simple(c, Call::Reset);
             fmi2GetReal(c: Component, vr: *const ValueRef, n: usize, value: *mut f64)
-                -> c_int = get::<f64>(c, Call::GetReal, vr, n, value);
+                -> c_int = get::<f64>(c, Call::GetFloat64, vr, n, value);
             fmi2GetInteger(c: Component, vr: *const ValueRef, n: usize, value: *mut c_int)
-                -> c_int = get::<i32>(c, Call::GetInteger, vr, n, value);
+                -> c_int = get::<i32>(c, Call::GetInt32, vr, n, value);
             fmi2GetBoolean(c: Component, vr: *const ValueRef, n: usize, value: *mut Boolean)
                 -> c_int = get_boolean(c, vr, n, value);
             fmi2GetString(c: Component, vr: *const ValueRef, n: usize, value: *mut *const c_char)
                 -> c_int = string_access(c, Call::GetString, vr, n, value.cast::<c_void>());
             fmi2SetReal(c: Component, vr: *const ValueRef, n: usize, value: *const f64)
-                -> c_int = set::<f64>(c, Call::SetReal, vr, n, value);
+                -> c_int = set::<f64>(c, Call::SetFloat64, vr, n, value);
             fmi2SetInteger(c: Component, vr: *const ValueRef, n: usize, value: *const c_int)
-                -> c_int = set::<i32>(c, Call::SetInteger, vr, n, value);
+                -> c_int = set::<i32>(c, Call::SetInt32, vr, n, value);
             fmi2SetBoolean(c: Component, vr: *const ValueRef, n: usize, value: *const Boolean)
                 -> c_int = set_boolean(c, vr, n, value);
             fmi2SetString(
@@ -145,7 +145,7 @@ macro_rules! export_fmu {
             fmi2SetContinuousStates(c: Component, x: *const f64, nx: usize)
                 -> c_int = set_continuous_states(c, x, nx);
             fmi2GetDerivatives(c: Component, dx: *mut f64, nx: usize)
-                -> c_int = vector(c, Call::GetDerivatives, dx, nx);
+                -> c_int = vector(c, Call::GetContinuousStateDerivatives, dx, nx);
             fmi2GetEventIndicators(c: Component, z: *mut f64, ni: usize)
                 -> c_int = vector(c, Call::GetEventIndicators, z, ni);
             fmi2GetContinuousStates(c: Component, x: *mut f64, nx: usize)
@@ -184,7 +184,7 @@ macro_rules! export_fmu {
             fmi3GetFloat32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut f32, _n: usize)
                 -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetFloat32), "this FMU has no Float32 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetFloat64(c: Component, vr: *const ValueRef, n_vr: usize, values: *mut f64, n: usize)
-                -> c_int = get::<f64>(c, Call::GetReal, vr, n_vr, values, n);
+                -> c_int = get::<f64>(c, Call::GetFloat64, vr, n_vr, values, n);
             fmi3GetInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut i8, _n: usize)
                 -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetInt8), "this FMU has no Int8 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetUInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u8, _n: usize)
@@ -194,7 +194,7 @@ macro_rules! export_fmu {
             fmi3GetUInt16(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u16, _n: usize)
                 -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetUInt16), "this FMU has no UInt16 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetInt32(c: Component, vr: *const ValueRef, n_vr: usize, values: *mut i32, n: usize)
-                -> c_int = get::<i32>(c, Call::GetInteger, vr, n_vr, values, n);
+                -> c_int = get::<i32>(c, Call::GetInt32, vr, n_vr, values, n);
             fmi3GetUInt32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u32, _n: usize)
                 -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetUInt32), "this FMU has no UInt32 variables (its variables are Float64, Int32 and Boolean)");
             fmi3GetInt64(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut i64, _n: usize)
@@ -212,7 +212,7 @@ macro_rules! export_fmu {
             fmi3SetFloat32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const f32, _n: usize)
                 -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetFloat32), "this FMU has no Float32 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetFloat64(c: Component, vr: *const ValueRef, n_vr: usize, values: *const f64, n: usize)
-                -> c_int = set::<f64>(c, Call::SetReal, vr, n_vr, values, n);
+                -> c_int = set::<f64>(c, Call::SetFloat64, vr, n_vr, values, n);
             fmi3SetInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const i8, _n: usize)
                 -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetInt8), "this FMU has no Int8 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetUInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u8, _n: usize)
@@ -222,7 +222,7 @@ macro_rules! export_fmu {
             fmi3SetUInt16(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u16, _n: usize)
                 -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetUInt16), "this FMU has no UInt16 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetInt32(c: Component, vr: *const ValueRef, n_vr: usize, values: *const i32, n: usize)
-                -> c_int = set::<i32>(c, Call::SetInteger, vr, n_vr, values, n);
+                -> c_int = set::<i32>(c, Call::SetInt32, vr, n_vr, values, n);
             fmi3SetUInt32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u32, _n: usize)
                 -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetUInt32), "this FMU has no UInt32 variables (its variables are Float64, Int32 and Boolean)");
             fmi3SetInt64(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const i64, _n: usize)
@@ -290,7 +290,7 @@ macro_rules! export_fmu {
             fmi3SetContinuousStates(c: Component, x: *const f64, nx: usize)
                 -> c_int = set_continuous_states(c, x, nx);
             fmi3GetContinuousStateDerivatives(c: Component, dx: *mut f64, nx: usize)
-                -> c_int = vector(c, Call::GetDerivatives, dx, nx);
+                -> c_int = vector(c, Call::GetContinuousStateDerivatives, dx, nx);
             fmi3GetEventIndicators(c: Component, z: *mut f64, ni: usize)
                 -> c_int = vector(c, Call::GetEventIndicators, z, ni);
             fmi3GetContinuousStates(c: Component, x: *mut f64, nx: usize)
@@ -328,6 +328,7 @@ macro_rules! __fmi2_functions {
         #[allow(unsafe_code)]
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+            $crate::__refuse_other_standard!($model, Fmi2, $name, $ret; $($arg)*);
             // SAFETY: the master keeps the standard's contract for these arguments, which is the
             // adapter's contract.
             unsafe { $crate::fmi::ffi::calls::$adapter::<$model $($(, $generic)+)?>($($pass),*) }
@@ -351,9 +352,35 @@ macro_rules! __fmi3_functions {
         #[allow(clippy::too_many_arguments)]
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+            $crate::__refuse_other_standard!($model, Fmi3, $name, $ret; $($arg)*);
             // SAFETY: the master keeps the standard's contract for these arguments, which is the
             // adapter's contract.
             unsafe { $crate::fmi::ffi::fmi3::$adapter::<$model $($(, $generic)+)?>($($pass),*) }
         }
     )*};
+}
+
+/// Returns the exported function's refusal when its first argument is an instance of the other
+/// standard ([`refuses_standard`]); functions without an instance (the instantiate functions)
+/// pass.
+///
+/// [`refuses_standard`]: crate::fmi::ffi::refuses_standard
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __refuse_other_standard {
+    ($model:ty, $standard:ident, $name:ident, $ret:ty; $first:ident $($rest:ident)*) => {
+        if let Some(c) = $crate::fmi::ffi::FirstArgument::instance($first) {
+            // SAFETY: `c` is the handle the master passes, as the adapter's contract says.
+            let refused = unsafe {
+                $crate::fmi::ffi::refuses_standard::<$model>(
+                    c,
+                    $crate::fmi::state_machine::Standard::$standard,
+                    stringify!($name),
+                )
+            };
+            if refused {
+                return <$ret as $crate::fmi::ffi::Refused>::refused();
+            }
+        }
+    };
 }

@@ -319,7 +319,7 @@ pub unsafe fn get_output_derivatives<M: Model>(
     out: *mut f64,
     n: usize,
 ) -> c_int {
-    let call = Call::GetRealOutputDerivatives;
+    let call = Call::GetOutputDerivatives;
     if n != n_vr {
         // SAFETY: forwarded contract.
         return unsafe { count_mismatch::<M>(c, call, n_vr, n) };
@@ -341,7 +341,7 @@ pub unsafe fn update_discrete_states<M: Model>(
     next_defined: *mut Boolean3,
     next_time: *mut f64,
 ) -> c_int {
-    let call = Call::NewDiscreteStates;
+    let call = Call::UpdateDiscreteStates;
     let body = |inst: &mut Instance<M>| -> Outcome {
         inst.trace(call, String::new);
         let flags = [

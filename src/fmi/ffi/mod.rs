@@ -24,6 +24,7 @@
 #![deny(clippy::multiple_unsafe_ops_per_block)]
 
 mod boundary;
+pub use boundary::refuses_standard;
 pub mod calls;
 mod export;
 pub mod fmi3;
@@ -78,3 +79,43 @@ pub const TYPES_PLATFORM: &CStr = c"default";
 pub const VERSION: &CStr = c"2.0";
 /// What `fmi3GetVersion` returns.
 pub const VERSION3: &CStr = c"3.0";
+
+/// What an exported function returns when it refuses an instance of the other standard.
+pub trait Refused {
+    fn refused() -> Self;
+}
+
+impl Refused for c_int {
+    fn refused() -> Self {
+        crate::fmi::logging::Status::Error as c_int
+    }
+}
+
+impl Refused for () {
+    fn refused() -> Self {}
+}
+
+/// (The instantiate functions, which take no instance and so never refuse one.)
+impl Refused for Component {
+    fn refused() -> Self {
+        std::ptr::null_mut()
+    }
+}
+
+/// The first argument of an exported function: the instance, or (for the instantiate functions)
+/// the instance name, which is none.
+pub trait FirstArgument {
+    fn instance(self) -> Option<Component>;
+}
+
+impl FirstArgument for Component {
+    fn instance(self) -> Option<Component> {
+        Some(self)
+    }
+}
+
+impl FirstArgument for *const c_char {
+    fn instance(self) -> Option<Component> {
+        None
+    }
+}

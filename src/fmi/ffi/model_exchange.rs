@@ -31,7 +31,7 @@ pub unsafe fn mode<M: Model>(c: Component, call: Call) -> c_int {
 /// # Safety
 /// `c` as [`mode`]; `info` NULL or writable.
 pub unsafe fn new_discrete_states<M: Model>(c: Component, info: *mut EventInfo) -> c_int {
-    let call = Call::NewDiscreteStates;
+    let call = Call::UpdateDiscreteStates;
     let body = |inst: &mut Instance<M>| -> Outcome {
         inst.trace(call, || format!("fmi2EventInfo*={info:p}"));
         if info.is_null() || !info.is_aligned() {
@@ -124,7 +124,7 @@ pub unsafe fn vector<M: Model>(c: Component, call: Call, out: *mut f64, n: usize
     let body = |inst: &mut Instance<M>| -> Outcome {
         inst.trace(call, || format!("n={n}"));
         let what = match call {
-            Call::GetDerivatives => "derivatives[]",
+            Call::GetContinuousStateDerivatives => "derivatives[]",
             Call::GetEventIndicators => "eventIndicators[]",
             Call::GetContinuousStates => "x[]",
             _ => "x_nominal[]",
@@ -132,7 +132,7 @@ pub unsafe fn vector<M: Model>(c: Component, call: Call, out: *mut f64, n: usize
         // SAFETY: NULL or room for `n` values, by the contract.
         let out = unsafe { slice_mut(inst, call, what, out, n) }?;
         Ok(match call {
-            Call::GetDerivatives => inst.get_derivatives(out),
+            Call::GetContinuousStateDerivatives => inst.get_derivatives(out),
             Call::GetEventIndicators => inst.get_event_indicators(out),
             Call::GetContinuousStates => inst.get_continuous_states(out),
             _ => inst.get_nominals_of_continuous_states(out),

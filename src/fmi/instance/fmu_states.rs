@@ -15,10 +15,9 @@ impl<M: Model> Instance<M> {
     /// exchange instance, an event or continuous-time mode in a co-simulation one).
     fn check_interface_of(&self, call: Call, state: State) -> Result<(), Status> {
         let theirs = match state {
-            State::StepComplete
-            | State::StepInProgress
-            | State::StepFailed
-            | State::StepCanceled => Interface::CoSimulation,
+            State::StepMode | State::StepInProgress | State::StepFailed | State::StepCanceled => {
+                Interface::CoSimulation
+            }
             State::EventMode | State::ContinuousTimeMode => Interface::ModelExchange,
             _ => return Ok(()),
         };
@@ -105,7 +104,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2DeSerializeFMUstate`: the snapshot `bytes` hold, if they are an intact state of this
     /// model whose parameters and inputs pass the checks of a set value; else a logged `Error`.
     pub fn deserialize_fmu_state(&self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
-        let call = Call::DeSerializeFmuState;
+        let call = Call::DeserializeFmuState;
         Self::entry(self, call, |inst| {
             let snapshot = fmu_state::decode::<M>(bytes).map_err(|why| inst.error(call, why))?;
             inst.check_interface_of(call, snapshot.state)?;

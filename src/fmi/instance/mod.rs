@@ -437,7 +437,7 @@ impl<M: Model> Instance<M> {
             // initialization mode, so that the master can correct them and call again.
             result.map_err(|why| inst.error(call, why))?;
             inst.state = match inst.interface {
-                Interface::CoSimulation => State::StepComplete,
+                Interface::CoSimulation => State::StepMode,
                 Interface::ModelExchange => State::EventMode,
             };
             Ok(status)

@@ -70,7 +70,7 @@ impl<M: Model> Instance<M> {
     /// a time event, a count at a state event; nothing for the plant and the controller) and
     /// names the time of its next time event. One call settles the event: no further iteration.
     pub fn new_discrete_states(&mut self) -> Result<EventInfo, Status> {
-        let call = Call::NewDiscreteStates;
+        let call = Call::UpdateDiscreteStates;
         Self::entry(self, call, |inst| {
             let time = inst.time;
             let updated = M::Interfaces::event_update(&mut inst.model, time);
@@ -150,7 +150,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetDerivatives`.
     pub fn get_derivatives(&self, dx: &mut [f64]) -> Status {
-        let call = Call::GetDerivatives;
+        let call = Call::GetContinuousStateDerivatives;
         Self::entry(self, call, |inst| {
             inst.check_length(call, "nx", dx.len(), M::INFO.states.len())?;
             M::Interfaces::derivatives(&inst.model, inst.time, dx);

@@ -47,7 +47,7 @@ fn the_plant_starts_from_its_start_parameters_and_gives_eqs_3_to_6() {
     assert_eq!(inst.set_continuous_states(&z), Status::Ok);
     let tau = 0.05;
     assert_eq!(
-        inst.set_with(Call::SetReal, &[plant::vr::tau], |_| tau),
+        inst.set_with(Call::SetFloat64, &[plant::vr::tau], |_| tau),
         Status::Ok
     );
     let mut dx = [0.0; 4];
@@ -58,7 +58,7 @@ fn the_plant_starts_from_its_start_parameters_and_gives_eqs_3_to_6() {
     use plant::vr::{der_omega1, der_omega2, der_theta1, der_theta2};
     let vrs = [der_theta1, der_omega1, der_theta2, der_omega2];
     assert_eq!(
-        inst.get_with(Call::GetReal, &vrs, |i, x| der[i] = x),
+        inst.get_with(Call::GetFloat64, &vrs, |i, x| der[i] = x),
         Status::Ok
     );
     assert_eq!(der, dx, "der(...) as fmi2GetReal reads them");
@@ -148,12 +148,12 @@ fn the_observer_follows_eqs_35_to_38_and_its_nominals_follow_eps() {
     let y = 0.06;
     assert_eq!(inst.set_continuous_states(&xi_hat), Status::Ok);
     assert_eq!(
-        inst.set_with(Call::SetReal, &[controller::vr::y], |_| y),
+        inst.set_with(Call::SetFloat64, &[controller::vr::y], |_| y),
         Status::Ok
     );
     let mut u = 0.0;
     assert_eq!(
-        inst.get_with(Call::GetReal, &[controller::vr::u], |_, x| u = x),
+        inst.get_with(Call::GetFloat64, &[controller::vr::u], |_, x| u = x),
         Status::Ok
     );
     let mut dx = [0.0; 4];
@@ -185,7 +185,7 @@ fn the_event_indicators_change_sign_at_the_kinks() {
         assert_eq!(inst.get_event_indicators(&mut z), Status::Ok);
         let mut su = [0.0; 2];
         assert_eq!(
-            inst.get_with(Call::GetReal, &vrs, |i, x| su[i] = x),
+            inst.get_with(Call::GetFloat64, &vrs, |i, x| su[i] = x),
             Status::Ok
         );
         (z, su)

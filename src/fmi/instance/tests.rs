@@ -30,7 +30,10 @@ fn initialized() -> (Instance<FlexibleJointPlant>, Recorder) {
 
 fn get(inst: &mut Instance<FlexibleJointPlant>, v: u32) -> f64 {
     let mut x = f64::NAN;
-    assert_eq!(inst.get_with(Call::GetReal, &[v], |_, y| x = y), Status::Ok);
+    assert_eq!(
+        inst.get_with(Call::GetFloat64, &[v], |_, y| x = y),
+        Status::Ok
+    );
     x
 }
 
@@ -64,7 +67,7 @@ fn calls_in_the_wrong_state_are_refused_and_change_nothing() {
 #[test]
 fn bad_values_are_refused_atomically() {
     let (mut inst, log) = instance();
-    let status = inst.set_with(Call::SetReal, &[vr::K, vr::M], |i| [0.7, -1.0][i]);
+    let status = inst.set_with(Call::SetFloat64, &[vr::K, vr::M], |i| [0.7, -1.0][i]);
     assert_eq!(status, Status::Error);
     assert!(
         log.last().contains("\"M\"") && log.last().contains("> 0"),
@@ -77,19 +80,22 @@ fn bad_values_are_refused_atomically() {
         "nothing of a refused call is stored"
     );
     assert_eq!(
-        inst.set_with(Call::SetReal, &[vr::tau], |_| f64::NAN),
+        inst.set_with(Call::SetFloat64, &[vr::tau], |_| f64::NAN),
         Status::Error
     );
     assert!(log.last().contains("not finite"));
-    assert_eq!(inst.set_with(Call::SetReal, &[999], |_| 1.0), Status::Error);
+    assert_eq!(
+        inst.set_with(Call::SetFloat64, &[999], |_| 1.0),
+        Status::Error
+    );
     assert!(log.last().contains("unknown value reference 999"));
     assert_eq!(
-        inst.set_with(Call::SetReal, &[vr::theta1], |_| 1.0),
+        inst.set_with(Call::SetFloat64, &[vr::theta1], |_| 1.0),
         Status::Error
     );
     assert!(log.last().contains("\"theta1\" (output)"));
     assert_eq!(
-        inst.set_with(Call::SetInteger, &[vr::K], |_| 1i32),
+        inst.set_with(Call::SetInt32, &[vr::K], |_| 1i32),
         Status::Error
     );
     assert!(log.last().contains("is Real, not Integer"));
@@ -99,7 +105,7 @@ fn bad_values_are_refused_atomically() {
 fn fixed_parameters_only_before_initialization_inputs_always() {
     let (mut inst, log) = initialized();
     assert_eq!(
-        inst.set_with(Call::SetReal, &[vr::K], |_| 0.4),
+        inst.set_with(Call::SetFloat64, &[vr::K], |_| 0.4),
         Status::Error
     );
     assert!(
@@ -108,8 +114,9 @@ fn fixed_parameters_only_before_initialization_inputs_always() {
         log.last()
     );
     assert_eq!(
-        inst.set_with(Call::SetReal, &[vr::tau, vr::d_amplitude], |i| [0.1, 0.2]
-            [i]),
+        inst.set_with(Call::SetFloat64, &[vr::tau, vr::d_amplitude], |i| [
+            0.1, 0.2
+        ][i]),
         Status::Ok
     );
     assert_eq!(get(&mut inst, vr::d), 0.0, "sin(0) = 0, tau_d = 0");
@@ -119,7 +126,7 @@ fn fixed_parameters_only_before_initialization_inputs_always() {
 fn outputs_are_consistent_at_initialization_and_after_steps() {
     let (mut inst, _) = instance();
     assert_eq!(
-        inst.set_with(Call::SetReal, &[vr::theta1_start, vr::tau_d], |i| [
+        inst.set_with(Call::SetFloat64, &[vr::theta1_start, vr::tau_d], |i| [
             0.2, 0.01
         ][i]),
         Status::Ok
@@ -152,7 +159,7 @@ fn do_step_checks_communication_point_step_and_stop_time() {
     assert!(log.last().contains("stopTime"));
     assert_eq!(
         inst.state(),
-        State::StepComplete,
+        State::StepMode,
         "refused steps change nothing"
     );
     assert_eq!(inst.do_step(0.0, 0.5), Status::Ok);
@@ -164,7 +171,7 @@ fn do_step_checks_communication_point_step_and_stop_time() {
 fn reset_brings_back_the_start_values() {
     let (mut inst, _) = instance();
     assert_eq!(
-        inst.set_with(Call::SetReal, &[vr::theta1_start], |_| 0.5),
+        inst.set_with(Call::SetFloat64, &[vr::theta1_start], |_| 0.5),
         Status::Ok
     );
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
@@ -203,7 +210,7 @@ fn input_derivatives_are_used_over_one_step() {
     for k in 0..2000 {
         let t = k as f64 * h;
         assert_eq!(
-            held.set_with(Call::SetReal, &[vr::tau], |_| 0.3 * (t + h / 2.0)),
+            held.set_with(Call::SetFloat64, &[vr::tau], |_| 0.3 * (t + h / 2.0)),
             Status::Ok
         );
         assert_eq!(held.do_step(t, h), Status::Ok);
@@ -250,18 +257,18 @@ fn every_entry_point_goes_through_the_gate() {
     refused(inst.terminate(), Call::Terminate);
     refused(inst.reset(), Call::Reset);
     refused(
-        inst.get_with(Call::GetReal, &[vr::theta1], |_, _: f64| {}),
-        Call::GetReal,
+        inst.get_with(Call::GetFloat64, &[vr::theta1], |_, _: f64| {}),
+        Call::GetFloat64,
     );
     refused(
-        inst.set_with(Call::SetReal, &[vr::tau], |_| 0.0),
-        Call::SetReal,
+        inst.set_with(Call::SetFloat64, &[vr::tau], |_| 0.0),
+        Call::SetFloat64,
     );
     refused(inst.string_access(Call::GetString, &[]), Call::GetString);
     let derivatives = inst.set_real_input_derivatives(&[vr::tau], &[1], &[0.0]);
-    refused(derivatives, Call::SetRealInputDerivatives);
+    refused(derivatives, Call::SetInputDerivatives);
     let derivatives = inst.get_real_output_derivatives(&[vr::theta1], &[1], &mut [0.0]);
-    refused(derivatives, Call::GetRealOutputDerivatives);
+    refused(derivatives, Call::GetOutputDerivatives);
     refused(inst.do_step(0.0, 1e-3), Call::DoStep);
     refused(inst.get_fmu_state().unwrap_err(), Call::GetFmuState);
     refused(inst.set_fmu_state(&snapshot), Call::SetFmuState);
@@ -271,7 +278,7 @@ fn every_entry_point_goes_through_the_gate() {
     let serialized = inst.serialize_fmu_state(&snapshot, &mut [0; 1024]);
     refused(serialized, Call::SerializeFmuState);
     let deserialized = inst.deserialize_fmu_state(&bytes);
-    refused(deserialized.unwrap_err(), Call::DeSerializeFmuState);
+    refused(deserialized.unwrap_err(), Call::DeserializeFmuState);
     let call = Call::GetDirectionalDerivative;
     refused(inst.unsupported(call, "not provided"), call);
     let kind = 2; // fmi2LastSuccessfulTime
@@ -374,14 +381,14 @@ fn fmi3_reads_time_and_event_indicators_as_variables() {
     let vrs: Vec<u32> = INFO.fmi3_variables.iter().map(|v| v.vr).collect();
     let mut got = vec![f64::NAN; vrs.len()];
     assert_eq!(
-        inst.get_with(Call::GetReal, &vrs, |i, x| got[i] = x),
+        inst.get_with(Call::GetFloat64, &vrs, |i, x| got[i] = x),
         Status::Ok
     );
     assert_eq!(got[0], 0.25);
     assert_eq!(got[1..], z[..]);
     // Not settable, and unknown to an FMI 2.0 instance.
     assert_eq!(
-        inst.set_with(Call::SetReal, &vrs[..1], |_| 1.0),
+        inst.set_with(Call::SetFloat64, &vrs[..1], |_| 1.0),
         Status::Error
     );
     assert!(log.last().contains("cannot be set"), "{}", log.last());
@@ -393,5 +400,5 @@ fn fmi3_reads_time_and_event_indicators_as_variables() {
 }
 
 fn get_status(inst: &mut Instance<FlexibleJointPlant>, v: u32) -> Status {
-    inst.get_with(Call::GetReal, &[v], |_, _: f64| {})
+    inst.get_with(Call::GetFloat64, &[v], |_, _: f64| {})
 }

@@ -215,7 +215,7 @@ impl<M: Model> Instance<M> {
         orders: &[i32],
         values: &[f64],
     ) -> Status {
-        let call = Call::SetRealInputDerivatives;
+        let call = Call::SetInputDerivatives;
         Self::entry(self, call, |inst| {
             if !M::INFO.can_interpolate_inputs {
                 return Err(inst.error(
@@ -272,7 +272,7 @@ impl<M: Model> Instance<M> {
         orders: &[i32],
         out: &mut [f64],
     ) -> Status {
-        let call = Call::GetRealOutputDerivatives;
+        let call = Call::GetOutputDerivatives;
         Self::entry(self, call, |inst| {
             inst.refresh();
             for ((vr, order), slot) in vrs.iter().zip(orders).zip(out.iter_mut()) {

@@ -27,8 +27,8 @@ fn configured(
     assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
     let (rv, rx): (Vec<u32>, Vec<f64>) = reals.iter().copied().unzip();
     let (iv, ix): (Vec<u32>, Vec<i32>) = ints.iter().copied().unzip();
-    assert_eq!(inst.set_with(Call::SetReal, &rv, |i| rx[i]), Status::Ok);
-    assert_eq!(inst.set_with(Call::SetInteger, &iv, |i| ix[i]), Status::Ok);
+    assert_eq!(inst.set_with(Call::SetFloat64, &rv, |i| rx[i]), Status::Ok);
+    assert_eq!(inst.set_with(Call::SetInt32, &iv, |i| ix[i]), Status::Ok);
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
     (inst, log)
 }
@@ -55,7 +55,7 @@ fn text(log: &Recorder) -> String {
 
 fn set_theta(inst: &mut Sensor, theta: f64) {
     assert_eq!(
-        inst.set_with(Call::SetReal, &[vr::theta], |_| theta),
+        inst.set_with(Call::SetFloat64, &[vr::theta], |_| theta),
         Status::Ok
     );
 }
@@ -63,7 +63,7 @@ fn set_theta(inst: &mut Sensor, theta: f64) {
 fn measured(inst: &mut Sensor) -> f64 {
     let mut y = f64::NAN;
     assert_eq!(
-        inst.get_with(Call::GetReal, &[vr::theta_measured], |_, x| y = x),
+        inst.get_with(Call::GetFloat64, &[vr::theta_measured], |_, x| y = x),
         Status::Ok
     );
     y
@@ -241,7 +241,7 @@ fn noise_without_a_sample_period_is_refused_and_the_instance_stays_usable() {
         "{text}"
     );
     assert_eq!(
-        inst.set_with(Call::SetReal, &[vr::theta], |_| 0.5),
+        inst.set_with(Call::SetFloat64, &[vr::theta], |_| 0.5),
         Status::Ok
     );
     assert_eq!(inst.reset(), Status::Ok);
@@ -251,10 +251,10 @@ fn noise_without_a_sample_period_is_refused_and_the_instance_stays_usable() {
 fn negative_parameters_are_refused() {
     let (mut inst, log) = instance(Interface::CoSimulation);
     for (vr, x) in [(vr::noise_std, -1.0), (vr::sample_period, -1e-3)] {
-        assert_eq!(inst.set_with(Call::SetReal, &[vr], |_| x), Status::Error);
+        assert_eq!(inst.set_with(Call::SetFloat64, &[vr], |_| x), Status::Error);
     }
     for (vr, x) in [(vr::counts_per_rev, -1), (vr::noise_seed, -5)] {
-        assert_eq!(inst.set_with(Call::SetInteger, &[vr], |_| x), Status::Error);
+        assert_eq!(inst.set_with(Call::SetInt32, &[vr], |_| x), Status::Error);
     }
     assert_eq!(log.messages().len(), 4);
     assert_eq!(inst.model().variables().sample_period, 1e-3);
@@ -485,7 +485,7 @@ fn a_step_beyond_the_sample_indices_is_refused_and_a_non_finite_reading_fails() 
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);
     let before = encode(&inst.get_fmu_state().unwrap());
     assert_eq!(inst.do_step(0.0, 1e-3), Status::Error);
-    assert_eq!(inst.state(), State::StepComplete, "refused, not failed");
+    assert_eq!(inst.state(), State::StepMode, "refused, not failed");
     assert_eq!(encode(&inst.get_fmu_state().unwrap()), before);
     assert!(
         text(&log).contains("sample indices are limited to 2^52"),
