@@ -41,7 +41,8 @@ import numpy as np
 import pytest
 
 from fmu_binaries import unzip_all
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 from sfjrm_cosim.trajectory import RestToRest
 from test_exports import dynamic_symbols
 from test_win64 import CFLAGS, HOSTILE_CASES, PROBE_N, _tool, ulps

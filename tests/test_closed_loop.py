@@ -29,7 +29,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from sfjrm_cosim import closed_loop_reference as ref
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 
 REPO = Path(__file__).resolve().parent.parent
 STOP = 10.0

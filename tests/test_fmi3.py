@@ -34,7 +34,7 @@ from fmpy.fmi3 import FMU3Model, FMU3Slave
 from fmpy.validation import validate_fmu
 
 from package_checks import fmutool_check
-from sfjrm_cosim import descriptions, master
+from sfjrm_cosim import case, descriptions, master
 from sfjrm_cosim.me_master import MECase, simulate
 from sfjrm_cosim.trajectory import RestToRest
 
@@ -168,7 +168,7 @@ def fmus(dist):
 def test_the_closed_loop_through_fmi3_equals_fmi2_bit_for_bit(dist, output_feedback, step):
     kw = dict(step=step, stop_time=0.6, output_feedback=output_feedback, ctrl={"observer_init_from_y": True},
               **fmus(dist))
-    fmi2, fmi3 = master.cosimulate(master.Case(fmi=2, **kw)), master.cosimulate(master.Case(fmi=3, **kw))
+    fmi2, fmi3 = master.cosimulate(case.Case(fmi=2, **kw)), master.cosimulate(case.Case(fmi=3, **kw))
     assert len(fmi3) == len(fmi2) > 2000
     assert np.max(np.abs(fmi2["u"])) > 0.1, "the loop should act"
     for name in fmi2.dtype.names:
@@ -180,7 +180,7 @@ def test_tracking_through_the_encoder_in_fmi3_equals_fmi2_bit_for_bit(dist):
     kw = dict(step=1e-3, stop_time=3.0, plant={"theta1_start": 0.0}, reference=RestToRest(),
               sensor={"counts_per_rev": 4096, "noise_std": 1e-4}, ctrl={"eps": 0.1, "observer_init_from_y": True},
               **fmus(dist))
-    fmi2, fmi3 = master.cosimulate(master.Case(fmi=2, **kw)), master.cosimulate(master.Case(fmi=3, **kw))
+    fmi2, fmi3 = master.cosimulate(case.Case(fmi=2, **kw)), master.cosimulate(case.Case(fmi=3, **kw))
     assert np.max(np.abs(fmi2["theta1"])) > 0.9 and np.any(fmi2["y"] != fmi2["theta1"])
     for name in fmi2.dtype.names:
         assert np.array_equal(fmi3[name], fmi2[name]), name
@@ -192,9 +192,9 @@ def test_tracking_through_the_encoder_in_fmi3_equals_fmi2_bit_for_bit(dist):
                          ids=["sfc", "ofc-remedies", "tracking"])
 def test_the_model_exchange_loop_through_fmi3_equals_fmi2_bit_for_bit(dist, kw):
     """sfjrm_cosim.me_master on both standards: the same solver steps, events and outputs."""
-    case = dict(stop_time=3.0, plant_fmu=dist / "FlexibleJointPlant.fmu",
-                controller_fmu=dist / "SmcHgoController.fmu", **kw)
-    (r2, s2), (r3, s3) = simulate(MECase(fmi=2, **case)), simulate(MECase(fmi=3, **case))
+    setting = dict(stop_time=3.0, plant_fmu=dist / "FlexibleJointPlant.fmu",
+                   controller_fmu=dist / "SmcHgoController.fmu", **kw)
+    (r2, s2), (r3, s3) = simulate(MECase(fmi=2, **setting)), simulate(MECase(fmi=3, **setting))
     assert (s3.steps, s3.rhs, s3.events) == (s2.steps, s2.rhs, s2.events) and s2.steps > 100
     for name in r2.dtype.names:
         assert np.array_equal(r3[name], r2[name]), name
@@ -202,8 +202,8 @@ def test_the_model_exchange_loop_through_fmi3_equals_fmi2_bit_for_bit(dist, kw):
 
 def test_fmi3_refuses_input_derivatives_in_the_master(dist):
     with pytest.raises(ValueError, match="FMI 3.0 does not have"):
-        master.Case(fmi=3, derivatives=True, **fmus(dist))
-    assert master.fmi3_archive(dist / "fmi3" / "X.fmu") == dist / "fmi3" / "X.fmu"
+        case.Case(fmi=3, derivatives=True, **fmus(dist))
+    assert case.fmi3_archive(dist / "fmi3" / "X.fmu") == dist / "fmi3" / "X.fmu"
 
 
 # --- model exchange: the same right-hand side ----------------------------------------------------

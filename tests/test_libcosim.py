@@ -47,7 +47,8 @@ import pytest
 from fmpy.fmi2 import fmi2True
 
 from controller_io import nominal_u
-from sfjrm_cosim.master import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, XI, Case, Unit, cosimulate
+from sfjrm_cosim.case import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, XI, Case
+from sfjrm_cosim.master import Unit, cosimulate
 
 HERE = Path(__file__).resolve().parent
 STEP_NS = 100_000  # 1e-4 s, exact in ns

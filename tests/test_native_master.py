@@ -14,7 +14,8 @@ import pytest
 from fmpy.fmi1 import FMICallException
 
 from sfjrm_cosim.campaign.runner import run_case
-from sfjrm_cosim.master import COLUMNS, Case, cosimulate
+from sfjrm_cosim.case import COLUMNS, Case
+from sfjrm_cosim.master import cosimulate
 from sfjrm_cosim.metrics import estimate_limits
 from sfjrm_cosim.trajectory import RestToRest
 

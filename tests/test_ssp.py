@@ -36,7 +36,8 @@ from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import ParameterSet, read_ssd
 from lxml import etree
 
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE.parent / "results" / "ssp_comparison.md"

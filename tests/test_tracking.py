@@ -28,7 +28,8 @@ import numpy as np
 import pytest
 
 from sfjrm_cosim import closed_loop_reference as ref
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 from sfjrm_cosim.metrics import estimate_limits
 from sfjrm_cosim.me_master import MECase, simulate
 from sfjrm_cosim.trajectory import RestToRest

@@ -8,8 +8,7 @@ use std::path::Path;
 use sfjrm::fmi::ValueRef;
 use sfjrm::fmi::ffi::{CallbackFunctions, Component, EventInfo, LoggerFn};
 
-use crate::drivers::Fmu;
-use crate::me::{Rhs, STATES};
+use crate::master::{Fmu, Rhs, STATES};
 
 type Instantiate = unsafe extern "C" fn(
     *const c_char,

@@ -15,8 +15,7 @@ use std::path::Path;
 use sfjrm::fmi::ValueRef;
 use sfjrm::fmi::ffi::{Boolean3, Component, LogMessage3};
 
-use crate::drivers::Fmu;
-use crate::me::{Rhs, STATES};
+use crate::master::{Fmu, Rhs, STATES};
 
 type InstantiateCs = unsafe extern "C" fn(
     *const c_char,

@@ -11,28 +11,7 @@ use sfjrm::fmi::{ContinuousStates, Instance, Model, Report, ValueRef};
 use sfjrm::models::controller::vr as cvr;
 use sfjrm::models::plant::vr as pvr;
 
-use crate::me::{Rhs, STATES};
-
-/// What a master does with an FMU, as far as the benchmark needs it.
-pub trait Fmu {
-    fn enter_initialization_mode(&mut self);
-    fn exit_initialization_mode(&mut self);
-    fn set_integer(&mut self, vr: ValueRef, value: i32);
-    fn set_boolean(&mut self, vr: ValueRef, value: bool);
-    fn get_reals(&mut self, vrs: &[ValueRef], out: &mut [f64]);
-    fn set_reals(&mut self, vrs: &[ValueRef], values: &[f64]);
-    fn set_input_derivatives(&mut self, vrs: &[ValueRef], orders: &[i32], values: &[f64]);
-    fn output_derivatives(&mut self, vrs: &[ValueRef], orders: &[i32], out: &mut [f64]);
-    /// `fmi2DoStep` from `t` (the end of the previous step, to rounding) over `h`.
-    fn do_step_at(&mut self, t: f64, h: f64);
-    /// The end of the last step.
-    fn time(&self) -> f64;
-    /// `fmi2DoStep` from the instance's current time over `h`.
-    #[inline(always)]
-    fn do_step(&mut self, h: f64) {
-        self.do_step_at(self.time(), h);
-    }
-}
+use crate::master::{Fmu, Rhs, STATES};
 
 struct QuietSink;
 

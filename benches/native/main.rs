@@ -16,6 +16,7 @@
 mod api;
 mod api3;
 mod drivers;
+mod master;
 mod me;
 mod measure;
 #[path = "../../fmus/no_alloc.rs"]
@@ -40,8 +41,9 @@ use sfjrm::models::plant::{self, FlexibleJointPlant, vr as pvr};
 
 use api::{Ffi, Library};
 use api3::{Ffi3, Library3};
-use drivers::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, Config, Direct, Fmu, Inst, Loop};
+use drivers::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, Config, Direct, Inst, Loop};
 use drivers::{PLANT_INPUTS, PLANT_OUTPUTS};
+use master::Fmu;
 use pyfmu::{Mapped, PyPlant};
 
 const WARM_UP_TIME: f64 = 0.2;

@@ -23,11 +23,10 @@ use sfjrm::models::plant::{self, FlexibleJointPlant, vr as pvr};
 
 use crate::api::{Ffi, Library};
 use crate::api3::{Ffi3, Library3};
-use crate::drivers::{CONTROLLER_INPUTS, Config, Direct, Fmu, Inst};
+use crate::drivers::{CONTROLLER_INPUTS, Config, Direct, Inst};
+use crate::master::{Fmu, Rhs, STATES};
 use crate::{Unit, closed_loop, measure, no_alloc};
 
-/// Both models have four continuous states.
-pub const STATES: usize = 4;
 /// States along the closed loop the evaluations cycle through (a power of 2: a cheap index).
 const POINTS: usize = 16;
 /// The time between two evaluations.
@@ -39,14 +38,6 @@ pub const CALLS: &str = "fmi2SetTime + fmi2SetContinuousStates + fmi2GetDerivati
 /// The same evaluation through FMI 3.0.
 pub const CALLS3: &str =
     "fmi3SetTime + fmi3SetContinuousStates + fmi3GetContinuousStateDerivatives";
-
-/// A model-exchange instance as the solver's right-hand side.
-pub trait Rhs {
-    /// `fmi2NewDiscreteStates` and `fmi2EnterContinuousTimeMode` after initialization.
-    fn enter_continuous_time_mode(&mut self);
-    /// One evaluation: the derivatives `dx` of the states `x` at time `t`.
-    fn rhs(&mut self, t: f64, x: &[f64; STATES], dx: &mut [f64; STATES]);
-}
 
 pub struct MeCase {
     pub unit: Unit,

@@ -18,7 +18,8 @@ use sfjrm::fmi::ValueRef;
 use sfjrm::models::plant::{self, vr as pvr};
 
 use crate::api::{Ffi, Library};
-use crate::drivers::{Fmu, PLANT_OUTPUTS};
+use crate::drivers::PLANT_OUTPUTS;
+use crate::master::Fmu;
 
 pub const MODEL_IDENTIFIER: &str = "FlexibleJointPlantPy";
 

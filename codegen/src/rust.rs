@@ -326,15 +326,15 @@ pub fn rust(text: &str, desc: &Description, version: &str) -> Result<String, Err
     // checks parameters and inputs as it checks a set value.
     let _ = writeln!(
         w,
-        "impl crate::fmi::fmu_state::Persist for Variables {{\n    \
-         fn save(&self, w: &mut crate::fmi::fmu_state::Writer) {{"
+        "impl crate::fmi::persist::Persist for Variables {{\n    \
+         fn save(&self, w: &mut crate::fmi::persist::Writer) {{"
     );
     for v in &desc.vars {
         let _ = writeln!(w, "        w.{}(self.{});", rust_type(v.ty), ident(&v.name));
     }
     let _ = writeln!(
         w,
-        "    }}\n\n    fn load(r: &mut crate::fmi::fmu_state::Reader) -> Result<Self, String> {{\n        \
+        "    }}\n\n    fn load(r: &mut crate::fmi::persist::Reader) -> Result<Self, String> {{\n        \
          Ok(Self {{"
     );
     for v in &desc.vars {

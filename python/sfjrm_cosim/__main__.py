@@ -36,7 +36,9 @@ from pathlib import Path
 from fmpy.fmi1 import FMICallException
 
 from sfjrm_cosim import ROOT, closed_loop_job, plant_job, provenance
-from sfjrm_cosim.master import DIST, MASTERS, Case, cosimulate, write_csv
+from sfjrm_cosim import DIST
+from sfjrm_cosim.case import MASTERS, Case
+from sfjrm_cosim.master import cosimulate, write_csv
 
 
 

@@ -35,7 +35,9 @@ from pathlib import Path
 import numpy as np
 
 from sfjrm_cosim import ROOT, bench_master, bench_probe, bench_report, bench_rust_results
-from sfjrm_cosim.master import DIST, Case, Unit, run_units
+from sfjrm_cosim import DIST
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import Unit, run_units
 from sfjrm_cosim.provenance import Origin
 
 COMMAND = ".venv/bin/python -m sfjrm_cosim bench --native results/bench_native.json"

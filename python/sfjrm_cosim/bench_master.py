@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 from sfjrm_cosim.trajectory import RestToRest
 
 COMMAND = "cargo bench -p sfjrm_master --bench closed_loop -- dist --out results/bench_master.json"

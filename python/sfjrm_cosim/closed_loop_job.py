@@ -17,7 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sfjrm_cosim.master import Case, cosimulate  # noqa: E402
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate  # noqa: E402
 from sfjrm_cosim.me_master import MECase, simulate  # noqa: E402
 from sfjrm_cosim.metrics import estimate_limits, settling_time  # noqa: E402
 from sfjrm_cosim.provenance import Origin  # noqa: E402

@@ -41,7 +41,8 @@ from fmpy.fmi3 import FMU3Model
 from scipy.integrate import solve_ivp
 
 from sfjrm_cosim import DIST
-from sfjrm_cosim.master import CONTROLLER_OUTPUTS, COLUMNS, PLANT_OUTPUTS, REFERENCE_INPUTS, XI, fmi3_archive
+from sfjrm_cosim.case import CONTROLLER_OUTPUTS, COLUMNS, PLANT_OUTPUTS, XI, fmi3_archive
+from sfjrm_cosim.master import REFERENCE_INPUTS
 from sfjrm_cosim.trajectory import RestToRest
 
 DOUBLE_P = POINTER(c_double)

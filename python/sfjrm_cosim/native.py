@@ -14,7 +14,7 @@ import atexit
 import numpy as np
 from fmpy.fmi1 import FMICallException
 
-from sfjrm_cosim.master import COLUMNS, Case
+from sfjrm_cosim.case import COLUMNS, Case
 
 try:
     import sfjrm_native

@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from sfjrm_cosim.closed_loop_reference import loop_spec, solve
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 from sfjrm_cosim.provenance import Origin
 
 STEPS = [1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5]

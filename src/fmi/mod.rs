@@ -15,6 +15,8 @@ pub mod logging;
 #[forbid(unsafe_code)]
 pub mod model;
 #[forbid(unsafe_code)]
+pub mod persist;
+#[forbid(unsafe_code)]
 pub mod state_machine;
 
 #[cfg(test)]
@@ -22,7 +24,8 @@ pub mod state_machine;
 mod fmu_state_tests;
 
 pub use description::{ModelInfo, ValueRef, Variable, VariableStore};
-pub use fmu_state::{Persist, Reader, Snapshot, Writer};
+pub use fmu_state::Snapshot;
 pub use instance::Instance;
 pub use logging::Status;
 pub use model::{ContinuousStates, Model, ModelExchange, Report, Value};
+pub use persist::{Persist, Reader, Writer};

@@ -4,7 +4,7 @@
 //! [`Instance`]: crate::fmi::instance::Instance
 
 use crate::fmi::description::{ModelInfo, ValueRef, VariableStore};
-use crate::fmi::fmu_state::Persist;
+use crate::fmi::persist::Persist;
 
 /// Where a model reports warnings while it computes (the instance forwards them to the logger).
 pub trait Report {

@@ -17,7 +17,8 @@ from tqdm import tqdm
 
 from sfjrm_cosim.campaign.journal import Journal, digest
 from sfjrm_cosim.campaign.runner import simulate
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 from sfjrm_cosim.metrics import estimate_limits as limits_of
 
 # The controller configurations. Steps: the largest at which verdicts and metrics agree with h/10

@@ -15,7 +15,8 @@ from pathlib import Path
 
 from sfjrm_cosim import fmu_log
 from sfjrm_cosim.campaign import effort, metrics
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 
 _FILES: dict[str, Path] = {}
 _SEEN: dict[int, tuple[bytes, Path]] = {}

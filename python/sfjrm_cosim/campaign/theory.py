@@ -24,7 +24,8 @@ import numpy as np
 from sfjrm_cosim.campaign import sampling
 from sfjrm_cosim.campaign.mismatch import G, b
 from sfjrm_cosim.closed_loop_reference import CTRL_DEFAULTS
-from sfjrm_cosim.master import XI, Case, cosimulate
+from sfjrm_cosim.case import XI, Case
+from sfjrm_cosim.master import cosimulate
 
 C = tuple(CTRL_DEFAULTS[c] for c in ("c1", "c2", "c3"))  # Table 2
 REACHING_GAIN = CTRL_DEFAULTS["reaching_gain"]  # k of Table 2: beta = L + k

@@ -25,7 +25,7 @@ from sfjrm_cosim.campaign import sampling
 from sfjrm_cosim.campaign.runner import fmu_file, run_case
 from sfjrm_cosim.design import space
 from sfjrm_cosim.design.hardware import Hardware
-from sfjrm_cosim.master import XI, Case
+from sfjrm_cosim.case import XI, Case
 from sfjrm_cosim.metrics import clamp_fraction
 from sfjrm_cosim.sensor_study import grid
 from sfjrm_cosim.sensor_study.task import measures as window_measures

@@ -19,7 +19,8 @@ from sfjrm_cosim.campaign.driver import client_for, forget
 from sfjrm_cosim.campaign.journal import Journal, digest
 from sfjrm_cosim.design import evaluate, hardware, objective, report, search, space, verify
 from sfjrm_cosim.design.hardware import Hardware
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 from sfjrm_cosim.metrics import settling_time
 from sfjrm_cosim.provenance import Origin
 from sfjrm_cosim.sensor_study import grid

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from sfjrm_cosim import metrics
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 from sfjrm_cosim.metrics import chattering
 from sfjrm_cosim.paper.scenarios import Scenario
 

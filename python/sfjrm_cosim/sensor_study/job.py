@@ -13,7 +13,8 @@ from pathlib import Path
 from distributed import progress
 
 from sfjrm_cosim.campaign.driver import client_for
-from sfjrm_cosim.master import Case, cosimulate
+from sfjrm_cosim.case import Case
+from sfjrm_cosim.master import cosimulate
 from sfjrm_cosim.metrics import estimate_limits
 from sfjrm_cosim.provenance import Origin, finite
 from sfjrm_cosim.sensor_study import analysis, figures, grid, report, task

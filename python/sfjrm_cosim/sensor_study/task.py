@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from sfjrm_cosim.campaign.runner import fmu_file, run_case
-from sfjrm_cosim.master import XI, Case
+from sfjrm_cosim.case import XI, Case
 from sfjrm_cosim.sensor_study import grid
 
 MEASURES = ["rms_error", "max_error", "rms_u", "rms_du", "clamp_fraction",

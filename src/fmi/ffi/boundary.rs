@@ -139,7 +139,7 @@ unsafe fn instance<'a, M: Model>(c: Component) -> Option<&'a mut Instance<M>> {
 /// pointers are left to the function (which refuses them as before).
 ///
 /// # Safety
-/// As [`instance`].
+/// `c` is NULL or a pointer the master got from an instantiate function of this library.
 pub unsafe fn refuses_standard<M: Model>(c: Component, standard: Standard, function: &str) -> bool {
     // SAFETY: forwarded contract.
     let Some(inst) = (unsafe { instance::<M>(c) }) else {

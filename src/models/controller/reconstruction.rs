@@ -2,7 +2,7 @@
 //! Taylor coefficients (y, y', y'', y''') at t. Either the master's input derivatives, or the
 //! polynomial through the controller's last samples (order 0 = hold, the plain FMI semantics).
 
-use crate::fmi::fmu_state::{Persist, Reader, Writer};
+use crate::fmi::persist::{Persist, Reader, Writer};
 
 /// The last samples (t, y), newest first.
 #[derive(Clone, Debug, Default)]

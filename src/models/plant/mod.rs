@@ -13,7 +13,7 @@ pub use generated::{GUID, INFO, Interfaces, MODEL_DESCRIPTION, Variables, vr};
 use nalgebra::Vector4;
 
 use crate::fmi::description::{ModelInfo, ValueRef};
-use crate::fmi::fmu_state::{Persist, Reader, Writer};
+use crate::fmi::persist::{Persist, Reader, Writer};
 use crate::fmi::model::{ContinuousStates, Model, ModelExchange, Report, Value};
 use crate::models::dynamics::{Parameters, parameters_of};
 use crate::numerics::rk4;

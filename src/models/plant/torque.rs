@@ -5,7 +5,7 @@
 
 use super::{Variables, vr};
 use crate::fmi::description::ValueRef;
-use crate::fmi::fmu_state::{Persist, Reader, Writer};
+use crate::fmi::persist::{Persist, Reader, Writer};
 
 #[derive(Clone, Debug, Default)]
 pub struct Torque {

@@ -13,7 +13,7 @@ pub mod noise;
 pub use generated::{GUID, INFO, Interfaces, MODEL_DESCRIPTION, Variables, vr};
 
 use crate::fmi::description::{ModelInfo, ValueRef};
-use crate::fmi::fmu_state::{Persist, Reader, Writer};
+use crate::fmi::persist::{Persist, Reader, Writer};
 use crate::fmi::model::{Model, ModelExchange, Report};
 
 /// A time within this fraction of a sample period of k `sample_period` (relative to
