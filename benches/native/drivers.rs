@@ -6,7 +6,7 @@
 
 use sfjrm::fmi::description::VariableStore;
 use sfjrm::fmi::logging::{Sink, Status};
-use sfjrm::fmi::state_machine::{Call, Interface};
+use sfjrm::fmi::state_machine::{Call, Interface, Standard};
 use sfjrm::fmi::{ContinuousStates, Instance, Model, Report, ValueRef};
 use sfjrm::models::controller::vr as cvr;
 use sfjrm::models::plant::vr as pvr;
@@ -29,7 +29,7 @@ fn ok(call: Call, status: Status) {
     assert!(
         status <= Status::Warning,
         "{} returned {status:?}",
-        call.name()
+        call.name_in(Standard::Fmi2)
     );
 }
 

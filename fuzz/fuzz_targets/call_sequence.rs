@@ -36,7 +36,7 @@ use sfjrm::fmi::Model;
 use sfjrm::fmi::ffi::{Boolean3, Component, EventInfo, FmuState};
 use sfjrm::fmi::ffi::{calls, fmi3};
 use sfjrm::fmi::instance::TIME_TOLERANCE;
-use sfjrm::fmi::state_machine::{Call, Interface, Unsupported};
+use sfjrm::fmi::state_machine::{Call, Interface, Standard, Unsupported};
 
 const MAX_OPS: usize = 64;
 
@@ -365,13 +365,7 @@ impl<M: Model> Run<M> {
                         (st, [Call::GetInt32, Call::SetInt32][code as usize - 7])
                     } else if code == 7 {
                         (
-                            calls::get::<M, i32>(
-                                c,
-                                Call::GetInt32,
-                                vr.as_ptr(),
-                                1,
-                                v.as_mut_ptr(),
-                            ),
+                            calls::get::<M, i32>(c, Call::GetInt32, vr.as_ptr(), 1, v.as_mut_ptr()),
                             Call::GetInt32,
                         )
                     } else {
@@ -683,7 +677,7 @@ impl<M: Model> Run<M> {
                         } else {
                             self.api.ni()
                         };
-                        assert_eq!(n, want, "{}", call.name());
+                        assert_eq!(n, want, "{}", call.name_in(Standard::Fmi2));
                     }
                     (st, call)
                 }
@@ -773,7 +767,12 @@ impl<M: Model> Run<M> {
                         Call::GetAdjointDerivative,
                     ][r.byte() as usize % 6];
                     let st = fmi3::unsupported::<M>(c, call, "not provided");
-                    assert_eq!(status_ok(call.name(), st), ERROR, "{}", call.name());
+                    assert_eq!(
+                        status_ok(call.name_in(Standard::Fmi2), st),
+                        ERROR,
+                        "{}",
+                        call.name_in(Standard::Fmi2)
+                    );
                     (st, call)
                 }
                 30 => {
@@ -809,12 +808,22 @@ impl<M: Model> Run<M> {
                         4 if self.fmi3 => {
                             fmi3::enter_initialization_mode::<M>(null_mut(), 0.0, 0, 0.0)
                         }
-                        5 if self.fmi3 => {
-                            fmi3::get::<M, f64>(null_mut(), Call::GetFloat64, null(), 0, null_mut(), 0)
-                        }
+                        5 if self.fmi3 => fmi3::get::<M, f64>(
+                            null_mut(),
+                            Call::GetFloat64,
+                            null(),
+                            0,
+                            null_mut(),
+                            0,
+                        ),
                         0 => calls::do_step::<M>(null_mut(), 0.0, 1e-3),
                         1 => calls::set_time::<M>(null_mut(), 0.0),
-                        2 => calls::vector::<M>(null_mut(), Call::GetContinuousStateDerivatives, null_mut(), 0),
+                        2 => calls::vector::<M>(
+                            null_mut(),
+                            Call::GetContinuousStateDerivatives,
+                            null_mut(),
+                            0,
+                        ),
                         3 => calls::mode::<M>(null_mut(), Call::EnterEventMode),
                         4 => calls::simple::<M>(null_mut(), Call::Reset),
                         _ => calls::set_fmu_state::<M>(null_mut(), null_mut()),
@@ -978,8 +987,8 @@ impl<M: Model> Run<M> {
     }
 
     fn check(&mut self, call: Call, status: c_int, before: Option<Vec<u8>>, expect: Expect) {
-        status_ok(call.name(), status);
-        if let Some(only) = call.interface() {
+        status_ok(call.name_in(Standard::Fmi2), status);
+        if let Some(only) = call.interface_in(Standard::Fmi2) {
             let mine = if self.kind == ME {
                 sfjrm::fmi::state_machine::Interface::ModelExchange
             } else {
@@ -990,7 +999,7 @@ impl<M: Model> Run<M> {
                     status,
                     ERROR,
                     "{} on an instance of the other interface",
-                    call.name()
+                    call.name_in(Standard::Fmi2)
                 );
             }
         }
@@ -1045,7 +1054,7 @@ impl<M: Model> Run<M> {
         assert!(
             expect.may_fail_into_error,
             "{} returned fmi2Error and changed the instance",
-            call.name()
+            call.name_in(Standard::Fmi2)
         );
         // The failed step entered the error state: the getters work, a step is refused.
         let mut x = 0.0;

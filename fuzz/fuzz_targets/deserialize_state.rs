@@ -28,7 +28,7 @@ use sfjrm::fmi::Model;
 use sfjrm::fmi::description::VarType;
 use sfjrm::fmi::ffi::Component;
 use sfjrm::fmi::ffi::calls;
-use sfjrm::fmi::state_machine::Call;
+use sfjrm::fmi::state_machine::{Call, Standard};
 
 fuzz_target!(|data: &[u8]| {
     let Some((&selector, bytes)) = data.split_first() else {
@@ -144,7 +144,7 @@ fn exercise<M: Model>(api: &Api<M>, c: Component) {
             nx
         };
         // SAFETY: `n` writable values.
-        status_ok(call.name(), unsafe {
+        status_ok(call.name_in(Standard::Fmi2), unsafe {
             calls::vector::<M>(c, call, buf.as_mut_ptr(), n)
         });
     }

@@ -2,7 +2,7 @@
 //! owns a model, the state machine, the argument and value checks, and the status logging. Safe Rust; the C boundary is in `ffi`.
 //!
 //! Every entry point (one public method per FMI function) runs its body through one gate,
-//! `Instance::entry`: the state machine's check of the call ([`Call::allowed_in`]), then the body.
+//! `Instance::entry`: the state machine's check of the call ([`Call::allowed_in_standard`]), then the body.
 //! Inside, a refusal is `Err(status)` whose message is already logged, so `?` carries it out; the
 //! entry returns its status (or its value) to the FFI layer. The entry points of the lifecycle,
 //! the step and the status calls are here, those of the values and derivatives in `values.rs`,

@@ -241,7 +241,10 @@ fn every_entry_point_goes_through_the_gate() {
     inst.set_fatal();
     let refused = |status: Status, call: Call| {
         assert_eq!(status, Status::Error, "{call:?}");
-        let want = format!("{}: not allowed in state \"fatal\"", call.name());
+        let want = format!(
+            "{}: not allowed in state \"fatal\"",
+            call.name_in(Standard::Fmi2)
+        );
         assert_eq!(log.last(), want);
     };
     refused(inst.set_debug_logging(true, &[]), Call::SetDebugLogging);
