@@ -4,9 +4,9 @@ Run from the repository root after `cargo xtask dist`:
 
     .venv/bin/python -m pytest tests [--steps=1e-2,1e-3,1e-4] [--dist-dir=dist]
 
-Closed loop (tests/test_closed_loop.py), one case of your choice against the continuous reference:
+Closed loop (tests/masters/test_closed_loop.py), one case of your choice against the continuous reference:
 
-    .venv/bin/python -m pytest tests/test_closed_loop.py -k cli [--cl-scenario=ofc|sfc] [--cl-step=1e-4]
+    .venv/bin/python -m pytest tests/masters/test_closed_loop.py -k cli [--cl-scenario=ofc|sfc] [--cl-step=1e-4]
         [--cl-stop-time=10] [--cl-tol=3e-2] [--plant NAME=VALUE ...] [--ctrl NAME=VALUE ...]
 """
 

@@ -4,7 +4,7 @@ each model, drawn with matplotlib.
     python -m sfjrm_cosim.icons [DIR]      # default: modelDescription/icon/ of the repository
 
 writes DIR/FlexibleJointPlant.png, DIR/SmcHgoController.png and DIR/EncoderSensor.png. The PNGs are committed beside the
-model descriptions (so that `cargo xtask dist` needs no Python); tests/test_icons.py draws them again
+model descriptions (so that `cargo xtask dist` needs no Python); tests/fmus/test_icons.py draws them again
 and compares the pixels with the committed files.
 """
 

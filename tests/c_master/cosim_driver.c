@@ -1,6 +1,6 @@
 /* A small FMI 2.0 master in C for FlexibleJointPlant and SmcHgoController, co-simulation and model
- * exchange, used by tests/test_memory.py (natively and under valgrind) and, built with mingw-w64
- * against the win64 DLLs, by tests/test_win64.py (under Wine).
+ * exchange, used by tests/c_master/test_memory.py (natively and under valgrind) and, built with mingw-w64
+ * against the win64 DLLs, by tests/c_master/test_win64.py (under Wine).
  *
  * Every argument is KEY=VALUE:
  *   mode=closed-loop|cycles|me-loop
@@ -13,7 +13,7 @@
  *                nValueReferences, fmi3DoStep with lastSuccessfulTime NULL]
  *   cycles:      n=N
  *   me-loop:     n=STEPS h=H theta1_start=X eps=E c.ni=NI  (model exchange, output feedback, classical RK4 of
- *                fixed step H over the 8 states of both, the order of tests/test_threads.py's MeLoop)
+ *                fixed step H over the 8 states of both, the order of tests/fmus/test_threads.py's MeLoop)
  * me-loop prints "theta1 %.17g %a", "xi_hat1 %.17g %a", "refused K" and "state-restore ok".
  * closed-loop prints "theta1 %.17g %a" and "u %.17g %a" at the stop time, plus "refused K" and
  * "state-restore ok"; any unexpected status makes the driver exit with status 1.
@@ -555,7 +555,7 @@ typedef struct {
     fmi2ValueReference v_theta1, v_tau, v_y, v_u;
 } MeLoop;
 
-/* The derivatives at (t, x) (tests/test_threads.py MeLoop.rhs: states, theta1 -> y, u -> tau). */
+/* The derivatives at (t, x) (tests/fmus/test_threads.py MeLoop.rhs: states, theta1 -> y, u -> tau). */
 static void me_rhs(MeLoop *L, double t, const double *x, double *dx, double *theta1, double *u) {
     OK(L->P->SetTime(L->p, t));
     OK(L->P->SetContinuousStates(L->p, x, NXP));

@@ -1,5 +1,5 @@
 /* A small FMI 3.0 master in C for FlexibleJointPlant, SmcHgoController and EncoderSensor, through the
- * fmi3* functions only: tests/test_aarch64.py builds it natively (x86_64) and with
+ * fmi3* functions only: tests/c_master/test_aarch64.py builds it natively (x86_64) and with
  * aarch64-linux-gnu-gcc, runs it on both platforms' libraries (the aarch64 one under qemu-aarch64)
  * and compares what it prints. Built with -ffp-contract=off, so that its own arithmetic (the RK4 of
  * the Model Exchange loop) is the same on both.

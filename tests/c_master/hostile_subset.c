@@ -1,5 +1,5 @@
-/* A subset of the hostile-caller cases of tests/hostile_driver.py, in C, so that they run against
- * the win64 DLLs under Wine as well as against the linux64 libraries (tests/test_win64.py):
+/* A subset of the hostile-caller cases of tests/support/hostile_driver.py, in C, so that they run against
+ * the win64 DLLs under Wine as well as against the linux64 libraries (tests/c_master/test_win64.py):
  * NULL pointers, calls in the wrong state, non-finite and bad step sizes and values, FMU-state
  * pointers that are not states, and corrupt serialized states.
  *

@@ -1,4 +1,4 @@
-/* A small FMI 2.0 co-simulation master in C for EncoderSensor, used by tests/test_win64.py: built with
+/* A small FMI 2.0 co-simulation master in C for EncoderSensor, used by tests/c_master/test_win64.py: built with
  * gcc against the .so and with mingw-w64 against the win64 DLL (run under Wine), it prints every
  * sample so that the two platforms can be compared bit for bit.
  *

@@ -1,6 +1,6 @@
 /* Test-only stand-in for bcryptprimitives.dll, which Wine 8.0 lacks and every Windows 10+ has.
  * Rust's standard library may import its ProcessPrng; this one fills the buffer from advapi32's
- * RtlGenRandom (SystemFunction036). tests/test_win64.py builds it with mingw-w64 and puts it next to
+ * RtlGenRandom (SystemFunction036). tests/c_master/test_win64.py builds it with mingw-w64 and puts it next to
  * the test executables only; it never goes into an archive (a test asserts that). */
 #include <windows.h>
 

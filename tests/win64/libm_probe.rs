@@ -1,4 +1,4 @@
-//! The libm functions the models call, over many arguments, for tests/test_win64.py: built with
+//! The libm functions the models call, over many arguments, for tests/c_master/test_win64.py: built with
 //! rustc for the host and for x86_64-pc-windows-gnu (run under Wine), so that it links the same
 //! math code as the FMU libraries of each platform. Prints one line per call,
 //! `NAME ARG_BITS RESULT_BITS` (hex); the test compares the two platforms' lines in ulps.

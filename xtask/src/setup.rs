@@ -49,7 +49,7 @@ pub const AARCH64_GCC: &[Program] = &[
     },
 ];
 
-/// The programs the tests call (tests/test_exports.py, test_memory.py, test_win64.py), the cross
+/// The programs the tests call (tests/fmus/test_exports.py, test_memory.py, test_win64.py), the cross
 /// linker of the win64 archives among them.
 pub const TEST_PROGRAMS: &[&[Program]] = &[
     &[

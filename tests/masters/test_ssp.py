@@ -39,8 +39,8 @@ from lxml import etree
 from sfjrm_cosim.case import Case
 from sfjrm_cosim.master import cosimulate
 
-HERE = Path(__file__).resolve().parent
-RESULTS = HERE.parent / "results" / "ssp_comparison.md"
+HERE = Path(__file__).resolve().parents[1] / "support"
+RESULTS = HERE.parents[1] / "results" / "ssp_comparison.md"
 SSP = "SfjrmClosedLoop.ssp"
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
       "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -285,7 +285,7 @@ def measured():
         RESULTS.parent.mkdir(parents=True, exist_ok=True)
         RESULTS.write_text(
             f"# dist/{SSP} in SSP importers vs sfjrm_cosim.master.cosimulate (output feedback, the SSD's "
-            f"bindings, 0..{STOP:g} s)\n\nWritten by `.venv/bin/python -m pytest tests/test_ssp.py`.\n\n"
+            f"bindings, 0..{STOP:g} s)\n\nWritten by `.venv/bin/python -m pytest tests/masters/test_ssp.py`.\n\n"
             "| importer | h [s] | compared with | max abs d theta1 [rad] | max abs d u [N.m] |\n|---|---|---|---|---|\n"
             + "".join(f"| {a} | {h:g} | {b} | {d['theta1']:.2e} | {d['u']:.2e} |\n" for a, h, b, d in rows))
 

@@ -1,5 +1,5 @@
-"""Child-process interpreter of tests/test_fuzz.py: runs random sequences of FMI 2.0 calls on one
-FMU's shared library (through the ctypes signatures and loader of tests/hostile_driver.py) and
+"""Child-process interpreter of tests/fmus/test_fuzz.py: runs random sequences of FMI 2.0 calls on one
+FMU's shared library (through the ctypes signatures and loader of tests/support/hostile_driver.py) and
 checks every call against the contract of README.md, "How the FMUs behave towards a master".
 
     python fuzz_driver.py UNZIP_DIR < sequences.jsonl
@@ -22,7 +22,7 @@ step), fmi2SetContinuousStates never a non-finite state or a count other than th
 
 To replay one sequence printed by a failing test:
 
-    echo '<sequence json>' | python tests/fuzz_driver.py UNZIP_DIR
+    echo '<sequence json>' | python tests/support/fuzz_driver.py UNZIP_DIR
 """
 
 import ctypes as C

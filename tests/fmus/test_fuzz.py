@@ -1,6 +1,6 @@
 """Fuzzing the FMUs with random sequences of FMI 2.0 calls (hypothesis), through the FMI 2.0
 functions of dist/<Model>.fmu and, the same sequences, through the FMI 3.0 functions of
-dist/fmi3/<Model>.fmu (tests/fuzz_driver.py's Fmi3Calls: each FMI 2.0 call made by the FMI 3.0
+dist/fmi3/<Model>.fmu (tests/support/fuzz_driver.py's Fmi3Calls: each FMI 2.0 call made by the FMI 3.0
 function that does the same, fmi3DoStep's outputs checked, what FMI 3.0 lacks as functions the FMUs
 refuse).
 
@@ -13,20 +13,20 @@ and communication points (right and wrong), NULL or valid pointers, FMU states g
 serialized and deserialized from valid, corrupted and truncated buffers, fmi2Reset, fmi2Terminate,
 fmi2FreeInstance and fmi2Instantiate again (with valid or refused arguments).
 
-The sequences run in one long-lived child process per FMU (tests/fuzz_driver.py, which holds the
+The sequences run in one long-lived child process per FMU (tests/support/fuzz_driver.py, which holds the
 oracle: status in 0..4, never fmi2Fatal, fmi2Error on a NULL instance, a refused call changes no
 byte of the serialized FMU state except the documented failing-step transition into the error
 state). A crash (a signal) or a call taking longer than CALL_TIMEOUT seconds fails the example
 with the sequence and the call that was running, printed as JSON for replay with
-`echo '<json>' | python tests/fuzz_driver.py UNZIP_DIR`.
+`echo '<json>' | python tests/support/fuzz_driver.py UNZIP_DIR`.
 
 Short run (CI; 200 examples, derandomized, so the same sequences every time):
 
-    pytest tests/test_fuzz.py --dist-dir dist
+    pytest tests/fmus/test_fuzz.py --dist-dir dist
 
 Long run: the environment variable FUZZ_EXAMPLES sets the number of examples, e.g.
 
-    FUZZ_EXAMPLES=20000 pytest tests/test_fuzz.py --dist-dir dist -s
+    FUZZ_EXAMPLES=20000 pytest tests/fmus/test_fuzz.py --dist-dir dist -s
 
 FUZZ_SEED=<int> draws other sequences (with derandomize off). The session ends with a "fuzz"
 section: one summary line per FMU from its (last) child, with sequences, calls, refused calls whose
@@ -49,7 +49,7 @@ import pytest
 from hypothesis import HealthCheck, given, seed, settings
 from hypothesis import strategies as st
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1] / "support"
 FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 STANDARDS = (2, 3)  # the FMI 2.0 archives and the FMI 3.0 ones (dist/fmi3), each EXAMPLES sequences
 CALL_TIMEOUT = 5.0  # seconds for one call (the child announces each call)
@@ -351,7 +351,7 @@ sequences = st.sampled_from(["cs", "me"]).flatmap(lambda kind: st.tuples(
 
 def test_every_function_is_fuzzed():
     from hostile_driver import ME_FUNCTIONS
-    from test_exports import FMI2_CS_FUNCTIONS
+    from exports import FMI2_CS_FUNCTIONS
 
     import fuzz_driver
     assert set(OPS) == FMI2_CS_FUNCTIONS | set(ME_FUNCTIONS)

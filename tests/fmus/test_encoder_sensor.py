@@ -16,7 +16,7 @@ from scipy import stats
 from refusals import expect_refused
 from sensor_io import quantized, quantum
 
-RESULTS = Path(__file__).resolve().parent.parent / "results" / "encoder_sensor.md"
+RESULTS = Path(__file__).resolve().parents[2] / "results" / "encoder_sensor.md"
 
 
 # -- an independent ChaCha20 (RFC 7539 section 2.3, djb's 64-bit counter / 64-bit nonce layout) ------
@@ -195,7 +195,7 @@ def test_noise_is_white_gaussian(make_sensor):
     print(line)
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text("# EncoderSensor: the noise of 1e5 samples through the binary\n\n"
-                       "Written by `.venv/bin/python -m pytest tests/test_encoder_sensor.py -k white`.\n\n"
+                       "Written by `.venv/bin/python -m pytest tests/fmus/test_encoder_sensor.py -k white`.\n\n"
                        f"| n | mean / sigma | bound | variance / sigma^2 | chi-square interval (1 - 1e-6) "
                        f"| max abs acf, lags 1..20 | bound | normaltest p |\n|---|---|---|---|---|---|---|---|\n"
                        f"| {n} | {mean:+.5f} | {4 / math.sqrt(n):.5f} | {var:.5f} | [{lo:.5f}, {hi:.5f}] "

@@ -14,7 +14,7 @@ with a naive integration of the same equations to 1e-5 rad (test_reference_match
 and with itself at rtol 1e-8 to about 1e-7 rad.
 
 Run the case of your choice with the options of conftest.py, e.g.
-    pytest tests/test_closed_loop.py -k cli --ctrl eps=0.001 --cl-step 1e-4
+    pytest tests/masters/test_closed_loop.py -k cli --ctrl eps=0.001 --cl-step 1e-4
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from sfjrm_cosim import closed_loop_reference as ref
 from sfjrm_cosim.case import Case
 from sfjrm_cosim.master import cosimulate
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 STOP = 10.0
 
 XI_HAT_LIMITS = {"xi_hat_limit1": 0.8, "xi_hat_limit2": 1.25, "xi_hat_limit3": 4.0, "xi_hat_limit4": 9.5}
@@ -289,7 +289,7 @@ _table: dict = {}
 
 def write_convergence_table():
     lines = ["# Observed order of convergence of the co-simulated closed loop", "",
-             "Written by `.venv/bin/python -m pytest tests/test_closed_loop.py -k convergence_order`.", "",
+             "Written by `.venv/bin/python -m pytest tests/masters/test_closed_loop.py -k convergence_order`.", "",
              "max |theta1_cosim - theta1_ref| over the run against the continuous-time reference, at steps "
              "h, h/2, h/4; order = log2(e(h) / e(h/2)). Controller defaults, observer_init_from_y = true.", ""]
     for study, rows in _table.items():

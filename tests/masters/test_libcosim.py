@@ -50,7 +50,7 @@ from controller_io import nominal_u
 from sfjrm_cosim.case import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, XI, Case
 from sfjrm_cosim.master import Unit, cosimulate
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1] / "support"
 STEP_NS = 100_000  # 1e-4 s, exact in ns
 STOP = 2.0
 STEPS = int(round(STOP * 1e9 / STEP_NS))

@@ -10,11 +10,11 @@
   (event iterations, nominals, event indicators, FMU states through bytes mid-run, refused calls:
   NaN state, nx/ni other than the model's, time NaN and before the accepted time, NULL arrays,
   fmi2DoStep, calls in the wrong mode): no memcheck error, nothing lost, and the final theta1 and
-  xi_hat1 bit-identical natively, under valgrind and in tests/test_threads.py's Python integrator of
+  xi_hat1 bit-identical natively, under valgrind and in tests/c_master/test_threads.py's Python integrator of
   the same loop through ctypes.
 - fmi3 closed loop: the closed loop above through the FMI 3.0 functions (500 steps, FMU states through
   bytes, 14 refused calls): bit for bit the FMI 2.0 run's final values, no memcheck error, nothing lost.
-- the hostile suites of FMI 2.0 and FMI 3.0 (tests/hostile_driver.py, tests/hostile_fmi3.py) under memcheck.
+- the hostile suites of FMI 2.0 and FMI 3.0 (tests/support/hostile_driver.py, tests/support/hostile_fmi3.py) under memcheck.
 
 valgrind is required: the tests fail (they do not skip) when it is missing.
 """
@@ -31,8 +31,8 @@ import pytest
 
 from fmu_binaries import unzip_all, unzip_both
 
-HERE = Path(__file__).resolve().parent
-SOURCE = HERE / "c_master" / "cosim_driver.c"
+TESTS = Path(__file__).resolve().parents[1]
+SOURCE = TESTS / "c_master" / "cosim_driver.c"
 STOP_TIME = 2.0
 STEP = 1e-4
 CYCLES = 1000
@@ -259,7 +259,7 @@ def all_fmus3(request, tmp_path_factory):
 @pytest.mark.parametrize("fmi", [2, 3], ids=["fmi2", "fmi3"])
 @pytest.mark.parametrize("which", [0, 1, 2], ids=["plant", "controller", "sensor"])
 def test_hostile_suite_memcheck_clean(which, fmi, all_fmus, all_fmus3, valgrind):
-    """Every case of tests/hostile_driver.py (fmi2) or tests/hostile_fmi3.py (fmi3, on the FMI 3.0
+    """Every case of tests/support/hostile_driver.py (fmi2) or tests/support/hostile_fmi3.py (fmi3, on the FMI 3.0
     archive) but those above, under memcheck: every case passes and memcheck reports no error.
     CPython's own uninitialised-value reports inside libpython are suppressed
     (tests/c_master/cpython.supp: only errors whose top frames are in libpython)."""
@@ -273,11 +273,11 @@ def test_hostile_suite_memcheck_clean(which, fmi, all_fmus, all_fmus3, valgrind)
     names = [n for n in cases if n not in BY_DESIGN_INVALID_READS]
     unzipped = all_fmus[which].dir if fmi == 2 else all_fmus3[("FlexibleJointPlant", "SmcHgoController",
                                                                "EncoderSensor")[which]]
-    here = Path(__file__).resolve().parent
+    support = TESTS / "support"
     run = subprocess.run(
-        [*valgrind[:3], f"--suppressions={here / 'c_master' / 'cpython.supp'}", "--errors-for-leak-kinds=none",
-         sys.executable, str(here / "hostile_driver.py"), str(unzipped), *names],
-        capture_output=True, text=True, timeout=600, cwd=here,
+        [*valgrind[:3], f"--suppressions={TESTS / 'c_master' / 'cpython.supp'}", "--errors-for-leak-kinds=none",
+         sys.executable, str(support / "hostile_driver.py"), str(unzipped), *names],
+        capture_output=True, text=True, timeout=600, cwd=support,
         env={"PYTHONMALLOC": "malloc", "PATH": "/usr/bin:/bin"})
     results = [json.loads(line) for line in run.stdout.splitlines() if line.startswith("{")]
     assert [r["case"] for r in results] == names, run.stderr[-3000:]

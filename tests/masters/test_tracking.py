@@ -14,7 +14,7 @@ The reference r is the package's rest-to-rest move 0 -> 1 rad in 2 s from t = 0.
   e = 0, so theta1 follows r to the reference's accuracy, the clamp is never reached, and at the end
   theta1 rests at 1 rad with u = M g L sin(1) holding the link against gravity.
 With r = 0 the law is eq 28 bit for bit: the Rust test a_zero_reference_is_eq28_bit_for_bit shows it
-for the law, and tests/test_job_records.py that the main job's regulation runs print the published
+for the law, and tests/jobs/test_job_records.py that the main job's regulation runs print the published
 numbers.
 """
 

@@ -1,4 +1,4 @@
-"""Shared by tests/test_memory.py, tests/test_threads.py and tests/test_win64.py: the packaged FMUs unzipped, with their
+"""Shared by tests/c_master/test_memory.py, tests/c_master/test_threads.py and tests/c_master/test_win64.py: the packaged FMUs unzipped, with their
 GUID, library and value references read from each modelDescription.xml."""
 
 import xml.etree.ElementTree as ET

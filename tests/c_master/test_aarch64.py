@@ -44,11 +44,11 @@ from fmu_binaries import unzip_all
 from sfjrm_cosim.case import Case
 from sfjrm_cosim.master import cosimulate
 from sfjrm_cosim.trajectory import RestToRest
-from test_exports import dynamic_symbols
+from exports import dynamic_symbols
 from test_win64 import CFLAGS, HOSTILE_CASES, PROBE_N, _tool, ulps
 
-HERE = Path(__file__).resolve().parent
-REPO = HERE.parent
+TESTS = Path(__file__).resolve().parents[1]
+REPO = TESTS.parent
 FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 LABELS = {"FlexibleJointPlant": ("plant", "p"), "SmcHgoController": ("ctrl", "c"), "EncoderSensor": ("sensor", "s")}
 FOLDER, X86_FOLDER = "aarch64-linux", "x86_64-linux"
@@ -137,11 +137,11 @@ def programs(cross_gcc, tmp_path_factory):
     built = {}
     flags = [*CFLAGS, "-ffp-contract=off"]
     for name in ("fmi3_master", "hostile_subset"):
-        src = HERE / "c_master" / f"{name}.c"
+        src = TESTS / "c_master" / f"{name}.c"
         for compiler, exe in (("gcc", out / name), (cross_gcc, out / f"{name}.aarch64")):
             subprocess.run([compiler, *flags, "-o", str(exe), str(src), "-ldl", "-lm"], check=True)
         built[name] = (out / name, out / f"{name}.aarch64")
-    probe = HERE / "win64" / "libm_probe.rs"
+    probe = TESTS / "win64" / "libm_probe.rs"
     rustc = shutil.which("rustc") or str(Path.home() / ".cargo" / "bin" / "rustc")
     subprocess.run([rustc, "-O", "--edition", "2024", "-o", str(out / "libm_probe"), str(probe)], check=True)
     cross = subprocess.run([rustc, "-O", "--edition", "2024", "--target", RUST_TARGET, "-C", f"linker={cross_gcc}",
@@ -402,7 +402,7 @@ def _write_results(request):
     if "closed_loop" not in store:
         return
     lines = ["# aarch64-linux under QEMU against x86_64-linux", "",
-             "Written by `pytest tests/test_aarch64.py` (tests/test_aarch64.py), part of `cargo xtask test`.", "",
+             "Written by `pytest tests/c_master/test_aarch64.py` (tests/c_master/test_aarch64.py), part of `cargo xtask test`.", "",
              "The FMI 3.0 C master (tests/c_master/fmi3_master.c) through the fmi3* functions of each platform's "
              "library, the aarch64 one under qemu-aarch64, against the x86_64 one with glibc's math as this CPU "
              "selects it and with its SSE2 build (as on a CPU without FMA); every printed point of each run:", "",

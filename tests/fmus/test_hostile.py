@@ -4,13 +4,13 @@ bad steps, bad communication points, unknown log categories and double frees, in
 in model exchange (every function of each interface in every state where the standard forbids it,
 those of the other interface everywhere; nx/ni other than the model's; non-finite states and times;
 time set before the last accepted time; FMU states of one interface offered to the other)
-(tests/hostile_driver.py holds the cases and the FMI 2.0 state tables they are derived from). The
-same for the FMI 3.0 entry points of the FMI 3.0 archives dist/fmi3/<Model>.fmu (tests/hostile_fmi3.py:
+(tests/support/hostile_driver.py holds the cases and the FMI 2.0 state tables they are derived from). The
+same for the FMI 3.0 entry points of the FMI 3.0 archives dist/fmi3/<Model>.fmu (tests/support/hostile_fmi3.py:
 the FMI 3.0 state tables, fmi3Instantiate* with NULL or wrong tokens and no logger, nValues other
 than nValueReferences, fmi3DoStep's NULL outputs and lastSuccessfulTime, serialization into buffers
 too small, damaged bytes, and the functions for what the FMUs do not have).
 
-Every case runs in a child process (tests/hostile_driver.py), so that a crash (a signal) or a hang
+Every case runs in a child process (tests/support/hostile_driver.py), so that a crash (a signal) or a hang
 (a timeout) fails that case instead of killing pytest. Cases where a crash is unlikely share a
 child; a case that could crash (NULL pointers, double frees) or hang (step sizes) gets its own.
 When a shared child dies, the case it was running is failed with the last call it announced and
@@ -21,7 +21,7 @@ Each case asserts the contract of README.md ("How the FMUs behave towards a mast
 an Error message through the logger naming the function, no change to the instance (its
 serialized FMU state is the same bytes before and after), and a later allowed call succeeds.
 
-    pytest tests/test_hostile.py --dist-dir dist
+    pytest tests/fmus/test_hostile.py --dist-dir dist
 """
 
 import json
@@ -36,7 +36,7 @@ import pytest
 import hostile_driver as driver
 import hostile_fmi3
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1] / "support"
 FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 BATCH_TIMEOUT = 30.0  # seconds for a child running several cases
 CASE_TIMEOUT = 10.0   # seconds for a child running one case
@@ -180,7 +180,7 @@ def test_state_table_covers_every_function():
     """Both tables used by the state cases name every function that takes an instance: the 34 of
     the co-simulation API and the 10 of model exchange, less fmi2GetTypesPlatform, fmi2GetVersion
     and fmi2Instantiate; each interface allows the other's functions in no state."""
-    from test_exports import FMI2_CS_FUNCTIONS
+    from exports import FMI2_CS_FUNCTIONS
     every = (FMI2_CS_FUNCTIONS | set(driver.ME_FUNCTIONS)) - {
         "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"}
     assert len(driver.ME_FUNCTIONS) == 10
@@ -196,7 +196,7 @@ def test_fmi3_tables_cover_every_function():
     list): the state tables hold those that take an instance, but fmi3FreeInstance and the
     functions for what the FMUs do not have (refused in every state); each interface allows the
     other's functions in no state."""
-    from test_exports import FMI3_FUNCTIONS
+    from exports import FMI3_FUNCTIONS
 
     t = hostile_fmi3
     assert set(t.SIGNATURES3) == FMI3_FUNCTIONS

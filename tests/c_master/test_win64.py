@@ -33,11 +33,11 @@ from pathlib import Path
 import pytest
 
 from fmu_binaries import unzip_all
-from test_exports import EXPORTED, FUNCTION_TYPES, dynamic_symbols
+from exports import EXPORTED, FUNCTION_TYPES, dynamic_symbols
 from test_memory import closed_loop_args, final_values, me_loop_args
 
-HERE = Path(__file__).resolve().parent
-REPO = HERE.parent
+TESTS = Path(__file__).resolve().parents[1]
+REPO = TESTS.parent
 FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 SSP = "SfjrmClosedLoop.ssp"
 # Each SSP and the FMUs it holds.
@@ -133,14 +133,14 @@ def programs(mingw, tmp_path_factory):
     out = tmp_path_factory.mktemp("win64_programs")
     built = {}
     for name in ("cosim_driver", "hostile_subset", "sensor_driver"):
-        src = HERE / "c_master" / f"{name}.c"
+        src = TESTS / "c_master" / f"{name}.c"
         subprocess.run(["gcc", *CFLAGS, "-o", str(out / name), str(src), "-ldl", "-lm"], check=True)
         subprocess.run([mingw, *CFLAGS, "-D__USE_MINGW_ANSI_STDIO=1", "-o", str(out / f"{name}.exe"),
                         str(src)], check=True)
         built[name] = (out / name, out / f"{name}.exe")
     subprocess.run([mingw, *CFLAGS, "-shared", "-o", str(out / STAND_IN),
-                    str(HERE / "win64" / "bcryptprimitives.c"), "-ladvapi32"], check=True)
-    probe = HERE / "win64" / "libm_probe.rs"
+                    str(TESTS / "win64" / "bcryptprimitives.c"), "-ladvapi32"], check=True)
+    probe = TESTS / "win64" / "libm_probe.rs"
     rustc = shutil.which("rustc") or str(Path.home() / ".cargo" / "bin" / "rustc")
     subprocess.run([rustc, "-O", "--edition", "2024", "-o", str(out / "libm_probe"), str(probe)], check=True)
     subprocess.run([rustc, "-O", "--edition", "2024", "--target", RUST_TARGET, "-C", f"linker={mingw}",
@@ -366,10 +366,10 @@ def _write_results(request):
     if not store:
         return
     lines = ["# win64 under Wine against linux64",
-             "", "Written by `pytest tests/test_win64.py` (tests/test_win64.py).", ""]
+             "", "Written by `pytest tests/c_master/test_win64.py` (tests/c_master/test_win64.py).", ""]
     if "closed_loop" in store:
         lines += [f"The C master, the paper's default case (eps = 0.01): co-simulation at h = 1e-4 s to t = "
-                  f"{STOP_TIME:g} s; model exchange (RK4, the steps of tests/test_threads.py) to its end:", "",
+                  f"{STOP_TIME:g} s; model exchange (RK4, the steps of tests/c_master/test_threads.py) to its end:", "",
                   "| feedback | value | linux64 | win64 (Wine) | abs. difference | ulps |",
                   "|---|---|---|---|---|---|", *store["closed_loop"], ""]
     if "libm" in store:

@@ -1,4 +1,4 @@
-"""Child-process driver of tests/test_hostile.py: calls an FMU's shared library directly through
+"""Child-process driver of tests/fmus/test_hostile.py: calls an FMU's shared library directly through
 ctypes with hostile arguments and reports, per case, what happened.
 
     python hostile_driver.py UNZIP_DIR CASE [CASE ...]
@@ -13,7 +13,7 @@ and the FMI 2.0.4 state tables as written below: co-simulation (section 4.2.4) i
 exchange (section 3.2.3) in ALLOWED_ME. An instance refuses every function of the other interface.
 
 UNZIP_DIR of an FMI 3.0 archive (dist/fmi3/<Model>.fmu) runs the FMI 3.0 cases instead
-(tests/hostile_fmi3.py: CASES3, its tables and Ctx3 over the fmi3* functions), see registry().
+(tests/support/hostile_fmi3.py: CASES3, its tables and Ctx3 over the fmi3* functions), see registry().
 """
 
 import ctypes as C

@@ -1,4 +1,4 @@
-"""The FMI 3.0 cases of tests/hostile_driver.py: the fmi3* entry points of an FMI 3.0 archive
+"""The FMI 3.0 cases of tests/support/hostile_driver.py: the fmi3* entry points of an FMI 3.0 archive
 (dist/fmi3/<Model>.fmu) called through ctypes with hostile arguments, co-simulation and model
 exchange. hostile_driver.py runs these (CASES3) when the unzipped description is FMI 3.0; the
 machinery (the log, "changes nothing", the counts) is hostile_driver's Ctx.
