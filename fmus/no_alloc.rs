@@ -5,7 +5,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::ffi::{c_char, c_int, c_void};
 
-use sfjrm::fmi::ffi::{CallbackFunctions, LoggerFn};
+use sfjrm::fmi::ffi::fmi2::{CallbackFunctions, LoggerFn};
 
 pub struct Counting;
 

@@ -6,7 +6,8 @@ use std::ffi::{CString, c_char, c_int, c_void};
 use std::path::Path;
 
 use sfjrm::fmi::ValueRef;
-use sfjrm::fmi::ffi::{CallbackFunctions, Component, EventInfo, LoggerFn};
+use sfjrm::fmi::ffi::Component;
+use sfjrm::fmi::ffi::fmi2::{CallbackFunctions, EventInfo, LoggerFn};
 
 use crate::master::{Fmu, Rhs, STATES};
 

@@ -13,7 +13,8 @@ use std::ffi::{CString, c_char, c_int, c_void};
 use std::path::Path;
 
 use sfjrm::fmi::ValueRef;
-use sfjrm::fmi::ffi::{Boolean3, Component, LogMessage3};
+use sfjrm::fmi::ffi::Component;
+use sfjrm::fmi::ffi::fmi3::{Boolean3, LogMessage3};
 
 use crate::master::{Fmu, Rhs, STATES};
 

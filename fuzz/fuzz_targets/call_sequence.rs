@@ -33,8 +33,11 @@ use std::ptr::{null, null_mut};
 use common::*;
 use libfuzzer_sys::fuzz_target;
 use sfjrm::fmi::Model;
-use sfjrm::fmi::ffi::{Boolean3, Component, EventInfo, FmuState};
-use sfjrm::fmi::ffi::{calls, fmi3};
+use sfjrm::fmi::ffi::fmi2::EventInfo;
+use sfjrm::fmi::ffi::fmi3::Boolean3;
+use sfjrm::fmi::ffi::{Component, FmuState};
+use sfjrm::fmi::ffi::fmi2::calls;
+use sfjrm::fmi::ffi::fmi3::calls as fmi3;
 use sfjrm::fmi::instance::TIME_TOLERANCE;
 use sfjrm::fmi::state_machine::{Call, Interface, Standard, Unsupported};
 

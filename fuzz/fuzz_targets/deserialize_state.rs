@@ -27,7 +27,7 @@ use libfuzzer_sys::fuzz_target;
 use sfjrm::fmi::Model;
 use sfjrm::fmi::description::VarType;
 use sfjrm::fmi::ffi::Component;
-use sfjrm::fmi::ffi::calls;
+use sfjrm::fmi::ffi::fmi2::calls;
 use sfjrm::fmi::state_machine::{Call, Standard};
 
 fuzz_target!(|data: &[u8]| {

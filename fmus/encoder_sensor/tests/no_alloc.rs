@@ -25,7 +25,7 @@ const INTS: [u32; 2] = [vr::counts_per_rev, vr::noise_seed];
 /// As every FMI call: the callbacks outlive the instance.
 unsafe fn started(
     interface: i32,
-    callbacks: &sfjrm::fmi::ffi::CallbackFunctions,
+    callbacks: &sfjrm::fmi::ffi::fmi2::CallbackFunctions,
     period: f64,
 ) -> sfjrm::fmi::ffi::Component {
     let guid = std::ffi::CString::new(GUID).unwrap();

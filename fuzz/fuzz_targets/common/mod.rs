@@ -1,6 +1,6 @@
 //! What the two fuzz targets share: the FMI 2.0 and FMI 3.0 C APIs of a model called in-process
-//! through the adapters the exported `extern "C"` functions delegate to (`sfjrm::fmi::ffi::calls`
-//! and `sfjrm::fmi::ffi::fmi3`, one line each in `export_fmu!`), the loggers of both standards,
+//! through the adapters the exported `extern "C"` functions delegate to (`sfjrm::fmi::ffi::fmi2::calls`
+//! and `sfjrm::fmi::ffi::fmi3::calls`, one line each in `export_fmu!`), the loggers of both standards,
 //! and the invariants the standards and docs/fmi-behaviour.md guarantee for every call.
 //!
 //! A status outside 0..=4 or `fmi2Fatal` is a finding (`Fatal` means the runtime caught a panic;
@@ -15,8 +15,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use sfjrm::fmi::Model;
 use sfjrm::fmi::description::{Causality, VarType};
-use sfjrm::fmi::ffi::{CallbackFunctions, Component, FmuState, LogMessage3};
-use sfjrm::fmi::ffi::{calls, fmi3};
+use sfjrm::fmi::ffi::fmi2::CallbackFunctions;
+use sfjrm::fmi::ffi::fmi3::LogMessage3;
+use sfjrm::fmi::ffi::{Component, FmuState};
+use sfjrm::fmi::ffi::fmi2::calls;
+use sfjrm::fmi::ffi::fmi3::calls as fmi3;
 use sfjrm::fmi::state_machine::{Call, Interface};
 
 pub use sfjrm::models::controller::SmcHgoController as Controller;

@@ -5,7 +5,9 @@
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use super::{Component, LogMessage3, LoggerFn};
+use super::Component;
+use super::fmi2::LoggerFn;
+use super::fmi3::LogMessage3;
 use crate::fmi::instance::{Instance, ToStatus};
 use crate::fmi::logging::{Sink, Status};
 use crate::fmi::model::Model;

@@ -1,4 +1,4 @@
-//! The adapters of the FMI 3.0 functions, as [`calls`](super::calls) has them for FMI 2.0. The
+//! The adapters of the FMI 3.0 functions, as [`fmi2::calls`](crate::fmi::ffi::fmi2::calls) has them for FMI 2.0. The
 //! same [`Instance`] serves both standards: an FMI 3.0 instance differs in the names of its
 //! messages, its table of allowed calls, its instantiation token and the variables only its
 //! description has (`time`, the event indicators'). Where FMI 3.0 passes what FMI 2.0 passes, the
@@ -11,20 +11,20 @@
 use std::ffi::{c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use super::boundary::{CLogger3, NullSink, new_component, text, with};
-use super::calls::{get_as, set_as};
-use super::{Boolean3, Component, LogMessage3, Outcome};
+use super::{Boolean3, LogMessage3};
 use crate::fmi::description::ValueRef;
+use crate::fmi::ffi::adapters::{get_as, set_as};
+use crate::fmi::ffi::boundary::{CLogger3, NullSink, new_component, text, with};
+use crate::fmi::ffi::{Component, Outcome};
 use crate::fmi::instance::{Instance, Scalar};
 use crate::fmi::logging::{Sink, Status};
 use crate::fmi::model::Model;
 use crate::fmi::state_machine::{Call, Interface, Standard};
 
-pub use super::calls::{
-    deserialize_fmu_state, free_fmu_state, free_instance, get_fmu_state, serialize_fmu_state,
-    serialized_fmu_state_size, set_fmu_state, simple,
+pub use crate::fmi::ffi::adapters::{
+    deserialize_fmu_state, free_fmu_state, free_instance, get_fmu_state, mode, serialize_fmu_state,
+    serialized_fmu_state_size, set_continuous_states, set_fmu_state, set_time, simple, vector,
 };
-pub use super::model_exchange::{mode, set_continuous_states, set_time, vector};
 
 /// `fmi3InstantiateCoSimulation` and `fmi3InstantiateModelExchange`: NULL when the strings or the
 /// instance are refused (logged through `logMessage` when there is one; FMI 3.0 allows NULL).
@@ -235,7 +235,7 @@ pub unsafe fn string_access<M: Model>(
         return unsafe { count_mismatch::<M>(c, call, n_vr, n) };
     }
     // SAFETY: forwarded contract.
-    unsafe { super::calls::string_access::<M>(c, call, vr, n, values) }
+    unsafe { crate::fmi::ffi::adapters::string_access::<M>(c, call, vr, n, values) }
 }
 
 /// A function for what these FMUs do not have: the state check, then a logged `Error`.
@@ -325,7 +325,7 @@ pub unsafe fn get_output_derivatives<M: Model>(
         return unsafe { count_mismatch::<M>(c, call, n_vr, n) };
     }
     // SAFETY: forwarded contract.
-    unsafe { super::calls::get_output_derivatives::<M>(c, vr, n, order, out) }
+    unsafe { crate::fmi::ffi::adapters::get_output_derivatives::<M>(c, vr, n, order, out) }
 }
 
 /// `fmi3UpdateDiscreteStates`: `fmi2NewDiscreteStates` with one output per field.
@@ -428,7 +428,7 @@ pub unsafe fn number_of<M: Model>(c: Component, call: Call, out: *mut usize) -> 
 /// `fmi3SetDebugLogging`.
 ///
 /// # Safety
-/// As [`super::calls::set_debug_logging`].
+/// As [`adapters::set_debug_logging`](crate::fmi::ffi::adapters::set_debug_logging).
 pub unsafe fn set_debug_logging<M: Model>(
     c: Component,
     on: Boolean3,
@@ -436,5 +436,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const *const c_char,
 ) -> c_int {
     // SAFETY: forwarded contract.
-    unsafe { super::calls::set_debug_logging::<M>(c, c_int::from(on != 0), n, categories) }
+    unsafe {
+        crate::fmi::ffi::adapters::set_debug_logging::<M>(c, c_int::from(on != 0), n, categories)
+    }
 }

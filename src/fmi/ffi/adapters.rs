@@ -1,85 +1,22 @@
-//! One adapter per FMI function, called by the exported `extern "C"` function of the same name
-//! ([`export_fmu!`](crate::export_fmu)). Each turns the C arguments into Rust values through the
+//! The adapters both standards share: each turns the C arguments into Rust values through the
 //! boundary's checks (a refused argument is logged and carried out by `?`), calls the
-//! [`Instance`] entry point of the call, which checks the state, and returns its status.
+//! [`Instance`] entry point of the call, which checks the state, and returns its status. The
+//! layers [`fmi2`](super::fmi2) and [`fmi3`](super::fmi3) call them with their own C types
+//! converted, beside the adapters of their own functions.
 //!
 //! The order of the checks is part of the behaviour: the arguments first (every array of a call
 //! is checked, so that each bad one is logged), then the state, then the values.
 
 use std::ffi::{c_char, c_int, c_void};
-use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use super::boundary::{CLogger, free_component, new_component, slice, slice_mut, text, with};
+use super::boundary::{free_component, slice, slice_mut, text, with};
 use super::fmu_state_box::{self, snapshot_arg, state_slot, store};
-use super::{Boolean, CallbackFunctions, Component, FmuState, Outcome};
+use super::{Component, FmuState, Outcome};
 use crate::fmi::description::ValueRef;
 use crate::fmi::instance::{Instance, Scalar};
-use crate::fmi::logging::{Sink, Status};
+use crate::fmi::logging::Status;
 use crate::fmi::model::Model;
-use crate::fmi::state_machine::{Call, Interface};
-
-pub use super::model_exchange::{
-    completed_integrator_step, mode, new_discrete_states, set_continuous_states, set_time, vector,
-};
-
-/// `fmi2ModelExchange` and `fmi2CoSimulation` of `fmi2Type`.
-const MODEL_EXCHANGE: c_int = 0;
-const CO_SIMULATION: c_int = 1;
-
-/// `fmi2Instantiate`: NULL when the callbacks, the strings or the instance are refused (logged
-/// through the master's logger when there is one).
-///
-/// # Safety
-/// Pointers are NULL or valid as the standard describes.
-pub unsafe fn instantiate<M: Model>(
-    name: *const c_char,
-    kind: c_int,
-    guid: *const c_char,
-    functions: *const CallbackFunctions,
-    logging_on: Boolean,
-) -> Component {
-    // SAFETY: `functions` is NULL or the master's callback struct.
-    let Some(functions) = (unsafe { functions.as_ref() }) else {
-        return std::ptr::null_mut();
-    };
-    let Some(logger) = functions.logger else {
-        return std::ptr::null_mut();
-    };
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: NULL or a NUL-terminated string.
-        let name_text = unsafe { text(name) };
-        // SAFETY: NULL or a NUL-terminated string.
-        let guid_text = unsafe { text(guid) };
-        let environment = functions.component_environment;
-        let sink = CLogger::new(logger, environment, name_text.unwrap_or("?"));
-        let fail = |sink: &dyn Sink, why: &str| {
-            sink.log(Status::Error, "logStatusError", why);
-            std::ptr::null_mut()
-        };
-        let Some(name) = name_text else {
-            return fail(&sink, "fmi2Instantiate: instanceName is NULL or not UTF-8");
-        };
-        let Some(guid) = guid_text else {
-            return fail(&sink, "fmi2Instantiate: fmuGUID is NULL or not UTF-8");
-        };
-        let interface = match kind {
-            MODEL_EXCHANGE => Interface::ModelExchange,
-            CO_SIMULATION => Interface::CoSimulation,
-            _ => {
-                let why = format!(
-                    "fmi2Instantiate: fmuType {kind} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
-                );
-                return fail(&sink, &why);
-            }
-        };
-        let sink = Box::new(sink);
-        match Instance::<M>::instantiate(name, guid, interface, logging_on != 0, sink) {
-            Ok(instance) => new_component(instance),
-            Err((sink, why)) => fail(&*sink, &why),
-        }
-    }));
-    result.unwrap_or(std::ptr::null_mut())
-}
+use crate::fmi::state_machine::Call;
 
 /// `fmi2FreeInstance`: NULL and foreign pointers are ignored.
 ///
@@ -96,7 +33,7 @@ pub unsafe fn free_instance<M: Model>(c: Component) {
 /// `c` as [`free_instance`]; `categories` NULL or `n` NULL or NUL-terminated strings.
 pub unsafe fn set_debug_logging<M: Model>(
     c: Component,
-    on: Boolean,
+    on: c_int,
     n: usize,
     categories: *const *const c_char,
 ) -> c_int {
@@ -116,26 +53,6 @@ pub unsafe fn set_debug_logging<M: Model>(
     };
     // SAFETY: forwarded contract.
     unsafe { with::<M, _>(c, call, body) }
-}
-
-/// `fmi2SetupExperiment`.
-///
-/// # Safety
-/// `c` as [`free_instance`].
-pub unsafe fn setup_experiment<M: Model>(
-    c: Component,
-    start: f64,
-    stop_defined: Boolean,
-    stop: f64,
-) -> c_int {
-    let body = |inst: &mut Instance<M>| -> Status {
-        inst.trace(Call::SetupExperiment, || {
-            format!("startTime={start}, stopTime={stop}, defined={stop_defined}")
-        });
-        inst.setup_experiment(start, (stop_defined != 0).then_some(stop))
-    };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, Call::SetupExperiment, body) }
 }
 
 /// A call without arguments: `fmi2EnterInitializationMode`, `fmi2Terminate`, ...
@@ -160,35 +77,6 @@ pub unsafe fn simple<M: Model>(c: Component, call: Call) -> c_int {
     unsafe { with::<M, _>(c, call, body) }
 }
 
-/// `fmi2GetReal`, `fmi2GetInteger`.
-///
-/// # Safety
-/// `c` as [`free_instance`]; `vr` NULL or `n` readable values, `out` NULL or `n` writable.
-pub unsafe fn get<M: Model, T: Scalar>(
-    c: Component,
-    call: Call,
-    vr: *const ValueRef,
-    n: usize,
-    out: *mut T,
-) -> c_int {
-    // SAFETY: forwarded contract.
-    unsafe { get_as::<M, T, T>(c, call, vr, n, out, |x| x) }
-}
-
-/// `fmi2GetBoolean` (an `fmi2Boolean` is a C int).
-///
-/// # Safety
-/// As [`get`].
-pub unsafe fn get_boolean<M: Model>(
-    c: Component,
-    vr: *const ValueRef,
-    n: usize,
-    out: *mut Boolean,
-) -> c_int {
-    // SAFETY: forwarded contract.
-    unsafe { get_as::<M, bool, _>(c, Call::GetBoolean, vr, n, out, Boolean::from) }
-}
-
 /// The values of `vr[]`, each written to `value[]` as `to_c` makes it.
 ///
 /// # Safety
@@ -211,35 +99,6 @@ pub(super) unsafe fn get_as<M: Model, T: Scalar, C>(
     };
     // SAFETY: forwarded contract.
     unsafe { with::<M, _>(c, call, body) }
-}
-
-/// `fmi2SetReal`, `fmi2SetInteger`.
-///
-/// # Safety
-/// `c` as [`free_instance`]; `vr` and `values` NULL or `n` readable values.
-pub unsafe fn set<M: Model, T: Scalar>(
-    c: Component,
-    call: Call,
-    vr: *const ValueRef,
-    n: usize,
-    values: *const T,
-) -> c_int {
-    // SAFETY: forwarded contract.
-    unsafe { set_as::<M, T, T>(c, call, vr, n, values, |x| x) }
-}
-
-/// `fmi2SetBoolean`: any non-zero value is true.
-///
-/// # Safety
-/// As [`set`].
-pub unsafe fn set_boolean<M: Model>(
-    c: Component,
-    vr: *const ValueRef,
-    n: usize,
-    values: *const Boolean,
-) -> c_int {
-    // SAFETY: forwarded contract.
-    unsafe { set_as::<M, bool, _>(c, Call::SetBoolean, vr, n, values, |x| x != 0) }
 }
 
 /// `vr[]` set to `value[]`, each read as `from_c` makes it.
@@ -289,32 +148,6 @@ pub unsafe fn string_access<M: Model>(
     unsafe { with::<M, _>(c, call, body) }
 }
 
-/// `fmi2SetRealInputDerivatives`.
-///
-/// # Safety
-/// `c` as [`free_instance`]; `vr`, `order` and `values` NULL or `n` readable values.
-pub unsafe fn set_input_derivatives<M: Model>(
-    c: Component,
-    vr: *const ValueRef,
-    n: usize,
-    order: *const c_int,
-    values: *const f64,
-) -> c_int {
-    let call = Call::SetInputDerivatives;
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        // SAFETY: NULL or `n` value references, by the contract.
-        let vrs = unsafe { slice(inst, call, "vr[]", vr, n) };
-        // SAFETY: NULL or `n` orders, by the contract.
-        let orders = unsafe { slice(inst, call, "order[]", order, n) };
-        // SAFETY: NULL or `n` values, by the contract.
-        let values = unsafe { slice(inst, call, "value[]", values, n) };
-        let (vrs, orders, values) = (vrs?, orders?, values?);
-        Ok(inst.set_real_input_derivatives(vrs, orders, values))
-    };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, body) }
-}
-
 /// `fmi2GetRealOutputDerivatives`.
 ///
 /// # Safety
@@ -340,34 +173,6 @@ pub unsafe fn get_output_derivatives<M: Model>(
     };
     // SAFETY: forwarded contract.
     unsafe { with::<M, _>(c, call, body) }
-}
-
-/// `fmi2DoStep`.
-///
-/// # Safety
-/// `c` as [`free_instance`].
-pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64) -> c_int {
-    let body = |inst: &mut Instance<M>| -> Status {
-        inst.trace(Call::DoStep, || {
-            format!("currentCommunicationPoint={t}, communicationStepSize={h}")
-        });
-        inst.do_step(t, h)
-    };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, Call::DoStep, body) }
-}
-
-/// `fmi2GetDirectionalDerivative`: declared false in the XML, refused.
-///
-/// # Safety
-/// `c` as [`free_instance`].
-pub unsafe fn unsupported<M: Model>(c: Component, call: Call) -> c_int {
-    let why = match call {
-        Call::GetDirectionalDerivative => "not provided (providesDirectionalDerivative = false)",
-        _ => "not provided by this FMU",
-    };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, |inst| inst.unsupported(call, why)) }
 }
 
 /// `fmi2GetFMUstate`: a new state, or `*state` overwritten when it is a live state of this model.
@@ -504,63 +309,73 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     unsafe { with::<M, _>(c, call, body) }
 }
 
-/// `fmi2GetRealStatus`.
+/// A mode change without arguments: `fmi2EnterEventMode`, `fmi2EnterContinuousTimeMode`.
 ///
 /// # Safety
-/// `c` as [`free_instance`]; `value` NULL or writable.
-pub unsafe fn real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> c_int {
-    let read = |inst: &Instance<M>, call| inst.status_real(call, kind);
-    // SAFETY: forwarded contract.
-    unsafe { status_as(c, Call::GetRealStatus, value, read) }
-}
-
-/// `fmi2GetBooleanStatus`.
-///
-/// # Safety
-/// `c` as [`free_instance`]; `value` NULL or writable.
-pub unsafe fn boolean_status<M: Model>(c: Component, kind: c_int, value: *mut Boolean) -> c_int {
-    let read = |inst: &Instance<M>, call| inst.status_boolean(call, kind).map(Boolean::from);
-    // SAFETY: forwarded contract.
-    unsafe { status_as(c, Call::GetBooleanStatus, value, read) }
-}
-
-/// A status call with a value: `read` of the instance written to `*value`.
-///
-/// # Safety
-/// `c` as [`free_instance`]; `value` NULL or writable.
-unsafe fn status_as<M: Model, C>(
-    c: Component,
-    call: Call,
-    value: *mut C,
-    read: impl FnOnce(&Instance<M>, Call) -> Result<C, Status>,
-) -> c_int {
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        // SAFETY: NULL or writable, by the contract.
-        let Some(value) = (unsafe { value.as_mut() }) else {
-            return Err(inst.error(call, "argument value is NULL"));
-        };
-        *value = read(inst, call)?;
-        Ok(Status::Ok)
+/// `c` is NULL or a pointer the master got from `fmi2Instantiate` of this library.
+pub unsafe fn mode<M: Model>(c: Component, call: Call) -> c_int {
+    let body = |inst: &mut Instance<M>| -> Status {
+        inst.trace(call, String::new);
+        match call {
+            Call::EnterEventMode => inst.enter_event_mode(),
+            _ => inst.enter_continuous_time_mode(),
+        }
     };
     // SAFETY: forwarded contract.
     unsafe { with::<M, _>(c, call, body) }
 }
 
-/// `fmi2GetStatus`, `fmi2GetIntegerStatus`, `fmi2GetStringStatus`.
+/// `fmi2SetTime`.
 ///
 /// # Safety
-/// `c` as [`free_instance`]; `value` NULL or writable.
-pub unsafe fn other_status<M: Model>(
-    c: Component,
-    call: Call,
-    kind: c_int,
-    value: *mut c_void,
-) -> c_int {
+/// `c` as [`mode`].
+pub unsafe fn set_time<M: Model>(c: Component, time: f64) -> c_int {
+    let body = |inst: &mut Instance<M>| -> Status {
+        inst.trace(Call::SetTime, || format!("time={time}"));
+        inst.set_time(time)
+    };
+    // SAFETY: forwarded contract.
+    unsafe { with::<M, _>(c, Call::SetTime, body) }
+}
+
+/// `fmi2SetContinuousStates`.
+///
+/// # Safety
+/// `c` as [`mode`]; `x` NULL or `nx` readable values.
+pub unsafe fn set_continuous_states<M: Model>(c: Component, x: *const f64, nx: usize) -> c_int {
+    let call = Call::SetContinuousStates;
     let body = |inst: &mut Instance<M>| -> Outcome {
-        if value.is_null() {
-            return Err(inst.error(call, "argument value is NULL"));
-        }
-        Ok(inst.status_none(call, kind))
+        inst.trace(call, || format!("nx={nx}"));
+        // SAFETY: NULL or `nx` values, by the contract.
+        let x = unsafe { slice(inst, call, "x[]", x, nx) }?;
+        Ok(inst.set_continuous_states(x))
+    };
+    // SAFETY: forwarded contract.
+    unsafe { with::<M, _>(c, call, body) }
+}
+
+/// `fmi2GetDerivatives`, `fmi2GetEventIndicators`, `fmi2GetContinuousStates`,
+/// `fmi2GetNominalsOfContinuousStates`: a vector of `n` values written to `out`.
+///
+/// # Safety
+/// `c` as [`mode`]; `out` NULL or `n` writable values.
+pub unsafe fn vector<M: Model>(c: Component, call: Call, out: *mut f64, n: usize) -> c_int {
+    let body = |inst: &mut Instance<M>| -> Outcome {
+        inst.trace(call, || format!("n={n}"));
+        let what = match call {
+            Call::GetContinuousStateDerivatives => "derivatives[]",
+            Call::GetEventIndicators => "eventIndicators[]",
+            Call::GetContinuousStates => "x[]",
+            _ => "x_nominal[]",
+        };
+        // SAFETY: NULL or room for `n` values, by the contract.
+        let out = unsafe { slice_mut(inst, call, what, out, n) }?;
+        Ok(match call {
+            Call::GetContinuousStateDerivatives => inst.get_derivatives(out),
+            Call::GetEventIndicators => inst.get_event_indicators(out),
+            Call::GetContinuousStates => inst.get_continuous_states(out),
+            _ => inst.get_nominals_of_continuous_states(out),
+        })
     };
     // SAFETY: forwarded contract.
     unsafe { with::<M, _>(c, call, body) }
