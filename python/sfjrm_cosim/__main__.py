@@ -1,6 +1,6 @@
 """Command line of the co-simulation jobs: `python -m sfjrm_cosim JOB ...` or `sfjrm-cosim JOB ...`
-(the console script), from any directory; the defaults read dist/ and write results/ of the
-repository (see sfjrm_cosim.ROOT). Each job that writes a results table records in it its command
+(the console script), from any directory; the defaults read dist/ (or $SFJRM_DIST) and write
+results/ of the repository (see sfjrm_cosim.ROOT). Each job that writes a results table records in it its command
 line and wall time (sfjrm_cosim.provenance).
 
     python -m sfjrm_cosim closed-loop [--step H] [--stop-time T]   the main job (results/closed_loop.*)
@@ -36,7 +36,7 @@ from pathlib import Path
 from fmpy.fmi1 import FMICallException
 
 from sfjrm_cosim import ROOT, closed_loop_job, plant_job, provenance
-from sfjrm_cosim import DIST
+from sfjrm_cosim import DIST, DIST_ENV
 from sfjrm_cosim.case import MASTERS, Case
 from sfjrm_cosim.master import cosimulate, write_csv
 
@@ -209,6 +209,12 @@ def main(argv=None):
 
     args = parser.parse_args(argv)
     origin = provenance.Origin(provenance.command(argv))
+    if args.job in ("closed-loop", "run"):
+        missing = [p for p in (getattr(args, "dist", DIST) / f"{m}.fmu" for m in ("FlexibleJointPlant", "SmcHgoController"))
+                   if not p.is_file()]
+        if missing:
+            parser.error(f"no FMU archive at {missing[0]}: pack them with `cargo xtask dist`, or name their folder "
+                         f"with --dist DIR or ${DIST_ENV}")
     if args.job == "closed-loop":
         closed_loop_job.run(args.out, args.step, args.stop_time, args.output_interval, origin=origin)
     elif args.job == "step-table":
@@ -247,7 +253,7 @@ def main(argv=None):
               f"theta1(end) = {result.theta1[-1]:.4e} rad, max |theta1| = {abs(result.theta1).max():.4f} rad, "
               f"max |u| = {abs(result.u).max():.3f} N.m; wrote {args.out}")
     elif args.job == "bench":
-        from sfjrm_cosim import bench_job  # needs pythonfmu
+        from sfjrm_cosim.bench import job as bench_job  # needs pythonfmu
 
         if args.runs < 1 or args.steps < 1:
             parser.error("--runs and --steps must be >= 1")

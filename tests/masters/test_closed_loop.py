@@ -20,6 +20,10 @@ Run the case of your choice with the options of conftest.py, e.g.
 from __future__ import annotations
 
 import math
+import os
+import shutil
+import subprocess
+import sys
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -342,3 +346,29 @@ def test_cli_case(fmus, cli_closed_loop):
     case = make_case(fmus, o["step"], o["stop_time"], output_feedback=o["output_feedback"],
                      plant=o["plant"], ctrl=o["ctrl"])
     assert_within(compare(case), o["tol"])
+
+
+
+def test_the_archives_are_found_where_sfjrm_dist_names(dist_dir, tmp_path):
+    """$SFJRM_DIST names the folder of the packed FMUs for an installed package: a run from another
+    directory reads the archives there (a copy of dist/) and writes what a run given --dist writes."""
+    moved = tmp_path / "archives"
+    shutil.copytree(dist_dir, moved)
+    env = dict(os.environ, SFJRM_DIST=str(moved))
+    probe = subprocess.run([sys.executable, "-c", "import sfjrm_cosim; from sfjrm_cosim.case import Case; "
+                            "print(sfjrm_cosim.DIST); print(Case().plant_fmu)"],
+                           cwd=tmp_path, env=env, capture_output=True, text=True, check=True)
+    assert probe.stdout.split() == [str(moved), str(moved / "FlexibleJointPlant.fmu")]
+    command = [sys.executable, "-m", "sfjrm_cosim", "run", "--scenario", "ofc", "--stop-time", "0.2", "--out"]
+    by_env = subprocess.run([*command, str(tmp_path / "env.csv")], cwd=tmp_path, env=env,
+                            capture_output=True, text=True)
+    assert by_env.returncode == 0, by_env.stderr
+    given = subprocess.run([*command, str(tmp_path / "given.csv"), "--dist", str(dist_dir)], cwd=tmp_path,
+                           capture_output=True, text=True)
+    assert given.returncode == 0, given.stderr
+    assert (tmp_path / "env.csv").read_bytes() == (tmp_path / "given.csv").read_bytes()
+    empty = tmp_path / "none"
+    empty.mkdir()
+    missing = subprocess.run([*command, str(tmp_path / "x.csv")], cwd=tmp_path,
+                             env=dict(os.environ, SFJRM_DIST=str(empty)), capture_output=True, text=True)
+    assert missing.returncode != 0 and "FlexibleJointPlant.fmu" in missing.stderr, missing.stderr

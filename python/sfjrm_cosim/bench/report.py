@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sfjrm_cosim import bench_rust_results
+from sfjrm_cosim.bench import rust_results as bench_rust_results
 
 PLANT, CONTROLLER = "FlexibleJointPlant", "SmcHgoController"
 PYTHON_PLANT = "FlexibleJointPlantPy"  # the PythonFMU plant's entries in the native file
@@ -318,7 +318,7 @@ def markdown(report: dict) -> str:
                     fmt(c["ours_steps_per_s"]), fmt(c["python_steps_per_s"])] for c in python["pythonfmu"]])
     out.append("")
     if report.get("master"):
-        from sfjrm_cosim.bench_master import section
+        from sfjrm_cosim.bench.master import section
 
         out += section(report["master"])
     out += ["## Method", ""] + [f"- {line}" for line in python["method"]] + [""]

@@ -34,7 +34,11 @@ from pathlib import Path
 
 import numpy as np
 
-from sfjrm_cosim import ROOT, bench_master, bench_probe, bench_report, bench_rust_results
+from sfjrm_cosim import ROOT
+from sfjrm_cosim.bench import master as bench_master
+from sfjrm_cosim.bench import probe as bench_probe
+from sfjrm_cosim.bench import report as bench_report
+from sfjrm_cosim.bench import rust_results as bench_rust_results
 from sfjrm_cosim import DIST
 from sfjrm_cosim.case import Case
 from sfjrm_cosim.master import Unit, run_units

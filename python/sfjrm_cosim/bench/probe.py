@@ -65,7 +65,7 @@ def new_sink() -> defaultdict:
     return defaultdict(list)
 
 
-NOOP_SOURCE = Path(__file__).resolve().parent / "c" / "noop_fmi.c"
+NOOP_SOURCE = Path(__file__).resolve().parents[1] / "c" / "noop_fmi.c"
 
 
 def build_noop(build_dir: Path) -> Path:
