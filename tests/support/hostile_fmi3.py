@@ -384,17 +384,7 @@ def valid_call3(ctx, c, function):
 
 def unsupported_call(ctx, c, function):
     """A call of a function these FMUs do not have, with plausible (non-NULL) arguments."""
-    f = getattr(ctx.lib, function)
-    argtypes = f.argtypes[1:]
-    args = []
-    for t in argtypes:
-        if t is C.c_size_t:
-            args.append(1)
-        elif t in (c_vr3, C.c_double):
-            args.append(t(0))
-        else:  # a pointer: room for one element (or a pointer) of any type
-            args.append(C.cast(C.create_string_buffer(64), t))
-    return lambda: f(c, *args)
+    return H.plausible_call(getattr(ctx.lib, function), c)
 
 
 # --------------------------------------------------------------------------------------------

@@ -18,6 +18,34 @@ macro_rules! export_fmu {
     };
 }
 
+/// The exported functions of one layer (`fmi2` or `fmi3`, its [`Standard`] variant): for each
+/// `name(arguments) -> type = adapter::<more generics>(arguments of the adapter);` an
+/// `unsafe extern "C" fn name` that refuses an instance of the other standard, then calls
+/// `ffi::<layer>::calls::adapter::<Model, more generics>(...)`.
+///
+/// [`Standard`]: crate::fmi::state_machine::Standard
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __layer_functions {
+    ($layer:ident, $standard:ident, $model:ty; $(
+        $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty
+            = $adapter:ident $(::<$($generic:ty),+>)? ($($pass:expr),* $(,)?);
+    )*) => {$(
+        /// # Safety
+        /// Pointers as the standard of the function's name describes; the runtime checks them
+        /// where it can.
+        #[allow(unsafe_code)]
+        #[allow(clippy::too_many_arguments)]
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+            $crate::__refuse_other_standard!($model, $standard, $name, $ret; $($arg)*);
+            // SAFETY: the master keeps the standard's contract for these arguments, which is the
+            // adapter's contract.
+            unsafe { $crate::fmi::ffi::$layer::calls::$adapter::<$model $($(, $generic)+)?>($($pass),*) }
+        }
+    )*};
+}
+
 /// Returns the exported function's refusal when its first argument is an instance of the other
 /// standard ([`refuses_standard`]); functions without an instance (the instantiate functions)
 /// pass.

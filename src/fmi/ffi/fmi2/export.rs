@@ -30,7 +30,7 @@ macro_rules! __fmi2_exports {
                 fmi2::VERSION.as_ptr()
             }
 
-            $crate::__fmi2_functions! { $model;
+            $crate::__layer_functions! { fmi2, Fmi2, $model;
                 fmi2SetDebugLogging(c: Component, on: Boolean, n: usize, cats: *const *const c_char)
                     -> c_int = set_debug_logging(c, on, n, cats);
                 fmi2Instantiate(
@@ -154,27 +154,4 @@ macro_rules! __fmi2_exports {
         }
         pub use fmi2_api::*;
     };
-}
-
-/// The exported functions of [`export_fmu!`](crate::export_fmu): for each
-/// `name(arguments) -> type = adapter::<more generics>(arguments of the adapter);` an
-/// `unsafe extern "C" fn name` that calls `ffi::calls::adapter::<Model, more generics>(...)`.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __fmi2_functions {
-    ($model:ty; $(
-        $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty
-            = $adapter:ident $(::<$($generic:ty),+>)? ($($pass:expr),* $(,)?);
-    )*) => {$(
-        /// # Safety
-        /// Pointers as the FMI 2.0 standard describes; the runtime checks them where it can.
-        #[allow(unsafe_code)]
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
-            $crate::__refuse_other_standard!($model, Fmi2, $name, $ret; $($arg)*);
-            // SAFETY: the master keeps the standard's contract for these arguments, which is the
-            // adapter's contract.
-            unsafe { $crate::fmi::ffi::fmi2::calls::$adapter::<$model $($(, $generic)+)?>($($pass),*) }
-        }
-    )*};
 }

@@ -25,7 +25,7 @@ macro_rules! __fmi3_exports {
                 fmi3::VERSION.as_ptr()
             }
 
-            $crate::__fmi3_functions! { $model;
+            $crate::__layer_functions! { fmi3, Fmi3, $model;
                 fmi3SetDebugLogging(c: Component, on: Boolean3, n: usize, cats: *const *const c_char)
                     -> c_int = set_debug_logging(c, on, n, cats);
                 fmi3InstantiateModelExchange(name: *const c_char, token: *const c_char, _resources: *const c_char, _visible: Boolean3, logging_on: Boolean3, environment: *mut c_void, logger: Option<LogMessage3>)
@@ -178,28 +178,4 @@ macro_rules! __fmi3_exports {
         }
         pub use fmi3_api::*;
     };
-}
-
-/// The exported FMI 3.0 functions of [`export_fmu!`](crate::export_fmu), as
-/// [`__fmi2_functions!`](crate::__fmi2_functions) makes the FMI 2.0 ones, with the adapters of
-/// [`calls`](super::calls).
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __fmi3_functions {
-    ($model:ty; $(
-        $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty
-            = $adapter:ident $(::<$($generic:ty),+>)? ($($pass:expr),* $(,)?);
-    )*) => {$(
-        /// # Safety
-        /// Pointers as the FMI 3.0 standard describes; the runtime checks them where it can.
-        #[allow(unsafe_code)]
-        #[allow(clippy::too_many_arguments)]
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
-            $crate::__refuse_other_standard!($model, Fmi3, $name, $ret; $($arg)*);
-            // SAFETY: the master keeps the standard's contract for these arguments, which is the
-            // adapter's contract.
-            unsafe { $crate::fmi::ffi::fmi3::calls::$adapter::<$model $($(, $generic)+)?>($($pass),*) }
-        }
-    )*};
 }
