@@ -1,9 +1,12 @@
 //! Sequences of FMI 2.0 or FMI 3.0 calls (co-simulation and model exchange) decoded from the
-//! input, on one instance of the plant, the controller or the encoder.
+//! input, on one instance of the plant, the controller or the encoder, through the generic C API
+//! the exported functions call (`sfjrm::fmi::ffi::fmi2::api::fmi2*::<M>`,
+//! `sfjrm::fmi::ffi::fmi3::api::fmi3*::<M>`): an FMI 2.0 instance only ever gets `fmi2*` functions,
+//! an FMI 3.0 instance only `fmi3*` ones.
 //!
 //! Input: a selector byte (bit 0: plant or controller; bit 7: the encoder instead; bit 1:
 //! co-simulation or model exchange; bit 2: logging on; bit 3: FMI 3.0, the instance made by
-//! `fmi3Instantiate...` and every operation through the `fmi3*` adapters: `fmi3EnterInitializationMode`
+//! `fmi3Instantiate...` and every operation through the `fmi3*` functions: `fmi3EnterInitializationMode`
 //! for the experiment, `nValues` other than `nValueReferences` now and then, `fmi3DoStep`'s and
 //! `fmi3UpdateDiscreteStates`'s outputs NULL now and then, the numbers of states and indicators,
 //! the functions for what the FMUs do not have, instantiating without a logger), then operations, each an opcode byte followed by the bytes its arguments
@@ -27,19 +30,19 @@
 
 mod common;
 
-use std::ffi::{c_char, c_int, c_void};
+use std::ffi::{c_char, c_int};
 use std::ptr::{null, null_mut};
 
 use common::*;
 use libfuzzer_sys::fuzz_target;
 use sfjrm::fmi::Model;
 use sfjrm::fmi::ffi::fmi2::EventInfo;
+use sfjrm::fmi::ffi::fmi2::api::*;
 use sfjrm::fmi::ffi::fmi3::Boolean3;
+use sfjrm::fmi::ffi::fmi3::api::*;
 use sfjrm::fmi::ffi::{Component, FmuState};
-use sfjrm::fmi::ffi::fmi2::calls;
-use sfjrm::fmi::ffi::fmi3::calls as fmi3;
 use sfjrm::fmi::instance::TIME_TOLERANCE;
-use sfjrm::fmi::state_machine::{Call, Interface, Standard, Unsupported};
+use sfjrm::fmi::state_machine::{Call, Interface, Unsupported};
 
 const MAX_OPS: usize = 64;
 
@@ -156,8 +159,6 @@ struct Run<M: Model> {
     c: Component,
     kind: c_int,
     logging: bool,
-    /// FMI 3.0: the `fmi3*` functions.
-    fmi3: bool,
     /// Live FMU states of `c`.
     states: Vec<FmuState>,
     /// Serialized states (valid across instances of this model).
@@ -184,10 +185,11 @@ struct Expect {
 
 impl<M: Model> Run<M> {
     fn new(selector: u8) -> Self {
-        let api = Api::<M>::new();
+        let fmi3 = selector & 8 != 0;
+        // FMI 3.0: the `fmi3*` functions, for every operation
+        let api = Api::<M>::new(fmi3);
         let kind = if selector & 2 == 0 { CS } else { ME };
         let logging = selector & 4 != 0;
-        let fmi3 = selector & 8 != 0;
         let mut vrs: Vec<u32> = M::INFO.variables.iter().map(|v| v.vr).collect();
         if fmi3 {
             // `time` and the event indicators' variables (value references 1000 ...)
@@ -208,7 +210,6 @@ impl<M: Model> Run<M> {
             c,
             kind,
             logging,
-            fmi3,
             states: Vec::new(),
             blobs: Vec::new(),
             t: 0.0,
@@ -257,6 +258,7 @@ impl<M: Model> Run<M> {
 
     fn op(&mut self, r: &mut Reader) {
         let c = self.c;
+        let fmi3 = self.api.fmi3;
         let code = r.byte() % 36;
         let mut expect = Expect::default();
         // the instance before the call (not for the two operations that do not use it)
@@ -272,12 +274,18 @@ impl<M: Model> Run<M> {
             match code {
                 0 => {
                     let (start, stop_def, stop) = (r.real(), c_int::from(r.flag()), r.real());
-                    let (st, call) = if self.fmi3 {
-                        let st =
-                            fmi3::enter_initialization_mode::<M>(c, start, stop_def as u8, stop);
+                    let (st, call) = if fmi3 {
+                        let st = fmi3EnterInitializationMode::<M>(
+                            c,
+                            0,
+                            0.0,
+                            start,
+                            stop_def as u8,
+                            stop,
+                        );
                         (st, Call::EnterInitializationMode)
                     } else {
-                        let st = calls::setup_experiment::<M>(c, start, stop_def, stop);
+                        let st = fmi2SetupExperiment::<M>(c, 0, 0.0, start, stop_def, stop);
                         (st, Call::SetupExperiment)
                     };
                     if st == OK {
@@ -287,28 +295,43 @@ impl<M: Model> Run<M> {
                     }
                     (st, call)
                 }
-                1 if self.fmi3 => {
-                    let st = fmi3::enter_initialization_mode::<M>(c, 0.0, 0, 0.0);
+                1 if fmi3 => {
+                    let st = fmi3EnterInitializationMode::<M>(c, 0, 0.0, 0.0, 0, 0.0);
                     if st == OK {
                         (self.t, self.start, self.accepted) = (0.0, Some(0.0), Some(0.0));
                     }
                     (st, Call::EnterInitializationMode)
                 }
                 1 => (
-                    calls::simple::<M>(c, Call::EnterInitializationMode),
+                    fmi2EnterInitializationMode::<M>(c),
                     Call::EnterInitializationMode,
                 ),
                 2 => {
-                    let st = calls::simple::<M>(c, Call::ExitInitializationMode);
+                    let st = if fmi3 {
+                        fmi3ExitInitializationMode::<M>(c)
+                    } else {
+                        fmi2ExitInitializationMode::<M>(c)
+                    };
                     if st == OK || st == WARNING {
                         self.t = self.start.unwrap_or(self.t);
                         self.accepted = self.start;
                     }
                     (st, Call::ExitInitializationMode)
                 }
-                3 => (calls::simple::<M>(c, Call::Terminate), Call::Terminate),
+                3 => {
+                    let st = if fmi3 {
+                        fmi3Terminate::<M>(c)
+                    } else {
+                        fmi2Terminate::<M>(c)
+                    };
+                    (st, Call::Terminate)
+                }
                 4 => {
-                    let st = calls::simple::<M>(c, Call::Reset);
+                    let st = if fmi3 {
+                        fmi3Reset::<M>(c)
+                    } else {
+                        fmi2Reset::<M>(c)
+                    };
                     if st == OK {
                         (self.t, self.start, self.accepted) = (0.0, Some(0.0), Some(0.0));
                     }
@@ -329,51 +352,38 @@ impl<M: Model> Run<M> {
                             vals.as_mut_ptr()
                         },
                     );
-                    if self.fmi3 {
+                    if fmi3 {
                         let st = if code == 5 {
-                            fmi3::get::<M, f64>(c, Call::GetFloat64, pv, n, px, n_values)
+                            fmi3GetFloat64::<M>(c, pv, n, px, n_values)
                         } else {
-                            fmi3::set::<M, f64>(c, Call::SetFloat64, pv, n, px, n_values)
+                            fmi3SetFloat64::<M>(c, pv, n, px, n_values)
                         };
                         self.expect_count(st, n, n_values);
                         (st, [Call::GetFloat64, Call::SetFloat64][code as usize - 5])
                     } else if code == 5 {
-                        (
-                            calls::get::<M, f64>(c, Call::GetFloat64, pv, n, px),
-                            Call::GetFloat64,
-                        )
+                        (fmi2GetReal::<M>(c, pv, n, px), Call::GetFloat64)
                     } else {
-                        (
-                            calls::set::<M, f64>(c, Call::SetFloat64, pv, n, px),
-                            Call::SetFloat64,
-                        )
+                        (fmi2SetReal::<M>(c, pv, n, px), Call::SetFloat64)
                     }
                 }
                 7 | 8 => {
                     let vr = [self.vr(r)];
                     let mut v = [r.u32() as i32];
-                    if self.fmi3 {
+                    if fmi3 {
                         let st = if code == 7 {
-                            fmi3::get::<M, i32>(
-                                c,
-                                Call::GetInt32,
-                                vr.as_ptr(),
-                                1,
-                                v.as_mut_ptr(),
-                                1,
-                            )
+                            fmi3GetInt32::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr(), 1)
                         } else {
-                            fmi3::set::<M, i32>(c, Call::SetInt32, vr.as_ptr(), 1, v.as_ptr(), 1)
+                            fmi3SetInt32::<M>(c, vr.as_ptr(), 1, v.as_ptr(), 1)
                         };
                         (st, [Call::GetInt32, Call::SetInt32][code as usize - 7])
                     } else if code == 7 {
                         (
-                            calls::get::<M, i32>(c, Call::GetInt32, vr.as_ptr(), 1, v.as_mut_ptr()),
+                            fmi2GetInteger::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr()),
                             Call::GetInt32,
                         )
                     } else {
                         (
-                            calls::set::<M, i32>(c, Call::SetInt32, vr.as_ptr(), 1, v.as_ptr()),
+                            fmi2SetInteger::<M>(c, vr.as_ptr(), 1, v.as_ptr()),
                             Call::SetInt32,
                         )
                     }
@@ -381,22 +391,22 @@ impl<M: Model> Run<M> {
                 9 | 10 => {
                     let vr = [self.vr(r)];
                     let mut v = [c_int::from(r.byte()) - 1];
-                    if self.fmi3 {
+                    if fmi3 {
                         let mut b: [Boolean3; 1] = [v[0] as u8];
                         let st = if code == 9 {
-                            fmi3::get_boolean::<M>(c, vr.as_ptr(), 1, b.as_mut_ptr(), 1)
+                            fmi3GetBoolean::<M>(c, vr.as_ptr(), 1, b.as_mut_ptr(), 1)
                         } else {
-                            fmi3::set_boolean::<M>(c, vr.as_ptr(), 1, b.as_ptr(), 1)
+                            fmi3SetBoolean::<M>(c, vr.as_ptr(), 1, b.as_ptr(), 1)
                         };
                         (st, [Call::GetBoolean, Call::SetBoolean][code as usize - 9])
                     } else if code == 9 {
                         (
-                            calls::get_boolean::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr()),
+                            fmi2GetBoolean::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr()),
                             Call::GetBoolean,
                         )
                     } else {
                         (
-                            calls::set_boolean::<M>(c, vr.as_ptr(), 1, v.as_ptr()),
+                            fmi2SetBoolean::<M>(c, vr.as_ptr(), 1, v.as_ptr()),
                             Call::SetBoolean,
                         )
                     }
@@ -410,10 +420,10 @@ impl<M: Model> Run<M> {
                     let h = [1e-3, 1e-4, 1e-4, 1e-2][r.byte() as usize % 4];
                     let h = if r.byte() % 8 == 7 { r.real() } else { h };
                     expect.may_fail_into_error = true;
-                    let st = if self.fmi3 {
+                    let st = if fmi3 {
                         self.step3(c, t, h, r.byte() % 16 == 15)
                     } else {
-                        calls::do_step::<M>(c, t, h)
+                        fmi2DoStep::<M>(c, t, h, 0)
                     };
                     if st == OK || st == WARNING {
                         self.t = t + h;
@@ -422,12 +432,8 @@ impl<M: Model> Run<M> {
                 }
                 12 => {
                     let mut s: FmuState = null_mut();
-                    let slot = if r.null() {
-                        null_mut()
-                    } else {
-                        &mut s as *mut FmuState
-                    };
-                    let st = calls::get_fmu_state::<M>(c, slot);
+                    let slot = if r.null() { None } else { Some(&mut s) };
+                    let st = self.api.get_state_into(c, slot);
                     if st == OK && !s.is_null() {
                         self.states.push(s);
                     }
@@ -435,7 +441,7 @@ impl<M: Model> Run<M> {
                 }
                 13 => {
                     let s = self.state(r);
-                    let st = calls::set_fmu_state::<M>(c, s);
+                    let st = self.api.set_state(c, s);
                     if st == OK {
                         // the state's times: not tracked
                         (self.start, self.accepted) = (None, None);
@@ -446,11 +452,11 @@ impl<M: Model> Run<M> {
                     let i = r.byte() as usize;
                     if self.states.is_empty() || r.null() {
                         let mut s = self.garbage(r);
-                        (calls::free_fmu_state::<M>(c, &mut s), Call::FreeFmuState)
+                        (self.api.free_state(c, &mut s), Call::FreeFmuState)
                     } else {
                         let k = i % self.states.len();
                         let mut s = self.states[k];
-                        let st = calls::free_fmu_state::<M>(c, &mut s);
+                        let st = self.api.free_state(c, &mut s);
                         if st == OK {
                             assert!(s.is_null(), "fmi2FreeFMUstate did not clear the slot");
                             self.states.swap_remove(k);
@@ -462,13 +468,20 @@ impl<M: Model> Run<M> {
                     // size and serialize, with a buffer too small now and then
                     let s = self.state(r);
                     let mut size = 0usize;
-                    let st = calls::serialized_fmu_state_size::<M>(c, s, &mut size);
+                    let st = if fmi3 {
+                        fmi3SerializedFMUStateSize::<M>(c, s, &mut size)
+                    } else {
+                        fmi2SerializedFMUstateSize::<M>(c, s, &mut size)
+                    };
                     status_ok("fmi2SerializedFMUstateSize", st);
                     let short = (r.byte() % 4 == 3) as usize * (1 + r.byte() as usize);
                     let n = size.saturating_sub(short);
                     let mut buf = vec![0u8; n.max(1)];
-                    let st =
-                        calls::serialize_fmu_state::<M>(c, s, buf.as_mut_ptr().cast::<c_char>(), n);
+                    let st = if fmi3 {
+                        fmi3SerializeFMUState::<M>(c, s, buf.as_mut_ptr(), n)
+                    } else {
+                        fmi2SerializeFMUstate::<M>(c, s, buf.as_mut_ptr().cast::<c_char>(), n)
+                    };
                     if st == OK {
                         assert_eq!(
                             short, 0,
@@ -497,12 +510,17 @@ impl<M: Model> Run<M> {
                         _ => {}
                     }
                     let st = if r.null() {
-                        calls::deserialize_fmu_state::<M>(
-                            c,
-                            bytes.as_ptr().cast(),
-                            bytes.len(),
-                            null_mut(),
-                        )
+                        // a NULL slot for the state
+                        if fmi3 {
+                            fmi3DeserializeFMUState::<M>(c, bytes.as_ptr(), bytes.len(), null_mut())
+                        } else {
+                            fmi2DeSerializeFMUstate::<M>(
+                                c,
+                                bytes.as_ptr().cast(),
+                                bytes.len(),
+                                null_mut(),
+                            )
+                        }
                     } else {
                         let mut s = null_mut();
                         let st = self.api.deserialize(c, &bytes, &mut s);
@@ -519,11 +537,15 @@ impl<M: Model> Run<M> {
                     };
                     (st, Call::DeserializeFmuState)
                 }
-                17 => (
-                    calls::mode::<M>(c, Call::EnterEventMode),
-                    Call::EnterEventMode,
-                ),
-                18 if self.fmi3 => {
+                17 => {
+                    let st = if fmi3 {
+                        fmi3EnterEventMode::<M>(c)
+                    } else {
+                        fmi2EnterEventMode::<M>(c)
+                    };
+                    (st, Call::EnterEventMode)
+                }
+                18 if fmi3 => {
                     let mut flags: [Boolean3; 5] = [7; 5];
                     let mut next = -1.0;
                     let p: [*mut Boolean3; 5] = std::array::from_fn(|k| {
@@ -538,7 +560,7 @@ impl<M: Model> Run<M> {
                     } else {
                         &mut next as *mut f64
                     };
-                    let st = fmi3::update_discrete_states::<M>(c, p[0], p[1], p[2], p[3], p[4], pt);
+                    let st = fmi3UpdateDiscreteStates::<M>(c, p[0], p[1], p[2], p[3], p[4], pt);
                     if st == OK {
                         assert!(
                             flags[..4] == [0; 4] && flags[4] <= 1,
@@ -561,16 +583,17 @@ impl<M: Model> Run<M> {
                     } else {
                         &mut info as *mut EventInfo
                     };
-                    (
-                        calls::new_discrete_states::<M>(c, p),
-                        Call::UpdateDiscreteStates,
-                    )
+                    (fmi2NewDiscreteStates::<M>(c, p), Call::UpdateDiscreteStates)
                 }
-                19 => (
-                    calls::mode::<M>(c, Call::EnterContinuousTimeMode),
-                    Call::EnterContinuousTimeMode,
-                ),
-                20 if self.fmi3 => {
+                19 => {
+                    let st = if fmi3 {
+                        fmi3EnterContinuousTimeMode::<M>(c)
+                    } else {
+                        fmi2EnterContinuousTimeMode::<M>(c)
+                    };
+                    (st, Call::EnterContinuousTimeMode)
+                }
+                20 if fmi3 => {
                     let (mut e, mut s): (Boolean3, Boolean3) = (7, 7);
                     let pe = if r.null() {
                         null_mut()
@@ -582,7 +605,7 @@ impl<M: Model> Run<M> {
                     } else {
                         &mut s as *mut Boolean3
                     };
-                    let st = fmi3::completed_integrator_step::<M>(c, pe, ps);
+                    let st = fmi3CompletedIntegratorStep::<M>(c, 0, pe, ps);
                     if st == OK {
                         assert!(e == 0 && s == 0, "fmi3CompletedIntegratorStep: ({e}, {s})");
                     }
@@ -600,7 +623,7 @@ impl<M: Model> Run<M> {
                     } else {
                         &mut s as *mut c_int
                     };
-                    let st = calls::completed_integrator_step::<M>(c, pe, ps);
+                    let st = fmi2CompletedIntegratorStep::<M>(c, 0, pe, ps);
                     if st == OK {
                         assert!(
                             e == 0 && s == 0,
@@ -618,7 +641,12 @@ impl<M: Model> Run<M> {
                         _ => r.real(),
                     };
                     expect.set_time = Some(t);
-                    (calls::set_time::<M>(c, t), Call::SetTime)
+                    let st = if fmi3 {
+                        fmi3SetTime::<M>(c, t)
+                    } else {
+                        fmi2SetTime::<M>(c, t)
+                    };
+                    (st, Call::SetTime)
                 }
                 22 => {
                     let n = self.length(r, self.api.nx());
@@ -634,10 +662,12 @@ impl<M: Model> Run<M> {
                     let is_null = r.null();
                     expect.set_states = Some(((!is_null).then(|| x[..n].to_vec()), n));
                     let p = if is_null { null() } else { x.as_ptr() };
-                    (
-                        calls::set_continuous_states::<M>(c, p, n),
-                        Call::SetContinuousStates,
-                    )
+                    let st = if fmi3 {
+                        fmi3SetContinuousStates::<M>(c, p, n)
+                    } else {
+                        fmi2SetContinuousStates::<M>(c, p, n)
+                    };
+                    (st, Call::SetContinuousStates)
                 }
                 23..=26 => {
                     let call = [
@@ -658,9 +688,21 @@ impl<M: Model> Run<M> {
                     } else {
                         (out.as_mut_ptr(), n)
                     };
-                    (calls::vector::<M>(c, call, p, n), call)
+                    let get: GetVector = match (fmi3, call) {
+                        (true, Call::GetContinuousStateDerivatives) => {
+                            fmi3GetContinuousStateDerivatives::<M>
+                        }
+                        (true, Call::GetEventIndicators) => fmi3GetEventIndicators::<M>,
+                        (true, Call::GetContinuousStates) => fmi3GetContinuousStates::<M>,
+                        (true, _) => fmi3GetNominalsOfContinuousStates::<M>,
+                        (false, Call::GetContinuousStateDerivatives) => fmi2GetDerivatives::<M>,
+                        (false, Call::GetEventIndicators) => fmi2GetEventIndicators::<M>,
+                        (false, Call::GetContinuousStates) => fmi2GetContinuousStates::<M>,
+                        (false, _) => fmi2GetNominalsOfContinuousStates::<M>,
+                    };
+                    (get(c, p, n), call)
                 }
-                27 if self.fmi3 => {
+                27 if fmi3 => {
                     // no input derivatives in FMI 3.0: the numbers of states and indicators
                     let call = if r.flag() {
                         Call::GetNumberOfContinuousStates
@@ -673,23 +715,22 @@ impl<M: Model> Run<M> {
                     } else {
                         &mut n as *mut usize
                     };
-                    let st = fmi3::number_of::<M>(c, call, p);
+                    let (st, want) = if call == Call::GetNumberOfContinuousStates {
+                        (fmi3GetNumberOfContinuousStates::<M>(c, p), self.api.nx())
+                    } else {
+                        (fmi3GetNumberOfEventIndicators::<M>(c, p), self.api.ni())
+                    };
                     if st == OK {
-                        let want = if call == Call::GetNumberOfContinuousStates {
-                            self.api.nx()
-                        } else {
-                            self.api.ni()
-                        };
-                        assert_eq!(n, want, "{}", call.name_in(Standard::Fmi2));
+                        assert_eq!(n, want, "{}", call.name_in(self.api.standard()));
                     }
                     (st, call)
                 }
-                28 if self.fmi3 => {
+                28 if fmi3 => {
                     let vr = [self.vr(r), self.vr(r)];
                     let order = [c_int::from(r.byte() % 6) - 1; 2];
                     let mut v = [r.real(); 2];
                     let n_values = self.n_values(r, 1);
-                    let st = fmi3::get_output_derivatives::<M>(
+                    let st = fmi3GetOutputDerivatives::<M>(
                         c,
                         vr.as_ptr(),
                         1,
@@ -706,7 +747,7 @@ impl<M: Model> Run<M> {
                     let mut v = [r.real()];
                     if code == 27 {
                         (
-                            calls::set_input_derivatives::<M>(
+                            fmi2SetRealInputDerivatives::<M>(
                                 c,
                                 vr.as_ptr(),
                                 1,
@@ -717,7 +758,7 @@ impl<M: Model> Run<M> {
                         )
                     } else {
                         (
-                            calls::get_output_derivatives::<M>(
+                            fmi2GetRealOutputDerivatives::<M>(
                                 c,
                                 vr.as_ptr(),
                                 1,
@@ -740,8 +781,8 @@ impl<M: Model> Run<M> {
                     let on = c_int::from(r.flag() && self.logging);
                     let n = (r.byte() % 2) as usize;
                     let cats = if n == 0 { null() } else { pick.as_ptr() };
-                    if self.fmi3 {
-                        let st = fmi3::set_debug_logging::<M>(c, on as u8, n, cats);
+                    if fmi3 {
+                        let st = fmi3SetDebugLogging::<M>(c, on as u8, n, cats);
                         return self.check(
                             Call::SetDebugLogging,
                             st,
@@ -750,17 +791,13 @@ impl<M: Model> Run<M> {
                         );
                     }
                     (
-                        calls::set_debug_logging::<M>(
-                            c,
-                            on,
-                            n,
-                            if n == 0 { null() } else { pick.as_ptr() },
-                        ),
+                        fmi2SetDebugLogging::<M>(c, on, n, cats),
                         Call::SetDebugLogging,
                     )
                 }
-                30 | 32 if self.fmi3 => {
+                30 | 32 if fmi3 => {
                     // what the FMUs do not have: Error in every state
+                    let k = r.byte() as usize % 6;
                     let call = [
                         Call::Unsupported(Unsupported::fmi3GetFloat32),
                         Call::EnterStepMode,
@@ -768,13 +805,32 @@ impl<M: Model> Run<M> {
                         Call::ExitConfigurationMode,
                         Call::EvaluateDiscreteStates,
                         Call::GetAdjointDerivative,
-                    ][r.byte() as usize % 6];
-                    let st = fmi3::unsupported::<M>(c, call, "not provided");
+                    ][k];
+                    let (unknown, known) = ([self.api.output], [self.vrs[0]]);
+                    let (seed, mut sensitivity, mut x) = ([1.0], [0.0], [0.0f32]);
+                    let st = match k {
+                        0 => fmi3GetFloat32::<M>(c, unknown.as_ptr(), 1, x.as_mut_ptr(), 1),
+                        1 => fmi3EnterStepMode::<M>(c),
+                        2 => fmi3EnterConfigurationMode::<M>(c),
+                        3 => fmi3ExitConfigurationMode::<M>(c),
+                        4 => fmi3EvaluateDiscreteStates::<M>(c),
+                        _ => fmi3GetAdjointDerivative::<M>(
+                            c,
+                            unknown.as_ptr(),
+                            1,
+                            known.as_ptr(),
+                            1,
+                            seed.as_ptr(),
+                            1,
+                            sensitivity.as_mut_ptr(),
+                            1,
+                        ),
+                    };
                     assert_eq!(
-                        status_ok(call.name_in(Standard::Fmi2), st),
+                        status_ok(call.name_in(self.api.standard()), st),
                         ERROR,
                         "{}",
-                        call.name_in(Standard::Fmi2)
+                        call.name_in(self.api.standard())
                     );
                     (st, call)
                 }
@@ -783,53 +839,64 @@ impl<M: Model> Run<M> {
                     let mut x = 0.0;
                     let mut b = 0;
                     if r.flag() {
-                        (
-                            calls::real_status::<M>(c, kind, &mut x),
-                            Call::GetRealStatus,
-                        )
+                        (fmi2GetRealStatus::<M>(c, kind, &mut x), Call::GetRealStatus)
                     } else {
                         (
-                            calls::boolean_status::<M>(c, kind, &mut b),
+                            fmi2GetBooleanStatus::<M>(c, kind, &mut b),
                             Call::GetBooleanStatus,
                         )
                     }
                 }
-                31 if self.fmi3 => (
-                    fmi3::unsupported::<M>(c, Call::GetDirectionalDerivative, "not provided"),
-                    Call::GetDirectionalDerivative,
-                ),
-                31 => (
-                    calls::unsupported::<M>(c, Call::GetDirectionalDerivative),
-                    Call::GetDirectionalDerivative,
-                ),
-                32 => (calls::simple::<M>(c, Call::CancelStep), Call::CancelStep),
+                31 => {
+                    // not provided: one unknown (the output) against one known
+                    let (unknown, known) = ([self.api.output], [self.vrs[0]]);
+                    let (seed, mut sensitivity) = ([1.0], [0.0]);
+                    let st = if fmi3 {
+                        fmi3GetDirectionalDerivative::<M>(
+                            c,
+                            unknown.as_ptr(),
+                            1,
+                            known.as_ptr(),
+                            1,
+                            seed.as_ptr(),
+                            1,
+                            sensitivity.as_mut_ptr(),
+                            1,
+                        )
+                    } else {
+                        fmi2GetDirectionalDerivative::<M>(
+                            c,
+                            unknown.as_ptr(),
+                            1,
+                            known.as_ptr(),
+                            1,
+                            seed.as_ptr(),
+                            sensitivity.as_mut_ptr(),
+                        )
+                    };
+                    (st, Call::GetDirectionalDerivative)
+                }
+                32 => (fmi2CancelStep::<M>(c), Call::CancelStep),
                 33 => {
                     // a call on a NULL instance
                     let pick = r.byte() % 6;
-                    let st = match pick {
-                        0 if self.fmi3 => self.step3(null_mut(), 0.0, 1e-3, false),
-                        4 if self.fmi3 => {
-                            fmi3::enter_initialization_mode::<M>(null_mut(), 0.0, 0, 0.0)
+                    let st = match (fmi3, pick) {
+                        (true, 0) => self.step3(null_mut(), 0.0, 1e-3, false),
+                        (true, 1) => fmi3SetTime::<M>(null_mut(), 0.0),
+                        (true, 2) => {
+                            fmi3GetContinuousStateDerivatives::<M>(null_mut(), null_mut(), 0)
                         }
-                        5 if self.fmi3 => fmi3::get::<M, f64>(
-                            null_mut(),
-                            Call::GetFloat64,
-                            null(),
-                            0,
-                            null_mut(),
-                            0,
-                        ),
-                        0 => calls::do_step::<M>(null_mut(), 0.0, 1e-3),
-                        1 => calls::set_time::<M>(null_mut(), 0.0),
-                        2 => calls::vector::<M>(
-                            null_mut(),
-                            Call::GetContinuousStateDerivatives,
-                            null_mut(),
-                            0,
-                        ),
-                        3 => calls::mode::<M>(null_mut(), Call::EnterEventMode),
-                        4 => calls::simple::<M>(null_mut(), Call::Reset),
-                        _ => calls::set_fmu_state::<M>(null_mut(), null_mut()),
+                        (true, 3) => fmi3EnterEventMode::<M>(null_mut()),
+                        (true, 4) => {
+                            fmi3EnterInitializationMode::<M>(null_mut(), 0, 0.0, 0.0, 0, 0.0)
+                        }
+                        (true, _) => fmi3GetFloat64::<M>(null_mut(), null(), 0, null_mut(), 0),
+                        (false, 0) => fmi2DoStep::<M>(null_mut(), 0.0, 1e-3, 0),
+                        (false, 1) => fmi2SetTime::<M>(null_mut(), 0.0),
+                        (false, 2) => fmi2GetDerivatives::<M>(null_mut(), null_mut(), 0),
+                        (false, 3) => fmi2EnterEventMode::<M>(null_mut()),
+                        (false, 4) => fmi2Reset::<M>(null_mut()),
+                        (false, _) => fmi2SetFMUstate::<M>(null_mut(), null_mut()),
                     };
                     assert_eq!(
                         status_ok("a call on NULL", st),
@@ -842,7 +909,7 @@ impl<M: Model> Run<M> {
                     // free and instantiate again, either interface, or a refused instantiation
                     let kind = c_int::from(r.byte() % 3) - (r.byte() % 2) as c_int;
                     let bad_guid = r.byte() % 8 == 7;
-                    let other = if self.fmi3 {
+                    let other = if self.api.fmi3 {
                         // the FMI 2.0 GUID is a wrong token; no logger now and then
                         let kind = if kind == ME { ME } else { CS };
                         let token = if bad_guid {
@@ -889,18 +956,20 @@ impl<M: Model> Run<M> {
                 _ => {
                     // fmi2Get/SetString: refused by these models (no String variables)
                     let vr = [self.vr(r)];
-                    let v: [*const c_char; 1] = [c"x".as_ptr()];
+                    let mut v: [*const c_char; 1] = [c"x".as_ptr()];
                     let call = if r.flag() {
                         Call::GetString
                     } else {
                         Call::SetString
                     };
-                    if self.fmi3 {
-                        let n_values = self.n_values(r, 1);
-                        let p = v.as_ptr() as *const c_void;
-                        let st =
-                            fmi3::string_access::<M>(c, call, vr.as_ptr(), 1, p, n_values.min(1));
-                        self.expect_count(st, 1, n_values.min(1));
+                    if self.api.fmi3 {
+                        let n_values = self.n_values(r, 1).min(1);
+                        let st = if call == Call::GetString {
+                            fmi3GetString::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr(), n_values)
+                        } else {
+                            fmi3SetString::<M>(c, vr.as_ptr(), 1, v.as_ptr(), n_values)
+                        };
+                        self.expect_count(st, 1, n_values);
                         return self.check(
                             call,
                             st,
@@ -908,16 +977,12 @@ impl<M: Model> Run<M> {
                             expect,
                         );
                     }
-                    (
-                        calls::string_access::<M>(
-                            c,
-                            call,
-                            vr.as_ptr(),
-                            1,
-                            v.as_ptr() as *const c_void,
-                        ),
-                        call,
-                    )
+                    let st = if call == Call::GetString {
+                        fmi2GetString::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr())
+                    } else {
+                        fmi2SetString::<M>(c, vr.as_ptr(), 1, v.as_ptr())
+                    };
+                    (st, call)
                 }
             }
         };
@@ -927,7 +992,7 @@ impl<M: Model> Run<M> {
 
     /// FMI 3.0: `nValues` for `n` value references, now and then another.
     fn n_values(&self, r: &mut Reader, n: usize) -> usize {
-        if self.fmi3 && r.byte() % 8 == 7 {
+        if self.api.fmi3 && r.byte() % 8 == 7 {
             [n + 1, n.wrapping_sub(1), 0, usize::MAX][r.byte() as usize % 4]
         } else {
             n
@@ -955,10 +1020,10 @@ impl<M: Model> Run<M> {
         let [a, b, e] = flags.each_mut().map(|f| f as *mut Boolean3);
         let st = if null_outputs {
             // SAFETY: NULL outputs, which the adapter refuses before writing.
-            unsafe { fmi3::do_step::<M>(c, t, h, a, null_mut(), e, &mut last) }
+            unsafe { fmi3DoStep::<M>(c, t, h, 0, a, null_mut(), e, &mut last) }
         } else {
             // SAFETY: writable outputs.
-            unsafe { fmi3::do_step::<M>(c, t, h, a, b, e, &mut last) }
+            unsafe { fmi3DoStep::<M>(c, t, h, 0, a, b, e, &mut last) }
         };
         if st == OK || st == WARNING {
             assert!(!null_outputs, "fmi3DoStep accepted a NULL output");
@@ -990,8 +1055,8 @@ impl<M: Model> Run<M> {
     }
 
     fn check(&mut self, call: Call, status: c_int, before: Option<Vec<u8>>, expect: Expect) {
-        status_ok(call.name_in(Standard::Fmi2), status);
-        if let Some(only) = call.interface_in(Standard::Fmi2) {
+        status_ok(call.name_in(self.api.standard()), status);
+        if let Some(only) = call.interface_in(self.api.standard()) {
             let mine = if self.kind == ME {
                 sfjrm::fmi::state_machine::Interface::ModelExchange
             } else {
@@ -1002,7 +1067,7 @@ impl<M: Model> Run<M> {
                     status,
                     ERROR,
                     "{} on an instance of the other interface",
-                    call.name_in(Standard::Fmi2)
+                    call.name_in(self.api.standard())
                 );
             }
         }
@@ -1057,13 +1122,11 @@ impl<M: Model> Run<M> {
         assert!(
             expect.may_fail_into_error,
             "{} returned fmi2Error and changed the instance",
-            call.name_in(Standard::Fmi2)
+            call.name_in(self.api.standard())
         );
         // The failed step entered the error state: the getters work, a step is refused.
         let mut x = 0.0;
-        // SAFETY: one value reference, one value.
-        let got =
-            unsafe { calls::get::<M, f64>(self.c, Call::GetFloat64, &self.api.output, 1, &mut x) };
+        let got = self.api.get_real(self.c, self.api.output, &mut x);
         assert!(
             got == OK || got == WARNING,
             "fmi2GetReal in the error state returned {got}"
@@ -1071,10 +1134,10 @@ impl<M: Model> Run<M> {
         let probe = self.api.fingerprint(self.c);
         // SAFETY: an instance of this model.
         let got = unsafe {
-            if self.fmi3 {
+            if self.api.fmi3 {
                 self.step3(self.c, self.t, 1e-3, false)
             } else {
-                calls::do_step::<M>(self.c, self.t, 1e-3)
+                fmi2DoStep::<M>(self.c, self.t, 1e-3, 0)
             }
         };
         assert_eq!(

@@ -27,7 +27,7 @@ use libfuzzer_sys::fuzz_target;
 use sfjrm::fmi::Model;
 use sfjrm::fmi::description::VarType;
 use sfjrm::fmi::ffi::Component;
-use sfjrm::fmi::ffi::fmi2::calls;
+use sfjrm::fmi::ffi::fmi2::api::*;
 use sfjrm::fmi::state_machine::{Call, Standard};
 
 fuzz_target!(|data: &[u8]| {
@@ -50,7 +50,7 @@ fuzz_target!(|data: &[u8]| {
 });
 
 fn run<M: Model>(selector: u8, bytes: &[u8]) {
-    let api = Api::<M>::new();
+    let api = Api::<M>::new(false);
     let kind: c_int = if selector & 2 == 0 { CS } else { ME };
     let c = api.instantiate(c"fuzzed", kind, &api.guid, false);
     assert!(
@@ -124,9 +124,9 @@ fn exercise<M: Model>(api: &Api<M>, c: Component) {
         // SAFETY: one value reference and one value each.
         let st = unsafe {
             match v.ty {
-                VarType::Real => calls::get::<M, f64>(c, Call::GetFloat64, &v.vr, 1, &mut x),
-                VarType::Integer => calls::get::<M, i32>(c, Call::GetInt32, &v.vr, 1, &mut i),
-                _ => calls::get_boolean::<M>(c, &v.vr, 1, &mut i),
+                VarType::Real => fmi2GetReal::<M>(c, &v.vr, 1, &mut x),
+                VarType::Integer => fmi2GetInteger::<M>(c, &v.vr, 1, &mut i),
+                _ => fmi2GetBoolean::<M>(c, &v.vr, 1, &mut i),
             }
         };
         status_ok("fmi2Get*", st);
@@ -138,14 +138,14 @@ fn exercise<M: Model>(api: &Api<M>, c: Component) {
         Call::GetContinuousStateDerivatives,
         Call::GetEventIndicators,
     ] {
-        let n = if call == Call::GetEventIndicators {
-            ni
-        } else {
-            nx
+        let (n, get): (usize, GetVector) = match call {
+            Call::GetContinuousStates => (nx, fmi2GetContinuousStates::<M>),
+            Call::GetContinuousStateDerivatives => (nx, fmi2GetDerivatives::<M>),
+            _ => (ni, fmi2GetEventIndicators::<M>),
         };
         // SAFETY: `n` writable values.
         status_ok(call.name_in(Standard::Fmi2), unsafe {
-            calls::vector::<M>(c, call, buf.as_mut_ptr(), n)
+            get(c, buf.as_mut_ptr(), n)
         });
     }
     // SAFETY: an instance of this model; the runtime checks the state.
@@ -153,13 +153,10 @@ fn exercise<M: Model>(api: &Api<M>, c: Component) {
         let (mut x, order, vr) = (0.0, 1, M::INFO.variables[0].vr);
         status_ok(
             "fmi2GetRealOutputDerivatives",
-            calls::get_output_derivatives::<M>(c, &vr, 1, &order, &mut x),
+            fmi2GetRealOutputDerivatives::<M>(c, &vr, 1, &order, &mut x),
         );
-        status_ok("fmi2SetTime", calls::set_time::<M>(c, 1e-3));
-        status_ok(
-            "fmi2EnterEventMode",
-            calls::mode::<M>(c, Call::EnterEventMode),
-        );
-        status_ok("fmi2Terminate", calls::simple::<M>(c, Call::Terminate));
+        status_ok("fmi2SetTime", fmi2SetTime::<M>(c, 1e-3));
+        status_ok("fmi2EnterEventMode", fmi2EnterEventMode::<M>(c));
+        status_ok("fmi2Terminate", fmi2Terminate::<M>(c));
     }
 }

@@ -1,7 +1,10 @@
 //! What the two fuzz targets share: the FMI 2.0 and FMI 3.0 C APIs of a model called in-process
-//! through the adapters the exported `extern "C"` functions delegate to (`sfjrm::fmi::ffi::fmi2::calls`
-//! and `sfjrm::fmi::ffi::fmi3::calls`, one line each in `export_fmu!`), the loggers of both standards,
-//! and the invariants the standards and docs/fmi-behaviour.md guarantee for every call.
+//! through the generic C functions the exported `extern "C"` functions call
+//! (`sfjrm::fmi::ffi::fmi2::api::fmi2DoStep::<M>` and the rest, `sfjrm::fmi::ffi::fmi3::api::fmi3*`,
+//! one line each in `export_fmu!`), so exactly the exported code path; the loggers of both
+//! standards, and the invariants the standards and docs/fmi-behaviour.md guarantee for every call.
+//! Each instance is only given its own standard's functions ([`Api::fmi3`]), which the runtime
+//! checks: an instance given the other standard's function is refused.
 //!
 //! A status outside 0..=4 or `fmi2Fatal` is a finding (`Fatal` means the runtime caught a panic;
 //! libFuzzer's panic hook also aborts on the panic itself, before it is caught). A call that
@@ -16,11 +19,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use sfjrm::fmi::Model;
 use sfjrm::fmi::description::{Causality, VarType};
 use sfjrm::fmi::ffi::fmi2::CallbackFunctions;
+use sfjrm::fmi::ffi::fmi2::api as fmi2;
 use sfjrm::fmi::ffi::fmi3::LogMessage3;
+use sfjrm::fmi::ffi::fmi3::api as fmi3;
 use sfjrm::fmi::ffi::{Component, FmuState};
-use sfjrm::fmi::ffi::fmi2::calls;
-use sfjrm::fmi::ffi::fmi3::calls as fmi3;
-use sfjrm::fmi::state_machine::{Call, Interface};
+use sfjrm::fmi::state_machine::Interface;
 
 pub use sfjrm::models::controller::SmcHgoController as Controller;
 pub use sfjrm::models::plant::FlexibleJointPlant as Plant;
@@ -101,6 +104,9 @@ pub fn callbacks() -> CallbackFunctions {
     }
 }
 
+/// The C signature of the vector getters (`fmi2GetDerivatives`, `fmi3GetEventIndicators`, ...).
+pub type GetVector = unsafe fn(Component, *mut f64, usize) -> c_int;
+
 /// The checks every status must pass.
 #[track_caller]
 pub fn status_ok(what: &str, status: c_int) -> c_int {
@@ -112,8 +118,16 @@ pub fn status_ok(what: &str, status: c_int) -> c_int {
     status
 }
 
-/// One model's C API.
+/// What `fmi2Instantiate` passes for `fmuResourceLocation` (a URI; these FMUs read no resources).
+pub const RESOURCES2: &CStr = c"file:///nonexistent/resources/";
+/// What `fmi3Instantiate...` passes for `resourcePath` (a path ending in a separator).
+pub const RESOURCES3: &CStr = c"/nonexistent/resources/";
+
+/// One model's C API, in one standard: every call goes to the `fmi2*` functions, or, when
+/// [`fmi3`](Api::fmi3) is set, to the `fmi3*` functions of the same meaning.
 pub struct Api<M: Model> {
+    /// FMI 3.0: the instances are made by `fmi3Instantiate...` and given the `fmi3*` functions.
+    pub fmi3: bool,
     pub callbacks: CallbackFunctions,
     pub guid: std::ffi::CString,
     /// FMI 3.0's instantiationToken.
@@ -124,7 +138,17 @@ pub struct Api<M: Model> {
 }
 
 impl<M: Model> Api<M> {
-    pub fn new() -> Self {
+    /// The standard of the run's instances, whose names and interfaces the checks use.
+    pub fn standard(&self) -> sfjrm::fmi::state_machine::Standard {
+        if self.fmi3 {
+            sfjrm::fmi::state_machine::Standard::Fmi3
+        } else {
+            sfjrm::fmi::state_machine::Standard::Fmi2
+        }
+    }
+
+    /// The API of FMI 3.0 if `fmi3`, else of FMI 2.0.
+    pub fn new(fmi3: bool) -> Self {
         let output = M::INFO
             .variables
             .iter()
@@ -132,6 +156,7 @@ impl<M: Model> Api<M> {
             .expect("a Real output")
             .vr;
         Api {
+            fmi3,
             callbacks: callbacks(),
             guid: std::ffi::CString::new(M::INFO.guid).expect("GUID"),
             token: std::ffi::CString::new(M::INFO.instantiation_token).expect("token"),
@@ -148,20 +173,25 @@ impl<M: Model> Api<M> {
         M::INFO.event_indicators
     }
 
+    /// `fmi2Instantiate` (an FMI 2.0 API only).
     pub fn instantiate(&self, name: &CStr, kind: c_int, guid: &CStr, logging: bool) -> Component {
+        assert!(!self.fmi3, "fmi2Instantiate through the FMI 3.0 API");
         // SAFETY: valid strings and callbacks that outlive the instance.
         unsafe {
-            calls::instantiate::<M>(
+            fmi2::fmi2Instantiate::<M>(
                 name.as_ptr(),
                 kind,
                 guid.as_ptr(),
+                RESOURCES2.as_ptr(),
                 &self.callbacks,
+                0,
                 logging.into(),
             )
         }
     }
 
-    /// `fmi3InstantiateCoSimulation` or `fmi3InstantiateModelExchange`, with or without a logger.
+    /// `fmi3InstantiateCoSimulation` or `fmi3InstantiateModelExchange`, with or without a logger
+    /// (an FMI 3.0 API only).
     pub fn instantiate3(
         &self,
         name: &CStr,
@@ -170,36 +200,66 @@ impl<M: Model> Api<M> {
         logging: bool,
         logger: bool,
     ) -> Component {
+        assert!(self.fmi3, "fmi3Instantiate... through the FMI 2.0 API");
         let logger = logger.then_some(log_message as LogMessage3);
-        // SAFETY: valid strings, a callback that outlives the instance.
+        // SAFETY: valid strings, a callback that outlives the instance, no required
+        // intermediate variables and no intermediate-update callback.
         unsafe {
-            fmi3::instantiate::<M>(
-                interface,
-                name.as_ptr(),
-                token.as_ptr(),
-                logging.into(),
-                null_mut(),
-                logger,
-            )
+            match interface {
+                Interface::ModelExchange => fmi3::fmi3InstantiateModelExchange::<M>(
+                    name.as_ptr(),
+                    token.as_ptr(),
+                    RESOURCES3.as_ptr(),
+                    0,
+                    logging.into(),
+                    null_mut(),
+                    logger,
+                ),
+                Interface::CoSimulation => fmi3::fmi3InstantiateCoSimulation::<M>(
+                    name.as_ptr(),
+                    token.as_ptr(),
+                    RESOURCES3.as_ptr(),
+                    0,
+                    logging.into(),
+                    0,
+                    0,
+                    null(),
+                    0,
+                    null_mut(),
+                    logger,
+                    null_mut(),
+                ),
+            }
         }
     }
 
     pub fn free_instance(&self, c: Component) {
         // SAFETY: an instance of this model or NULL.
-        unsafe { calls::free_instance::<M>(c) }
+        unsafe {
+            if self.fmi3 {
+                fmi3::fmi3FreeInstance::<M>(c)
+            } else {
+                fmi2::fmi2FreeInstance::<M>(c)
+            }
+        }
+    }
+
+    /// `fmi2GetReal` or `fmi3GetFloat64` of one value.
+    pub fn get_real(&self, c: Component, vr: u32, x: &mut f64) -> c_int {
+        // SAFETY: one value reference, one value.
+        unsafe {
+            if self.fmi3 {
+                fmi3::fmi3GetFloat64::<M>(c, &vr, 1, x, 1)
+            } else {
+                fmi2::fmi2GetReal::<M>(c, &vr, 1, x)
+            }
+        }
     }
 
     /// The serialized FMU state of `c` after a read of an output, or `None` where the instance
     /// refuses to give one (as a master sees it).
     pub fn fingerprint(&self, c: Component) -> Option<Vec<u8>> {
-        let mut x = 0.0;
-        // SAFETY: one value reference, one value.
-        let _ = unsafe { calls::get::<M, f64>(c, Call::GetFloat64, &self.output, 1, &mut x) };
-        let mut s: FmuState = null_mut();
-        // SAFETY: a writable slot.
-        if unsafe { calls::get_fmu_state::<M>(c, &mut s) } != OK {
-            return None;
-        }
+        let mut s = self.snapshot(c)?;
         let bytes = self.serialize(c, s);
         self.free_state(c, &mut s);
         bytes
@@ -208,25 +268,37 @@ impl<M: Model> Api<M> {
     /// The FMU state of `c` after a read of an output (the fingerprint's, not yet serialized).
     pub fn snapshot(&self, c: Component) -> Option<FmuState> {
         let mut x = 0.0;
-        // SAFETY: one value reference, one value.
-        let _ = unsafe { calls::get::<M, f64>(c, Call::GetFloat64, &self.output, 1, &mut x) };
+        let _ = self.get_real(c, self.output, &mut x);
         let mut s: FmuState = null_mut();
-        // SAFETY: a writable slot.
-        (unsafe { calls::get_fmu_state::<M>(c, &mut s) } == OK).then_some(s)
+        (self.get_state(c, &mut s) == OK).then_some(s)
     }
 
     pub fn serialize(&self, c: Component, s: FmuState) -> Option<Vec<u8>> {
         let mut size = 0usize;
         // SAFETY: a state of this instance, a writable size.
-        if unsafe { calls::serialized_fmu_state_size::<M>(c, s, &mut size) } != OK {
+        let st = unsafe {
+            if self.fmi3 {
+                fmi3::fmi3SerializedFMUStateSize::<M>(c, s, &mut size)
+            } else {
+                fmi2::fmi2SerializedFMUstateSize::<M>(c, s, &mut size)
+            }
+        };
+        if st != OK {
             return None;
         }
         let mut buf = vec![0u8; size];
         // SAFETY: `size` writable bytes.
-        let st = unsafe { calls::serialize_fmu_state::<M>(c, s, buf.as_mut_ptr().cast(), size) };
+        let st = unsafe {
+            if self.fmi3 {
+                fmi3::fmi3SerializeFMUState::<M>(c, s, buf.as_mut_ptr(), size)
+            } else {
+                fmi2::fmi2SerializeFMUstate::<M>(c, s, buf.as_mut_ptr().cast(), size)
+            }
+        };
         (st == OK).then_some(buf)
     }
 
+    /// `fmi2DeSerializeFMUstate` or `fmi3DeserializeFMUState` of `bytes` (NULL when empty).
     pub fn deserialize(&self, c: Component, bytes: &[u8], out: &mut FmuState) -> c_int {
         let p = if bytes.is_empty() {
             null()
@@ -234,34 +306,67 @@ impl<M: Model> Api<M> {
             bytes.as_ptr()
         };
         // SAFETY: `bytes.len()` readable bytes, a writable slot.
-        unsafe { calls::deserialize_fmu_state::<M>(c, p.cast(), bytes.len(), out) }
+        unsafe {
+            if self.fmi3 {
+                fmi3::fmi3DeserializeFMUState::<M>(c, p, bytes.len(), out)
+            } else {
+                fmi2::fmi2DeSerializeFMUstate::<M>(c, p.cast(), bytes.len(), out)
+            }
+        }
     }
 
     pub fn set_state(&self, c: Component, s: FmuState) -> c_int {
         // SAFETY: a state got from this model (or NULL), checked by the runtime.
-        unsafe { calls::set_fmu_state::<M>(c, s) }
+        unsafe {
+            if self.fmi3 {
+                fmi3::fmi3SetFMUState::<M>(c, s)
+            } else {
+                fmi2::fmi2SetFMUstate::<M>(c, s)
+            }
+        }
     }
 
     pub fn get_state(&self, c: Component, s: &mut FmuState) -> c_int {
-        // SAFETY: a writable slot.
-        unsafe { calls::get_fmu_state::<M>(c, s) }
+        self.get_state_into(c, Some(s))
+    }
+
+    /// `fmi2GetFMUstate` or `fmi3GetFMUState` into `slot` (NULL when `None`).
+    pub fn get_state_into(&self, c: Component, slot: Option<&mut FmuState>) -> c_int {
+        let slot = slot.map_or(null_mut(), |s| s as *mut FmuState);
+        // SAFETY: a writable slot or NULL.
+        unsafe {
+            if self.fmi3 {
+                fmi3::fmi3GetFMUState::<M>(c, slot)
+            } else {
+                fmi2::fmi2GetFMUstate::<M>(c, slot)
+            }
+        }
     }
 
     pub fn free_state(&self, c: Component, s: &mut FmuState) -> c_int {
         // SAFETY: a writable slot holding NULL or a state of this model.
-        unsafe { calls::free_fmu_state::<M>(c, s) }
+        unsafe {
+            if self.fmi3 {
+                fmi3::fmi3FreeFMUState::<M>(c, s)
+            } else {
+                fmi2::fmi2FreeFMUstate::<M>(c, s)
+            }
+        }
     }
 
-    /// Setup, initialization mode and its end, as a master starts an instance.
+    /// Setup, initialization mode and its end, as a master starts an instance (FMI 3.0:
+    /// `fmi3EnterInitializationMode`, which takes the experiment, and its end).
     pub fn start(&self, c: Component) -> bool {
         // SAFETY: an instance of this model.
         unsafe {
-            calls::setup_experiment::<M>(c, 0.0, 0, 0.0) == OK
-                && calls::simple::<M>(c, Call::EnterInitializationMode) == OK
-                && matches!(
-                    calls::simple::<M>(c, Call::ExitInitializationMode),
-                    OK | WARNING
-                )
+            if self.fmi3 {
+                fmi3::fmi3EnterInitializationMode::<M>(c, 0, 0.0, 0.0, 0, 0.0) == OK
+                    && matches!(fmi3::fmi3ExitInitializationMode::<M>(c), OK | WARNING)
+            } else {
+                fmi2::fmi2SetupExperiment::<M>(c, 0, 0.0, 0.0, 0, 0.0) == OK
+                    && fmi2::fmi2EnterInitializationMode::<M>(c) == OK
+                    && matches!(fmi2::fmi2ExitInitializationMode::<M>(c), OK | WARNING)
+            }
         }
     }
 }

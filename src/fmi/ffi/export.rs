@@ -1,72 +1,153 @@
 //! [`export_fmu!`](crate::export_fmu): the complete FMI 2.0 and FMI 3.0 C APIs (Co-Simulation and
-//! Model Exchange) of one model type, the two layers' exports side by side
-//! ([`fmi2`](super::fmi2), [`fmi3`](super::fmi3)). One binary serves both archives: the names of
-//! the two standards' functions do not overlap.
+//! Model Exchange) of one model type, the two layers' exports side by side. One binary serves
+//! both archives: the names of the two standards' functions do not overlap.
+//!
+//! Each layer has one table of its C functions (`fmi2/table.rs`, `fmi3/table.rs`): the C
+//! signature, and the adapter call with each pointer argument converted into a checked value
+//! ([`args`](super::args)). Two generators read it: [`__generic_functions!`](crate::__generic_functions)
+//! makes the layer's generic functions (`fmi2::api::fmi2DoStep::<M>`, ...), where the conversions
+//! happen, and [`__exported_functions!`](crate::__exported_functions) makes the exported
+//! `extern "C"` functions of one model, each a one-line call of its generic function.
 
 /// Exports the complete FMI 2.0 and FMI 3.0 C APIs, both interfaces, for one model type (every
-/// function of `fmi3Functions.h`; those for what the FMU does not have log why and return
-/// `fmi3Error`). Use it once, in the
-/// FMU's `cdylib` crate: `sfjrm::export_fmu!(sfjrm::models::plant::FlexibleJointPlant);`
+/// function of `fmi2Functions.h` and `fmi3Functions.h`; those for what the FMU does not have log
+/// why and return an error). Use it once, in the FMU's `cdylib` crate:
+/// `sfjrm::export_fmu!(sfjrm::models::plant::FlexibleJointPlant);`
 ///
 /// Each exported function carries `#[allow(unsafe_code)]` (it is `#[unsafe(no_mangle)]` and
 /// `unsafe extern "C"`), so the crate that invokes the macro may deny `unsafe_code` itself.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        $crate::__fmi2_exports!($model);
-        $crate::__fmi3_exports!($model);
+        /// The FMI 2.0 C API of this FMU, in a module of its own so that its names do not meet
+        /// the FMI 3.0 layer's.
+        #[doc(hidden)]
+        pub mod fmi2_api {
+            #[allow(unused_imports)]
+            use super::*;
+            use ::std::ffi::{c_char, c_int, c_void};
+            use $crate::fmi::description::ValueRef;
+            use $crate::fmi::ffi::fmi2::{self, Boolean, CallbackFunctions, EventInfo};
+            use $crate::fmi::ffi::{Component, FmuState};
+
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                fmi2::TYPES_PLATFORM.as_ptr()
+            }
+
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                fmi2::VERSION.as_ptr()
+            }
+
+            $crate::__fmi2_table!(__exported_functions { fmi2, $model });
+        }
+        pub use fmi2_api::*;
+
+        /// The FMI 3.0 C API of this FMU.
+        #[doc(hidden)]
+        pub mod fmi3_api {
+            #[allow(unused_imports)]
+            use super::*;
+            use ::std::ffi::{c_char, c_int, c_void};
+            use $crate::fmi::description::ValueRef;
+            use $crate::fmi::ffi::fmi3::{self, Boolean3, LogMessage3};
+            use $crate::fmi::ffi::{Component, FmuState};
+
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi3GetVersion() -> *const c_char {
+                fmi3::VERSION.as_ptr()
+            }
+
+            $crate::__fmi3_table!(__exported_functions { fmi3, $model });
+        }
+        pub use fmi3_api::*;
     };
 }
 
-/// The exported functions of one layer (`fmi2` or `fmi3`, its [`Standard`] variant): for each
-/// `name(arguments) -> type = adapter::<more generics>(arguments of the adapter);` an
-/// `unsafe extern "C" fn name` that refuses an instance of the other standard, then calls
-/// `ffi::<layer>::calls::adapter::<Model, more generics>(...)`.
-///
-/// [`Standard`]: crate::fmi::state_machine::Standard
+/// The generic functions of one layer, from its table: for each C function with an instance
+/// argument `c`, `pub unsafe fn name<M: Model>(C arguments) -> type`, which converts `c` into a
+/// [`Handle`](crate::fmi::ffi::handle::Handle) that knows the function's standard and name, then
+/// calls the (safe) adapter with the table's conversions of the other arguments; for each
+/// function without one (the instantiate functions), the same without the handle.
 #[doc(hidden)]
 #[macro_export]
-macro_rules! __layer_functions {
-    ($layer:ident, $standard:ident, $model:ty; $(
-        $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty
-            = $adapter:ident $(::<$($generic:ty),+>)? ($($pass:expr),* $(,)?);
-    )*) => {$(
-        /// # Safety
-        /// Pointers as the standard of the function's name describes; the runtime checks them
-        /// where it can.
-        #[allow(unsafe_code)]
-        #[allow(clippy::too_many_arguments)]
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
-            $crate::__refuse_other_standard!($model, $standard, $name, $ret; $($arg)*);
-            // SAFETY: the master keeps the standard's contract for these arguments, which is the
-            // adapter's contract.
-            unsafe { $crate::fmi::ffi::$layer::calls::$adapter::<$model $($(, $generic)+)?>($($pass),*) }
-        }
-    )*};
+macro_rules! __generic_functions {
+    ($standard:ident;
+        instance { $(
+            $name:ident($c:ident: Component $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ty
+                = $adapter:ident $(::<$($generic:ty),+>)? ($($pass:expr),* $(,)?);
+        )* }
+        other { $(
+            $oname:ident($($oarg:ident: $oty:ty),* $(,)?) -> $oret:ty
+                = $oadapter:ident ($($opass:expr),* $(,)?);
+        )* }
+    ) => {
+        $(
+            #[doc = concat!("`", stringify!($name), "`.")]
+            ///
+            /// # Safety
+            /// The arguments as the standard describes them: the instance NULL or one this
+            /// library made for `M`, each pointer NULL or valid for its length.
+            #[allow(non_snake_case, clippy::too_many_arguments, clippy::multiple_unsafe_ops_per_block)]
+            pub unsafe fn $name<M: $crate::fmi::model::Model>($c: Component $(, $arg: $ty)*) -> $ret {
+                // SAFETY: the handle as this function's contract describes it.
+                let $c = unsafe { $crate::fmi::ffi::handle::Handle::<M>::from_raw($c, $crate::fmi::state_machine::Standard::$standard, stringify!($name)) };
+                // SAFETY: each conversion of the table (`array`, `array_mut`, `text`, `texts`,
+                // `out`, `fmu_state`, `fmu_state_slot`) takes the standard's contract for its one
+                // argument, which this function's contract passes on; the adapter is safe.
+                #[allow(unused_unsafe)]
+                unsafe { $adapter::<M $($(, $generic)+)?>($($pass),*) }
+            }
+        )*
+        $(
+            #[doc = concat!("`", stringify!($oname), "`.")]
+            ///
+            /// # Safety
+            /// The arguments as the standard describes them: each pointer NULL or valid.
+            #[allow(non_snake_case, clippy::too_many_arguments, clippy::multiple_unsafe_ops_per_block)]
+            pub unsafe fn $oname<M: $crate::fmi::model::Model>($($oarg: $oty),*) -> $oret {
+                // SAFETY: as above: each conversion takes the standard's contract for its argument.
+                unsafe { $oadapter::<M>($($opass),*) }
+            }
+        )*
+    };
 }
 
-/// Returns the exported function's refusal when its first argument is an instance of the other
-/// standard ([`refuses_standard`]); functions without an instance (the instantiate functions)
-/// pass.
-///
-/// [`refuses_standard`]: crate::fmi::ffi::refuses_standard
+/// The exported functions of one layer for one model, from its table: each
+/// `#[no_mangle] unsafe extern "C" fn name(C arguments)` calls `ffi::<layer>::api::name::<Model>`.
 #[doc(hidden)]
 #[macro_export]
-macro_rules! __refuse_other_standard {
-    ($model:ty, $standard:ident, $name:ident, $ret:ty; $first:ident $($rest:ident)*) => {
-        if let Some(c) = $crate::fmi::ffi::FirstArgument::instance($first) {
-            // SAFETY: `c` is the handle the master passes, as the adapter's contract says.
-            let refused = unsafe {
-                $crate::fmi::ffi::refuses_standard::<$model>(
-                    c,
-                    $crate::fmi::state_machine::Standard::$standard,
-                    stringify!($name),
-                )
-            };
-            if refused {
-                return <$ret as $crate::fmi::ffi::Refused>::refused();
+macro_rules! __exported_functions {
+    ($layer:ident, $model:ty;
+        instance { $(
+            $name:ident($c:ident: Component $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ty
+                = $adapter:ident $(::<$($generic:ty),+>)? ($($pass:expr),* $(,)?);
+        )* }
+        other { $(
+            $oname:ident($($oarg:ident: $oty:ty),* $(,)?) -> $oret:ty
+                = $oadapter:ident ($($opass:expr),* $(,)?);
+        )* }
+    ) => {
+        $(
+            /// # Safety
+            /// The arguments as the standard describes them.
+            #[allow(unsafe_code, clippy::too_many_arguments)]
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn $name($c: Component $(, $arg: $ty)*) -> $ret {
+                // SAFETY: the master keeps the standard's contract, the generic function's.
+                unsafe { $crate::fmi::ffi::$layer::api::$name::<$model>($c $(, $arg)*) }
             }
-        }
+        )*
+        $(
+            /// # Safety
+            /// The arguments as the standard describes them.
+            #[allow(unsafe_code, clippy::too_many_arguments)]
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn $oname($($oarg: $oty),*) -> $oret {
+                // SAFETY: the master keeps the standard's contract, the generic function's.
+                unsafe { $crate::fmi::ffi::$layer::api::$oname::<$model>($($oarg),*) }
+            }
+        )*
     };
 }

@@ -3,6 +3,8 @@
 //! passed as one is refused with a logged error.
 
 use std::ffi::c_void;
+use std::marker::PhantomData;
+use std::ptr::NonNull;
 
 use super::FmuState;
 use crate::fmi::fmu_state::Snapshot;
@@ -14,7 +16,7 @@ use crate::fmi::state_machine::Call;
 /// What an `FmuState` points at: a snapshot behind a tag that tells a live state of this model
 /// from a freed one, an instance, or another FMU's state.
 #[repr(C)]
-pub(super) struct StateBox<M: Model> {
+pub struct StateBox<M: Model> {
     magic: u64,
     snapshot: Snapshot<M>,
 }
@@ -32,17 +34,19 @@ fn state_magic<M: Model>() -> u64 {
 /// The live state behind `s`, if `s` is one of this model.
 ///
 /// # Safety
-/// `s` is NULL or a pointer the master got from `fmi2GetFMUstate` or `fmi2DeSerializeFMUstate`
-/// of this library, freed or not.
-unsafe fn state_box<'a, M: Model>(s: FmuState) -> Option<&'a mut StateBox<M>> {
+/// `s` is NULL or a pointer the master got from a get or deserialize function of this
+/// library, freed or not (and then not reused).
+unsafe fn live<M: Model>(s: FmuState) -> Option<NonNull<StateBox<M>>> {
     let b = s.cast::<StateBox<M>>();
     if b.is_null() || !b.is_aligned() {
         return None;
     }
-    // SAFETY: non-null and aligned; by the contract it points at a `StateBox<M>`, whose magic
-    // tells a live state from a freed one.
-    let b = unsafe { &mut *b };
-    (b.magic == state_magic::<M>()).then_some(b)
+    // SAFETY: non-NULL and aligned; by the contract it points at a `StateBox<M>`, whose first
+    // field (`repr(C)`) tells a live state from a freed one.
+    let magic = unsafe { b.cast::<u64>().read_volatile() };
+    (magic == state_magic::<M>())
+        .then(|| NonNull::new(b))
+        .flatten()
 }
 
 fn not_a_state<M: Model>(s: FmuState) -> String {
@@ -52,82 +56,140 @@ fn not_a_state<M: Model>(s: FmuState) -> String {
     )
 }
 
-/// The snapshot behind the argument `s`, or a logged `Error`.
-///
-/// # Safety
-/// As [`state_box`].
-pub(super) unsafe fn snapshot_arg<'a, M: Model>(
-    inst: &Instance<M>,
-    call: Call,
+/// The argument `FMUstate` of set, size and serialize.
+pub struct StateArg<'a, M: Model> {
     s: FmuState,
-) -> Result<&'a mut Snapshot<M>, Status> {
-    if s.is_null() {
-        return Err(inst.error(call, "argument FMUstate is NULL"));
-    }
-    // SAFETY: forwarded contract.
-    match unsafe { state_box::<M>(s) } {
-        Some(b) => Ok(&mut b.snapshot),
-        None => Err(inst.error(call, not_a_state::<M>(s))),
-    }
+    live: Option<NonNull<StateBox<M>>>,
+    _state: PhantomData<&'a mut StateBox<M>>,
 }
 
-/// The argument `FMUstate*` of get, free and deserialize: the slot, and the live state `*slot`
-/// points at unless it is NULL; a logged `Error` for a NULL slot or a `*slot` that is not a live
-/// state of this model.
+/// The state `s`.
 ///
 /// # Safety
-/// `slot` is NULL or writable; `*slot` as [`state_box`].
-pub(super) unsafe fn state_slot<'a, M: Model>(
-    inst: &Instance<M>,
-    call: Call,
-    slot: *mut FmuState,
-) -> Result<(&'a mut FmuState, Option<&'a mut StateBox<M>>), Status> {
-    if slot.is_null() || !slot.is_aligned() {
-        return Err(inst.error(call, "argument FMUstate* is NULL or misaligned"));
-    }
-    // SAFETY: non-null, aligned and writable by the contract.
-    let slot = unsafe { &mut *slot };
-    if slot.is_null() {
-        return Ok((slot, None));
-    }
-    // SAFETY: forwarded contract.
-    match unsafe { state_box::<M>(*slot) } {
-        Some(b) => Ok((slot, Some(b))),
-        None => Err(inst.error(call, format_args!("*{}", not_a_state::<M>(*slot)))),
+/// `s` is NULL or a pointer the master got from a get or deserialize function of this library,
+/// freed or not (and then not reused), which nothing else uses during `'a`.
+pub unsafe fn fmu_state<'a, M: Model>(s: FmuState) -> StateArg<'a, M> {
+    StateArg {
+        s,
+        // SAFETY: the contract of `live`, which this function's contract includes.
+        live: unsafe { live::<M>(s) },
+        _state: PhantomData,
     }
 }
 
-/// Puts `snapshot` in the live state `existing` if there is one, else in a new one at `*slot`.
-pub(super) fn store<M: Model>(
-    slot: &mut FmuState,
-    existing: Option<&mut StateBox<M>>,
-    snapshot: Snapshot<M>,
-) {
-    match existing {
-        Some(b) => b.snapshot = snapshot,
-        None => {
-            let b = Box::new(StateBox {
-                magic: state_magic::<M>(),
-                snapshot,
-            });
-            *slot = Box::into_raw(b).cast::<c_void>();
+impl<'a, M: Model> StateArg<'a, M> {
+    /// The pointer, for the trace.
+    pub fn as_ptr(&self) -> FmuState {
+        self.s
+    }
+
+    /// The snapshot, or a logged `Error` when the argument is NULL or not a live state of this
+    /// model.
+    pub fn snapshot(self, inst: &Instance<M>, call: Call) -> Result<&'a mut Snapshot<M>, Status> {
+        if self.s.is_null() {
+            return Err(inst.error(call, "argument FMUstate is NULL"));
+        }
+        match self.live {
+            // SAFETY: a live state (its tag checked by `live`) that only this call uses for
+            // `'a`, by the contract of `fmu_state`; `self` is consumed, so this is the one reference.
+            Some(mut b) => Ok(unsafe { &mut b.as_mut().snapshot }),
+            None => Err(inst.error(call, not_a_state::<M>(self.s))),
         }
     }
 }
 
-/// Frees the live state `*slot` points at and sets `*slot` to NULL. The tag is cleared first, so
-/// that a second free of the same pointer is recognised (as long as the memory is not reused);
-/// the write is volatile, so that the compiler cannot drop it as a store to memory about to be
-/// freed.
+/// The argument `FMUstate*` of get, free and deserialize.
+pub struct StateSlot<'a, M: Model> {
+    slot: *mut FmuState,
+    _state: PhantomData<&'a mut StateBox<M>>,
+}
+
+/// The slot `slot`.
 ///
 /// # Safety
-/// `*slot` is a live state of model `M`, as [`state_slot`] found it, and not used after this.
-pub(super) unsafe fn free<M: Model>(slot: &mut FmuState) {
-    let b = slot.cast::<StateBox<M>>();
-    // SAFETY: a live state by the contract; `magic` is its first field (`repr(C)`), so `b` cast
-    // to `u64` points at it, aligned.
-    unsafe { b.cast::<u64>().write_volatile(0) };
-    // SAFETY: a live state made by `Box::into_raw` in `store`, not used after this.
-    drop(unsafe { Box::from_raw(b) });
-    *slot = std::ptr::null_mut();
+/// `slot` is NULL or points at an `FmuState` that only the callee reads or writes for `'a`;
+/// `*slot` is NULL or as [`fmu_state`] takes it.
+pub unsafe fn fmu_state_slot<'a, M: Model>(slot: *mut FmuState) -> StateSlot<'a, M> {
+    StateSlot {
+        slot,
+        _state: PhantomData,
+    }
+}
+
+/// A checked `FMUstate*`: the slot, and the live state `*slot` points at unless it is NULL.
+pub struct OpenSlot<'a, M: Model> {
+    slot: &'a mut FmuState,
+    existing: Option<NonNull<StateBox<M>>>,
+}
+
+impl<'a, M: Model> StateSlot<'a, M> {
+    /// The pointer, for the trace.
+    pub fn as_ptr(&self) -> *mut FmuState {
+        self.slot
+    }
+
+    /// The slot and its state; a logged `Error` for a NULL or misaligned slot or a `*slot` that
+    /// is neither NULL nor a live state of this model.
+    pub fn open(self, inst: &Instance<M>, call: Call) -> Result<OpenSlot<'a, M>, Status> {
+        if self.slot.is_null() || !self.slot.is_aligned() {
+            return Err(inst.error(call, "argument FMUstate* is NULL or misaligned"));
+        }
+        // SAFETY: non-NULL and aligned (checked above); only this call uses it for `'a`, by the
+        // contract of `state_slot`.
+        let slot = unsafe { &mut *self.slot };
+        if slot.is_null() {
+            return Ok(OpenSlot {
+                slot,
+                existing: None,
+            });
+        }
+        // SAFETY: `*slot` is as `fmu_state` takes it, by the contract of `fmu_state_slot`.
+        match unsafe { live::<M>(*slot) } {
+            Some(b) => Ok(OpenSlot {
+                slot,
+                existing: Some(b),
+            }),
+            None => Err(inst.error(call, format_args!("*{}", not_a_state::<M>(*slot)))),
+        }
+    }
+}
+
+impl<M: Model> OpenSlot<'_, M> {
+    /// Whether `*slot` is a live state (not NULL).
+    pub fn has_state(&self) -> bool {
+        self.existing.is_some()
+    }
+
+    /// Puts `snapshot` in the live state if there is one, else in a new one at `*slot`.
+    pub fn store(self, snapshot: Snapshot<M>) {
+        match self.existing {
+            // SAFETY: a live state (checked by `open`), which only this call uses.
+            Some(mut b) => unsafe { b.as_mut() }.snapshot = snapshot,
+            None => {
+                let b = Box::new(StateBox {
+                    magic: state_magic::<M>(),
+                    snapshot,
+                });
+                *self.slot = Box::into_raw(b).cast::<c_void>();
+            }
+        }
+    }
+
+    /// Frees the live state, if there is one, and sets `*slot` to NULL. The tag is cleared
+    /// first, so that a second free of the same pointer is recognised (as long as the memory is
+    /// not reused); the write is volatile, so that the compiler cannot drop it as a store to
+    /// memory about to be freed.
+    pub fn free(self) {
+        let Some(b) = self.existing else {
+            return;
+        };
+        let b = b.as_ptr();
+        // SAFETY: a live state (checked by `open`); `magic` is its first field (`repr(C)`), so
+        // `b` cast to `u64` points at it, aligned.
+        unsafe { b.cast::<u64>().write_volatile(0) };
+        // SAFETY: made by `Box::into_raw` in `store`; the master gives it up with the free
+        // function, the one caller of this, and it is not used after this.
+        drop(unsafe { Box::from_raw(b) });
+        *self.slot = std::ptr::null_mut();
+    }
 }

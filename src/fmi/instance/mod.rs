@@ -81,6 +81,9 @@ pub struct Instance<M: Model> {
     stop_time: Option<f64>,
     /// Values were set or time advanced since the model last computed its outputs.
     dirty: bool,
+    /// Room for the event indicators, made once, where an FMI 3.0 read of one of them is
+    /// computed (`numberOfEventIndicators` values).
+    indicators: Vec<f64>,
 }
 
 /// Forwards a model's warnings to the logger and remembers that there were some.
@@ -204,6 +207,7 @@ impl<M: Model> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             dirty: true,
+            indicators: vec![0.0; M::INFO.event_indicators],
         })
     }
 
@@ -315,12 +319,12 @@ impl<M: Model> Instance<M> {
 
     /// The value of a variable only the FMI 3.0 description has: the time, or an event
     /// indicator.
-    fn fmi3_value(&self, v: &Variable) -> f64 {
+    fn fmi3_value(&mut self, v: &Variable) -> f64 {
         match M::INFO.fmi3_event_indicator(v.vr) {
             None => self.time,
             Some(k) => {
-                let mut z = vec![0.0; M::INFO.event_indicators];
-                M::Interfaces::event_indicators(&self.model, self.time, &mut z);
+                let z = &mut self.indicators;
+                M::Interfaces::event_indicators(&self.model, self.time, z);
                 z[k]
             }
         }

@@ -1,13 +1,15 @@
-//! The FMI 2.0 layer: its C types, the adapters of its own functions ([`calls`],
-//! [`model_exchange`]; those both standards share are [`adapters`](super::adapters)) and its
-//! exported functions (`export.rs`). Its names and state table are
+//! The FMI 2.0 layer: its C types, the table of its C functions (`table.rs`), its generic
+//! functions ([`api`]), where the C arguments become checked values, and the adapters of its own
+//! functions ([`calls`], [`model_exchange`]; those both standards share are
+//! [`adapters`](super::adapters)). Its names and state table are
 //! [`state_machine::fmi2`](crate::fmi::state_machine::fmi2).
 
 use std::ffi::{CStr, c_char, c_int, c_void};
 
+pub mod api;
 pub mod calls;
-mod export;
 pub mod model_exchange;
+mod table;
 
 /// `fmi2Boolean`.
 pub type Boolean = c_int;

@@ -1,29 +1,29 @@
 //! The adapters of FMI 2.0's own Model Exchange functions (FMI 2.0, chapter 3), as
-//! [`calls`](super::calls) has them for the others.
+//! [`calls`](super::calls) has them for the others. Safe code.
+
+#![forbid(unsafe_code)]
 
 use std::ffi::c_int;
 
 use super::{Boolean, EventInfo};
-use crate::fmi::ffi::boundary::with;
-use crate::fmi::ffi::{Component, Outcome};
+use crate::fmi::ffi::Outcome;
+use crate::fmi::ffi::args::Out;
+use crate::fmi::ffi::handle::Handle;
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::Status;
 use crate::fmi::model::Model;
 use crate::fmi::state_machine::Call;
 
 /// `fmi2NewDiscreteStates`.
-///
-/// # Safety
-/// `c` as [`mode`](crate::fmi::ffi::adapters::mode); `info` NULL or writable.
-pub unsafe fn new_discrete_states<M: Model>(c: Component, info: *mut EventInfo) -> c_int {
+pub fn new_discrete_states<M: Model>(c: Handle<M>, info: Out<EventInfo>) -> c_int {
     let call = Call::UpdateDiscreteStates;
     let body = |inst: &mut Instance<M>| -> Outcome {
-        inst.trace(call, || format!("fmi2EventInfo*={info:p}"));
-        if info.is_null() || !info.is_aligned() {
+        inst.trace(call, || format!("fmi2EventInfo*={:p}", info.as_ptr()));
+        if !info.is_writable() {
             return Err(inst.error(call, "argument fmi2EventInfo* is NULL or misaligned"));
         }
         let event = inst.new_discrete_states()?;
-        let out = EventInfo {
+        info.write(EventInfo {
             new_discrete_states_needed: event.new_discrete_states_needed.into(),
             terminate_simulation: event.terminate_simulation.into(),
             nominals_of_continuous_states_changed: event
@@ -32,41 +32,31 @@ pub unsafe fn new_discrete_states<M: Model>(c: Component, info: *mut EventInfo) 
             values_of_continuous_states_changed: event.values_of_continuous_states_changed.into(),
             next_event_time_defined: event.next_event_time.is_some().into(),
             next_event_time: event.next_event_time.unwrap_or(0.0),
-        };
-        // SAFETY: checked non-null and aligned; writable by the contract.
-        unsafe { info.write(out) };
+        });
         Ok(Status::Ok)
     };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, body) }
+    c.with(call, body)
 }
 
 /// `fmi2CompletedIntegratorStep`.
-///
-/// # Safety
-/// `c` as [`mode`](crate::fmi::ffi::adapters::mode); `enter_event_mode` and `terminate` NULL or writable.
-pub unsafe fn completed_integrator_step<M: Model>(
-    c: Component,
-    enter_event_mode: *mut Boolean,
-    terminate: *mut Boolean,
+pub fn completed_integrator_step<M: Model>(
+    c: Handle<M>,
+    enter_event_mode: Out<Boolean>,
+    terminate: Out<Boolean>,
 ) -> c_int {
     let call = Call::CompletedIntegratorStep;
     let body = |inst: &mut Instance<M>| -> Outcome {
         inst.trace(call, String::new);
-        let ok = |p: *mut Boolean| !p.is_null() && p.is_aligned();
-        if !(ok(enter_event_mode) && ok(terminate)) {
+        if !(enter_event_mode.is_writable() && terminate.is_writable()) {
             return Err(inst.error(
                 call,
                 "argument enterEventMode or terminateSimulation is NULL or misaligned",
             ));
         }
         let (event, stop) = inst.completed_integrator_step()?;
-        // SAFETY: checked non-null and aligned; writable by the contract.
-        unsafe { enter_event_mode.write(event.into()) };
-        // SAFETY: checked non-null and aligned; writable by the contract.
-        unsafe { terminate.write(stop.into()) };
+        enter_event_mode.write(event.into());
+        terminate.write(stop.into());
         Ok(Status::Ok)
     };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, body) }
+    c.with(call, body)
 }

@@ -1,20 +1,25 @@
-//! The adapters of the FMI 3.0 functions, as [`fmi2::calls`](crate::fmi::ffi::fmi2::calls) has them for FMI 2.0. The
-//! same [`Instance`] serves both standards: an FMI 3.0 instance differs in the names of its
-//! messages, its table of allowed calls, its instantiation token and the variables only its
-//! description has (`time`, the event indicators'). Where FMI 3.0 passes what FMI 2.0 passes, the
-//! FMI 2.0 adapter is called (an `fmi3Boolean` is a C `bool`, one byte, read as `u8`, so that no
-//! byte a master passes is an invalid Rust value).
+//! The adapters of the FMI 3.0 functions, as [`fmi2::calls`](crate::fmi::ffi::fmi2::calls) has
+//! them for FMI 2.0, called by the layer's generic functions ([`api`](super::api)) with their C
+//! arguments converted. The same [`Instance`] serves both standards: an FMI 3.0 instance differs
+//! in the names of its messages, its table of allowed calls, its instantiation token and the
+//! variables only its description has (`time`, the event indicators'). Where FMI 3.0 passes what
+//! FMI 2.0 passes, the shared adapter is called (an `fmi3Boolean` is a C `bool`, one byte, read as
+//! `u8`, so that no byte a master passes is an invalid Rust value). Safe code.
 //!
 //! Arrays: FMI 3.0 passes `nValues` beside `nValueReferences`; the models have scalar variables
 //! only, so the two must be equal.
 
-use std::ffi::{c_char, c_int, c_void};
+#![forbid(unsafe_code)]
+
+use std::ffi::c_int;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use super::{Boolean3, LogMessage3};
+use super::Boolean3;
 use crate::fmi::description::ValueRef;
-use crate::fmi::ffi::adapters::{get_as, set_as};
-use crate::fmi::ffi::boundary::{CLogger3, NullSink, new_component, text, with};
+use crate::fmi::ffi::adapters::{self, get_as, set_as};
+use crate::fmi::ffi::args::{CArray, CArrayMut, CText, CTexts, Out, Unread};
+use crate::fmi::ffi::handle::{Handle, new_component};
+use crate::fmi::ffi::logger::{CLogger3, NullSink};
 use crate::fmi::ffi::{Component, Outcome};
 use crate::fmi::instance::{Instance, Scalar};
 use crate::fmi::logging::{Sink, Status};
@@ -28,24 +33,18 @@ pub use crate::fmi::ffi::adapters::{
 
 /// `fmi3InstantiateCoSimulation` and `fmi3InstantiateModelExchange`: NULL when the strings or the
 /// instance are refused (logged through `logMessage` when there is one; FMI 3.0 allows NULL).
-///
-/// # Safety
-/// Pointers are NULL or valid as the standard describes.
-pub unsafe fn instantiate<M: Model>(
+pub fn instantiate<M: Model>(
     interface: Interface,
-    name: *const c_char,
-    token: *const c_char,
+    name: CText,
+    token: CText,
     logging_on: Boolean3,
-    environment: *mut c_void,
-    logger: Option<LogMessage3>,
+    logger: Option<CLogger3>,
 ) -> Component {
     let result = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: NULL or a NUL-terminated string.
-        let name_text = unsafe { text(name) };
-        // SAFETY: NULL or a NUL-terminated string.
-        let token_text = unsafe { text(token) };
+        let name_text = name.get();
+        let token_text = token.get();
         let sink: Box<dyn Sink> = match logger {
-            Some(logger) => Box::new(CLogger3::new(logger, environment)),
+            Some(logger) => Box::new(logger),
             None => Box::new(NullSink),
         };
         let function = match interface {
@@ -79,15 +78,8 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// `fmi3InstantiateScheduledExecution`: not provided (no `<ScheduledExecution>`), NULL.
-///
-/// # Safety
-/// `logger` NULL or the master's callback, `environment` what it expects.
-pub unsafe fn instantiate_scheduled<M: Model>(
-    environment: *mut c_void,
-    logger: Option<LogMessage3>,
-) -> Component {
-    if let Some(logger) = logger {
-        let sink = CLogger3::new(logger, environment);
+pub fn instantiate_scheduled<M: Model>(logger: Option<CLogger3>) -> Component {
+    if let Some(sink) = logger {
         let why = format!(
             "fmi3InstantiateScheduledExecution: {} is not a scheduled-execution FMU (its description declares Co-Simulation and Model Exchange)",
             M::INFO.model_identifier
@@ -100,11 +92,8 @@ pub unsafe fn instantiate_scheduled<M: Model>(
 }
 
 /// `fmi3EnterInitializationMode`: the experiment's times, then initialization mode.
-///
-/// # Safety
-/// `c` is NULL or a pointer the master got from an instantiation function of this library.
-pub unsafe fn enter_initialization_mode<M: Model>(
-    c: Component,
+pub fn enter_initialization_mode<M: Model>(
+    c: Handle<M>,
     start: f64,
     stop_defined: Boolean3,
     stop: f64,
@@ -116,15 +105,11 @@ pub unsafe fn enter_initialization_mode<M: Model>(
         });
         inst.enter_initialization_mode_with(start, (stop_defined != 0).then_some(stop))
     };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, body) }
+    c.with(call, body)
 }
 
 /// A refused call whose `nValues` is not `nValueReferences`.
-///
-/// # Safety
-/// As [`enter_initialization_mode`].
-unsafe fn count_mismatch<M: Model>(c: Component, call: Call, n_vr: usize, n: usize) -> c_int {
+fn count_mismatch<M: Model>(c: Handle<M>, call: Call, n_vr: usize, n: usize) -> c_int {
     let body = |inst: &mut Instance<M>| -> Status {
         inst.error(
             call,
@@ -133,159 +118,100 @@ unsafe fn count_mismatch<M: Model>(c: Component, call: Call, n_vr: usize, n: usi
             ),
         )
     };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, body) }
+    c.with(call, body)
 }
 
 /// `fmi3GetFloat64`, `fmi3GetInt32`.
-///
-/// # Safety
-/// As [`enter_initialization_mode`]; `vr` NULL or `n_vr` readable values, `out` NULL or `n`
-/// writable.
-pub unsafe fn get<M: Model, T: Scalar>(
-    c: Component,
+pub fn get<M: Model, T: Scalar>(
+    c: Handle<M>,
     call: Call,
-    vr: *const ValueRef,
-    n_vr: usize,
-    out: *mut T,
-    n: usize,
+    vr: CArray<ValueRef>,
+    out: CArrayMut<T>,
 ) -> c_int {
-    if n != n_vr {
-        // SAFETY: forwarded contract.
-        return unsafe { count_mismatch::<M>(c, call, n_vr, n) };
+    if out.len() != vr.len() {
+        return count_mismatch::<M>(c, call, vr.len(), out.len());
     }
-    // SAFETY: forwarded contract.
-    unsafe { get_as::<M, T, T>(c, call, vr, n, out, |x| x) }
+    get_as::<M, T, T>(c, call, vr, out, |x| x)
 }
 
 /// `fmi3GetBoolean`.
-///
-/// # Safety
-/// As [`get`].
-pub unsafe fn get_boolean<M: Model>(
-    c: Component,
-    vr: *const ValueRef,
-    n_vr: usize,
-    out: *mut Boolean3,
-    n: usize,
+pub fn get_boolean<M: Model>(
+    c: Handle<M>,
+    vr: CArray<ValueRef>,
+    out: CArrayMut<Boolean3>,
 ) -> c_int {
     let call = Call::GetBoolean;
-    if n != n_vr {
-        // SAFETY: forwarded contract.
-        return unsafe { count_mismatch::<M>(c, call, n_vr, n) };
+    if out.len() != vr.len() {
+        return count_mismatch::<M>(c, call, vr.len(), out.len());
     }
-    // SAFETY: forwarded contract.
-    unsafe { get_as::<M, bool, _>(c, call, vr, n, out, Boolean3::from) }
+    get_as::<M, bool, _>(c, call, vr, out, Boolean3::from)
 }
 
 /// `fmi3SetFloat64`, `fmi3SetInt32`.
-///
-/// # Safety
-/// As [`enter_initialization_mode`]; `vr` NULL or `n_vr` readable values, `values` NULL or `n`.
-pub unsafe fn set<M: Model, T: Scalar>(
-    c: Component,
+pub fn set<M: Model, T: Scalar>(
+    c: Handle<M>,
     call: Call,
-    vr: *const ValueRef,
-    n_vr: usize,
-    values: *const T,
-    n: usize,
+    vr: CArray<ValueRef>,
+    values: CArray<T>,
 ) -> c_int {
-    if n != n_vr {
-        // SAFETY: forwarded contract.
-        return unsafe { count_mismatch::<M>(c, call, n_vr, n) };
+    if values.len() != vr.len() {
+        return count_mismatch::<M>(c, call, vr.len(), values.len());
     }
-    // SAFETY: forwarded contract.
-    unsafe { set_as::<M, T, T>(c, call, vr, n, values, |x| x) }
+    set_as::<M, T, T>(c, call, vr, values, |x| x)
 }
 
 /// `fmi3SetBoolean`: any non-zero byte is true.
-///
-/// # Safety
-/// As [`set`].
-pub unsafe fn set_boolean<M: Model>(
-    c: Component,
-    vr: *const ValueRef,
-    n_vr: usize,
-    values: *const Boolean3,
-    n: usize,
+pub fn set_boolean<M: Model>(
+    c: Handle<M>,
+    vr: CArray<ValueRef>,
+    values: CArray<Boolean3>,
 ) -> c_int {
     let call = Call::SetBoolean;
-    if n != n_vr {
-        // SAFETY: forwarded contract.
-        return unsafe { count_mismatch::<M>(c, call, n_vr, n) };
+    if values.len() != vr.len() {
+        return count_mismatch::<M>(c, call, vr.len(), values.len());
     }
-    // SAFETY: forwarded contract.
-    unsafe { set_as::<M, bool, _>(c, call, vr, n, values, |x| x != 0) }
+    set_as::<M, bool, _>(c, call, vr, values, |x| x != 0)
 }
 
 /// `fmi3GetString`, `fmi3SetString`: the models have no String variables.
-///
-/// # Safety
-/// As [`get`].
-pub unsafe fn string_access<M: Model>(
-    c: Component,
+pub fn string_access<M: Model>(
+    c: Handle<M>,
     call: Call,
-    vr: *const ValueRef,
-    n_vr: usize,
-    values: *const c_void,
+    vr: CArray<ValueRef>,
+    values: Unread,
     n: usize,
 ) -> c_int {
-    if n != n_vr {
-        // SAFETY: forwarded contract.
-        return unsafe { count_mismatch::<M>(c, call, n_vr, n) };
+    if n != vr.len() {
+        return count_mismatch::<M>(c, call, vr.len(), n);
     }
-    // SAFETY: forwarded contract.
-    unsafe { crate::fmi::ffi::adapters::string_access::<M>(c, call, vr, n, values) }
+    adapters::string_access::<M>(c, call, vr, values)
 }
 
 /// A function for what these FMUs do not have: the state check, then a logged `Error`.
-///
-/// # Safety
-/// As [`enter_initialization_mode`].
-pub unsafe fn unsupported<M: Model>(c: Component, call: Call, why: &'static str) -> c_int {
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, |inst| inst.unsupported(call, why)) }
-}
-
-/// Writes `value` to `p` if it is non-NULL and aligned; `false` otherwise.
-///
-/// # Safety
-/// `p` is NULL or writable.
-unsafe fn put<T>(p: *mut T, value: T) -> bool {
-    if p.is_null() || !p.is_aligned() {
-        return false;
-    }
-    // SAFETY: checked non-null and aligned; writable by the contract.
-    unsafe { p.write(value) };
-    true
+pub fn unsupported<M: Model>(c: Handle<M>, call: Call, why: &'static str) -> c_int {
+    c.with(call, |inst| inst.unsupported(call, why))
 }
 
 /// `fmi3DoStep`: the step, then its outputs: no event, no termination, no early return, and the
 /// time the instance reached as `lastSuccessfulTime`.
-///
-/// # Safety
-/// As [`enter_initialization_mode`]; the four outputs NULL or writable.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn do_step<M: Model>(
-    c: Component,
+pub fn do_step<M: Model>(
+    c: Handle<M>,
     t: f64,
     h: f64,
-    event_handling_needed: *mut Boolean3,
-    terminate_simulation: *mut Boolean3,
-    early_return: *mut Boolean3,
-    last_successful_time: *mut f64,
+    event_handling_needed: Out<Boolean3>,
+    terminate_simulation: Out<Boolean3>,
+    early_return: Out<Boolean3>,
+    last_successful_time: Out<f64>,
 ) -> c_int {
     let call = Call::DoStep;
     let body = |inst: &mut Instance<M>| -> Outcome {
         inst.trace(call, || {
             format!("currentCommunicationPoint={t}, communicationStepSize={h}")
         });
-        let ok = |p: *mut Boolean3| !p.is_null();
-        if !(ok(event_handling_needed)
-            && ok(terminate_simulation)
-            && ok(early_return)
-            && !last_successful_time.is_null()
-            && last_successful_time.is_aligned())
+        if !(event_handling_needed.is_writable()
+            && terminate_simulation.is_writable()
+            && early_return.is_writable()
+            && last_successful_time.is_writable())
         {
             return Err(inst.error(
                 call,
@@ -293,65 +219,39 @@ pub unsafe fn do_step<M: Model>(
             ));
         }
         let status = inst.do_step(t, h);
-        // SAFETY: checked non-null; one writable byte by the contract.
-        unsafe { put(event_handling_needed, 0) };
-        // SAFETY: as above.
-        unsafe { put(terminate_simulation, 0) };
-        // SAFETY: as above.
-        unsafe { put(early_return, 0) };
-        // SAFETY: checked non-null and aligned; writable by the contract.
-        unsafe { put(last_successful_time, inst.time()) };
+        event_handling_needed.write(0);
+        terminate_simulation.write(0);
+        early_return.write(0);
+        last_successful_time.write(inst.time());
         Ok(status)
     };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, body) }
+    c.with(call, body)
 }
 
 /// `fmi3GetOutputDerivatives`.
-///
-/// # Safety
-/// As [`get`]; `order` NULL or `n_vr` readable values.
-pub unsafe fn get_output_derivatives<M: Model>(
-    c: Component,
-    vr: *const ValueRef,
-    n_vr: usize,
-    order: *const i32,
-    out: *mut f64,
-    n: usize,
+pub fn get_output_derivatives<M: Model>(
+    c: Handle<M>,
+    vr: CArray<ValueRef>,
+    order: CArray<i32>,
+    out: CArrayMut<f64>,
 ) -> c_int {
     let call = Call::GetOutputDerivatives;
-    if n != n_vr {
-        // SAFETY: forwarded contract.
-        return unsafe { count_mismatch::<M>(c, call, n_vr, n) };
+    if out.len() != vr.len() {
+        return count_mismatch::<M>(c, call, vr.len(), out.len());
     }
-    // SAFETY: forwarded contract.
-    unsafe { crate::fmi::ffi::adapters::get_output_derivatives::<M>(c, vr, n, order, out) }
+    adapters::get_output_derivatives::<M>(c, vr, order, out)
 }
 
 /// `fmi3UpdateDiscreteStates`: `fmi2NewDiscreteStates` with one output per field.
-///
-/// # Safety
-/// As [`enter_initialization_mode`]; the outputs NULL or writable.
-pub unsafe fn update_discrete_states<M: Model>(
-    c: Component,
-    needs_update: *mut Boolean3,
-    terminate: *mut Boolean3,
-    nominals_changed: *mut Boolean3,
-    values_changed: *mut Boolean3,
-    next_defined: *mut Boolean3,
-    next_time: *mut f64,
+pub fn update_discrete_states<M: Model>(
+    c: Handle<M>,
+    flags: [Out<Boolean3>; 5],
+    next_time: Out<f64>,
 ) -> c_int {
     let call = Call::UpdateDiscreteStates;
     let body = |inst: &mut Instance<M>| -> Outcome {
         inst.trace(call, String::new);
-        let flags = [
-            needs_update,
-            terminate,
-            nominals_changed,
-            values_changed,
-            next_defined,
-        ];
-        if flags.iter().any(|p| p.is_null()) || next_time.is_null() || !next_time.is_aligned() {
+        if !(flags.iter().all(Out::is_writable) && next_time.is_writable()) {
             return Err(inst.error(
                 call,
                 "an output argument (discreteStatesNeedUpdate ... nextEventTime) is NULL or misaligned",
@@ -366,77 +266,52 @@ pub unsafe fn update_discrete_states<M: Model>(
             event.next_event_time.is_some(),
         ];
         for (p, v) in flags.into_iter().zip(values) {
-            // SAFETY: checked non-null; one writable byte by the contract.
-            unsafe { put(p, Boolean3::from(v)) };
+            p.write(Boolean3::from(v));
         }
-        // SAFETY: checked non-null and aligned; writable by the contract.
-        unsafe { put(next_time, event.next_event_time.unwrap_or(0.0)) };
+        next_time.write(event.next_event_time.unwrap_or(0.0));
         Ok(Status::Ok)
     };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, body) }
+    c.with(call, body)
 }
 
 /// `fmi3CompletedIntegratorStep`.
-///
-/// # Safety
-/// As [`enter_initialization_mode`]; the outputs NULL or writable.
-pub unsafe fn completed_integrator_step<M: Model>(
-    c: Component,
-    enter_event_mode: *mut Boolean3,
-    terminate: *mut Boolean3,
+pub fn completed_integrator_step<M: Model>(
+    c: Handle<M>,
+    enter_event_mode: Out<Boolean3>,
+    terminate: Out<Boolean3>,
 ) -> c_int {
     let call = Call::CompletedIntegratorStep;
     let body = |inst: &mut Instance<M>| -> Outcome {
         inst.trace(call, String::new);
-        if enter_event_mode.is_null() || terminate.is_null() {
+        if !(enter_event_mode.is_writable() && terminate.is_writable()) {
             return Err(inst.error(
                 call,
                 "argument enterEventMode or terminateSimulation is NULL",
             ));
         }
         let (event, stop) = inst.completed_integrator_step()?;
-        // SAFETY: checked non-null; one writable byte by the contract.
-        unsafe { put(enter_event_mode, Boolean3::from(event)) };
-        // SAFETY: as above.
-        unsafe { put(terminate, Boolean3::from(stop)) };
+        enter_event_mode.write(Boolean3::from(event));
+        terminate.write(Boolean3::from(stop));
         Ok(Status::Ok)
     };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, body) }
+    c.with(call, body)
 }
 
 /// `fmi3GetNumberOfContinuousStates`, `fmi3GetNumberOfEventIndicators`.
-///
-/// # Safety
-/// As [`enter_initialization_mode`]; `out` NULL or writable.
-pub unsafe fn number_of<M: Model>(c: Component, call: Call, out: *mut usize) -> c_int {
+pub fn number_of<M: Model>(c: Handle<M>, call: Call, out: Out<usize>) -> c_int {
     let body = |inst: &mut Instance<M>| -> Outcome {
         inst.trace(call, String::new);
         let n = inst.number_of(call)?;
-        // SAFETY: NULL (refused) or writable by the contract.
-        if unsafe { put(out, n) } {
+        if out.write(n) {
             Ok(Status::Ok)
         } else {
             Err(inst.error(call, "the output argument is NULL or misaligned"))
         }
     };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M, _>(c, call, body) }
+    c.with(call, body)
 }
 
 /// `fmi3SetDebugLogging`.
-///
-/// # Safety
-/// As [`adapters::set_debug_logging`](crate::fmi::ffi::adapters::set_debug_logging).
-pub unsafe fn set_debug_logging<M: Model>(
-    c: Component,
-    on: Boolean3,
-    n: usize,
-    categories: *const *const c_char,
-) -> c_int {
-    // SAFETY: forwarded contract.
-    unsafe {
-        crate::fmi::ffi::adapters::set_debug_logging::<M>(c, c_int::from(on != 0), n, categories)
-    }
+pub fn set_debug_logging<M: Model>(c: Handle<M>, on: Boolean3, categories: CTexts) -> c_int {
+    adapters::set_debug_logging::<M>(c, c_int::from(on != 0), categories)
 }
