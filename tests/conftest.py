@@ -214,8 +214,8 @@ def report_sections():
     sections = []
     me = sys.modules.get("test_closed_loop_me")
     if me is not None and me.COSTS:
-        sections.append(("model exchange loops (sfjrm_cosim.me_master)", [f"{name}: {line}" for name, line in me.COSTS]))
-    ref = sys.modules.get("sfjrm_cosim.closed_loop_reference")
+        sections.append(("model exchange loops (sfjrm_cosim.masters.model_exchange)", [f"{name}: {line}" for name, line in me.COSTS]))
+    ref = sys.modules.get("sfjrm_cosim.masters.reference")
     if ref is not None and ref.SOLVED:
         lines = [f"{dict(spec.plant)} {dict(spec.ctrl)} 0..{spec.stop_time:g} s: {sol.summary()}"
                  for spec, sol in ref.SOLVED]

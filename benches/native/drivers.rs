@@ -287,7 +287,7 @@ pub struct Config {
     pub derivatives: bool,
 }
 
-/// The plant and the controller connected as `python/sfjrm_cosim/master.py` connects them, from the
+/// The plant and the controller connected as `python/sfjrm_cosim/masters/cosim.py` connects them, from the
 /// paper's x(0) = (0.1, 0, 0, 0).
 pub struct Loop<P: Fmu, C: Fmu> {
     pub plant: P,

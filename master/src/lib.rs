@@ -5,7 +5,7 @@
 //! - [`Unit`]: one instance of an archive, with its variables set and read by name (FMI 2.0 or 3.0,
 //!   as the description says).
 //! - [`Case`] and [`cosimulate`]: the loop plant -> (sensor ->) controller -> plant, call for call the
-//!   one of the Python package's fmpy master (`sfjrm_cosim.master.run_units`), so that both give the
+//!   one of the Python package's fmpy master (`sfjrm_cosim.masters.cosim.run_units`), so that both give the
 //!   same numbers bit for bit.
 //!
 //! The `unsafe` code is where C meets Rust: the loaded functions (`api.rs`) and their calls

@@ -7,7 +7,7 @@
  *   plant.so=PATH plant.guid=GUID plant.uri=URI   (and ctrl.so, ctrl.guid, ctrl.uri)
  *   p.NAME=VR, c.NAME=VR                           value references from the modelDescription.xml
  *   p.unknown_vr=VR, c.unknown_vr=VR               a value reference that neither model declares
- *   closed-loop: stop=S h=H feedback=output|state  (the fmpy master's order of calls, cosim/master.py)
+ *   closed-loop: stop=S h=H feedback=output|state  (the fmpy master's order of calls, masters/cosim.py)
  *                [api=fmi3: the same calls through the FMI 3.0 functions of the same libraries, plant.guid and
  *                ctrl.guid then the instantiation tokens; two refusals more: nValues other than
  *                nValueReferences, fmi3DoStep with lastSuccessfulTime NULL]
@@ -379,7 +379,7 @@ typedef struct {
     double po[NP], co[NC];
 } Loop;
 
-/* Plant outputs -> controller inputs -> u -> plant tau (cosim/master.py, exchange). */
+/* Plant outputs -> controller inputs -> u -> plant tau (masters/cosim.py, exchange). */
 static void exchange(Loop *L) {
     OK(L->P->GetReal(L->p, L->vp_out, NP, L->po));
     OK(L->Q->SetReal(L->q, &L->v_y, 1, &L->po[0]));

@@ -12,7 +12,7 @@
  *                                                     p c s, T one of f (Float64) i (Int32) b (Boolean)
  *   every=K                                           print the trajectory every K steps (and the end)
  *   cs: stop=S h=H feedback=output|state [sensor=1] [reference=FILE]
- *       The loop of python/sfjrm_cosim/master.py: at each communication point, plant outputs ->
+ *       The loop of python/sfjrm_cosim/masters/cosim.py: at each communication point, plant outputs ->
  *       (sensor theta -> theta_measured ->) controller y (and xi1..xi4 in state feedback), the
  *       reference r..r'''' (FILE: 5 doubles per communication point, native byte order), u -> plant
  *       tau; then fmi3DoStep of plant, controller (and sensor). Prints

@@ -41,8 +41,8 @@ import numpy as np
 import pytest
 
 from fmu_binaries import unzip_all
-from sfjrm_cosim.case import Case
-from sfjrm_cosim.master import cosimulate
+from sfjrm_cosim.masters.case import Case
+from sfjrm_cosim.masters.cosim import cosimulate
 from sfjrm_cosim.trajectory import RestToRest
 from exports import dynamic_symbols
 from test_win64 import CFLAGS, HOSTILE_CASES, PROBE_N, _tool, ulps
@@ -62,7 +62,7 @@ MOVE = RestToRest(r0=0.0, r1=1.0, start=0.5, duration=2.0)
 LIMITS = {"xi_hat_limit1": 0.804, "xi_hat_limit2": 1.23, "xi_hat_limit3": 4.03, "xi_hat_limit4": 9.38}
 """The main job's estimate limits (twice the state-feedback peaks), as fixed inputs here."""
 
-# The closed loops, as the package's master runs them (sfjrm_cosim.master.Case through the FMI 3.0
+# The closed loops, as the package's master runs them (sfjrm_cosim.masters.case.Case through the FMI 3.0
 # archives) and the C master every `every` steps.
 CS_CASES = {
     "state feedback": dict(case=dict(step=1e-4, stop_time=10.0, output_feedback=False), every=1000),

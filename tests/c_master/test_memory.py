@@ -2,7 +2,7 @@
 
 - closed-loop (output feedback, and state feedback): no invalid access, no use of uninitialised
   values, and the same final theta1 as the same driver run natively (bit-identical printout) and as
-  the fmpy master sfjrm_cosim.master (to 1e-12). The run exercises get/serialize/deserialize/set FMU state
+  the fmpy master sfjrm_cosim.masters.cosim (to 1e-12). The run exercises get/serialize/deserialize/set FMU state
   mid-run and refused calls (unknown value reference, NaN, doStep in the wrong state).
 - cycles: many instantiate ... free cycles of each FMU (with FMU states) leak nothing
   ("definitely lost" and "indirectly lost" both 0 bytes).
@@ -140,7 +140,7 @@ def leak_summary(stderr):
 
 
 def fmpy_final(plant, ctrl, output_feedback):
-    from sfjrm_cosim.master import Case, cosimulate
+    from sfjrm_cosim.masters.cosim import Case, cosimulate
 
     rows = cosimulate(Case(step=STEP, stop_time=STOP_TIME, output_feedback=output_feedback,
                            plant_fmu=plant.fmu, controller_fmu=ctrl.fmu))

@@ -84,7 +84,7 @@ def check(status, what, want=OK):
 
 
 class Loop:
-    """One plant and one controller instance in output-feedback closed loop (cosim/master.py's order)."""
+    """One plant and one controller instance in output-feedback closed loop (masters/cosim.py's order)."""
 
     def __init__(self, plant, ctrl, log, index, theta1_start, eps):
         self.plant, self.ctrl, self.log = plant, ctrl, log

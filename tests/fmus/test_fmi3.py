@@ -34,8 +34,9 @@ from fmpy.fmi3 import FMU3Model, FMU3Slave
 from fmpy.validation import validate_fmu
 
 from package_checks import fmutool_check
-from sfjrm_cosim import case, descriptions, master
-from sfjrm_cosim.me_master import MECase, simulate
+from sfjrm_cosim import descriptions
+from sfjrm_cosim.masters import case, cosim
+from sfjrm_cosim.masters.model_exchange import MECase, simulate
 from sfjrm_cosim.trajectory import RestToRest
 
 MODELS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
@@ -168,7 +169,7 @@ def fmus(dist):
 def test_the_closed_loop_through_fmi3_equals_fmi2_bit_for_bit(dist, output_feedback, step):
     kw = dict(step=step, stop_time=0.6, output_feedback=output_feedback, ctrl={"observer_init_from_y": True},
               **fmus(dist))
-    fmi2, fmi3 = master.cosimulate(case.Case(fmi=2, **kw)), master.cosimulate(case.Case(fmi=3, **kw))
+    fmi2, fmi3 = cosim.cosimulate(case.Case(fmi=2, **kw)), cosim.cosimulate(case.Case(fmi=3, **kw))
     assert len(fmi3) == len(fmi2) > 2000
     assert np.max(np.abs(fmi2["u"])) > 0.1, "the loop should act"
     for name in fmi2.dtype.names:
@@ -180,7 +181,7 @@ def test_tracking_through_the_encoder_in_fmi3_equals_fmi2_bit_for_bit(dist):
     kw = dict(step=1e-3, stop_time=3.0, plant={"theta1_start": 0.0}, reference=RestToRest(),
               sensor={"counts_per_rev": 4096, "noise_std": 1e-4}, ctrl={"eps": 0.1, "observer_init_from_y": True},
               **fmus(dist))
-    fmi2, fmi3 = master.cosimulate(case.Case(fmi=2, **kw)), master.cosimulate(case.Case(fmi=3, **kw))
+    fmi2, fmi3 = cosim.cosimulate(case.Case(fmi=2, **kw)), cosim.cosimulate(case.Case(fmi=3, **kw))
     assert np.max(np.abs(fmi2["theta1"])) > 0.9 and np.any(fmi2["y"] != fmi2["theta1"])
     for name in fmi2.dtype.names:
         assert np.array_equal(fmi3[name], fmi2[name]), name
@@ -191,7 +192,7 @@ def test_tracking_through_the_encoder_in_fmi3_equals_fmi2_bit_for_bit(dist):
                                 dict(plant={"theta1_start": 0.0}, reference=RestToRest())],
                          ids=["sfc", "ofc-remedies", "tracking"])
 def test_the_model_exchange_loop_through_fmi3_equals_fmi2_bit_for_bit(dist, kw):
-    """sfjrm_cosim.me_master on both standards: the same solver steps, events and outputs."""
+    """sfjrm_cosim.masters.model_exchange on both standards: the same solver steps, events and outputs."""
     setting = dict(stop_time=3.0, plant_fmu=dist / "FlexibleJointPlant.fmu",
                    controller_fmu=dist / "SmcHgoController.fmu", **kw)
     (r2, s2), (r3, s3) = simulate(MECase(fmi=2, **setting)), simulate(MECase(fmi=3, **setting))

@@ -16,8 +16,8 @@ import pytest
 from fmpy.fmi2 import FMU2Slave
 
 import reference as ref
-from sfjrm_cosim.case import Case
-from sfjrm_cosim.master import cosimulate
+from sfjrm_cosim.masters.case import Case
+from sfjrm_cosim.masters.cosim import cosimulate
 from plant_io import OUTPUTS, STATE, XI
 
 STOP = 5.0

@@ -9,8 +9,8 @@ import json
 import numpy as np
 import pytest
 
-from sfjrm_cosim.bench import report as bench_report
-from sfjrm_cosim.bench import rust_results as bench_rust_results
+from sfjrm_cosim.jobs.bench import report as bench_report
+from sfjrm_cosim.jobs.bench import rust_results as bench_rust_results
 
 FIXTURE = "fixtures/bench_native_sample.json"
 

@@ -9,7 +9,7 @@ import pytest
 from distributed import LocalCluster
 
 from sfjrm_cosim.__main__ import main
-from sfjrm_cosim.campaign import driver, job, runner, sampling
+from sfjrm_cosim.jobs.campaign import driver, job, runner, sampling
 
 N, STOP = 4, 1.5
 

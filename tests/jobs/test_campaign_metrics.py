@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from sfjrm_cosim.campaign import metrics
+from sfjrm_cosim.jobs.campaign import metrics
 
 T = np.arange(0, 10001) * 1e-3  # 10 s at 1 ms
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sfjrm_cosim.campaign import sampling
+from sfjrm_cosim.jobs.campaign import sampling
 
 
 def test_same_seed_same_sets_other_seed_other_sets():

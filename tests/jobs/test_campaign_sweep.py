@@ -8,7 +8,7 @@ import json
 import pytest
 
 from sfjrm_cosim.__main__ import main
-from sfjrm_cosim.campaign import driver, job, report, runner, sampling, sweep, sweep_report
+from sfjrm_cosim.jobs.campaign import driver, job, report, runner, sampling, sweep, sweep_report
 
 N, SEED, STOP, VALUES = 3, 11, 1.5, "disturbance_bound=5,100"
 

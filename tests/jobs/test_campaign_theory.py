@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sfjrm_cosim import metrics
-from sfjrm_cosim.campaign import effort, sampling, theory
+from sfjrm_cosim.jobs.campaign import effort, sampling, theory
 
 NOMINAL = sampling.NOMINAL
 B_N = 0.3 / (0.5 * 0.008)  # 75

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sfjrm_cosim.design import hardware, job, objective, space, verify
+from sfjrm_cosim.jobs.design import hardware, job, objective, space, verify
 
 # A small space: two parameters on three values each, the others fixed; few sets, short verification.
 SMALL = ["eps=0.05,0.1,0.2", "disturbance_bound=5,20,80", "boundary_layer=0.05", "limit_factor=2",

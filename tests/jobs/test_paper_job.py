@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from sfjrm_cosim.paper import claims, job, robustness, runner, summary
-from sfjrm_cosim.paper.claims import Analysis
-from sfjrm_cosim.paper.scenarios import families
+from sfjrm_cosim.jobs.paper import claims, job, robustness, runner, summary
+from sfjrm_cosim.jobs.paper.claims import Analysis
+from sfjrm_cosim.jobs.paper.scenarios import families
 
 FIGURES = ["fig04_sfc_output", "fig05_sfc_states", "fig06_u_sgn", "fig07_u_sat", "fig08_ofc_no_clamp",
            "fig09_ofc_clamp", "fig10_x2", "fig11_x3", "fig12_x4", "fig13_e1", "fig14_e2", "fig15_e3", "fig16_e4",

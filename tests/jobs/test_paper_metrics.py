@@ -1,4 +1,4 @@
-"""The measures and verdicts of the paper reproduction (python/sfjrm_cosim/paper) on signals whose answer is
+"""The measures and verdicts of the paper reproduction (python/sfjrm_cosim/jobs/paper) on signals whose answer is
 known in closed form."""
 
 import math
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from sfjrm_cosim import metrics
-from sfjrm_cosim.paper import claims
+from sfjrm_cosim.jobs.paper import claims
 
 
 @pytest.fixture

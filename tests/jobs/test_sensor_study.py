@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from sfjrm_cosim.sensor_study import grid, job, task
+from sfjrm_cosim.jobs.sensor_study import grid, job, task
 
 FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
 

@@ -1,5 +1,5 @@
-"""Closed-loop accuracy: FlexibleJointPlant + SmcHgoController co-simulated by sfjrm_cosim.master against the
-independent continuous-time reference of closed_loop_reference.py (plant eqs 3-6, SMC eqs 25/28 with
+"""Closed-loop accuracy: FlexibleJointPlant + SmcHgoController co-simulated by sfjrm_cosim.masters.cosim against the
+independent continuous-time reference of masters/reference.py (plant eqs 3-6, SMC eqs 25/28 with
 sat and the clamp, high-gain observer eqs 35-38; Radau at rtol 1e-10, piecewise smooth).
 
 The measure is max |theta1_cosim - theta1_ref| over all communication points of the run.
@@ -32,9 +32,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from sfjrm_cosim import closed_loop_reference as ref
-from sfjrm_cosim.case import Case
-from sfjrm_cosim.master import cosimulate
+from sfjrm_cosim.masters import reference as ref
+from sfjrm_cosim.masters.case import Case
+from sfjrm_cosim.masters.cosim import cosimulate
 
 REPO = Path(__file__).resolve().parents[2]
 STOP = 10.0
@@ -355,7 +355,7 @@ def test_the_archives_are_found_where_sfjrm_dist_names(dist_dir, tmp_path):
     moved = tmp_path / "archives"
     shutil.copytree(dist_dir, moved)
     env = dict(os.environ, SFJRM_DIST=str(moved))
-    probe = subprocess.run([sys.executable, "-c", "import sfjrm_cosim; from sfjrm_cosim.case import Case; "
+    probe = subprocess.run([sys.executable, "-c", "import sfjrm_cosim; from sfjrm_cosim.masters.case import Case; "
                             "print(sfjrm_cosim.DIST); print(Case().plant_fmu)"],
                            cwd=tmp_path, env=env, capture_output=True, text=True, check=True)
     assert probe.stdout.split() == [str(moved), str(moved / "FlexibleJointPlant.fmu")]

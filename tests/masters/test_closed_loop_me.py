@@ -1,7 +1,7 @@
 """The continuous-time loop: both FMUs as Model Exchange FMUs, solved as one ODE by the package's
 Model Exchange master (scipy Radau with event location at the controller's indicators, see
-sfjrm_cosim.me_master), against the independent continuous-time reference of
-closed_loop_reference.py, over 10 s.
+sfjrm_cosim.masters.model_exchange), against the independent continuous-time reference of
+masters/reference.py, over 10 s.
 
 There is no held u and no reconstructed y here, so nothing but the two solvers separates the runs:
 max |theta1_ME - theta1_ref| <= 1e-6 rad for state feedback and for output feedback with the peaking
@@ -22,8 +22,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sfjrm_cosim import closed_loop_reference as ref
-from sfjrm_cosim.me_master import MECase, simulate
+from sfjrm_cosim.masters import reference as ref
+from sfjrm_cosim.masters.model_exchange import MECase, simulate
 from test_closed_loop import PEAKING_REMEDIES
 
 STOP = 10.0

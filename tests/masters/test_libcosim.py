@@ -24,7 +24,7 @@ logFmiCalls messages):
 Consequence for the comparison: in output feedback neither FMU has direct feedthrough on a
 connected path (the plant has none, and u depends on xi1..xi4 only, which are not connected), so the
 Jacobi values equal what the fmpy master's Gauss-Seidel order plant -> controller -> plant computes,
-and libcosim is compared with sfjrm_cosim.master.cosimulate directly. In state feedback u depends at once on
+and libcosim is compared with sfjrm_cosim.masters.cosim.cosimulate directly. In state feedback u depends at once on
 the connected xi1..xi4: libcosim's plant gets u one step late (u(xi(t_k-1)) over [t_k, t_k+1]), so
 libcosim is compared with a Jacobi replica written here on fmpy's FMU2Slave (same FMUs, same call
 order and time grid), and the Gauss-Seidel master is shown to differ from it.
@@ -47,8 +47,8 @@ import pytest
 from fmpy.fmi2 import fmi2True
 
 from controller_io import nominal_u
-from sfjrm_cosim.case import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, XI, Case
-from sfjrm_cosim.master import Unit, cosimulate
+from sfjrm_cosim.masters.case import CONTROLLER_OUTPUTS, PLANT_OUTPUTS, XI, Case
+from sfjrm_cosim.masters.cosim import Unit, cosimulate
 
 HERE = Path(__file__).resolve().parents[1] / "support"
 STEP_NS = 100_000  # 1e-4 s, exact in ns
@@ -200,7 +200,7 @@ def test_libcosim_matches_the_jacobi_replica(runs):
 
 
 def test_output_feedback_libcosim_matches_the_fmpy_master(ofc):
-    assert_agree(ofc["libcosim"], ofc["master"], "libcosim vs sfjrm_cosim.master.cosimulate (OFC)")
+    assert_agree(ofc["libcosim"], ofc["master"], "libcosim vs sfjrm_cosim.masters.cosim.cosimulate (OFC)")
 
 
 def test_state_feedback_coupling_order_matters(sfc):

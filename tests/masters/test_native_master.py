@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from sfjrm_cosim.campaign.runner import run_case
-from sfjrm_cosim.case import COLUMNS, Case
-from sfjrm_cosim.master import cosimulate
+from sfjrm_cosim.jobs.campaign.runner import run_case
+from sfjrm_cosim.masters.case import COLUMNS, Case
+from sfjrm_cosim.masters.cosim import cosimulate
 from sfjrm_cosim.metrics import estimate_limits
 from sfjrm_cosim.trajectory import RestToRest
 
@@ -95,9 +95,9 @@ def test_a_foreign_fmu_runs_on_both_masters_alike(tmp_path_factory, dist_dir):
 
 
 def test_campaign_and_sensor_rows_are_the_same_on_both_masters(dist_dir):
-    from sfjrm_cosim.campaign import driver, sampling
-    from sfjrm_cosim.sensor_study import grid, task
-    from sfjrm_cosim.sensor_study.job import remedies
+    from sfjrm_cosim.jobs.campaign import driver, sampling
+    from sfjrm_cosim.jobs.sensor_study import grid, task
+    from sfjrm_cosim.jobs.sensor_study.job import remedies
 
     configs = driver.configurations(dist_dir, 10.0)
     blobs = {k: (dist_dir / f"{m}.fmu").read_bytes() for k, m in

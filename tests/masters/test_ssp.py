@@ -1,6 +1,6 @@
 """dist/SfjrmClosedLoop.ssp: its structure and bindings, its schema validity, and runs of it in two
 SSP importers, fmpy.ssp.simulate_ssp (FMPy 0.3.32) and libcosim's SSP loader (libcosimpy 0.0.6),
-against the project's master (sfjrm_cosim.master.cosimulate, Gauss-Seidel plant -> controller -> plant).
+against the project's master (sfjrm_cosim.masters.cosim.cosimulate, Gauss-Seidel plant -> controller -> plant).
 
 What each importer does with the SSD (read in their sources):
 
@@ -36,8 +36,8 @@ from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import ParameterSet, read_ssd
 from lxml import etree
 
-from sfjrm_cosim.case import Case
-from sfjrm_cosim.master import cosimulate
+from sfjrm_cosim.masters.case import Case
+from sfjrm_cosim.masters.cosim import cosimulate
 
 HERE = Path(__file__).resolve().parents[1] / "support"
 RESULTS = HERE.parents[1] / "results" / "ssp_comparison.md"
@@ -284,7 +284,7 @@ def measured():
     if rows:
         RESULTS.parent.mkdir(parents=True, exist_ok=True)
         RESULTS.write_text(
-            f"# dist/{SSP} in SSP importers vs sfjrm_cosim.master.cosimulate (output feedback, the SSD's "
+            f"# dist/{SSP} in SSP importers vs sfjrm_cosim.masters.cosim.cosimulate (output feedback, the SSD's "
             f"bindings, 0..{STOP:g} s)\n\nWritten by `.venv/bin/python -m pytest tests/masters/test_ssp.py`.\n\n"
             "| importer | h [s] | compared with | max abs d theta1 [rad] | max abs d u [N.m] |\n|---|---|---|---|---|\n"
             + "".join(f"| {a} | {h:g} | {b} | {d['theta1']:.2e} | {d['u']:.2e} |\n" for a, h, b, d in rows))

@@ -1,6 +1,6 @@
 """Tracking (beyond the paper): the controller's inputs theta1_ref..theta1_ref_d4 and the law on the
 error e = xi - (r, r', r'', r''') with r'''' fed forward, against the continuous-time reference of
-closed_loop_reference.py extended with r (written from the spec's formulas, not from the FMU's code).
+masters/reference.py extended with r (written from the spec's formulas, not from the FMU's code).
 
 The reference r is the package's rest-to-rest move 0 -> 1 rad in 2 s from t = 0.5 s
 (sfjrm_cosim.trajectory.RestToRest), the plant starts at rest at 0 rad, 5 s in all. Checked here:
@@ -27,11 +27,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sfjrm_cosim import closed_loop_reference as ref
-from sfjrm_cosim.case import Case
-from sfjrm_cosim.master import cosimulate
+from sfjrm_cosim.masters import reference as ref
+from sfjrm_cosim.masters.case import Case
+from sfjrm_cosim.masters.cosim import cosimulate
 from sfjrm_cosim.metrics import estimate_limits
-from sfjrm_cosim.me_master import MECase, simulate
+from sfjrm_cosim.masters.model_exchange import MECase, simulate
 from sfjrm_cosim.trajectory import RestToRest
 
 STOP = 5.0

@@ -1,5 +1,5 @@
 //! `sfjrm_native`: the Rust master (`sfjrm_master`) for the Python package. `cosimulate` takes a
-//! case as plain values (what `sfjrm_cosim.native` makes of a `Case`) and writes the rows into a
+//! case as plain values (what `sfjrm_cosim.masters.native` makes of a `Case`) and writes the rows into a
 //! C-contiguous float64 array of shape (points, columns) that the caller made; the archives are
 //! opened once per process and kept (`forget_archives` closes them).
 

@@ -1,3 +1,0 @@
-"""`python -m sfjrm_cosim design`: the controller settings that work with a given encoder, sample
-period, clamp and parameter uncertainty, searched by scipy's differential evolution on Dask and
-verified on fresh parameter sets (docs/design.md)."""

@@ -1,0 +1,52 @@
+"""What the jobs' command lines share: start values as NAME=VALUE (`value`, `assignments`), one step
+or a list of them (`steps`), a rest-to-rest move (`move`), and the check that the FMU archives a job
+needs are there (`require_archives`)."""
+
+import argparse
+
+from sfjrm_cosim import DIST_ENV
+
+
+def value(text: str):
+    """A start value from the command line: true/false, an integer, or a real."""
+    low = text.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
+
+
+def assignments(pairs):
+    out = {}
+    for pair in pairs or []:
+        name, sep, text = pair.partition("=")
+        if not sep:
+            raise SystemExit(f"expected NAME=VALUE, got {pair!r}")
+        out[name.strip()] = value(text.strip())
+    return out
+
+
+def steps(text: str):
+    parts = [float(p) for p in text.split(",") if p.strip()]
+    return parts[0] if len(parts) == 1 else parts
+
+
+def move(text: str):
+    """R0:R1:START:DURATION, a rest-to-rest reference (sfjrm_cosim.trajectory.RestToRest)."""
+    from sfjrm_cosim.trajectory import RestToRest
+
+    try:
+        r0, r1, start, duration = (float(p) for p in text.split(":"))
+        return RestToRest(r0=r0, r1=r1, start=start, duration=duration)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(f"expected R0:R1:START:DURATION with DURATION > 0, got {text!r} ({e})") from None
+
+
+def require_archives(dist, error):
+    """Stop by ``error`` (the parser's) when the plant's or the controller's archive is not in ``dist``."""
+    missing = [p for p in (dist / f"{m}.fmu" for m in ("FlexibleJointPlant", "SmcHgoController")) if not p.is_file()]
+    if missing:
+        error(f"no FMU archive at {missing[0]}: pack them with `cargo xtask dist`, or name their folder "
+              f"with --dist DIR or ${DIST_ENV}")

@@ -1,1 +1,0 @@
-"""The sensor study (`python -m sfjrm_cosim sensor`, `cargo xtask sensor`): which eps an encoder allows."""
