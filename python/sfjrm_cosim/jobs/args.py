@@ -1,6 +1,6 @@
 """What the jobs' command lines share: start values as NAME=VALUE (`value`, `assignments`), one step
-or a list of them (`steps`), a rest-to-rest move (`move`), and the check that the FMU archives a job
-needs are there (`require_archives`)."""
+or a list of them (`steps`), a rest-to-rest move (`move`), the options of a job's Dask cluster
+(`add_cluster_options`), and the check that the FMU archives a job needs are there (`require_archives`)."""
 
 import argparse
 
@@ -50,3 +50,10 @@ def require_archives(dist, error):
     if missing:
         error(f"no FMU archive at {missing[0]}: pack them with `cargo xtask dist`, or name their folder "
               f"with --dist DIR or ${DIST_ENV}")
+
+
+def add_cluster_options(p):
+    """--workers, --scheduler and --connect-timeout: the Dask cluster a job's runs go to."""
+    p.add_argument("--workers", type=int, default=2, help="worker processes of the embedded LocalCluster (default 2)")
+    p.add_argument("--scheduler", metavar="tcp://host:port", help="use this existing Dask cluster instead")
+    p.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")

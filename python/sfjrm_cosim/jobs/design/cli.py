@@ -3,6 +3,7 @@
 from pathlib import Path
 
 from sfjrm_cosim import DIST, ROOT
+from sfjrm_cosim.jobs.args import add_cluster_options
 
 
 def register(subparsers):
@@ -28,9 +29,7 @@ def register(subparsers):
     p.add_argument("--verify-sets", type=int, default=1000, help="fresh sets of the verification (1000)")
     p.add_argument("--sensitivity-points", type=int, default=7, help="values per parameter around the best (7; 0: none)")
     p.add_argument("--seed", type=int, default=1, help="the search's seed and sets; the verification's are seed + 1000")
-    p.add_argument("--workers", type=int, default=2, help="worker processes of the embedded LocalCluster (default 2)")
-    p.add_argument("--scheduler", metavar="tcp://host:port", help="use this existing Dask cluster instead")
-    p.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")
+    add_cluster_options(p)
     p.add_argument("--out-dir", type=Path, default=ROOT / "results" / "design")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--replot", action="store_true",

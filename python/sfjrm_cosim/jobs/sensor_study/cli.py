@@ -3,15 +3,14 @@
 from pathlib import Path
 
 from sfjrm_cosim import DIST, ROOT
+from sfjrm_cosim.jobs.args import add_cluster_options
 from sfjrm_cosim.masters.case import MASTERS
 
 
 def register(subparsers):
     p = subparsers.add_parser("sensor", help="which eps each encoder allows: eps x sensors on Dask (results/sensor/)")
     p.add_argument("--seed", type=int, default=1, help="the noise seeds follow from it (default 1)")
-    p.add_argument("--workers", type=int, default=2, help="worker processes of the embedded LocalCluster (default 2)")
-    p.add_argument("--scheduler", metavar="tcp://host:port", help="use this existing Dask cluster instead")
-    p.add_argument("--connect-timeout", type=float, default=10.0, help="seconds to reach --scheduler (default 10)")
+    add_cluster_options(p)
     p.add_argument("--out-dir", type=Path, default=ROOT / "results" / "sensor")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--dist", type=Path, default=DIST)
