@@ -1,10 +1,12 @@
 //! Shared by the FMU crates' allocation tests: a global allocator that counts the allocations
-//! made on the current thread while counting is on, and the callbacks an importer passes.
+//! made on the current thread while counting is on, the callbacks an importer passes, an
+//! instance made through an FMU's `fmi2Instantiate`, and the count over 2000 steps after a warm-up.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::ffi::{c_char, c_int, c_void};
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
 
+use sfjrm::fmi::ffi::Component;
 use sfjrm::fmi::ffi::fmi2::{CallbackFunctions, LoggerFn};
 
 pub struct Counting;
@@ -47,6 +49,59 @@ pub fn allocations(f: impl FnOnce()) -> usize {
     f();
     ON.with(|on| on.set(false));
     COUNT.with(Cell::get)
+}
+
+/// Runs `step(0)` (the warm-up), then `step(1)` ... `step(1999)` counting the heap allocations;
+/// returns the count and the outputs of the first and the last step.
+pub fn count_after_warm_up(mut step: impl FnMut(usize) -> f64) -> (usize, f64, f64) {
+    let before = step(0);
+    let mut after = before;
+    let n = allocations(|| {
+        for k in 1..2000 {
+            after = step(k);
+        }
+    });
+    (n, before, after)
+}
+
+/// `fmi2Instantiate` as an FMU exports it.
+pub type Instantiate = unsafe extern "C" fn(
+    *const c_char,
+    c_int,
+    *const c_char,
+    *const c_char,
+    *const CallbackFunctions,
+    c_int,
+    c_int,
+) -> Component;
+
+/// An instance named `name` (`interface` 0: model exchange, 1: co-simulation) of the FMU whose
+/// GUID is `guid`, made by its `instantiate`; asserted non-NULL.
+///
+/// # Safety
+/// `instantiate` is an FMU's `fmi2Instantiate`; `callbacks` outlive the instance.
+pub unsafe fn instantiate(
+    instantiate: Instantiate,
+    name: &CStr,
+    interface: c_int,
+    guid: &str,
+    callbacks: &CallbackFunctions,
+) -> Component {
+    let guid = CString::new(guid).unwrap();
+    // SAFETY: valid strings and callbacks, by the contract.
+    let c = unsafe {
+        instantiate(
+            name.as_ptr(),
+            interface,
+            guid.as_ptr(),
+            c"".as_ptr(),
+            callbacks,
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    c
 }
 
 thread_local! {

@@ -28,19 +28,9 @@ unsafe fn started(
     callbacks: &sfjrm::fmi::ffi::fmi2::CallbackFunctions,
     period: f64,
 ) -> sfjrm::fmi::ffi::Component {
-    let guid = std::ffi::CString::new(GUID).unwrap();
     // SAFETY: valid strings, arrays of the given lengths, a live instance.
     unsafe {
-        let c = fmu::fmi2Instantiate(
-            c"enc".as_ptr(),
-            interface,
-            guid.as_ptr(),
-            c"".as_ptr(),
-            callbacks,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
+        let c = no_alloc::instantiate(fmu::fmi2Instantiate, c"enc", interface, GUID, callbacks);
         assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
         let noise = if period > 0.0 { 1e-3 } else { 0.0 };
         assert_eq!(
@@ -77,13 +67,7 @@ fn stepping_getting_and_setting_allocate_nothing() {
             *t += h;
             out[0]
         };
-        let before = step(&mut t, 0);
-        let mut after = before;
-        let n = no_alloc::allocations(|| {
-            for k in 1..2000 {
-                after = step(&mut t, k);
-            }
-        });
+        let (n, before, after) = no_alloc::count_after_warm_up(|k| step(&mut t, k));
         assert_eq!(n, 0, "{n} heap allocations in 2000 steps");
         assert!(after.is_finite() && after != before, "the output moved");
         assert_eq!(no_alloc::messages(), 0);

@@ -31,16 +31,7 @@ fn stepping_getting_and_setting_allocate_nothing() {
     let callbacks = no_alloc::callbacks();
     // SAFETY (every call): valid strings, arrays of the given lengths, a live instance.
     unsafe {
-        let c = fmu::fmi2Instantiate(
-            c"plant".as_ptr(),
-            1,
-            std::ffi::CString::new(GUID).unwrap().as_ptr(),
-            c"".as_ptr(),
-            &callbacks,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
+        let c = no_alloc::instantiate(fmu::fmi2Instantiate, c"plant", 1, GUID, &callbacks);
         assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
         let (start, amplitude) = ([vr::theta1_start, vr::d_amplitude], [0.1, 0.05]);
         assert_eq!(
@@ -91,13 +82,7 @@ fn stepping_getting_and_setting_allocate_nothing() {
             *t += dt;
             out[0] + rates[0]
         };
-        let before = step(&mut t, 0);
-        let mut after = before;
-        let n = no_alloc::allocations(|| {
-            for k in 1..2000 {
-                after = step(&mut t, k);
-            }
-        });
+        let (n, before, after) = no_alloc::count_after_warm_up(|k| step(&mut t, k));
         assert_eq!(n, 0, "{n} heap allocations in 2000 steps");
         assert!(after.is_finite() && after != before, "the plant moved");
         assert_eq!(no_alloc::messages(), 0);
@@ -120,17 +105,7 @@ fn model_exchange_evaluations_allocate_nothing() {
     let callbacks = no_alloc::callbacks();
     // SAFETY (every call): valid strings, arrays of the given lengths, a live instance.
     unsafe {
-        let guid = std::ffi::CString::new(GUID).unwrap();
-        let c = fmu::fmi2Instantiate(
-            c"plant".as_ptr(),
-            0,
-            guid.as_ptr(),
-            c"".as_ptr(),
-            &callbacks,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
+        let c = no_alloc::instantiate(fmu::fmi2Instantiate, c"plant", 0, GUID, &callbacks);
         assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
         let (start, values) = ([vr::theta1_start, vr::d_amplitude], [0.1, 0.05]);
         assert_eq!(fmu::fmi2SetReal(c, start.as_ptr(), 2, values.as_ptr()), 0);

@@ -32,17 +32,7 @@ fn count(output_feedback: bool, derivatives: bool) -> (usize, bool) {
     let callbacks = no_alloc::callbacks();
     // SAFETY (every call): valid strings, arrays of the given lengths, a live instance.
     unsafe {
-        let guid = std::ffi::CString::new(GUID).unwrap();
-        let c = fmu::fmi2Instantiate(
-            c"controller".as_ptr(),
-            1,
-            guid.as_ptr(),
-            c"".as_ptr(),
-            &callbacks,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
+        let c = no_alloc::instantiate(fmu::fmi2Instantiate, c"controller", 1, GUID, &callbacks);
         assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
         let flag = [i32::from(output_feedback)];
         assert_eq!(
@@ -104,13 +94,7 @@ fn count(output_feedback: bool, derivatives: bool) -> (usize, bool) {
             *t += dt;
             out[0]
         };
-        let before = step(&mut t, 0);
-        let mut after = before;
-        let n = no_alloc::allocations(|| {
-            for k in 1..2000 {
-                after = step(&mut t, k);
-            }
-        });
+        let (n, before, after) = no_alloc::count_after_warm_up(|k| step(&mut t, k));
         assert_eq!(
             no_alloc::messages(),
             0,
@@ -151,17 +135,7 @@ fn model_exchange_evaluations_allocate_nothing() {
         let callbacks = no_alloc::callbacks();
         // SAFETY (every call): valid strings, arrays of the given lengths, a live instance.
         unsafe {
-            let guid = std::ffi::CString::new(GUID).unwrap();
-            let c = fmu::fmi2Instantiate(
-                c"controller".as_ptr(),
-                0,
-                guid.as_ptr(),
-                c"".as_ptr(),
-                &callbacks,
-                0,
-                0,
-            );
-            assert!(!c.is_null());
+            let c = no_alloc::instantiate(fmu::fmi2Instantiate, c"controller", 0, GUID, &callbacks);
             assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
             let flag = [i32::from(output_feedback)];
             assert_eq!(
@@ -244,13 +218,7 @@ fn fmi3_stepping_and_evaluations_allocate_nothing() {
             *t += h;
             out[0]
         };
-        let before = step(&mut t, 0);
-        let mut after = before;
-        let n = no_alloc::allocations(|| {
-            for k in 1..2000 {
-                after = step(&mut t, k);
-            }
-        });
+        let (n, before, after) = no_alloc::count_after_warm_up(|k| step(&mut t, k));
         assert_eq!(n, 0, "{n} heap allocations in 2000 FMI 3.0 steps");
         assert!(
             after != before && event == 0 && terminate == 0 && early == 0,
