@@ -19,10 +19,11 @@ import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent / "tests"))
+sys.path.insert(0, str(HERE.parent / "tests" / "support"))
 
 from fmu_binaries import unzip_all  # noqa: E402
-from hostile_driver import CS, ME, Ctx, EventInfo, c_bool, c_state, reals  # noqa: E402
+from hostile.common import CS, ME, reals  # noqa: E402
+from hostile.fmi2 import Ctx2 as Ctx, c_bool, c_state  # noqa: E402
 
 
 def write(target, data):

@@ -1,4 +1,4 @@
-/* A subset of the hostile-caller cases of tests/support/hostile_driver.py, in C, so that they run against
+/* A subset of the hostile-caller cases of tests/support/hostile/, in C, so that they run against
  * the win64 DLLs under Wine as well as against the linux64 libraries (tests/c_master/test_win64.py):
  * NULL pointers, calls in the wrong state, non-finite and bad step sizes and values, FMU-state
  * pointers that are not states, and corrupt serialized states.

@@ -14,7 +14,7 @@
   the same loop through ctypes.
 - fmi3 closed loop: the closed loop above through the FMI 3.0 functions (500 steps, FMU states through
   bytes, 14 refused calls): bit for bit the FMI 2.0 run's final values, no memcheck error, nothing lost.
-- the hostile suites of FMI 2.0 and FMI 3.0 (tests/support/hostile_driver.py, tests/support/hostile_fmi3.py) under memcheck.
+- the hostile suite (tests/support/hostile/), through FMI 2.0 and FMI 3.0, under memcheck.
 
 valgrind is required: the tests fail (they do not skip) when it is missing.
 """
@@ -236,9 +236,8 @@ def test_cycles_leak_nothing(fmus, driver, valgrind):
 
 # Cases that, by design, hand the FMU pointers to memory that is not (or no longer) what the FMU
 # expects: its best-effort check reads the magic tag there, which memcheck rightly reports.
-BY_DESIGN_INVALID_READS = {f"{p}{n}" for p in ("", "fmi3_") for n in (
-    "misc[foreign FMU state pointers]", "free[double free of an instance, best-effort]",
-    "free[double free of an FMU state, best-effort]")}
+BY_DESIGN_INVALID_READS = {"misc[foreign FMU state pointers]", "free[double free of an instance, best-effort]",
+                           "free[double free of an FMU state, best-effort]"}
 
 
 @pytest.fixture(scope="module")
@@ -259,24 +258,23 @@ def all_fmus3(request, tmp_path_factory):
 @pytest.mark.parametrize("fmi", [2, 3], ids=["fmi2", "fmi3"])
 @pytest.mark.parametrize("which", [0, 1, 2], ids=["plant", "controller", "sensor"])
 def test_hostile_suite_memcheck_clean(which, fmi, all_fmus, all_fmus3, valgrind):
-    """Every case of tests/support/hostile_driver.py (fmi2) or tests/support/hostile_fmi3.py (fmi3, on the FMI 3.0
-    archive) but those above, under memcheck: every case passes and memcheck reports no error.
+    """Every case of the hostile suite (tests/support/hostile/) that runs for the standard (fmi3: on the FMI
+    3.0 archive) but those above, under memcheck: every case passes and memcheck reports no error.
     CPython's own uninitialised-value reports inside libpython are suppressed
     (tests/c_master/cpython.supp: only errors whose top frames are in libpython)."""
     import json
     import sys
 
-    import hostile_driver
-    import hostile_fmi3
+    from hostile import suite
 
-    cases = hostile_driver.CASES if fmi == 2 else hostile_fmi3.CASES3
+    cases = suite.cases(fmi)
     names = [n for n in cases if n not in BY_DESIGN_INVALID_READS]
     unzipped = all_fmus[which].dir if fmi == 2 else all_fmus3[("FlexibleJointPlant", "SmcHgoController",
                                                                "EncoderSensor")[which]]
     support = TESTS / "support"
     run = subprocess.run(
         [*valgrind[:3], f"--suppressions={TESTS / 'c_master' / 'cpython.supp'}", "--errors-for-leak-kinds=none",
-         sys.executable, str(support / "hostile_driver.py"), str(unzipped), *names],
+         sys.executable, "-m", "hostile.driver", str(unzipped), *names],
         capture_output=True, text=True, timeout=600, cwd=support,
         env={"PYTHONMALLOC": "malloc", "PATH": "/usr/bin:/bin"})
     results = [json.loads(line) for line in run.stdout.splitlines() if line.startswith("{")]

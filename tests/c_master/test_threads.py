@@ -38,7 +38,7 @@ THETA1_START = [-0.3 + 0.6 * i / (N_LOOPS - 1) for i in range(N_LOOPS)]
 EPS = [0.005 * 10 ** (i / (N_LOOPS - 1)) for i in range(N_LOOPS)]  # 0.005 .. 0.05
 
 # The C API's types and signatures, declared once for the ctypes tests.
-from hostile_driver import ALLOC, FREE, LOGGER, SIGNATURES, STEP_FINISHED, Callbacks, c_vr  # noqa: E402
+from hostile.fmi2 import ALLOC, FREE, LOGGER, SIGNATURES, STEP_FINISHED, Callbacks, c_vr  # noqa: E402
 
 LIBC = C.CDLL(None)
 LIBC.calloc.restype, LIBC.calloc.argtypes = C.c_void_p, [C.c_size_t, C.c_size_t]

@@ -350,7 +350,7 @@ sequences = st.sampled_from(["cs", "me"]).flatmap(lambda kind: st.tuples(
 
 
 def test_every_function_is_fuzzed():
-    from hostile_driver import ME_FUNCTIONS
+    from hostile.fmi2 import ME_FUNCTIONS
     from exports import FMI2_CS_FUNCTIONS
 
     import fuzz_driver

@@ -3,14 +3,14 @@ pointers, calls in forbidden states, wrong types, unknown value references, non-
 bad steps, bad communication points, unknown log categories and double frees, in co-simulation and
 in model exchange (every function of each interface in every state where the standard forbids it,
 those of the other interface everywhere; nx/ni other than the model's; non-finite states and times;
-time set before the last accepted time; FMU states of one interface offered to the other)
-(tests/support/hostile_driver.py holds the cases and the FMI 2.0 state tables they are derived from). The
-same for the FMI 3.0 entry points of the FMI 3.0 archives dist/fmi3/<Model>.fmu (tests/support/hostile_fmi3.py:
-the FMI 3.0 state tables, fmi3Instantiate* with NULL or wrong tokens and no logger, nValues other
-than nValueReferences, fmi3DoStep's NULL outputs and lastSuccessfulTime, serialization into buffers
-too small, damaged bytes, and the functions for what the FMUs do not have).
+time set before the last accepted time; FMU states of one interface offered to the other), for
+FMI 2.0 (dist/<Model>.fmu) and FMI 3.0 (dist/fmi3/<Model>.fmu). One suite, tests/support/hostile/:
+the cases written once (cases/) against one small wrapper per standard (fmi2.py, fmi3.py: the
+ctypes signatures, the state tables, the neutral calls), each run for both standards where it
+applies; the cases of one standard beside them (cases/fmi2_only.py: fmi2Instantiate's refusals;
+cases/fmi3_only.py: fmi3Instantiate*'s, nValues other than nValueReferences).
 
-Every case runs in a child process (tests/support/hostile_driver.py), so that a crash (a signal) or a hang
+Every case runs in a child process (python -m hostile.driver), so that a crash (a signal) or a hang
 (a timeout) fails that case instead of killing pytest. Cases where a crash is unlikely share a
 child; a case that could crash (NULL pointers, double frees) or hang (step sizes) gets its own.
 When a shared child dies, the case it was running is failed with the last call it announced and
@@ -33,8 +33,7 @@ from pathlib import Path
 import fmpy
 import pytest
 
-import hostile_driver as driver
-import hostile_fmi3
+from hostile import fmi2, fmi3, suite
 
 HERE = Path(__file__).resolve().parents[1] / "support"
 FMUS = ("FlexibleJointPlant", "SmcHgoController", "EncoderSensor")
@@ -45,13 +44,18 @@ CASE_TIMEOUT = 10.0   # seconds for a child running one case
 KNOWN_BUGS = {}
 
 
-def _isolated(name, cases=driver.CASES):
-    return cases[name][1] or name.split("[")[0].endswith("null")
+def suite_cases(fmi):
+    """The names of the cases that run for FMI `fmi`.0."""
+    return list(suite.cases(fmi))
+
+
+def _isolated(name, fmi):
+    return suite.cases(fmi)[name][1] or name.split("[")[0].endswith("null")
 
 
 def _run_child(unzip_dir, names, timeout):
     """Runs names in one child; returns (results by case, the case it died in, how, last call)."""
-    proc = subprocess.Popen([sys.executable, str(HERE / "hostile_driver.py"), str(unzip_dir), *names],
+    proc = subprocess.Popen([sys.executable, "-m", "hostile.driver", str(unzip_dir), *names],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=HERE)
     try:
         out, err = proc.communicate(timeout=timeout)
@@ -129,18 +133,17 @@ def hostile_counts(request):
 
 
 def _hostile_results(request, tmp_path_factory, hostile_counts, model, fmi):
-    """Every case of the standard's suite (hostile_driver.CASES, or hostile_fmi3.CASES3 on the FMI 3.0
-    archive dist/fmi3/<model>.fmu), the batched ones in one child, the isolated ones each in its own."""
+    """Every case of the suite that runs for the standard (on the FMI 3.0 archive dist/fmi3/<model>.fmu
+    for FMI 3.0), the batched ones in one child, the isolated ones each in its own."""
     dist = Path(request.config.getoption("--dist-dir")).resolve()
     fmu = (dist / "fmi3" if fmi == 3 else dist) / f"{model}.fmu"
     if not fmu.is_file():
         pytest.fail(f"{fmu} does not exist: run `cargo xtask dist` first", pytrace=False)
     unzip_dir = Path(fmpy.extract(str(fmu), str(tmp_path_factory.mktemp(f"hostile{fmi}_{model}"))))
-    cases = driver.CASES if fmi == 2 else hostile_fmi3.CASES3
-    names = list(cases)
-    results = run_cases(unzip_dir, [n for n in names if not _isolated(n, cases)], BATCH_TIMEOUT)
+    names = suite_cases(fmi)
+    results = run_cases(unzip_dir, [n for n in names if not _isolated(n, fmi)], BATCH_TIMEOUT)
     for n in names:
-        if _isolated(n, cases):
+        if _isolated(n, fmi):
             results.update(run_cases(unzip_dir, [n], CASE_TIMEOUT))
     hostile_counts.rows[model if fmi == 2 else f"{model} (FMI 3.0)"] = results
     return model, results
@@ -166,12 +169,12 @@ def _check(results, case, request):
     assert r["ok"], f"{model} {case}: {r['detail']}"
 
 
-@pytest.mark.parametrize("case", list(driver.CASES))
+@pytest.mark.parametrize("case", suite_cases(2))
 def test_hostile(hostile_results, case, request):
     _check(hostile_results, case, request)
 
 
-@pytest.mark.parametrize("case", list(hostile_fmi3.CASES3))
+@pytest.mark.parametrize("case", suite_cases(3))
 def test_hostile_fmi3(hostile_results3, case, request):
     _check(hostile_results3, case, request)
 
@@ -181,14 +184,13 @@ def test_state_table_covers_every_function():
     the co-simulation API and the 10 of model exchange, less fmi2GetTypesPlatform, fmi2GetVersion
     and fmi2Instantiate; each interface allows the other's functions in no state."""
     from exports import FMI2_CS_FUNCTIONS
-    every = (FMI2_CS_FUNCTIONS | set(driver.ME_FUNCTIONS)) - {
-        "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"}
-    assert len(driver.ME_FUNCTIONS) == 10
-    assert set(driver.ALLOWED) == every and set(driver.ALLOWED_ME) == every
-    assert all(not driver.ALLOWED[f] for f in driver.ME_FUNCTIONS)
-    assert all(not driver.ALLOWED_ME[f] for f in driver.CS_FUNCTIONS)
-    assert set(driver.SIGNATURES) == every | {"fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"}
-    assert driver.count_state_calls() > 0
+    every = (FMI2_CS_FUNCTIONS | set(fmi2.ME_FUNCTIONS)) - set(fmi2.NO_INSTANCE)
+    assert len(fmi2.ME_FUNCTIONS) == 10
+    assert set(fmi2.ALLOWED_CS) == every and set(fmi2.ALLOWED_ME) == every
+    assert all(not fmi2.ALLOWED_CS[f] for f in fmi2.ME_FUNCTIONS)
+    assert all(not fmi2.ALLOWED_ME[f] for f in fmi2.CS_FUNCTIONS)
+    assert set(fmi2.SIGNATURES) == every | {"fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"}
+    assert fmi2.Ctx2.count_state_calls() > 0
 
 
 def test_fmi3_tables_cover_every_function():
@@ -198,9 +200,18 @@ def test_fmi3_tables_cover_every_function():
     other's functions in no state."""
     from exports import FMI3_FUNCTIONS
 
-    t = hostile_fmi3
-    assert set(t.SIGNATURES3) == FMI3_FUNCTIONS
-    assert set(t.ALLOWED3) | set(t.UNSUPPORTED3) | set(t.NO_INSTANCE3) | {"fmi3FreeInstance"} == FMI3_FUNCTIONS
-    assert set(t.ALLOWED3) == set(t.ALLOWED3_ME)
-    assert all(not t.ALLOWED3[f] for f in t.ME_ONLY3) and all(not t.ALLOWED3_ME[f] for f in t.CS_ONLY3)
-    assert t.count_state_calls3() > 0
+    t = fmi3
+    assert set(t.SIGNATURES) == FMI3_FUNCTIONS
+    assert set(t.ALLOWED_CS) | set(t.UNSUPPORTED) | set(t.NO_INSTANCE) | {"fmi3FreeInstance"} == FMI3_FUNCTIONS
+    assert set(t.ALLOWED_CS) == set(t.ALLOWED_ME)
+    assert not set(t.ALLOWED_CS) & set(t.UNSUPPORTED)
+    assert all(not t.ALLOWED_CS[f] for f in t.ME_ONLY) and all(not t.ALLOWED_ME[f] for f in t.CS_ONLY)
+    assert t.Ctx3.count_state_calls() > 0
+
+
+def test_every_case_runs_for_a_standard():
+    """Each case of the register runs for FMI 2.0, FMI 3.0 or both; the cases written once run for both."""
+    suite.cases(2)
+    assert all(standards and set(standards) <= {2, 3} for _, _, standards in suite.CASES.values())
+    shared = [n for n, (_, _, standards) in suite.CASES.items() if set(standards) == {2, 3}]
+    assert len(shared) >= 35, shared

@@ -1,5 +1,5 @@
 """Child-process interpreter of tests/fmus/test_fuzz.py: runs random sequences of FMI 2.0 calls on one
-FMU's shared library (through the ctypes signatures and loader of tests/support/hostile_driver.py) and
+FMU's shared library (through the ctypes signatures and loader of the hostile suite, tests/support/hostile/) and
 checks every call against the contract of README.md, "How the FMUs behave towards a master".
 
     python fuzz_driver.py UNZIP_DIR < sequences.jsonl
@@ -31,9 +31,10 @@ import math
 import struct
 import sys
 
-from hostile_driver import (CS, CS_FUNCTIONS, DISCARD, ERROR, FATAL, ME, ME_FUNCTIONS, OK, WARNING, Callbacks,
-                            EventInfo, c_bool, c_state, c_vr, reals, registry, vrs)
-from hostile_fmi3 import AUTO
+from hostile.common import AUTO, CS, DISCARD, ERROR, FATAL, ME, OK, WARNING, reals
+from hostile.driver import registry
+from hostile.fmi2 import CS_FUNCTIONS, ME_FUNCTIONS, Callbacks, Ctx2, EventInfo, c_bool, c_state, c_vr, vrs
+from hostile.fmi3 import Ctx3
 
 TIME_TOLERANCE = 1e-9  # relative, as the runtime's (README: fmi2SetTime may not go before the accepted time)
 
@@ -62,16 +63,10 @@ class Fmi3Calls:
         self.ctx, self.L = ctx, ctx.lib
         self.experiments = {}  # instance -> (start, stopDefined, stop)
         L = self.L
-        same = {"fmi2GetFMUstate": "fmi3GetFMUState", "fmi2SetFMUstate": "fmi3SetFMUState",
-                "fmi2FreeFMUstate": "fmi3FreeFMUState", "fmi2SerializedFMUstateSize": "fmi3SerializedFMUStateSize",
-                "fmi2SerializeFMUstate": "fmi3SerializeFMUState", "fmi2DeSerializeFMUstate": "fmi3DeserializeFMUState",
-                "fmi2ExitInitializationMode": "fmi3ExitInitializationMode", "fmi2Terminate": "fmi3Terminate",
-                "fmi2EnterEventMode": "fmi3EnterEventMode", "fmi2EnterContinuousTimeMode": "fmi3EnterContinuousTimeMode",
-                "fmi2SetTime": "fmi3SetTime", "fmi2SetContinuousStates": "fmi3SetContinuousStates",
-                "fmi2GetDerivatives": "fmi3GetContinuousStateDerivatives",
-                "fmi2GetEventIndicators": "fmi3GetEventIndicators", "fmi2GetContinuousStates": "fmi3GetContinuousStates",
-                "fmi2GetNominalsOfContinuousStates": "fmi3GetNominalsOfContinuousStates",
-                "fmi2CancelStep": "fmi3EnterStepMode"}
+        # the functions whose arguments are the same in both standards (the hostile wrappers' NAMES)
+        same = {Ctx2.NAMES[op]: fmi3 for op, fmi3 in Ctx3.NAMES.items()
+                if op in Ctx2.NAMES and not hasattr(Fmi3Calls, Ctx2.NAMES[op])}
+        same["fmi2CancelStep"] = "fmi3EnterStepMode"
         for fmi2, fmi3 in same.items():
             setattr(self, fmi2, getattr(L, fmi3))
         for k, t in enumerate(("", "Real", "Integer", "Boolean", "String")):
@@ -211,7 +206,7 @@ class Runner:
 
     def fingerprint(self, c):
         """The serialized FMU state (after a read refreshing lazily computed outputs, as
-        hostile_driver.Ctx.fingerprint does), or None where the instance refuses to serialize."""
+        hostile.common.Ctx.fingerprint does), or None where the instance refuses to serialize."""
         if not c:
             return None
         L = self.L
@@ -362,7 +357,7 @@ class Runner:
         guid = {"ok": None, "wrong": "{00000000-0000-0000-0000-000000000000}", "null": False,
                 "empty": ""}[a["guid"]]
         name = {"ok": None, "empty": "", "null": "NULL"}[a["name"]]
-        cb = "default" if a["callbacks"] == "ok" else (
+        cb = "default" if a["callbacks"] == "ok" or self.fmi3 else (
             None if a["callbacks"] == "null" else C.byref(Callbacks(
                 type(self.ctx.callbacks.logger)(), self.ctx._alloc, self.ctx._free,
                 type(self.ctx.callbacks.stepFinished)(), None)))
@@ -378,7 +373,7 @@ class Runner:
             c = self.L.fmi2Instantiate(None, kind, self.ctx.md.guid.encode(), b"file:///x",
                                        C.byref(self.ctx.callbacks), 0, a["logging"])
         else:
-            c = self.ctx.instantiate(name, kind=kind, guid=guid, callbacks=cb,
+            c = self.ctx.instantiate(AUTO if name is None else name, kind=kind, guid=guid, callbacks=cb,
                                      logging_on=a["logging"])
         self.record(None)
         if not self.fmi3:
