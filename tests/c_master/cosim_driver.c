@@ -23,43 +23,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#define FMI_C_PROGRAM "cosim_driver"
+#include "fmi_c.h"
 #include "rk4.h"
-#ifdef _WIN32
-#include <windows.h>
-/* What this master uses of dlfcn.h, on LoadLibrary and GetProcAddress. */
-#define RTLD_NOW 0
-#define RTLD_LOCAL 0
-static void *dlopen(const char *path, int flags) { (void)flags; return (void *)LoadLibraryA(path); }
-static void *dlsym(void *lib, const char *name) { return (void *)GetProcAddress((HMODULE)lib, name); }
-static int dlclose(void *lib) { return !FreeLibrary((HMODULE)lib); }
-static const char *dlerror(void) {
-    static char text[32];
-    snprintf(text, sizeof text, "LoadLibrary error %lu", (unsigned long)GetLastError());
-    return text;
-}
-#else
-#include <dlfcn.h>
-#endif
-
-typedef void *fmi2Component;
-typedef void *fmi2FMUstate;
-typedef unsigned int fmi2ValueReference;
-typedef int fmi2Boolean;
-typedef int fmi2Status;
-typedef struct {
-    fmi2Boolean newDiscreteStatesNeeded, terminateSimulation, nominalsOfContinuousStatesChanged,
-        valuesOfContinuousStatesChanged, nextEventTimeDefined;
-    double nextEventTime;
-} fmi2EventInfo;
-enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending };
-
-typedef struct {
-    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
 
 typedef struct {
     const char *label;
@@ -99,11 +65,10 @@ typedef struct {
 /* ---- FMI 3.0 (fmi3FunctionTypes.h): the co-simulation functions the closed loop calls, and adapters
  * with the FMI 2.0 signatures above, so that the loop below is the same code for both standards. An
  * FMI 3.0 "component" of the loop is an Inst3: the instance and the functions of its library. */
-typedef _Bool fmi3Boolean;
 typedef struct Fmi3 {
     void *(*InstantiateCoSimulation)(const char *, const char *, const char *, fmi3Boolean, fmi3Boolean,
                                      fmi3Boolean, fmi3Boolean, const unsigned int *, size_t, void *,
-                                     void (*)(void *, int, const char *, const char *), void *);
+                                     fmi3LogMessageCallback, void *);
     void (*FreeInstance)(void *);
     int (*EnterInitializationMode)(void *, fmi3Boolean, double, double, fmi3Boolean, double);
     int (*ExitInitializationMode)(void *);
@@ -127,11 +92,6 @@ typedef struct {
     fmi3Boolean stop_defined;
 } Inst3;
 #define I3 Inst3 *i = (Inst3 *)c
-
-static void log_message3(void *env, int status, const char *category, const char *message) {
-    fprintf(stderr, "[%s] %d %s: %s\n", env ? (const char *)env : "?", status, category ? category : "?",
-            message ? message : "(NULL)");
-}
 
 static void a3_FreeInstance(fmi2Component c) {
     I3;
@@ -195,30 +155,6 @@ static fmi2Status a3_DeSerializeFMUstate(fmi2Component c, const char *b, size_t 
     return i->f->DeserializeFMUState(i->c, (const unsigned char *)b, n, s);
 }
 
-static int g_argc;
-static char **g_argv;
-
-static const char *arg(const char *key) {
-    size_t n = strlen(key);
-    for (int i = 1; i < g_argc; i++)
-        if (strncmp(g_argv[i], key, n) == 0 && g_argv[i][n] == '=') return g_argv[i] + n + 1;
-    fprintf(stderr, "cosim_driver: missing argument %s=...\n", key);
-    exit(2);
-}
-
-static const char *opt_arg(const char *key) {
-    size_t n = strlen(key);
-    for (int i = 1; i < g_argc; i++)
-        if (strncmp(g_argv[i], key, n) == 0 && g_argv[i][n] == '=') return g_argv[i] + n + 1;
-    return NULL;
-}
-
-static fmi2ValueReference vr(const char *prefix, const char *name) {
-    char key[128];
-    snprintf(key, sizeof key, "%s.%s", prefix, name);
-    return (fmi2ValueReference)strtoul(arg(key), NULL, 10);
-}
-
 static void die(const char *what) {
     fprintf(stderr, "cosim_driver: FAILED: %s\n", what);
     exit(1);
@@ -246,25 +182,14 @@ static void logger(void *env, const char *instance, fmi2Status status, const cha
 
 static const fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
 
-static void *sym(Fmu *f, const char *name) {
-    void *p = dlsym(f->lib, name);
-    if (!p) {
-        fprintf(stderr, "cosim_driver: %s: no symbol %s\n", f->label, name);
-        exit(2);
-    }
-    return p;
-}
+static void *sym(Fmu *f, const char *name) { return require_symbol(f->lib, f->label, name); }
 
 static void load(Fmu *f, const char *label) {
     char key[64];
     memset(f, 0, sizeof *f);
     f->label = label;
     snprintf(key, sizeof key, "%s.so", label);
-    f->lib = dlopen(arg(key), RTLD_NOW | RTLD_LOCAL);
-    if (!f->lib) {
-        fprintf(stderr, "cosim_driver: dlopen: %s\n", dlerror());
-        exit(2);
-    }
+    f->lib = load_library(arg(key));
     snprintf(key, sizeof key, "%s.guid", label);
     f->guid = arg(key);
     snprintf(key, sizeof key, "%s.uri", label);

@@ -29,63 +29,37 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <dlfcn.h>
+#define FMI_C_PROGRAM "fmi3_master"
+#include "fmi_c.h"
 #include "rk4.h"
-
-typedef void *Inst;
-typedef unsigned int Vr;
-typedef void (*LogMessage)(void *, int, const char *, const char *);
 
 typedef struct {
     const char *label;
     void *lib;
-    Inst (*InstantiateCoSimulation)(const char *, const char *, const char *, bool, bool, bool, bool,
-                                    const Vr *, size_t, void *, LogMessage, void *);
-    Inst (*InstantiateModelExchange)(const char *, const char *, const char *, bool, bool, void *, LogMessage);
-    void (*FreeInstance)(Inst);
-    int (*EnterInitializationMode)(Inst, bool, double, double, bool, double);
-    int (*ExitInitializationMode)(Inst);
-    int (*Terminate)(Inst);
-    int (*GetFloat64)(Inst, const Vr *, size_t, double *, size_t);
-    int (*SetFloat64)(Inst, const Vr *, size_t, const double *, size_t);
-    int (*SetInt32)(Inst, const Vr *, size_t, const int *, size_t);
-    int (*SetBoolean)(Inst, const Vr *, size_t, const bool *, size_t);
-    int (*DoStep)(Inst, double, double, bool, bool *, bool *, bool *, double *);
-    int (*UpdateDiscreteStates)(Inst, bool *, bool *, bool *, bool *, bool *, double *);
-    int (*EnterContinuousTimeMode)(Inst);
-    int (*CompletedIntegratorStep)(Inst, bool, bool *, bool *);
-    int (*SetTime)(Inst, double);
-    int (*SetContinuousStates)(Inst, const double *, size_t);
-    int (*GetContinuousStateDerivatives)(Inst, double *, size_t);
-    int (*GetContinuousStates)(Inst, double *, size_t);
-    int (*GetEventIndicators)(Inst, double *, size_t);
-    Inst inst;
+    fmi3Instance (*InstantiateCoSimulation)(const char *, const char *, const char *, bool, bool, bool, bool,
+                                            const fmi3ValueReference *, size_t, void *, fmi3LogMessageCallback,
+                                            void *);
+    fmi3Instance (*InstantiateModelExchange)(const char *, const char *, const char *, bool, bool, void *,
+                                             fmi3LogMessageCallback);
+    void (*FreeInstance)(fmi3Instance);
+    int (*EnterInitializationMode)(fmi3Instance, bool, double, double, bool, double);
+    int (*ExitInitializationMode)(fmi3Instance);
+    int (*Terminate)(fmi3Instance);
+    int (*GetFloat64)(fmi3Instance, const fmi3ValueReference *, size_t, double *, size_t);
+    int (*SetFloat64)(fmi3Instance, const fmi3ValueReference *, size_t, const double *, size_t);
+    int (*SetInt32)(fmi3Instance, const fmi3ValueReference *, size_t, const int *, size_t);
+    int (*SetBoolean)(fmi3Instance, const fmi3ValueReference *, size_t, const bool *, size_t);
+    int (*DoStep)(fmi3Instance, double, double, bool, bool *, bool *, bool *, double *);
+    int (*UpdateDiscreteStates)(fmi3Instance, bool *, bool *, bool *, bool *, bool *, double *);
+    int (*EnterContinuousTimeMode)(fmi3Instance);
+    int (*CompletedIntegratorStep)(fmi3Instance, bool, bool *, bool *);
+    int (*SetTime)(fmi3Instance, double);
+    int (*SetContinuousStates)(fmi3Instance, const double *, size_t);
+    int (*GetContinuousStateDerivatives)(fmi3Instance, double *, size_t);
+    int (*GetContinuousStates)(fmi3Instance, double *, size_t);
+    int (*GetEventIndicators)(fmi3Instance, double *, size_t);
+    fmi3Instance inst;
 } Fmu;
-
-static int g_argc;
-static char **g_argv;
-
-static const char *opt_arg(const char *key) {
-    size_t n = strlen(key);
-    for (int i = 1; i < g_argc; i++)
-        if (strncmp(g_argv[i], key, n) == 0 && g_argv[i][n] == '=') return g_argv[i] + n + 1;
-    return NULL;
-}
-
-static const char *arg(const char *key) {
-    const char *v = opt_arg(key);
-    if (!v) {
-        fprintf(stderr, "fmi3_master: missing argument %s=...\n", key);
-        exit(2);
-    }
-    return v;
-}
-
-static Vr vr(const char *prefix, const char *name) {
-    char key[128];
-    snprintf(key, sizeof key, "%s.%s", prefix, name);
-    return (Vr)strtoul(arg(key), NULL, 10);
-}
 
 static void check(int status, const char *what) {
     if (status != 0) {
@@ -95,19 +69,7 @@ static void check(int status, const char *what) {
 }
 #define OK(call) check((call), #call)
 
-static void log_message(void *env, int status, const char *category, const char *message) {
-    fprintf(stderr, "[%s] %d %s: %s\n", env ? (const char *)env : "?", status, category ? category : "?",
-            message ? message : "(NULL)");
-}
-
-static void *sym(Fmu *f, const char *name) {
-    void *p = dlsym(f->lib, name);
-    if (!p) {
-        fprintf(stderr, "fmi3_master: %s: no symbol %s\n", f->label, name);
-        exit(2);
-    }
-    return p;
-}
+static void *sym(Fmu *f, const char *name) { return require_symbol(f->lib, f->label, name); }
 
 #define LOAD(f, field) (*(void **)&(f)->field = sym((f), "fmi3" #field))
 
@@ -116,11 +78,7 @@ static void load(Fmu *f, const char *label) {
     memset(f, 0, sizeof *f);
     f->label = label;
     snprintf(key, sizeof key, "%s.so", label);
-    f->lib = dlopen(arg(key), RTLD_NOW | RTLD_LOCAL);
-    if (!f->lib) {
-        fprintf(stderr, "fmi3_master: dlopen: %s\n", dlerror());
-        exit(2);
-    }
+    f->lib = load_library(arg(key));
     LOAD(f, InstantiateCoSimulation);
     LOAD(f, InstantiateModelExchange);
     LOAD(f, FreeInstance);
@@ -148,10 +106,10 @@ static void instantiate(Fmu *f, const char *label, int model_exchange) {
     snprintf(res, sizeof res, "%s.res", label);
     if (model_exchange)
         f->inst = f->InstantiateModelExchange(label, arg(token), arg(res), false, false, (void *)f->label,
-                                              log_message);
+                                              log_message3);
     else
         f->inst = f->InstantiateCoSimulation(label, arg(token), arg(res), false, false, false, false, NULL, 0,
-                                             (void *)f->label, log_message, NULL);
+                                             (void *)f->label, log_message3, NULL);
     if (!f->inst) {
         fprintf(stderr, "fmi3_master: %s: instantiation returned NULL\n", label);
         exit(1);
@@ -165,7 +123,7 @@ static void set_starts(Fmu *f, char prefix) {
         if (strncmp(a, "start=", 6) != 0 || a[6] != prefix || a[7] != ':' || a[9] != ':') continue;
         char type = a[8];
         char *end;
-        Vr ref = (Vr)strtoul(a + 10, &end, 10);
+        fmi3ValueReference ref = (fmi3ValueReference)strtoul(a + 10, &end, 10);
         if (*end != ':') {
             fprintf(stderr, "fmi3_master: bad %s\n", a);
             exit(2);
@@ -235,8 +193,8 @@ static int co_simulation(void) {
         }
         fclose(file);
     }
-    Vr vp_out[NP], vq_out[NC], v_xi[4], v_ref[5], v_y = vr("c", "y"), v_tau = vr("p", "tau");
-    Vr v_of = vr("c", "output_feedback"), v_theta = 0, v_measured = 0;
+    fmi3ValueReference vp_out[NP], vq_out[NC], v_xi[4], v_ref[5], v_y = vr("c", "y"), v_tau = vr("p", "tau");
+    fmi3ValueReference v_of = vr("c", "output_feedback"), v_theta = 0, v_measured = 0;
     for (int i = 0; i < NP; i++) vp_out[i] = vr("p", PLANT_OUT[i]);
     for (int i = 0; i < NC; i++) vq_out[i] = vr("c", CTRL_OUT[i]);
     for (int i = 0; i < 4; i++) v_xi[i] = vr("c", XI[i]);
@@ -313,7 +271,7 @@ static int co_simulation(void) {
 
 typedef struct {
     Fmu *P, *Q;
-    Vr v_theta1, v_tau, v_y, v_u;
+    fmi3ValueReference v_theta1, v_tau, v_y, v_u;
 } MeLoop;
 
 static void me_rhs(MeLoop *L, double t, const double *x, double *dx, double *theta1, double *u) {

@@ -16,73 +16,45 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#ifdef _WIN32
-#include <windows.h>
-static void *open_library(const char *path) { return (void *)LoadLibraryA(path); }
-static void *symbol(void *lib, const char *name) { return (void *)GetProcAddress((HMODULE)lib, name); }
-#else
-#include <dlfcn.h>
-static void *open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void *symbol(void *lib, const char *name) { return dlsym(lib, name); }
-#endif
-
-typedef void *Comp;
-typedef void *State;
-typedef unsigned int Vr;
-enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal };
-
-typedef struct {
-    void (*logger)(void *, const char *, int, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, int);
-    void *componentEnvironment;
-} Callbacks;
+#define FMI_C_PROGRAM "hostile_subset"
+#include "fmi_c.h"
 
 static struct {
-    Comp (*Instantiate)(const char *, int, const char *, const char *, const Callbacks *, int, int);
-    void (*FreeInstance)(Comp);
-    int (*SetDebugLogging)(Comp, int, size_t, const char *const *);
-    int (*SetupExperiment)(Comp, int, double, double, int, double);
-    int (*EnterInitializationMode)(Comp);
-    int (*ExitInitializationMode)(Comp);
-    int (*Terminate)(Comp);
-    int (*Reset)(Comp);
-    int (*GetReal)(Comp, const Vr *, size_t, double *);
-    int (*SetReal)(Comp, const Vr *, size_t, const double *);
-    int (*GetInteger)(Comp, const Vr *, size_t, int *);
-    int (*SetInteger)(Comp, const Vr *, size_t, const int *);
-    int (*GetBoolean)(Comp, const Vr *, size_t, int *);
-    int (*SetBoolean)(Comp, const Vr *, size_t, const int *);
-    int (*GetString)(Comp, const Vr *, size_t, const char **);
-    int (*SetString)(Comp, const Vr *, size_t, const char *const *);
-    int (*GetFMUstate)(Comp, State *);
-    int (*SetFMUstate)(Comp, State);
-    int (*FreeFMUstate)(Comp, State *);
-    int (*SerializedFMUstateSize)(Comp, State, size_t *);
-    int (*SerializeFMUstate)(Comp, State, char *, size_t);
-    int (*DeSerializeFMUstate)(Comp, const char *, size_t, State *);
-    int (*GetDirectionalDerivative)(Comp, const Vr *, size_t, const Vr *, size_t, const double *, double *);
-    int (*SetRealInputDerivatives)(Comp, const Vr *, size_t, const int *, const double *);
-    int (*GetRealOutputDerivatives)(Comp, const Vr *, size_t, const int *, double *);
-    int (*DoStep)(Comp, double, double, int);
-    int (*CancelStep)(Comp);
-    int (*GetStatus)(Comp, int, int *);
-    int (*GetRealStatus)(Comp, int, double *);
-    int (*GetIntegerStatus)(Comp, int, int *);
-    int (*GetBooleanStatus)(Comp, int, int *);
-    int (*GetStringStatus)(Comp, int, const char **);
+    fmi2Component (*Instantiate)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *, int,
+                                 int);
+    void (*FreeInstance)(fmi2Component);
+    int (*SetDebugLogging)(fmi2Component, int, size_t, const char *const *);
+    int (*SetupExperiment)(fmi2Component, int, double, double, int, double);
+    int (*EnterInitializationMode)(fmi2Component);
+    int (*ExitInitializationMode)(fmi2Component);
+    int (*Terminate)(fmi2Component);
+    int (*Reset)(fmi2Component);
+    int (*GetReal)(fmi2Component, const fmi2ValueReference *, size_t, double *);
+    int (*SetReal)(fmi2Component, const fmi2ValueReference *, size_t, const double *);
+    int (*GetInteger)(fmi2Component, const fmi2ValueReference *, size_t, int *);
+    int (*SetInteger)(fmi2Component, const fmi2ValueReference *, size_t, const int *);
+    int (*GetBoolean)(fmi2Component, const fmi2ValueReference *, size_t, int *);
+    int (*SetBoolean)(fmi2Component, const fmi2ValueReference *, size_t, const int *);
+    int (*GetString)(fmi2Component, const fmi2ValueReference *, size_t, const char **);
+    int (*SetString)(fmi2Component, const fmi2ValueReference *, size_t, const char *const *);
+    int (*GetFMUstate)(fmi2Component, fmi2FMUstate *);
+    int (*SetFMUstate)(fmi2Component, fmi2FMUstate);
+    int (*FreeFMUstate)(fmi2Component, fmi2FMUstate *);
+    int (*SerializedFMUstateSize)(fmi2Component, fmi2FMUstate, size_t *);
+    int (*SerializeFMUstate)(fmi2Component, fmi2FMUstate, char *, size_t);
+    int (*DeSerializeFMUstate)(fmi2Component, const char *, size_t, fmi2FMUstate *);
+    int (*GetDirectionalDerivative)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2ValueReference *,
+                                    size_t, const double *, double *);
+    int (*SetRealInputDerivatives)(fmi2Component, const fmi2ValueReference *, size_t, const int *, const double *);
+    int (*GetRealOutputDerivatives)(fmi2Component, const fmi2ValueReference *, size_t, const int *, double *);
+    int (*DoStep)(fmi2Component, double, double, int);
+    int (*CancelStep)(fmi2Component);
+    int (*GetStatus)(fmi2Component, int, int *);
+    int (*GetRealStatus)(fmi2Component, int, double *);
+    int (*GetIntegerStatus)(fmi2Component, int, int *);
+    int (*GetBooleanStatus)(fmi2Component, int, int *);
+    int (*GetStringStatus)(fmi2Component, int, const char **);
 } F;
-
-static int g_argc;
-static char **g_argv;
-static const char *arg(const char *key) {
-    size_t n = strlen(key);
-    for (int i = 1; i < g_argc; i++)
-        if (strncmp(g_argv[i], key, n) == 0 && g_argv[i][n] == '=') return g_argv[i] + n + 1;
-    fprintf(stderr, "hostile_subset: missing argument %s=...\n", key);
-    exit(2);
-}
 
 static void fail(const char *fmt, ...) {
     va_list ap;
@@ -104,14 +76,14 @@ static void logger(void *env, const char *instance, int status, const char *cate
         errors_logged++;
     }
 }
-static const Callbacks callbacks = {logger, calloc, free, NULL, NULL};
+static const fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
 
 static void *lib;
 static const char *guid;
-static Vr v_in, v_out, v_param;
+static fmi2ValueReference v_in, v_out, v_param;
 static int refused_calls;
 
-#define LOAD(name) (*(void **)&F.name = symbol(lib, "fmi2" #name), F.name ? (void)0 : fail("no symbol fmi2" #name))
+#define LOAD(name) (*(void **)&F.name = dlsym(lib, "fmi2" #name), F.name ? (void)0 : fail("no symbol fmi2" #name))
 static void load(void) {
     lib = open_library(arg("lib"));
     if (!lib) fail("cannot load %s", arg("lib"));
@@ -130,8 +102,8 @@ static void expect(int got, int want, const char *what) {
 }
 
 enum { INSTANTIATED, INITIALIZATION, COMPLETE, TERMINATED };
-static Comp new_instance(int state) {
-    Comp c = F.Instantiate("hostile", 1, guid, "file:///nonexistent", &callbacks, 0, 0);
+static fmi2Component new_instance(int state) {
+    fmi2Component c = F.Instantiate("hostile", 1, guid, "file:///nonexistent", &callbacks, 0, 0);
     if (!c) fail("fmi2Instantiate returned NULL");
     if (state == INSTANTIATED) return c;
     expect(F.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK, "fmi2SetupExperiment");
@@ -145,10 +117,10 @@ static Comp new_instance(int state) {
 }
 
 /* The serialized FMU state (after a read, which refreshes lazily computed outputs). */
-static char *fingerprint(Comp c, size_t *size) {
+static char *fingerprint(fmi2Component c, size_t *size) {
     double x;
     F.GetReal(c, &v_out, 1, &x);
-    State s = NULL;
+    fmi2FMUstate s = NULL;
     expect(F.GetFMUstate(c, &s), fmi2OK, "fmi2GetFMUstate");
     expect(F.SerializedFMUstateSize(c, s, size), fmi2OK, "fmi2SerializedFMUstateSize");
     char *buf = malloc(*size);
@@ -178,7 +150,7 @@ static void case_null(void) {
     double d = 0;
     int i = 0;
     size_t size = 0;
-    State s = NULL;
+    fmi2FMUstate s = NULL;
     const char *str = NULL;
     expect(F.SetDebugLogging(NULL, 1, 0, NULL), fmi2Error, "fmi2SetDebugLogging(NULL)");
     expect(F.SetupExperiment(NULL, 0, 0, 0, 0, 0), fmi2Error, "fmi2SetupExperiment(NULL)");
@@ -216,7 +188,7 @@ static void case_null(void) {
     refused_calls += 4;
 
     /* NULL arrays and out-pointers on a live instance. */
-    Comp c = new_instance(COMPLETE);
+    fmi2Component c = new_instance(COMPLETE);
     REFUSED(c, "fmi2GetReal", F.GetReal(c, NULL, 1, &d));
     REFUSED(c, "fmi2GetReal", F.GetReal(c, &v_out, 1, NULL));
     REFUSED(c, "fmi2SetReal", F.SetReal(c, NULL, 1, &d));
@@ -228,7 +200,7 @@ static void case_null(void) {
     REFUSED(c, "fmi2SetFMUstate", F.SetFMUstate(c, NULL));
     REFUSED(c, "fmi2SerializedFMUstateSize", F.SerializedFMUstateSize(c, NULL, &size));
     REFUSED(c, "fmi2DeSerializeFMUstate", F.DeSerializeFMUstate(c, NULL, 16, &s));
-    State live = NULL;
+    fmi2FMUstate live = NULL;
     expect(F.GetFMUstate(c, &live), fmi2OK, "fmi2GetFMUstate");
     REFUSED(c, "fmi2SerializedFMUstateSize", F.SerializedFMUstateSize(c, live, NULL));
     REFUSED(c, "fmi2SerializeFMUstate", F.SerializeFMUstate(c, live, NULL, 64));
@@ -241,7 +213,7 @@ static void case_null(void) {
 
 static void case_state(void) {
     double d = 0;
-    Comp c = new_instance(INSTANTIATED);
+    fmi2Component c = new_instance(INSTANTIATED);
     REFUSED(c, "fmi2DoStep", F.DoStep(c, 0.0, 1e-3, 1));
     REFUSED(c, "fmi2ExitInitializationMode", F.ExitInitializationMode(c));
     REFUSED(c, "fmi2Terminate", F.Terminate(c));
@@ -267,7 +239,7 @@ static void case_state(void) {
 static void case_step(void) {
     const double steps[] = {NAN, INFINITY, -INFINITY, 0.0, -0.0, -1e-3, 1e300, 1.7976931348623157e308};
     const double points[] = {NAN, INFINITY, -INFINITY, -1e-3, 5e-4, 1.0};
-    Comp c = new_instance(COMPLETE);
+    fmi2Component c = new_instance(COMPLETE);
     for (size_t k = 0; k < sizeof steps / sizeof *steps; k++)
         REFUSED(c, "fmi2DoStep", F.DoStep(c, 0.0, steps[k], 1));
     expect(F.DoStep(c, 0.0, 1e-3, 1), fmi2OK, "fmi2DoStep(0, 1e-3)");
@@ -279,11 +251,11 @@ static void case_step(void) {
 
 static void case_values(void) {
     const double bad[] = {NAN, INFINITY, -INFINITY};
-    Vr unknown = 0xFFFFFFFFu;
+    fmi2ValueReference unknown = 0xFFFFFFFFu;
     double d = 0;
     int order = 1;
     for (int state = INSTANTIATED; state <= COMPLETE; state++) {
-        Comp c = new_instance(state);
+        fmi2Component c = new_instance(state);
         for (int k = 0; k < 3; k++) {
             REFUSED(c, "fmi2SetReal", F.SetReal(c, &v_in, 1, &bad[k]));
             if (state != COMPLETE) REFUSED(c, "fmi2SetReal", F.SetReal(c, &v_param, 1, &bad[k]));
@@ -297,13 +269,13 @@ static void case_values(void) {
 
 static void case_pointers(void) {
     /* An instance, zeroed memory and garbage passed where an fmi2FMUstate is expected. */
-    Comp c = new_instance(COMPLETE), other = new_instance(COMPLETE);
+    fmi2Component c = new_instance(COMPLETE), other = new_instance(COMPLETE);
     static uint64_t zeroed[8], garbage[8];
     memset(garbage, 0x01, sizeof garbage);
-    State not_states[] = {other, zeroed, garbage};
+    fmi2FMUstate not_states[] = {other, zeroed, garbage};
     size_t size;
     for (int k = 0; k < 3; k++) {
-        State slot = not_states[k];
+        fmi2FMUstate slot = not_states[k];
         REFUSED(c, "fmi2SetFMUstate", F.SetFMUstate(c, not_states[k]));
         REFUSED(c, "fmi2SerializedFMUstateSize", F.SerializedFMUstateSize(c, not_states[k], &size));
         REFUSED(c, "fmi2FreeFMUstate", F.FreeFMUstate(c, &slot));
@@ -316,12 +288,12 @@ static void case_pointers(void) {
 
 static void case_corrupt(void) {
     /* Every byte of a serialized state flipped in turn, truncations, an extension, garbage. */
-    Comp c = new_instance(COMPLETE);
+    fmi2Component c = new_instance(COMPLETE);
     expect(F.DoStep(c, 0.0, 1e-3, 1), fmi2OK, "fmi2DoStep");
     size_t size;
     char *good = fingerprint(c, &size);
     char *bad = malloc(size + 1);
-    State s = NULL;
+    fmi2FMUstate s = NULL;
     for (size_t k = 0; k < size; k++) {
         memcpy(bad, good, size);
         bad[k] ^= (char)0x5A;
@@ -350,9 +322,9 @@ int main(int argc, char **argv) {
     g_argv = argv;
     const char *name = arg("case");
     guid = arg("guid");
-    v_in = (Vr)strtoul(arg("in"), NULL, 10);
-    v_out = (Vr)strtoul(arg("out"), NULL, 10);
-    v_param = (Vr)strtoul(arg("param"), NULL, 10);
+    v_in = (fmi2ValueReference)strtoul(arg("in"), NULL, 10);
+    v_out = (fmi2ValueReference)strtoul(arg("out"), NULL, 10);
+    v_param = (fmi2ValueReference)strtoul(arg("param"), NULL, 10);
     load();
     static const struct { const char *name; void (*run)(void); } cases[] = {
         {"null", case_null}, {"state", case_state}, {"step", case_step},

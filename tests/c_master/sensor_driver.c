@@ -14,36 +14,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#ifdef _WIN32
-#include <windows.h>
-static void *dlopen_(const char *path) { return (void *)LoadLibraryA(path); }
-static void *dlsym_(void *lib, const char *name) { return (void *)GetProcAddress((HMODULE)lib, name); }
-#else
-#include <dlfcn.h>
-static void *dlopen_(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void *dlsym_(void *lib, const char *name) { return dlsym(lib, name); }
-#endif
-typedef void *fmi2Component;
-typedef void *fmi2FMUstate;
-typedef unsigned int fmi2ValueReference;
-typedef int fmi2Status;
-typedef struct {
-    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
+#define FMI_C_PROGRAM "sensor_driver"
+#include "fmi_c.h"
 
-static int g_argc;
-static char **g_argv;
-static const char *arg(const char *key) {
-    size_t n = strlen(key);
-    for (int i = 1; i < g_argc; i++)
-        if (strncmp(g_argv[i], key, n) == 0 && g_argv[i][n] == '=') return g_argv[i] + n + 1;
-    fprintf(stderr, "sensor_driver: missing argument %s=...\n", key);
-    exit(2);
-}
 static void logger(void *env, const char *name, fmi2Status status, const char *category, const char *msg, ...) {
     (void)env;
     fprintf(stderr, "[%s] %d %s: %s\n", name, status, category, msg);
@@ -55,7 +28,7 @@ static void check(fmi2Status status, const char *what) {
     }
 }
 static void *sym(void *lib, const char *name) {
-    void *f = dlsym_(lib, name);
+    void *f = dlsym(lib, name);
     if (!f) {
         fprintf(stderr, "sensor_driver: %s not exported\n", name);
         exit(1);
@@ -71,7 +44,7 @@ static double theta_at(double t) {
 int main(int argc, char **argv) {
     g_argc = argc;
     g_argv = argv;
-    void *lib = dlopen_(arg("lib"));
+    void *lib = open_library(arg("lib"));
     if (!lib) {
         fprintf(stderr, "sensor_driver: cannot load %s\n", arg("lib"));
         return 1;
