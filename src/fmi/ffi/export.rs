@@ -19,17 +19,7 @@
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        /// The FMI 2.0 C API of this FMU, in a module of its own so that its names do not meet
-        /// the FMI 3.0 layer's.
-        #[doc(hidden)]
-        pub mod fmi2_api {
-            #[allow(unused_imports)]
-            use super::*;
-            use ::std::ffi::{c_char, c_int, c_void};
-            use $crate::fmi::description::ValueRef;
-            use $crate::fmi::ffi::fmi2::{self, Boolean, CallbackFunctions, EventInfo};
-            use $crate::fmi::ffi::{Component, FmuState};
-
+        $crate::__layer_module!(fmi2_api, fmi2, __fmi2_table, $model, {
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
                 fmi2::TYPES_PLATFORM.as_ptr()
@@ -39,29 +29,40 @@ macro_rules! export_fmu {
             pub extern "C" fn fmi2GetVersion() -> *const c_char {
                 fmi2::VERSION.as_ptr()
             }
-
-            $crate::__fmi2_table!(__exported_functions { fmi2, $model });
-        }
-        pub use fmi2_api::*;
-
-        /// The FMI 3.0 C API of this FMU.
-        #[doc(hidden)]
-        pub mod fmi3_api {
-            #[allow(unused_imports)]
-            use super::*;
-            use ::std::ffi::{c_char, c_int, c_void};
-            use $crate::fmi::description::ValueRef;
-            use $crate::fmi::ffi::fmi3::{self, Boolean3, LogMessage3};
-            use $crate::fmi::ffi::{Component, FmuState};
-
+        });
+        $crate::__layer_module!(fmi3_api, fmi3, __fmi3_table, $model, {
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi3GetVersion() -> *const c_char {
                 fmi3::VERSION.as_ptr()
             }
+        });
+    };
+}
 
-            $crate::__fmi3_table!(__exported_functions { fmi3, $model });
+/// One layer's C API of one FMU (`fmi2_api` or `fmi3_api`, re-exported), in a module of its own so
+/// that its names do not meet the other layer's: the layer's C types in scope, the functions
+/// without an instance that `items` writes out, and the exported functions of the layer's `table`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __layer_module {
+    ($module:ident, $layer:ident, $table:ident, $model:ty, { $($items:item)* }) => {
+        #[doc(hidden)]
+        pub mod $module {
+            #[allow(unused_imports)]
+            use super::*;
+            #[allow(unused_imports)]
+            use ::std::ffi::{c_char, c_int, c_void};
+            #[allow(unused_imports)]
+            use $crate::fmi::description::ValueRef;
+            #[allow(unused_imports)]
+            use $crate::fmi::ffi::$layer::{self, *};
+            use $crate::fmi::ffi::{Component, FmuState};
+
+            $($items)*
+
+            $crate::$table!(__exported_functions { $layer, $model });
         }
-        pub use fmi3_api::*;
+        pub use $module::*;
     };
 }
 
