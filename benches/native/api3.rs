@@ -109,23 +109,7 @@ unsafe extern "C" fn quiet_logger(
 impl Library3 {
     /// `dlopen` the library at `path` and resolve the FMI 3.0 functions the benchmark calls.
     pub fn open(path: &Path) -> Result<Library3, String> {
-        let c_path = CString::new(path.as_os_str().as_encoded_bytes())
-            .map_err(|_| format!("{}: NUL in the path", path.display()))?;
-        // SAFETY: a valid C string; RTLD_LOCAL keeps the libraries' identical symbol names apart.
-        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-        if handle.is_null() {
-            return Err(format!("dlopen {} failed", path.display()));
-        }
-        let symbol = |name: &str| -> Result<*mut c_void, String> {
-            let c_name = CString::new(name).expect("no NUL in FMI names");
-            // SAFETY: a live handle and a valid C string.
-            let p = unsafe { libc::dlsym(handle, c_name.as_ptr()) };
-            if p.is_null() {
-                Err(format!("{}: no symbol {name}", path.display()))
-            } else {
-                Ok(p)
-            }
-        };
+        let symbol = crate::dl::open(path)?;
         macro_rules! f {
             ($name:literal as $ty:ty) => {
                 // SAFETY: each symbol is the FMI 3.0 function of that name, whose C signature is

@@ -15,6 +15,7 @@
 
 mod api;
 mod api3;
+mod dl;
 mod drivers;
 mod master;
 mod me;
