@@ -97,7 +97,7 @@ pub fn string_access<M: Model>(
     values: Unread,
 ) -> c_int {
     let body = |inst: &mut Instance<M>| -> Outcome {
-        let n = vr.len();
+        let n = vr.count();
         let vrs = vr.slice(inst, call, "vr[]")?;
         if n > 0 && values.is_null() {
             return Err(inst.error(call, "argument value[] is NULL"));
@@ -192,7 +192,7 @@ pub fn serialize_fmu_state<M: Model>(
 ) -> c_int {
     let call = Call::SerializeFmuState;
     let body = |inst: &mut Instance<M>| -> Outcome {
-        let size = bytes.len();
+        let size = bytes.count();
         inst.trace(call, || {
             format!("FMUstate={:p}, size={size}", state.as_ptr())
         });
@@ -213,7 +213,7 @@ pub fn deserialize_fmu_state<M: Model>(
 ) -> c_int {
     let call = Call::DeserializeFmuState;
     let body = |inst: &mut Instance<M>| -> Outcome {
-        let size = bytes.len();
+        let size = bytes.count();
         inst.trace(call, || {
             format!("size={size}, FMUstate*={:p}", state.as_ptr())
         });
@@ -250,7 +250,7 @@ pub fn set_time<M: Model>(c: Handle<M>, time: f64) -> c_int {
 pub fn set_continuous_states<M: Model>(c: Handle<M>, x: CArray<f64>) -> c_int {
     let call = Call::SetContinuousStates;
     let body = |inst: &mut Instance<M>| -> Outcome {
-        let nx = x.len();
+        let nx = x.count();
         inst.trace(call, || format!("nx={nx}"));
         let x = x.slice(inst, call, "x[]")?;
         Ok(inst.set_continuous_states(x))
@@ -262,7 +262,7 @@ pub fn set_continuous_states<M: Model>(c: Handle<M>, x: CArray<f64>) -> c_int {
 /// `fmi2GetNominalsOfContinuousStates`: a vector of `n` values written to `out`.
 pub fn vector<M: Model>(c: Handle<M>, call: Call, out: CArrayMut<f64>) -> c_int {
     let body = |inst: &mut Instance<M>| -> Outcome {
-        let n = out.len();
+        let n = out.count();
         inst.trace(call, || format!("n={n}"));
         let what = match call {
             Call::GetContinuousStateDerivatives => "derivatives[]",

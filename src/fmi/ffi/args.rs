@@ -64,14 +64,9 @@ impl<'a, T> CArray<'a, T> {
         Ok(unsafe { std::slice::from_raw_parts(self.p, self.n) })
     }
 
-    /// The number of values the master says the array has.
-    pub fn len(&self) -> usize {
+    /// The number of values the master says the array has (its `n`).
+    pub fn count(&self) -> usize {
         self.n
-    }
-
-    /// Whether the master passes no values.
-    pub fn is_empty(&self) -> bool {
-        self.n == 0
     }
 }
 
@@ -113,14 +108,9 @@ impl<'a, T> CArrayMut<'a, T> {
         Ok(unsafe { std::slice::from_raw_parts_mut(self.p, self.n) })
     }
 
-    /// The number of values the master says the array has room for.
-    pub fn len(&self) -> usize {
+    /// The number of values the master says the array has room for (its `n`).
+    pub fn count(&self) -> usize {
         self.n
-    }
-
-    /// Whether the master passes no room.
-    pub fn is_empty(&self) -> bool {
-        self.n == 0
     }
 }
 

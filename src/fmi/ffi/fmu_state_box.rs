@@ -44,9 +44,7 @@ unsafe fn live<M: Model>(s: FmuState) -> Option<NonNull<StateBox<M>>> {
     // SAFETY: non-NULL and aligned; by the contract it points at a `StateBox<M>`, whose first
     // field (`repr(C)`) tells a live state from a freed one.
     let magic = unsafe { b.cast::<u64>().read_volatile() };
-    (magic == state_magic::<M>())
-        .then(|| NonNull::new(b))
-        .flatten()
+    NonNull::new(b).filter(|_| magic == state_magic::<M>())
 }
 
 fn not_a_state<M: Model>(s: FmuState) -> String {

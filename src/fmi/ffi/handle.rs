@@ -58,7 +58,7 @@ impl<'a, M: Model> Handle<'a, M> {
             // SAFETY: non-NULL and aligned; by the contract it points at a `Boxed<M>` (live or
             // freed but not reused), whose first field tells which.
             let magic = unsafe { boxed.cast::<u64>().read_volatile() };
-            (magic == MAGIC).then(|| NonNull::new(boxed)).flatten()
+            NonNull::new(boxed).filter(|_| magic == MAGIC)
         };
         Handle {
             live,

@@ -128,8 +128,8 @@ pub fn get<M: Model, T: Scalar>(
     vr: CArray<ValueRef>,
     out: CArrayMut<T>,
 ) -> c_int {
-    if out.len() != vr.len() {
-        return count_mismatch::<M>(c, call, vr.len(), out.len());
+    if out.count() != vr.count() {
+        return count_mismatch::<M>(c, call, vr.count(), out.count());
     }
     get_as::<M, T, T>(c, call, vr, out, |x| x)
 }
@@ -141,8 +141,8 @@ pub fn get_boolean<M: Model>(
     out: CArrayMut<Boolean3>,
 ) -> c_int {
     let call = Call::GetBoolean;
-    if out.len() != vr.len() {
-        return count_mismatch::<M>(c, call, vr.len(), out.len());
+    if out.count() != vr.count() {
+        return count_mismatch::<M>(c, call, vr.count(), out.count());
     }
     get_as::<M, bool, _>(c, call, vr, out, Boolean3::from)
 }
@@ -154,8 +154,8 @@ pub fn set<M: Model, T: Scalar>(
     vr: CArray<ValueRef>,
     values: CArray<T>,
 ) -> c_int {
-    if values.len() != vr.len() {
-        return count_mismatch::<M>(c, call, vr.len(), values.len());
+    if values.count() != vr.count() {
+        return count_mismatch::<M>(c, call, vr.count(), values.count());
     }
     set_as::<M, T, T>(c, call, vr, values, |x| x)
 }
@@ -167,8 +167,8 @@ pub fn set_boolean<M: Model>(
     values: CArray<Boolean3>,
 ) -> c_int {
     let call = Call::SetBoolean;
-    if values.len() != vr.len() {
-        return count_mismatch::<M>(c, call, vr.len(), values.len());
+    if values.count() != vr.count() {
+        return count_mismatch::<M>(c, call, vr.count(), values.count());
     }
     set_as::<M, bool, _>(c, call, vr, values, |x| x != 0)
 }
@@ -181,8 +181,8 @@ pub fn string_access<M: Model>(
     values: Unread,
     n: usize,
 ) -> c_int {
-    if n != vr.len() {
-        return count_mismatch::<M>(c, call, vr.len(), n);
+    if n != vr.count() {
+        return count_mismatch::<M>(c, call, vr.count(), n);
     }
     adapters::string_access::<M>(c, call, vr, values)
 }
@@ -236,8 +236,8 @@ pub fn get_output_derivatives<M: Model>(
     out: CArrayMut<f64>,
 ) -> c_int {
     let call = Call::GetOutputDerivatives;
-    if out.len() != vr.len() {
-        return count_mismatch::<M>(c, call, vr.len(), out.len());
+    if out.count() != vr.count() {
+        return count_mismatch::<M>(c, call, vr.count(), out.count());
     }
     adapters::get_output_derivatives::<M>(c, vr, order, out)
 }
