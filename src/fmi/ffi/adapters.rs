@@ -13,7 +13,7 @@
 use std::ffi::c_int;
 
 use super::Outcome;
-use super::args::{CArray, CArrayMut, CTexts, Out, Unread};
+use super::args::{CArray, CArrayMut, CTexts, Counted, Out, Unread};
 use super::fmu_state_box::{StateArg, StateSlot};
 use super::handle::Handle;
 use crate::fmi::description::ValueRef;
@@ -55,8 +55,49 @@ pub fn simple<M: Model>(c: Handle<M>, call: Call) -> c_int {
     c.with(call, body)
 }
 
+/// `fmi2GetReal`, `fmi2GetInteger`, `fmi3GetFloat64`, `fmi3GetInt32`: the values of `vr[]`.
+pub fn get<M: Model, T: Scalar>(
+    c: Handle<M>,
+    call: Call,
+    vr: CArray<ValueRef>,
+    out: CArrayMut<T>,
+) -> c_int {
+    get_as::<M, T, T>(c, call, vr, out, |x| x)
+}
+
+/// `fmi2GetBoolean`, `fmi3GetBoolean`: `B` is the standard's C boolean (`fmi2Boolean` a C int,
+/// `fmi3Boolean` a byte).
+pub fn get_boolean<M: Model, B: From<bool>>(
+    c: Handle<M>,
+    call: Call,
+    vr: CArray<ValueRef>,
+    out: CArrayMut<B>,
+) -> c_int {
+    get_as::<M, bool, B>(c, call, vr, out, B::from)
+}
+
+/// `fmi2SetReal`, `fmi2SetInteger`, `fmi3SetFloat64`, `fmi3SetInt32`: `vr[]` set to `value[]`.
+pub fn set<M: Model, T: Scalar>(
+    c: Handle<M>,
+    call: Call,
+    vr: CArray<ValueRef>,
+    values: CArray<T>,
+) -> c_int {
+    set_as::<M, T, T>(c, call, vr, values, |x| x)
+}
+
+/// `fmi2SetBoolean`, `fmi3SetBoolean`: any non-zero value of the standard's C boolean `B` is true.
+pub fn set_boolean<M: Model, B: Copy + From<bool> + PartialEq>(
+    c: Handle<M>,
+    call: Call,
+    vr: CArray<ValueRef>,
+    values: CArray<B>,
+) -> c_int {
+    set_as::<M, bool, B>(c, call, vr, values, |x| x != B::from(false))
+}
+
 /// The values of `vr[]`, each written to `value[]` as `to_c` makes it.
-pub(super) fn get_as<M: Model, T: Scalar, C>(
+fn get_as<M: Model, T: Scalar, C>(
     c: Handle<M>,
     call: Call,
     vr: CArray<ValueRef>,
@@ -73,7 +114,7 @@ pub(super) fn get_as<M: Model, T: Scalar, C>(
 }
 
 /// `vr[]` set to `value[]`, each read as `from_c` makes it.
-pub(super) fn set_as<M: Model, T: Scalar, C: Copy>(
+fn set_as<M: Model, T: Scalar, C: Copy>(
     c: Handle<M>,
     call: Call,
     vr: CArray<ValueRef>,
@@ -277,6 +318,29 @@ pub fn vector<M: Model>(c: Handle<M>, call: Call, out: CArrayMut<f64>) -> c_int 
             Call::GetContinuousStates => inst.get_continuous_states(out),
             _ => inst.get_nominals_of_continuous_states(out),
         })
+    };
+    c.with(call, body)
+}
+
+/// `fmi2CompletedIntegratorStep`, `fmi3CompletedIntegratorStep`: `B` is the standard's C boolean.
+pub fn completed_integrator_step<M: Model, B: From<bool>>(
+    c: Handle<M>,
+    enter_event_mode: Out<B>,
+    terminate: Out<B>,
+) -> c_int {
+    let call = Call::CompletedIntegratorStep;
+    let body = |inst: &mut Instance<M>| -> Outcome {
+        inst.trace(call, String::new);
+        if !(enter_event_mode.is_writable() && terminate.is_writable()) {
+            return Err(inst.error(
+                call,
+                "argument enterEventMode or terminateSimulation is NULL or misaligned",
+            ));
+        }
+        let (event, stop) = inst.completed_integrator_step()?;
+        enter_event_mode.write(B::from(event));
+        terminate.write(B::from(stop));
+        Ok(Status::Ok)
     };
     c.with(call, body)
 }

@@ -63,9 +63,21 @@ impl<'a, T> CArray<'a, T> {
         // values for `'a` by the contract of `array`.
         Ok(unsafe { std::slice::from_raw_parts(self.p, self.n) })
     }
+}
 
-    /// The number of values the master says the array has (its `n`).
-    pub fn count(&self) -> usize {
+/// The number of values the master says an array has, or has room for (its `n`).
+pub trait Counted {
+    fn count(&self) -> usize;
+}
+
+impl<T> Counted for CArray<'_, T> {
+    fn count(&self) -> usize {
+        self.n
+    }
+}
+
+impl<T> Counted for CArrayMut<'_, T> {
+    fn count(&self) -> usize {
         self.n
     }
 }
@@ -106,11 +118,6 @@ impl<'a, T> CArrayMut<'a, T> {
         // SAFETY: non-NULL, aligned and of a possible length (checked above); `n` values only
         // this call uses for `'a` by the contract of `array_mut`.
         Ok(unsafe { std::slice::from_raw_parts_mut(self.p, self.n) })
-    }
-
-    /// The number of values the master says the array has room for (its `n`).
-    pub fn count(&self) -> usize {
-        self.n
     }
 }
 

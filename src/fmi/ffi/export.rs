@@ -75,14 +75,8 @@ macro_rules! __layer_module {
 #[macro_export]
 macro_rules! __generic_functions {
     ($standard:ident;
-        instance { $(
-            $name:ident($c:ident: Component $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ty
-                = $adapter:ident $(::<$($generic:ty),+>)? ($($pass:expr),* $(,)?);
-        )* }
-        other { $(
-            $oname:ident($($oarg:ident: $oty:ty),* $(,)?) -> $oret:ty
-                = $oadapter:ident ($($opass:expr),* $(,)?);
-        )* }
+        instance { $($name:ident($c:ident: Component $(, $arg:ident: $ty:ty)*) -> $ret:ty = $call:expr;)* }
+        other { $($oname:ident($($oarg:ident: $oty:ty),*) -> $oret:ty = $oadapter:ident($($opass:expr),*);)* }
     ) => {
         $(
             #[doc = concat!("`", stringify!($name), "`.")]
@@ -98,7 +92,7 @@ macro_rules! __generic_functions {
                 // `out`, `fmu_state`, `fmu_state_slot`) takes the standard's contract for its one
                 // argument, which this function's contract passes on; the adapter is safe.
                 #[allow(unused_unsafe)]
-                unsafe { $adapter::<M $($(, $generic)+)?>($($pass),*) }
+                unsafe { $call }
             }
         )*
         $(
@@ -121,14 +115,8 @@ macro_rules! __generic_functions {
 #[macro_export]
 macro_rules! __exported_functions {
     ($layer:ident, $model:ty;
-        instance { $(
-            $name:ident($c:ident: Component $(, $arg:ident: $ty:ty)* $(,)?) -> $ret:ty
-                = $adapter:ident $(::<$($generic:ty),+>)? ($($pass:expr),* $(,)?);
-        )* }
-        other { $(
-            $oname:ident($($oarg:ident: $oty:ty),* $(,)?) -> $oret:ty
-                = $oadapter:ident ($($opass:expr),* $(,)?);
-        )* }
+        instance { $($name:ident($c:ident: Component $(, $arg:ident: $ty:ty)*) -> $ret:ty = $call:expr;)* }
+        other { $($oname:ident($($oarg:ident: $oty:ty),*) -> $oret:ty = $ocall:expr;)* }
     ) => {
         $(
             /// # Safety

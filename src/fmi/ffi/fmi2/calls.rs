@@ -10,20 +10,20 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::Boolean;
 use crate::fmi::description::ValueRef;
-use crate::fmi::ffi::adapters::{get_as, set_as};
-use crate::fmi::ffi::args::{CArray, CArrayMut, CText, Out, Unread};
+use crate::fmi::ffi::args::{CArray, CText, Out, Unread};
 use crate::fmi::ffi::handle::{Handle, new_component};
 use crate::fmi::ffi::logger::MasterLogger;
 use crate::fmi::ffi::{Component, Outcome};
-use crate::fmi::instance::{Instance, Scalar};
+use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Sink, Status};
 use crate::fmi::model::Model;
 use crate::fmi::state_machine::{Call, Interface};
 
-pub use super::model_exchange::{completed_integrator_step, new_discrete_states};
+pub use super::model_exchange::new_discrete_states;
 pub use crate::fmi::ffi::adapters::{
-    deserialize_fmu_state, free_fmu_state, free_instance, get_fmu_state, get_output_derivatives,
-    mode, serialize_fmu_state, serialized_fmu_state_size, set_continuous_states, set_debug_logging,
+    completed_integrator_step, deserialize_fmu_state, free_fmu_state, free_instance, get,
+    get_boolean, get_fmu_state, get_output_derivatives, mode, serialize_fmu_state,
+    serialized_fmu_state_size, set, set_boolean, set_continuous_states, set_debug_logging,
     set_fmu_state, set_time, simple, string_access, vector,
 };
 
@@ -90,36 +90,6 @@ pub fn setup_experiment<M: Model>(
         inst.setup_experiment(start, (stop_defined != 0).then_some(stop))
     };
     c.with(Call::SetupExperiment, body)
-}
-
-/// `fmi2GetReal`, `fmi2GetInteger`.
-pub fn get<M: Model, T: Scalar>(
-    c: Handle<M>,
-    call: Call,
-    vr: CArray<ValueRef>,
-    out: CArrayMut<T>,
-) -> c_int {
-    get_as::<M, T, T>(c, call, vr, out, |x| x)
-}
-
-/// `fmi2GetBoolean` (an `fmi2Boolean` is a C int).
-pub fn get_boolean<M: Model>(c: Handle<M>, vr: CArray<ValueRef>, out: CArrayMut<Boolean>) -> c_int {
-    get_as::<M, bool, _>(c, Call::GetBoolean, vr, out, Boolean::from)
-}
-
-/// `fmi2SetReal`, `fmi2SetInteger`.
-pub fn set<M: Model, T: Scalar>(
-    c: Handle<M>,
-    call: Call,
-    vr: CArray<ValueRef>,
-    values: CArray<T>,
-) -> c_int {
-    set_as::<M, T, T>(c, call, vr, values, |x| x)
-}
-
-/// `fmi2SetBoolean`: any non-zero value is true.
-pub fn set_boolean<M: Model>(c: Handle<M>, vr: CArray<ValueRef>, values: CArray<Boolean>) -> c_int {
-    set_as::<M, bool, _>(c, Call::SetBoolean, vr, values, |x| x != 0)
 }
 
 /// `fmi2SetRealInputDerivatives`.

@@ -5,7 +5,7 @@
 
 use std::ffi::c_int;
 
-use super::{Boolean, EventInfo};
+use super::EventInfo;
 use crate::fmi::ffi::Outcome;
 use crate::fmi::ffi::args::Out;
 use crate::fmi::ffi::handle::Handle;
@@ -33,29 +33,6 @@ pub fn new_discrete_states<M: Model>(c: Handle<M>, info: Out<EventInfo>) -> c_in
             next_event_time_defined: event.next_event_time.is_some().into(),
             next_event_time: event.next_event_time.unwrap_or(0.0),
         });
-        Ok(Status::Ok)
-    };
-    c.with(call, body)
-}
-
-/// `fmi2CompletedIntegratorStep`.
-pub fn completed_integrator_step<M: Model>(
-    c: Handle<M>,
-    enter_event_mode: Out<Boolean>,
-    terminate: Out<Boolean>,
-) -> c_int {
-    let call = Call::CompletedIntegratorStep;
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        inst.trace(call, String::new);
-        if !(enter_event_mode.is_writable() && terminate.is_writable()) {
-            return Err(inst.error(
-                call,
-                "argument enterEventMode or terminateSimulation is NULL or misaligned",
-            ));
-        }
-        let (event, stop) = inst.completed_integrator_step()?;
-        enter_event_mode.write(event.into());
-        terminate.write(stop.into());
         Ok(Status::Ok)
     };
     c.with(call, body)

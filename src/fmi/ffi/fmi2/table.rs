@@ -27,19 +27,19 @@ macro_rules! __fmi2_table {
                 fmi2Reset(c: Component)
                     -> c_int = simple(c, Call::Reset);
                 fmi2GetReal(c: Component, vr: *const ValueRef, n: usize, value: *mut f64)
-                    -> c_int = get::<f64>(c, Call::GetFloat64, array(vr, n), array_mut(value, n));
+                    -> c_int = get(c, Call::GetFloat64, array(vr, n), array_mut(value, n));
                 fmi2GetInteger(c: Component, vr: *const ValueRef, n: usize, value: *mut c_int)
-                    -> c_int = get::<i32>(c, Call::GetInt32, array(vr, n), array_mut(value, n));
+                    -> c_int = get(c, Call::GetInt32, array(vr, n), array_mut(value, n));
                 fmi2GetBoolean(c: Component, vr: *const ValueRef, n: usize, value: *mut Boolean)
-                    -> c_int = get_boolean(c, array(vr, n), array_mut(value, n));
+                    -> c_int = get_boolean(c, Call::GetBoolean, array(vr, n), array_mut(value, n));
                 fmi2GetString(c: Component, vr: *const ValueRef, n: usize, value: *mut *const c_char)
                     -> c_int = string_access(c, Call::GetString, array(vr, n), unread(value));
                 fmi2SetReal(c: Component, vr: *const ValueRef, n: usize, value: *const f64)
-                    -> c_int = set::<f64>(c, Call::SetFloat64, array(vr, n), array(value, n));
+                    -> c_int = set(c, Call::SetFloat64, array(vr, n), array(value, n));
                 fmi2SetInteger(c: Component, vr: *const ValueRef, n: usize, value: *const c_int)
-                    -> c_int = set::<i32>(c, Call::SetInt32, array(vr, n), array(value, n));
+                    -> c_int = set(c, Call::SetInt32, array(vr, n), array(value, n));
                 fmi2SetBoolean(c: Component, vr: *const ValueRef, n: usize, value: *const Boolean)
-                    -> c_int = set_boolean(c, array(vr, n), array(value, n));
+                    -> c_int = set_boolean(c, Call::SetBoolean, array(vr, n), array(value, n));
                 fmi2SetString(c: Component, vr: *const ValueRef, n: usize, value: *const *const c_char)
                     -> c_int = string_access(c, Call::SetString, array(vr, n), unread(value));
                 fmi2GetFMUstate(c: Component, state: *mut FmuState)

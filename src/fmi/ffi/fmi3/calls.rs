@@ -16,19 +16,20 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::Boolean3;
 use crate::fmi::description::ValueRef;
-use crate::fmi::ffi::adapters::{self, get_as, set_as};
-use crate::fmi::ffi::args::{CArray, CArrayMut, CText, CTexts, Out, Unread};
+use crate::fmi::ffi::adapters;
+use crate::fmi::ffi::args::{CArray, CArrayMut, CText, CTexts, Counted, Out, Unread};
 use crate::fmi::ffi::handle::{Handle, new_component};
 use crate::fmi::ffi::logger::{CLogger3, NullSink};
 use crate::fmi::ffi::{Component, Outcome};
-use crate::fmi::instance::{Instance, Scalar};
+use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Sink, Status};
 use crate::fmi::model::Model;
 use crate::fmi::state_machine::{Call, Interface, Standard};
 
 pub use crate::fmi::ffi::adapters::{
-    deserialize_fmu_state, free_fmu_state, free_instance, get_fmu_state, mode, serialize_fmu_state,
-    serialized_fmu_state_size, set_continuous_states, set_fmu_state, set_time, simple, vector,
+    completed_integrator_step, deserialize_fmu_state, free_fmu_state, free_instance, get,
+    get_boolean, get_fmu_state, mode, serialize_fmu_state, serialized_fmu_state_size, set,
+    set_boolean, set_continuous_states, set_fmu_state, set_time, simple, vector,
 };
 
 /// `fmi3InstantiateCoSimulation` and `fmi3InstantiateModelExchange`: NULL when the strings or the
@@ -121,56 +122,20 @@ fn count_mismatch<M: Model>(c: Handle<M>, call: Call, n_vr: usize, n: usize) -> 
     c.with(call, body)
 }
 
-/// `fmi3GetFloat64`, `fmi3GetInt32`.
-pub fn get<M: Model, T: Scalar>(
+/// `fmi3GetFloat64`, `fmi3GetInt32`, `fmi3GetBoolean` and their `Set`: `access` (the shared
+/// [`get`], [`get_boolean`], [`set`], [`set_boolean`]) of `vr[]` and `values`, when `values` has
+/// one value per reference.
+pub fn counted<M: Model, A: Counted>(
     c: Handle<M>,
     call: Call,
+    access: impl FnOnce(Handle<M>, Call, CArray<ValueRef>, A) -> c_int,
     vr: CArray<ValueRef>,
-    out: CArrayMut<T>,
-) -> c_int {
-    if out.count() != vr.count() {
-        return count_mismatch::<M>(c, call, vr.count(), out.count());
-    }
-    get_as::<M, T, T>(c, call, vr, out, |x| x)
-}
-
-/// `fmi3GetBoolean`.
-pub fn get_boolean<M: Model>(
-    c: Handle<M>,
-    vr: CArray<ValueRef>,
-    out: CArrayMut<Boolean3>,
-) -> c_int {
-    let call = Call::GetBoolean;
-    if out.count() != vr.count() {
-        return count_mismatch::<M>(c, call, vr.count(), out.count());
-    }
-    get_as::<M, bool, _>(c, call, vr, out, Boolean3::from)
-}
-
-/// `fmi3SetFloat64`, `fmi3SetInt32`.
-pub fn set<M: Model, T: Scalar>(
-    c: Handle<M>,
-    call: Call,
-    vr: CArray<ValueRef>,
-    values: CArray<T>,
+    values: A,
 ) -> c_int {
     if values.count() != vr.count() {
         return count_mismatch::<M>(c, call, vr.count(), values.count());
     }
-    set_as::<M, T, T>(c, call, vr, values, |x| x)
-}
-
-/// `fmi3SetBoolean`: any non-zero byte is true.
-pub fn set_boolean<M: Model>(
-    c: Handle<M>,
-    vr: CArray<ValueRef>,
-    values: CArray<Boolean3>,
-) -> c_int {
-    let call = Call::SetBoolean;
-    if values.count() != vr.count() {
-        return count_mismatch::<M>(c, call, vr.count(), values.count());
-    }
-    set_as::<M, bool, _>(c, call, vr, values, |x| x != 0)
+    access(c, call, vr, values)
 }
 
 /// `fmi3GetString`, `fmi3SetString`: the models have no String variables.
@@ -269,29 +234,6 @@ pub fn update_discrete_states<M: Model>(
             p.write(Boolean3::from(v));
         }
         next_time.write(event.next_event_time.unwrap_or(0.0));
-        Ok(Status::Ok)
-    };
-    c.with(call, body)
-}
-
-/// `fmi3CompletedIntegratorStep`.
-pub fn completed_integrator_step<M: Model>(
-    c: Handle<M>,
-    enter_event_mode: Out<Boolean3>,
-    terminate: Out<Boolean3>,
-) -> c_int {
-    let call = Call::CompletedIntegratorStep;
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        inst.trace(call, String::new);
-        if !(enter_event_mode.is_writable() && terminate.is_writable()) {
-            return Err(inst.error(
-                call,
-                "argument enterEventMode or terminateSimulation is NULL",
-            ));
-        }
-        let (event, stop) = inst.completed_integrator_step()?;
-        enter_event_mode.write(Boolean3::from(event));
-        terminate.write(Boolean3::from(stop));
         Ok(Status::Ok)
     };
     c.with(call, body)

@@ -29,7 +29,7 @@ macro_rules! __fmi3_table {
                 fmi3GetFloat32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut f32, _n: usize)
                     -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetFloat32), "this FMU has no Float32 variables (its variables are Float64, Int32 and Boolean)");
                 fmi3GetFloat64(c: Component, vr: *const ValueRef, n_vr: usize, values: *mut f64, n: usize)
-                    -> c_int = get::<f64>(c, Call::GetFloat64, array(vr, n_vr), array_mut(values, n));
+                    -> c_int = counted(c, Call::GetFloat64, get, array(vr, n_vr), array_mut(values, n));
                 fmi3GetInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut i8, _n: usize)
                     -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetInt8), "this FMU has no Int8 variables (its variables are Float64, Int32 and Boolean)");
                 fmi3GetUInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u8, _n: usize)
@@ -39,7 +39,7 @@ macro_rules! __fmi3_table {
                 fmi3GetUInt16(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u16, _n: usize)
                     -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetUInt16), "this FMU has no UInt16 variables (its variables are Float64, Int32 and Boolean)");
                 fmi3GetInt32(c: Component, vr: *const ValueRef, n_vr: usize, values: *mut i32, n: usize)
-                    -> c_int = get::<i32>(c, Call::GetInt32, array(vr, n_vr), array_mut(values, n));
+                    -> c_int = counted(c, Call::GetInt32, get, array(vr, n_vr), array_mut(values, n));
                 fmi3GetUInt32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u32, _n: usize)
                     -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetUInt32), "this FMU has no UInt32 variables (its variables are Float64, Int32 and Boolean)");
                 fmi3GetInt64(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut i64, _n: usize)
@@ -47,7 +47,7 @@ macro_rules! __fmi3_table {
                 fmi3GetUInt64(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *mut u64, _n: usize)
                     -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3GetUInt64), "this FMU has no UInt64 variables (its variables are Float64, Int32 and Boolean)");
                 fmi3GetBoolean(c: Component, vr: *const ValueRef, n_vr: usize, values: *mut Boolean3, n: usize)
-                    -> c_int = get_boolean(c, array(vr, n_vr), array_mut(values, n));
+                    -> c_int = counted(c, Call::GetBoolean, get_boolean, array(vr, n_vr), array_mut(values, n));
                 fmi3GetString(c: Component, vr: *const ValueRef, n_vr: usize, values: *mut *const c_char, n: usize)
                     -> c_int = string_access(c, Call::GetString, array(vr, n_vr), unread(values), n);
                 fmi3GetBinary(c: Component, _vr: *const ValueRef, _n_vr: usize, _sizes: *mut usize, _values: *mut *const u8, _n: usize)
@@ -57,7 +57,7 @@ macro_rules! __fmi3_table {
                 fmi3SetFloat32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const f32, _n: usize)
                     -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetFloat32), "this FMU has no Float32 variables (its variables are Float64, Int32 and Boolean)");
                 fmi3SetFloat64(c: Component, vr: *const ValueRef, n_vr: usize, values: *const f64, n: usize)
-                    -> c_int = set::<f64>(c, Call::SetFloat64, array(vr, n_vr), array(values, n));
+                    -> c_int = counted(c, Call::SetFloat64, set, array(vr, n_vr), array(values, n));
                 fmi3SetInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const i8, _n: usize)
                     -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetInt8), "this FMU has no Int8 variables (its variables are Float64, Int32 and Boolean)");
                 fmi3SetUInt8(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u8, _n: usize)
@@ -67,7 +67,7 @@ macro_rules! __fmi3_table {
                 fmi3SetUInt16(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u16, _n: usize)
                     -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetUInt16), "this FMU has no UInt16 variables (its variables are Float64, Int32 and Boolean)");
                 fmi3SetInt32(c: Component, vr: *const ValueRef, n_vr: usize, values: *const i32, n: usize)
-                    -> c_int = set::<i32>(c, Call::SetInt32, array(vr, n_vr), array(values, n));
+                    -> c_int = counted(c, Call::SetInt32, set, array(vr, n_vr), array(values, n));
                 fmi3SetUInt32(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u32, _n: usize)
                     -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetUInt32), "this FMU has no UInt32 variables (its variables are Float64, Int32 and Boolean)");
                 fmi3SetInt64(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const i64, _n: usize)
@@ -75,7 +75,7 @@ macro_rules! __fmi3_table {
                 fmi3SetUInt64(c: Component, _vr: *const ValueRef, _n_vr: usize, _values: *const u64, _n: usize)
                     -> c_int = unsupported(c, Call::Unsupported(Unsupported::fmi3SetUInt64), "this FMU has no UInt64 variables (its variables are Float64, Int32 and Boolean)");
                 fmi3SetBoolean(c: Component, vr: *const ValueRef, n_vr: usize, values: *const Boolean3, n: usize)
-                    -> c_int = set_boolean(c, array(vr, n_vr), array(values, n));
+                    -> c_int = counted(c, Call::SetBoolean, set_boolean, array(vr, n_vr), array(values, n));
                 fmi3SetString(c: Component, vr: *const ValueRef, n_vr: usize, values: *const *const c_char, n: usize)
                     -> c_int = string_access(c, Call::SetString, array(vr, n_vr), unread(values), n);
                 fmi3SetBinary(c: Component, _vr: *const ValueRef, _n_vr: usize, _sizes: *const usize, _values: *const *const u8, _n: usize)
