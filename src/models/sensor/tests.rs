@@ -53,6 +53,15 @@ fn text(log: &Recorder) -> String {
         .join("\n")
 }
 
+/// `fmi2ExitInitializationMode` is refused with a message containing `why`, and the instance
+/// stays in initialization mode.
+fn exit_refused(inst: &mut Sensor, log: &Recorder, why: &str) {
+    assert_eq!(inst.exit_initialization_mode(), Status::Error);
+    assert_eq!(inst.state(), State::InitializationMode);
+    let text = text(log);
+    assert!(text.contains(why), "{text}");
+}
+
 fn set_theta(inst: &mut Sensor, theta: f64) {
     assert_eq!(
         inst.set_with(Call::SetFloat64, &[vr::theta], |_| theta),
@@ -233,12 +242,10 @@ fn noise_without_a_sample_period_is_refused_and_the_instance_stays_usable() {
         &[(vr::noise_std, 1e-3), (vr::sample_period, 0.0)],
         &[],
     );
-    assert_eq!(inst.exit_initialization_mode(), Status::Error);
-    assert_eq!(inst.state(), State::InitializationMode);
-    let text = text(&log);
-    assert!(
-        text.contains("fmi2ExitInitializationMode: noise_std = 0.001 needs sample_period > 0"),
-        "{text}"
+    exit_refused(
+        &mut inst,
+        &log,
+        "fmi2ExitInitializationMode: noise_std = 0.001 needs sample_period > 0",
     );
     assert_eq!(
         inst.set_with(Call::SetFloat64, &[vr::theta], |_| 0.5),
@@ -441,12 +448,10 @@ fn model_exchange_counts_change_at_the_indicators_sign_changes() {
 #[test]
 fn model_exchange_refuses_a_continuous_pass_through() {
     let (mut inst, log) = configured(Interface::ModelExchange, &[(vr::sample_period, 0.0)], &[]);
-    assert_eq!(inst.exit_initialization_mode(), Status::Error);
-    assert_eq!(inst.state(), State::InitializationMode);
-    let text = text(&log);
-    assert!(
-        text.contains("connect plant theta1 directly to controller y"),
-        "{text}"
+    exit_refused(
+        &mut inst,
+        &log,
+        "connect plant theta1 directly to controller y",
     );
     // The same parameters are a valid co-simulation sensor: theta at every communication point.
     let mut cs = started(&[(vr::sample_period, 0.0)], &[]);
