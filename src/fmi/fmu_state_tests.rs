@@ -343,6 +343,12 @@ fn with_payload(bytes: &[u8], edit: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
     })
 }
 
+/// `bytes` with the payload's bytes from `at` on replaced by `new` (its length and the checksum
+/// made right again).
+fn with_payload_bytes(bytes: &[u8], at: usize, new: &[u8]) -> Vec<u8> {
+    with_payload(bytes, |p| p[at..at + new.len()].copy_from_slice(new))
+}
+
 /// `bytes` are refused with an `Error` whose message names the call and `why`; the instance
 /// is left as it was.
 fn refused<M: Master>(inst: &mut Instance<M>, log: &Recorder, bytes: &[u8], why: &str) {
@@ -428,14 +434,14 @@ fn damaged_states_are_refused<M: Master>() -> (Instance<M>, Recorder, Vec<u8>) {
         "instantiated for co-simulation",
     );
     // The first variable of both models is the mass M (> 0, finite).
-    let nan_mass = with_payload(&bytes, |p| p[..8].copy_from_slice(&f64::NAN.to_le_bytes()));
+    let nan_mass = with_payload_bytes(&bytes, 0, &f64::NAN.to_le_bytes());
     refused(
         &mut inst,
         &log,
         &nan_mass,
         "variable \"M\": value NaN is not finite",
     );
-    let negative = with_payload(&bytes, |p| p[..8].copy_from_slice(&(-1.0f64).to_le_bytes()));
+    let negative = with_payload_bytes(&bytes, 0, &(-1.0f64).to_le_bytes());
     refused(&mut inst, &log, &negative, "variable \"M\": must be > 0");
     assert!(
         inst.deserialize_fmu_state(&bytes).is_ok(),
@@ -449,9 +455,7 @@ fn damaged_plant_states_are_refused() {
     let (mut inst, log, bytes) = damaged_states_are_refused::<FlexibleJointPlant>();
     // After the 28 variables (f64) and z's flag: z[2].
     let at = 28 * 8 + 1 + 2 * 8;
-    let inf_z = with_payload(&bytes, |p| {
-        p[at..at + 8].copy_from_slice(&f64::INFINITY.to_le_bytes())
-    });
+    let inf_z = with_payload_bytes(&bytes, at, &f64::INFINITY.to_le_bytes());
     refused(
         &mut inst,
         &log,
@@ -479,9 +483,7 @@ fn damaged_controller_states_are_refused() {
     // 49 Real, 1 Integer, 3 Boolean variables, then the observer's flag, d, chain.
     let vars = 49 * 8 + 4 + 3;
     let at = vars + 1 + 8;
-    let nan_d = with_payload(&bytes, |p| {
-        p[at..at + 8].copy_from_slice(&f64::NAN.to_le_bytes())
-    });
+    let nan_d = with_payload_bytes(&bytes, at, &f64::NAN.to_le_bytes());
     refused(
         &mut inst,
         &log,
@@ -489,15 +491,11 @@ fn damaged_controller_states_are_refused() {
         "the observer's deviation d[1] = NaN is not finite",
     );
     let len_at = vars + 1 + 64 + 64;
-    let samples = with_payload(&bytes, |p| {
-        p[len_at..len_at + 8].copy_from_slice(&9u64.to_le_bytes())
-    });
+    let samples = with_payload_bytes(&bytes, len_at, &9u64.to_le_bytes());
     refused(&mut inst, &log, &samples, "9 samples of y, at most 4");
     // y_extrapolation_order, the only Integer, is in 0..=3 by the XML; after 28 Real and 3 Boolean variables.
     let order_at = 28 * 8 + 3;
-    let order = with_payload(&bytes, |p| {
-        p[order_at..order_at + 4].copy_from_slice(&7i32.to_le_bytes())
-    });
+    let order = with_payload_bytes(&bytes, order_at, &7i32.to_le_bytes());
     refused(
         &mut inst,
         &log,
