@@ -37,6 +37,12 @@ fn get(inst: &mut Instance<FlexibleJointPlant>, v: u32) -> f64 {
     x
 }
 
+/// `fmi2SetReal` of these value references and values.
+fn set_reals(inst: &mut Instance<FlexibleJointPlant>, values: &[(u32, f64)]) -> Status {
+    let vrs: Vec<u32> = values.iter().map(|(v, _)| *v).collect();
+    inst.set_with(Call::SetFloat64, &vrs, |i| values[i].1)
+}
+
 #[test]
 fn wrong_guid_and_empty_name_are_refused_both_interfaces_accepted() {
     let sink = || Box::new(Recorder::default()) as Box<dyn Sink>;
@@ -67,7 +73,7 @@ fn calls_in_the_wrong_state_are_refused_and_change_nothing() {
 #[test]
 fn bad_values_are_refused_atomically() {
     let (mut inst, log) = instance();
-    let status = inst.set_with(Call::SetFloat64, &[vr::K, vr::M], |i| [0.7, -1.0][i]);
+    let status = set_reals(&mut inst, &[(vr::K, 0.7), (vr::M, -1.0)]);
     assert_eq!(status, Status::Error);
     assert!(
         log.last().contains("\"M\"") && log.last().contains("> 0"),
@@ -79,20 +85,11 @@ fn bad_values_are_refused_atomically() {
         0.3,
         "nothing of a refused call is stored"
     );
-    assert_eq!(
-        inst.set_with(Call::SetFloat64, &[vr::tau], |_| f64::NAN),
-        Status::Error
-    );
+    assert_eq!(set_reals(&mut inst, &[(vr::tau, f64::NAN)]), Status::Error);
     assert!(log.last().contains("not finite"));
-    assert_eq!(
-        inst.set_with(Call::SetFloat64, &[999], |_| 1.0),
-        Status::Error
-    );
+    assert_eq!(set_reals(&mut inst, &[(999, 1.0)]), Status::Error);
     assert!(log.last().contains("unknown value reference 999"));
-    assert_eq!(
-        inst.set_with(Call::SetFloat64, &[vr::theta1], |_| 1.0),
-        Status::Error
-    );
+    assert_eq!(set_reals(&mut inst, &[(vr::theta1, 1.0)]), Status::Error);
     assert!(log.last().contains("\"theta1\" (output)"));
     assert_eq!(
         inst.set_with(Call::SetInt32, &[vr::K], |_| 1i32),
@@ -104,19 +101,14 @@ fn bad_values_are_refused_atomically() {
 #[test]
 fn fixed_parameters_only_before_initialization_inputs_always() {
     let (mut inst, log) = initialized();
-    assert_eq!(
-        inst.set_with(Call::SetFloat64, &[vr::K], |_| 0.4),
-        Status::Error
-    );
+    assert_eq!(set_reals(&mut inst, &[(vr::K, 0.4)]), Status::Error);
     assert!(
         log.last().contains("\"K\" (fixed parameter)"),
         "{}",
         log.last()
     );
     assert_eq!(
-        inst.set_with(Call::SetFloat64, &[vr::tau, vr::d_amplitude], |i| [
-            0.1, 0.2
-        ][i]),
+        set_reals(&mut inst, &[(vr::tau, 0.1), (vr::d_amplitude, 0.2)]),
         Status::Ok
     );
     assert_eq!(get(&mut inst, vr::d), 0.0, "sin(0) = 0, tau_d = 0");
@@ -126,9 +118,7 @@ fn fixed_parameters_only_before_initialization_inputs_always() {
 fn outputs_are_consistent_at_initialization_and_after_steps() {
     let (mut inst, _) = instance();
     assert_eq!(
-        inst.set_with(Call::SetFloat64, &[vr::theta1_start, vr::tau_d], |i| [
-            0.2, 0.01
-        ][i]),
+        set_reals(&mut inst, &[(vr::theta1_start, 0.2), (vr::tau_d, 0.01)]),
         Status::Ok
     );
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
@@ -170,10 +160,7 @@ fn do_step_checks_communication_point_step_and_stop_time() {
 #[test]
 fn reset_brings_back_the_start_values() {
     let (mut inst, _) = instance();
-    assert_eq!(
-        inst.set_with(Call::SetFloat64, &[vr::theta1_start], |_| 0.5),
-        Status::Ok
-    );
+    assert_eq!(set_reals(&mut inst, &[(vr::theta1_start, 0.5)]), Status::Ok);
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);
     assert_eq!(inst.do_step(0.0, 0.3), Status::Ok);
@@ -210,7 +197,7 @@ fn input_derivatives_are_used_over_one_step() {
     for k in 0..2000 {
         let t = k as f64 * h;
         assert_eq!(
-            held.set_with(Call::SetFloat64, &[vr::tau], |_| 0.3 * (t + h / 2.0)),
+            set_reals(&mut held, &[(vr::tau, 0.3 * (t + h / 2.0))]),
             Status::Ok
         );
         assert_eq!(held.do_step(t, h), Status::Ok);
