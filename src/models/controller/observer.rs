@@ -236,6 +236,30 @@ mod tests {
     const P: Parameters = Parameters::TABLE1;
     const ALPHA: [f64; 4] = [4.0, 6.0, 4.0, 1.0];
 
+    /// The observer's gains h_i = alpha_i / eps^i.
+    fn gain_vector(eps: f64) -> Vector4<f64> {
+        Vector4::from_fn(|i, _| ALPHA[i] / eps.powi(i as i32 + 1))
+    }
+
+    /// `obs`'s estimate agrees to `tol` (relative to 1 + |x|) with `n` RK4 steps of `rhs` from
+    /// `x` at 0 over `t`.
+    fn assert_matches_fine_rk4(
+        obs: &Observer,
+        rhs: impl Fn(f64, &Vector4<f64>) -> Vector4<f64>,
+        mut x: Vector4<f64>,
+        t: f64,
+        n: u32,
+        tol: f64,
+    ) {
+        for k in 0..n {
+            x = crate::numerics::rk4::step(&rhs, k as f64 * t / n as f64, &x, t / n as f64);
+        }
+        let rel = (obs.xi_hat() - x)
+            .abs()
+            .component_div(&x.abs().add_scalar(1.0));
+        assert!(rel.max() < tol, "{:?} vs {:?}", obs.xi_hat(), x);
+    }
+
     /// With g = 0 and K -> 0, F vanishes and the observer is linear with a cubic input: the
     /// augmented exponential must agree with a fine RK4 of the same ODE to rounding.
     #[test]
@@ -250,20 +274,13 @@ mod tests {
         let mut obs = Observer::new(gains, p, Vector4::new(0.0, 1.0, -2.0, 3.0));
         let y = [0.2, 0.5, -0.3, 0.1];
         obs.advance(0.0, y, 0.3);
-        let h: Vector4<f64> = Vector4::from_fn(|i, _| ALPHA[i] / eps.powi(i as i32 + 1));
+        let h = gain_vector(eps);
         let rhs = |t: f64, x: &Vector4<f64>| {
             let yt = shift(&Vector4::from(y), t)[0];
             Vector4::new(x[1], x[2], x[3], p.f(x)) + h * (yt - x[0])
         };
-        let mut x = Vector4::new(0.0, 1.0, -2.0, 3.0);
-        let n = 30_000;
-        for k in 0..n {
-            x = crate::numerics::rk4::step(rhs, k as f64 * 0.3 / n as f64, &x, 0.3 / n as f64);
-        }
-        let rel = (obs.xi_hat() - x)
-            .abs()
-            .component_div(&x.abs().add_scalar(1.0));
-        assert!(rel.max() < 1e-9, "{:?} vs {:?}", obs.xi_hat(), x);
+        let start = Vector4::new(0.0, 1.0, -2.0, 3.0);
+        assert_matches_fine_rk4(&obs, rhs, start, 0.3, 30_000, 1e-9);
     }
 
     /// Steps whose lengths alternate in their last bits (a master in integer nanoseconds) and
@@ -303,20 +320,12 @@ mod tests {
         let u = 0.5;
         let mut obs = Observer::new(gains, P, start);
         obs.advance(u, y, 0.2);
-        let h: Vector4<f64> = Vector4::from_fn(|i, _| ALPHA[i] / eps.powi(i as i32 + 1));
+        let h = gain_vector(eps);
         let rhs = |t: f64, x: &Vector4<f64>| {
             Vector4::new(x[1], x[2], x[3], P.f(x) + P.b() * u)
                 + h * (shift(&Vector4::from(y), t)[0] - x[0])
         };
-        let mut x = start;
-        let n = 20_000;
-        for k in 0..n {
-            x = crate::numerics::rk4::step(rhs, k as f64 * 0.2 / n as f64, &x, 0.2 / n as f64);
-        }
-        let rel = (obs.xi_hat() - x)
-            .abs()
-            .component_div(&x.abs().add_scalar(1.0));
-        assert!(rel.max() < 1e-4, "{:?} vs {:?}", obs.xi_hat(), x);
+        assert_matches_fine_rk4(&obs, rhs, start, 0.2, 20_000, 1e-4);
     }
 
     /// No step-size limit on stability: eps = 1e-4 and one step of 0.1 s stays bounded and lands
@@ -332,12 +341,9 @@ mod tests {
         obs.advance(0.0, y, 0.1);
         let truth = shift(&Vector4::from(y), 0.1);
         let xi_hat = obs.xi_hat();
+        let h = gain_vector(eps);
         let m = nalgebra::Matrix4::from_fn(|i, j| {
-            let feedback = if j == 0 {
-                -ALPHA[i] / eps.powi(i as i32 + 1)
-            } else {
-                0.0
-            };
+            let feedback = if j == 0 { -h[i] } else { 0.0 };
             feedback + if j == i + 1 { 1.0 } else { 0.0 }
         });
         let m_inv = m.try_inverse().unwrap();
