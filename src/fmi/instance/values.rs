@@ -21,53 +21,31 @@ pub trait Scalar: Copy {
     fn from_real(x: f64) -> Option<Self>;
 }
 
-impl Scalar for f64 {
-    const TY: VarType = VarType::Real;
-    fn get(store: &impl VariableStore, vr: ValueRef) -> Option<Self> {
-        store.real(vr)
-    }
-    fn slot(store: &mut impl VariableStore, vr: ValueRef) -> Option<&mut Self> {
-        store.real_mut(vr)
-    }
-    fn value(self) -> Value {
-        Value::Real(self)
-    }
-    fn from_real(x: f64) -> Option<Self> {
-        Some(x)
-    }
+/// A [`Scalar`]: its `VarType` and `Value` variant, the store's getter and slot of the type, and
+/// its `from_real`.
+macro_rules! scalar {
+    ($ty:ty, $variant:ident, $get:ident, $slot:ident, |$x:pat_param| $from_real:expr) => {
+        impl Scalar for $ty {
+            const TY: VarType = VarType::$variant;
+            fn get(store: &impl VariableStore, vr: ValueRef) -> Option<Self> {
+                store.$get(vr)
+            }
+            fn slot(store: &mut impl VariableStore, vr: ValueRef) -> Option<&mut Self> {
+                store.$slot(vr)
+            }
+            fn value(self) -> Value {
+                Value::$variant(self)
+            }
+            fn from_real($x: f64) -> Option<Self> {
+                $from_real
+            }
+        }
+    };
 }
 
-impl Scalar for i32 {
-    const TY: VarType = VarType::Integer;
-    fn get(store: &impl VariableStore, vr: ValueRef) -> Option<Self> {
-        store.integer(vr)
-    }
-    fn slot(store: &mut impl VariableStore, vr: ValueRef) -> Option<&mut Self> {
-        store.integer_mut(vr)
-    }
-    fn value(self) -> Value {
-        Value::Integer(self)
-    }
-    fn from_real(_: f64) -> Option<Self> {
-        None
-    }
-}
-
-impl Scalar for bool {
-    const TY: VarType = VarType::Boolean;
-    fn get(store: &impl VariableStore, vr: ValueRef) -> Option<Self> {
-        store.boolean(vr)
-    }
-    fn slot(store: &mut impl VariableStore, vr: ValueRef) -> Option<&mut Self> {
-        store.boolean_mut(vr)
-    }
-    fn value(self) -> Value {
-        Value::Boolean(self)
-    }
-    fn from_real(_: f64) -> Option<Self> {
-        None
-    }
-}
+scalar!(f64, Real, real, real_mut, |x| Some(x));
+scalar!(i32, Integer, integer, integer_mut, |_| None);
+scalar!(bool, Boolean, boolean, boolean_mut, |_| None);
 
 /// May a variable be set in this state? (FMI 2.0, sections 3.2.3 and 4.2.4, and the table in
 /// 2.2.7.)
@@ -241,22 +219,8 @@ impl<M: Model> Instance<M> {
         order: i32,
         value: f64,
     ) -> Result<(), Status> {
-        let v = self.known(call, vr, VarType::Real)?;
-        if v.causality != Causality::Input {
-            return Err(self.error(
-                call,
-                format_args!("variable \"{}\" ({}) is not an input", v.name, v.kind()),
-            ));
-        }
-        if !(1..=MAX_INPUT_DERIVATIVE_ORDER).contains(&order) {
-            return Err(self.error(
-                call,
-                format_args!(
-                    "variable \"{}\": order {order} is not in 1..={MAX_INPUT_DERIVATIVE_ORDER}",
-                    v.name
-                ),
-            ));
-        }
+        let max = MAX_INPUT_DERIVATIVE_ORDER;
+        let v = self.derivative_of(call, vr, (Causality::Input, "input"), order, (max, ""))?;
         if !value.is_finite() {
             return Err(self.error(
                 call,
@@ -284,28 +248,46 @@ impl<M: Model> Instance<M> {
     }
 
     fn output_derivative(&self, call: Call, vr: ValueRef, order: i32) -> Result<f64, Status> {
-        let max = M::INFO.max_output_derivative_order;
-        let v = self.known(call, vr, VarType::Real)?;
-        if v.causality != Causality::Output {
-            return Err(self.error(
-                call,
-                format_args!("variable \"{}\" ({}) is not an output", v.name, v.kind()),
-            ));
-        }
-        if !(1..=max).contains(&order) {
-            return Err(self.error(
-                call,
-                format_args!(
-                    "variable \"{}\": order {order} is not in 1..={max} (maxOutputDerivativeOrder)",
-                    v.name
-                ),
-            ));
-        }
+        let max = (
+            M::INFO.max_output_derivative_order,
+            " (maxOutputDerivativeOrder)",
+        );
+        let v = self.derivative_of(call, vr, (Causality::Output, "output"), order, max)?;
         self.model.output_derivative(vr, order).ok_or_else(|| {
             self.error(
                 call,
                 format_args!("variable \"{}\": no derivative of order {order}", v.name),
             )
         })
+    }
+
+    /// The Real variable `vr` whose derivative of `order` is set or read: `Err` (logged) unless
+    /// it has the causality (named as in the message) and the order is in 1..=max (the message's
+    /// words after the max say where it comes from).
+    fn derivative_of(
+        &self,
+        call: Call,
+        vr: ValueRef,
+        (causality, name): (Causality, &str),
+        order: i32,
+        (max, source): (i32, &str),
+    ) -> Result<&'static Variable, Status> {
+        let v = self.known(call, vr, VarType::Real)?;
+        if v.causality != causality {
+            return Err(self.error(
+                call,
+                format_args!("variable \"{}\" ({}) is not an {name}", v.name, v.kind()),
+            ));
+        }
+        if !(1..=max).contains(&order) {
+            return Err(self.error(
+                call,
+                format_args!(
+                    "variable \"{}\": order {order} is not in 1..={max}{source}",
+                    v.name
+                ),
+            ));
+        }
+        Ok(v)
     }
 }
