@@ -58,8 +58,13 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2EnterEventMode`.
     pub fn enter_event_mode(&mut self) -> Status {
-        Self::entry(self, Call::EnterEventMode, |inst| {
-            inst.state = State::EventMode;
+        self.enter_mode(Call::EnterEventMode, State::EventMode)
+    }
+
+    /// Event mode or continuous-time mode, entered by `call`: the time now is accepted.
+    fn enter_mode(&mut self, call: Call, mode: State) -> Status {
+        Self::entry(self, call, |inst| {
+            inst.state = mode;
             inst.accepted_time = inst.time;
             Ok(())
         })
@@ -85,12 +90,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2EnterContinuousTimeMode`.
     pub fn enter_continuous_time_mode(&mut self) -> Status {
-        Self::entry(self, Call::EnterContinuousTimeMode, |inst| {
-            inst.state = State::ContinuousTimeMode;
-            inst.accepted_time = inst.time;
-            Ok(())
-        })
-        .to_status()
+        self.enter_mode(Call::EnterContinuousTimeMode, State::ContinuousTimeMode)
     }
 
     /// `fmi2CompletedIntegratorStep`: (enterEventMode, terminateSimulation), both false: no
@@ -151,42 +151,48 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetDerivatives`.
     pub fn get_derivatives(&self, dx: &mut [f64]) -> Status {
         let call = Call::GetContinuousStateDerivatives;
-        Self::entry(self, call, |inst| {
-            inst.check_length(call, "nx", dx.len(), M::INFO.states.len())?;
-            M::Interfaces::derivatives(&inst.model, inst.time, dx);
-            Ok(())
+        self.get_vector(call, "nx", dx, M::INFO.states.len(), |model, time, dx| {
+            M::Interfaces::derivatives(model, time, dx)
         })
-        .to_status()
     }
 
     /// `fmi2GetEventIndicators`.
     pub fn get_event_indicators(&self, z: &mut [f64]) -> Status {
         let call = Call::GetEventIndicators;
-        Self::entry(self, call, |inst| {
-            inst.check_length(call, "ni", z.len(), M::INFO.event_indicators)?;
-            M::Interfaces::event_indicators(&inst.model, inst.time, z);
-            Ok(())
+        self.get_vector(call, "ni", z, M::INFO.event_indicators, |model, time, z| {
+            M::Interfaces::event_indicators(model, time, z)
         })
-        .to_status()
     }
 
     /// `fmi2GetContinuousStates`.
     pub fn get_continuous_states(&self, x: &mut [f64]) -> Status {
         let call = Call::GetContinuousStates;
-        Self::entry(self, call, |inst| {
-            inst.check_length(call, "nx", x.len(), M::INFO.states.len())?;
-            M::Interfaces::continuous_states(&inst.model, x);
-            Ok(())
+        self.get_vector(call, "nx", x, M::INFO.states.len(), |model, _, x| {
+            M::Interfaces::continuous_states(model, x)
         })
-        .to_status()
     }
 
     /// `fmi2GetNominalsOfContinuousStates`: the model's nominals (by default the XML's).
     pub fn get_nominals_of_continuous_states(&self, x: &mut [f64]) -> Status {
         let call = Call::GetNominalsOfContinuousStates;
+        self.get_vector(call, "nx", x, M::INFO.states.len(), |model, _, x| {
+            M::Interfaces::nominals(model, x)
+        })
+    }
+
+    /// A vector the model fills (`fill` with the model, the time and `out`), once `out` has the
+    /// model's length `len` (`what` is its name in the C API).
+    fn get_vector(
+        &self,
+        call: Call,
+        what: &str,
+        out: &mut [f64],
+        len: usize,
+        fill: impl FnOnce(&M, f64, &mut [f64]),
+    ) -> Status {
         Self::entry(self, call, |inst| {
-            inst.check_length(call, "nx", x.len(), M::INFO.states.len())?;
-            M::Interfaces::nominals(&inst.model, x);
+            inst.check_length(call, what, out.len(), len)?;
+            fill(&inst.model, inst.time, out);
             Ok(())
         })
         .to_status()
