@@ -17,7 +17,7 @@ pub use generated::{GUID, INFO, Interfaces, MODEL_DESCRIPTION, Variables, vr};
 
 use nalgebra::Vector4;
 
-use crate::fmi::description::{ModelInfo, ValueRef};
+use crate::fmi::description::ValueRef;
 use crate::fmi::persist::{Persist, Reader, Writer};
 use crate::fmi::model::{ContinuousStates, Model, ModelExchange, Report, Value};
 use crate::models::dynamics::{Parameters, parameters_of};
@@ -227,9 +227,7 @@ impl Persist for SmcHgoController {
 }
 
 impl Model for SmcHgoController {
-    type Variables = Variables;
-    const INFO: &'static ModelInfo = &INFO;
-    type Interfaces = Interfaces;
+    generated_items!();
 
     fn new(v: Variables) -> Self {
         SmcHgoController {
@@ -241,14 +239,6 @@ impl Model for SmcHgoController {
             y_derivative_order: 0,
             warned: false,
         }
-    }
-
-    fn variables(&self) -> &Variables {
-        &self.v
-    }
-
-    fn variables_mut(&mut self) -> &mut Variables {
-        &mut self.v
     }
 
     fn check(&self, vr: ValueRef, value: Value) -> Result<(), String> {

@@ -12,7 +12,7 @@ pub use generated::{GUID, INFO, Interfaces, MODEL_DESCRIPTION, Variables, vr};
 
 use nalgebra::Vector4;
 
-use crate::fmi::description::{ModelInfo, ValueRef};
+use crate::fmi::description::ValueRef;
 use crate::fmi::persist::{Persist, Reader, Writer};
 use crate::fmi::model::{ContinuousStates, Model, ModelExchange, Report, Value};
 use crate::models::dynamics::{Parameters, parameters_of};
@@ -86,9 +86,7 @@ impl Persist for FlexibleJointPlant {
 }
 
 impl Model for FlexibleJointPlant {
-    type Variables = Variables;
-    const INFO: &'static ModelInfo = &INFO;
-    type Interfaces = Interfaces;
+    generated_items!();
 
     fn new(v: Variables) -> Self {
         FlexibleJointPlant {
@@ -97,14 +95,6 @@ impl Model for FlexibleJointPlant {
             torque: Torque::default(),
             t: 0.0,
         }
-    }
-
-    fn variables(&self) -> &Variables {
-        &self.v
-    }
-
-    fn variables_mut(&mut self) -> &mut Variables {
-        &mut self.v
     }
 
     fn check(&self, vr: ValueRef, value: Value) -> Result<(), String> {

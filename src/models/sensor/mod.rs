@@ -12,7 +12,7 @@ pub mod noise;
 
 pub use generated::{GUID, INFO, Interfaces, MODEL_DESCRIPTION, Variables, vr};
 
-use crate::fmi::description::{ModelInfo, ValueRef};
+use crate::fmi::description::ValueRef;
 use crate::fmi::persist::{Persist, Reader, Writer};
 use crate::fmi::model::{Model, ModelExchange, Report};
 
@@ -247,9 +247,7 @@ impl Persist for EncoderSensor {
 }
 
 impl Model for EncoderSensor {
-    type Variables = Variables;
-    const INFO: &'static ModelInfo = &INFO;
-    type Interfaces = Interfaces;
+    generated_items!();
 
     fn new(v: Variables) -> Self {
         EncoderSensor {
@@ -257,14 +255,6 @@ impl Model for EncoderSensor {
             held: None,
             theta_rates: [0.0; 3],
         }
-    }
-
-    fn variables(&self) -> &Variables {
-        &self.v
-    }
-
-    fn variables_mut(&mut self) -> &mut Variables {
-        &mut self.v
     }
 
     /// theta_measured is the held sample; before initialization, the sample the encoder would
