@@ -114,13 +114,13 @@ pub const fn name(call: Call) -> &'static str {
         Call::GetEventIndicators => "fmi3GetEventIndicators",
         Call::GetContinuousStates => "fmi3GetContinuousStates",
         Call::GetNominalsOfContinuousStates => "fmi3GetNominalsOfContinuousStates",
-        Call::SetInputDerivatives => "fmi2SetRealInputDerivatives",
-        Call::CancelStep => "fmi2CancelStep",
-        Call::GetStatus => "fmi2GetStatus",
-        Call::GetRealStatus => "fmi2GetRealStatus",
-        Call::GetIntegerStatus => "fmi2GetIntegerStatus",
-        Call::GetBooleanStatus => "fmi2GetBooleanStatus",
-        Call::GetStringStatus => "fmi2GetStringStatus",
+        Call::SetInputDerivatives
+        | Call::CancelStep
+        | Call::GetStatus
+        | Call::GetRealStatus
+        | Call::GetIntegerStatus
+        | Call::GetBooleanStatus
+        | Call::GetStringStatus => super::fmi2::name(call),
         Call::EnterStepMode => "fmi3EnterStepMode",
         Call::GetNumberOfContinuousStates => "fmi3GetNumberOfContinuousStates",
         Call::GetNumberOfEventIndicators => "fmi3GetNumberOfEventIndicators",
