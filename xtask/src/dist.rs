@@ -240,48 +240,49 @@ fn icon_entry(m: &ModelInfo, entry: &str) -> Result<Option<(String, Vec<u8>)>> {
     Ok(Some((entry.to_string(), read(&path)?)))
 }
 
+/// The FMI 2.0 archive: the description, the libraries under the FMI 2.0 platform folders (none
+/// for a platform FMI 2.0 has no name for), the documentation, the icon as `model.png`.
 fn pack(m: &ModelInfo, platforms: &[Platform]) -> Result<Vec<u8>> {
-    let mut entries: Vec<(String, Vec<u8>)> = vec![
-        (
-            "modelDescription.xml".into(),
-            m.model_description.as_bytes().to_vec(),
-        ),
-        (
-            "documentation/index.html".into(),
-            doc::index_html(m)?.into_bytes(),
-        ),
-    ];
-    entries.extend(icon_entry(m, "model.png")?);
-    for p in platforms {
-        let Some(folder) = p.folder else { continue };
-        entries.push((
-            format!("binaries/{folder}/{}.{}", m.model_identifier, p.extension),
-            read(&p.library(m.model_identifier))?,
-        ));
-    }
-    zip(entries)
+    pack_with(m, platforms, m.model_description, "model.png", |p| p.folder)
 }
 
 /// The FMI 3.0 archive: the generated FMI 3.0 description, the same libraries under the FMI 3.0
 /// platform folders, the same documentation, the icon as `terminalsAndIcons/icon.png`.
 fn pack_fmi3(m: &ModelInfo, platforms: &[Platform]) -> Result<Vec<u8>> {
+    pack_with(
+        m,
+        platforms,
+        m.model_description_fmi3,
+        "terminalsAndIcons/icon.png",
+        |p| Some(p.folder3),
+    )
+}
+
+/// An archive of `m`: `description` as `modelDescription.xml`, the documentation, the icon (if
+/// any) as `icon`, and the library of each platform under `binaries/<folder>` (`folder`: the
+/// platform's folder in the archive's standard, `None` to leave the platform out).
+fn pack_with(
+    m: &ModelInfo,
+    platforms: &[Platform],
+    description: &str,
+    icon: &str,
+    folder: impl Fn(&Platform) -> Option<&'static str>,
+) -> Result<Vec<u8>> {
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".into(),
-            m.model_description_fmi3.as_bytes().to_vec(),
+            description.as_bytes().to_vec(),
         ),
         (
             "documentation/index.html".into(),
             doc::index_html(m)?.into_bytes(),
         ),
     ];
-    entries.extend(icon_entry(m, "terminalsAndIcons/icon.png")?);
+    entries.extend(icon_entry(m, icon)?);
     for p in platforms {
+        let Some(folder) = folder(p) else { continue };
         entries.push((
-            format!(
-                "binaries/{}/{}.{}",
-                p.folder3, m.model_identifier, p.extension
-            ),
+            format!("binaries/{folder}/{}.{}", m.model_identifier, p.extension),
             read(&p.library(m.model_identifier))?,
         ));
     }
