@@ -1,13 +1,88 @@
 //! Shared by the FMU crates' allocation tests: a global allocator that counts the allocations
-//! made on the current thread while counting is on, the callbacks an importer passes, an
-//! instance made through an FMU's `fmi2Instantiate`, and the count over 2000 steps after a warm-up.
+//! made on the current thread while counting is on, the FMU's C API expanded in the test
+//! ([`fmu_under_test!`]), the callbacks an importer passes, an instance made through an FMU's
+//! `fmi2Instantiate`, and the count over 2000 steps after a warm-up.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 
+use sfjrm::fmi::ModelInfo;
+use sfjrm::fmi::description::{Causality, VarType};
 use sfjrm::fmi::ffi::Component;
 use sfjrm::fmi::ffi::fmi2::{CallbackFunctions, LoggerFn};
+
+/// In a test crate's root, for the model `$model`: `mod fmu`, the C API exactly as the FMU's
+/// library exports it (the same macro, expanded in the test); the counting allocator as the
+/// global allocator; `initializing`, an instance in initialization mode; and `MODEL_EXCHANGE`,
+/// its model-exchange functions as [`model_exchange_allocations`] calls them.
+#[allow(unused_macros)] // by the FMU crates' tests, not by the benchmark
+macro_rules! fmu_under_test {
+    ($model:ty) => {
+        /// The C API exactly as the FMU's library exports it: the same macro, expanded in this test.
+        mod fmu {
+            sfjrm::export_fmu!($model);
+        }
+
+        #[global_allocator]
+        static ALLOCATOR: crate::no_alloc::Counting = crate::no_alloc::Counting;
+
+        /// An instance named `name` (`interface` 0: model exchange, 1: co-simulation), set up at
+        /// time 0 (no tolerance, no stop time), given its start values by `starts`, in
+        /// initialization mode.
+        ///
+        /// # Safety
+        /// `callbacks` outlive the instance.
+        unsafe fn initializing(
+            name: &std::ffi::CStr,
+            interface: std::ffi::c_int,
+            callbacks: &sfjrm::fmi::ffi::fmi2::CallbackFunctions,
+            starts: impl FnOnce(sfjrm::fmi::ffi::Component),
+        ) -> sfjrm::fmi::ffi::Component {
+            let guid = <$model as sfjrm::fmi::Model>::INFO.guid;
+            // SAFETY: valid strings and callbacks, by the contract; a live instance.
+            unsafe {
+                let c = crate::no_alloc::instantiate(
+                    fmu::fmi2Instantiate,
+                    name,
+                    interface,
+                    guid,
+                    callbacks,
+                );
+                assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
+                starts(c);
+                assert_eq!(fmu::fmi2EnterInitializationMode(c), 0);
+                c
+            }
+        }
+
+        /// The exported model-exchange functions the allocation tests call.
+        #[allow(dead_code)]
+        const MODEL_EXCHANGE: crate::no_alloc::ModelExchange = crate::no_alloc::ModelExchange {
+            set_time: fmu::fmi2SetTime,
+            set_continuous_states: fmu::fmi2SetContinuousStates,
+            get_derivatives: fmu::fmi2GetDerivatives,
+            get_event_indicators: fmu::fmi2GetEventIndicators,
+            completed_integrator_step: fmu::fmi2CompletedIntegratorStep,
+        };
+    };
+}
+#[allow(unused_imports)]
+pub(crate) use fmu_under_test;
+
+/// The value references of the model's Real outputs, in the order of its description (asserted
+/// to be `N`).
+pub fn real_outputs<const N: usize>(info: &ModelInfo) -> [u32; N] {
+    let vrs: Vec<u32> = info
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect();
+    let n = vrs.len();
+    vrs.try_into()
+        .unwrap_or_else(|_| panic!("{n} Real outputs, not {N}"))
+}
 
 pub struct Counting;
 
@@ -62,6 +137,17 @@ pub fn count_after_warm_up(mut step: impl FnMut(usize) -> f64) -> (usize, f64, f
         }
     });
     (n, before, after)
+}
+
+/// Asserts that `step` (as [`count_after_warm_up`] runs it) allocates nothing in 2000 steps after
+/// its warm-up, that its output moved (`moved`: what the message says moved) and that nothing
+/// was logged.
+#[allow(dead_code)] // the controller's test counts its own way
+pub fn assert_steps_allocate_nothing(step: impl FnMut(usize) -> f64, moved: &str) {
+    let (n, before, after) = count_after_warm_up(step);
+    assert_eq!(n, 0, "{n} heap allocations in 2000 steps");
+    assert!(after.is_finite() && after != before, "{moved}");
+    assert_eq!(messages(), 0);
 }
 
 /// `fmi2Instantiate` as an FMU exports it.

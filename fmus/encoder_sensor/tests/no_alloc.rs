@@ -2,19 +2,14 @@
 //! C functions (`export_fmu!`), called as a master calls them, after one warm-up step.
 
 #[path = "../../no_alloc.rs"]
-// The shared helper for a model-exchange loop over continuous states: the sensor has none.
+// The shared helpers for a model-exchange loop over continuous states (the sensor has none) and for
+// the Real outputs (it reads its one output by name).
 #[allow(dead_code)]
 mod no_alloc;
 
-use sfjrm::models::sensor::{GUID, vr};
+use sfjrm::models::sensor::vr;
 
-/// The C API exactly as the FMU's library exports it: the same macro, expanded in this test.
-mod fmu {
-    sfjrm::export_fmu!(sfjrm::models::sensor::EncoderSensor);
-}
-
-#[global_allocator]
-static ALLOCATOR: no_alloc::Counting = no_alloc::Counting;
+no_alloc::fmu_under_test!(sfjrm::models::sensor::EncoderSensor);
 
 const REALS: [u32; 2] = [vr::noise_std, vr::sample_period];
 const INTS: [u32; 2] = [vr::counts_per_rev, vr::noise_seed];
@@ -30,18 +25,17 @@ unsafe fn started(
 ) -> sfjrm::fmi::ffi::Component {
     // SAFETY: valid strings, arrays of the given lengths, a live instance.
     unsafe {
-        let c = no_alloc::instantiate(fmu::fmi2Instantiate, c"enc", interface, GUID, callbacks);
-        assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-        let noise = if period > 0.0 { 1e-3 } else { 0.0 };
-        assert_eq!(
-            fmu::fmi2SetReal(c, REALS.as_ptr(), 2, [noise, period].as_ptr()),
-            0
-        );
-        assert_eq!(
-            fmu::fmi2SetInteger(c, INTS.as_ptr(), 2, [4096, 7].as_ptr()),
-            0
-        );
-        assert_eq!(fmu::fmi2EnterInitializationMode(c), 0);
+        let c = initializing(c"enc", interface, callbacks, |c| {
+            let noise = if period > 0.0 { 1e-3 } else { 0.0 };
+            assert_eq!(
+                fmu::fmi2SetReal(c, REALS.as_ptr(), 2, [noise, period].as_ptr()),
+                0
+            );
+            assert_eq!(
+                fmu::fmi2SetInteger(c, INTS.as_ptr(), 2, [4096, 7].as_ptr()),
+                0
+            );
+        });
         assert_eq!(fmu::fmi2ExitInitializationMode(c), 0);
         c
     }
@@ -67,10 +61,7 @@ fn stepping_getting_and_setting_allocate_nothing() {
             *t += h;
             out[0]
         };
-        let (n, before, after) = no_alloc::count_after_warm_up(|k| step(&mut t, k));
-        assert_eq!(n, 0, "{n} heap allocations in 2000 steps");
-        assert!(after.is_finite() && after != before, "the output moved");
-        assert_eq!(no_alloc::messages(), 0);
+        no_alloc::assert_steps_allocate_nothing(|k| step(&mut t, k), "the output moved");
         fmu::fmi2FreeInstance(c);
     }
 }

@@ -4,43 +4,29 @@
 #[path = "../../no_alloc.rs"]
 mod no_alloc;
 
-use sfjrm::models::plant::{GUID, vr};
+use sfjrm::models::plant::{INFO, vr};
 
-/// The C API exactly as the FMU's library exports it: the same macro, expanded in this test.
-mod fmu {
-    sfjrm::export_fmu!(sfjrm::models::plant::FlexibleJointPlant);
+no_alloc::fmu_under_test!(sfjrm::models::plant::FlexibleJointPlant);
+
+/// theta1_start = 0.1 and the disturbance's amplitude 0.05.
+///
+/// # Safety
+/// `c` is a live instance.
+unsafe fn set_starts(c: sfjrm::fmi::ffi::Component) {
+    let (start, amplitude) = ([vr::theta1_start, vr::d_amplitude], [0.1, 0.05]);
+    // SAFETY: arrays of the given lengths, a live instance.
+    let status = unsafe { fmu::fmi2SetReal(c, start.as_ptr(), 2, amplitude.as_ptr()) };
+    assert_eq!(status, 0);
 }
-
-#[global_allocator]
-static ALLOCATOR: no_alloc::Counting = no_alloc::Counting;
-
-const OUTPUTS: [u32; 9] = [
-    vr::theta1,
-    vr::omega1,
-    vr::theta2,
-    vr::omega2,
-    vr::xi1,
-    vr::xi2,
-    vr::xi3,
-    vr::xi4,
-    vr::d,
-];
 
 #[test]
 fn stepping_getting_and_setting_allocate_nothing() {
     let callbacks = no_alloc::callbacks();
-    // SAFETY (every call): valid strings, arrays of the given lengths, a live instance.
+    let outputs: [u32; 9] = no_alloc::real_outputs(&INFO);
+    // SAFETY (every call): arrays of the given lengths, a live instance.
     unsafe {
-        let c = no_alloc::instantiate(fmu::fmi2Instantiate, c"plant", 1, GUID, &callbacks);
-        assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-        let (start, amplitude) = ([vr::theta1_start, vr::d_amplitude], [0.1, 0.05]);
-        assert_eq!(
-            fmu::fmi2SetReal(c, start.as_ptr(), 2, amplitude.as_ptr()),
-            0
-        );
-        assert_eq!(fmu::fmi2EnterInitializationMode(c), 0);
+        let c = initializing(c"plant", 1, &callbacks, |c| set_starts(c));
         assert_eq!(fmu::fmi2ExitInitializationMode(c), 0);
-
         let mut out = [0.0; 9];
         let mut rates = [0.0; 3];
         let (mut ints, mut bools) = ([0; 1], [0; 1]);
@@ -58,7 +44,7 @@ fn stepping_getting_and_setting_allocate_nothing() {
                 0
             );
             assert_eq!(
-                fmu::fmi2GetReal(c, OUTPUTS.as_ptr(), 9, out.as_mut_ptr()),
+                fmu::fmi2GetReal(c, outputs.as_ptr(), 9, out.as_mut_ptr()),
                 0
             );
             assert_eq!(
@@ -82,10 +68,7 @@ fn stepping_getting_and_setting_allocate_nothing() {
             *t += dt;
             out[0] + rates[0]
         };
-        let (n, before, after) = no_alloc::count_after_warm_up(|k| step(&mut t, k));
-        assert_eq!(n, 0, "{n} heap allocations in 2000 steps");
-        assert!(after.is_finite() && after != before, "the plant moved");
-        assert_eq!(no_alloc::messages(), 0);
+        no_alloc::assert_steps_allocate_nothing(|k| step(&mut t, k), "the plant moved");
         fmu::fmi2FreeInstance(c);
     }
 }
@@ -95,27 +78,17 @@ fn stepping_getting_and_setting_allocate_nothing() {
 /// then) allocates nothing, with the disturbance on (it depends on the time set).
 #[test]
 fn model_exchange_evaluations_allocate_nothing() {
-    let me = no_alloc::ModelExchange {
-        set_time: fmu::fmi2SetTime,
-        set_continuous_states: fmu::fmi2SetContinuousStates,
-        get_derivatives: fmu::fmi2GetDerivatives,
-        get_event_indicators: fmu::fmi2GetEventIndicators,
-        completed_integrator_step: fmu::fmi2CompletedIntegratorStep,
-    };
     let callbacks = no_alloc::callbacks();
-    // SAFETY (every call): valid strings, arrays of the given lengths, a live instance.
+    // SAFETY (every call): arrays of the given lengths, a live instance.
     unsafe {
-        let c = no_alloc::instantiate(fmu::fmi2Instantiate, c"plant", 0, GUID, &callbacks);
-        assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-        let (start, values) = ([vr::theta1_start, vr::d_amplitude], [0.1, 0.05]);
-        assert_eq!(fmu::fmi2SetReal(c, start.as_ptr(), 2, values.as_ptr()), 0);
-        assert_eq!(fmu::fmi2EnterInitializationMode(c), 0);
+        let c = initializing(c"plant", 0, &callbacks, |c| set_starts(c));
         assert_eq!(fmu::fmi2ExitInitializationMode(c), 0);
         assert_eq!(fmu::fmi2SetReal(c, &vr::tau, 1, &0.3), 0);
         let mut info = std::mem::zeroed();
         assert_eq!(fmu::fmi2NewDiscreteStates(c, &mut info), 0);
         assert_eq!(fmu::fmi2EnterContinuousTimeMode(c), 0);
-        let (n, moved) = no_alloc::model_exchange_allocations(&me, c, [0.1, 0.0, 0.0, 0.0], 0);
+        let (n, moved) =
+            no_alloc::model_exchange_allocations(&MODEL_EXCHANGE, c, [0.1, 0.0, 0.0, 0.0], 0);
         assert_eq!(n, 0, "{n} heap allocations in 2000 evaluations");
         assert!(moved, "the states moved");
         fmu::fmi2FreeInstance(c);

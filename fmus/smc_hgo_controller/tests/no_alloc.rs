@@ -5,43 +5,43 @@
 #[path = "../../no_alloc.rs"]
 mod no_alloc;
 
-use sfjrm::models::controller::{GUID, vr};
+use sfjrm::models::controller::{INFO, vr};
 
-/// The C API exactly as the FMU's library exports it: the same macro, expanded in this test.
-mod fmu {
-    sfjrm::export_fmu!(sfjrm::models::controller::SmcHgoController);
-}
+no_alloc::fmu_under_test!(sfjrm::models::controller::SmcHgoController);
 
-#[global_allocator]
-static ALLOCATOR: no_alloc::Counting = no_alloc::Counting;
-
-const OUTPUTS: [u32; 7] = [
-    vr::u,
-    vr::u_smc,
-    vr::s,
-    vr::xi_hat1,
-    vr::xi_hat2,
-    vr::xi_hat3,
-    vr::xi_hat4,
-];
 const INPUTS: [u32; 5] = [vr::y, vr::xi1, vr::xi2, vr::xi3, vr::xi4];
+
+/// A controller named `controller` (interface 0: ME, 1: CS) in initialization mode, in output
+/// feedback or not.
+///
+/// # Safety
+/// As every FMI call: the callbacks outlive the instance.
+unsafe fn initializing_with_feedback(
+    output_feedback: bool,
+    interface: i32,
+    callbacks: &sfjrm::fmi::ffi::fmi2::CallbackFunctions,
+) -> sfjrm::fmi::ffi::Component {
+    // SAFETY: one value reference, one value, a live instance.
+    unsafe {
+        initializing(c"controller", interface, callbacks, |c| {
+            let flag = [i32::from(output_feedback)];
+            assert_eq!(
+                fmu::fmi2SetBoolean(c, &vr::output_feedback, 1, flag.as_ptr()),
+                0
+            );
+        })
+    }
+}
 
 /// Steps one controller 2000 times after a warm-up; returns the allocations counted and whether
 /// u changed.
 fn count(output_feedback: bool, derivatives: bool) -> (usize, bool) {
     let callbacks = no_alloc::callbacks();
-    // SAFETY (every call): valid strings, arrays of the given lengths, a live instance.
+    let outputs: [u32; 7] = no_alloc::real_outputs(&INFO);
+    // SAFETY (every call): arrays of the given lengths, a live instance.
     unsafe {
-        let c = no_alloc::instantiate(fmu::fmi2Instantiate, c"controller", 1, GUID, &callbacks);
-        assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-        let flag = [i32::from(output_feedback)];
-        assert_eq!(
-            fmu::fmi2SetBoolean(c, &vr::output_feedback, 1, flag.as_ptr()),
-            0
-        );
-        assert_eq!(fmu::fmi2EnterInitializationMode(c), 0);
+        let c = initializing_with_feedback(output_feedback, 1, &callbacks);
         assert_eq!(fmu::fmi2ExitInitializationMode(c), 0);
-
         let mut out = [0.0; 7];
         let (mut ints, mut bools) = ([0; 1], [0; 2]);
         let booleans = [vr::output_feedback, vr::saturate];
@@ -71,7 +71,7 @@ fn count(output_feedback: bool, derivatives: bool) -> (usize, bool) {
                 );
             }
             assert_eq!(
-                fmu::fmi2GetReal(c, OUTPUTS.as_ptr(), 7, out.as_mut_ptr()),
+                fmu::fmi2GetReal(c, outputs.as_ptr(), 7, out.as_mut_ptr()),
                 0
             );
             assert_eq!(
@@ -124,32 +124,19 @@ fn stepping_getting_and_setting_allocate_nothing() {
 /// then) allocates nothing, in both feedback modes.
 #[test]
 fn model_exchange_evaluations_allocate_nothing() {
-    let me = no_alloc::ModelExchange {
-        set_time: fmu::fmi2SetTime,
-        set_continuous_states: fmu::fmi2SetContinuousStates,
-        get_derivatives: fmu::fmi2GetDerivatives,
-        get_event_indicators: fmu::fmi2GetEventIndicators,
-        completed_integrator_step: fmu::fmi2CompletedIntegratorStep,
-    };
     for output_feedback in [true, false] {
         let callbacks = no_alloc::callbacks();
-        // SAFETY (every call): valid strings, arrays of the given lengths, a live instance.
+        // SAFETY (every call): arrays of the given lengths, a live instance.
         unsafe {
-            let c = no_alloc::instantiate(fmu::fmi2Instantiate, c"controller", 0, GUID, &callbacks);
-            assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-            let flag = [i32::from(output_feedback)];
-            assert_eq!(
-                fmu::fmi2SetBoolean(c, &vr::output_feedback, 1, flag.as_ptr()),
-                0
-            );
-            assert_eq!(fmu::fmi2EnterInitializationMode(c), 0);
+            let c = initializing_with_feedback(output_feedback, 0, &callbacks);
             let inputs = [0.1, 0.1, 0.0, -0.1, 0.0];
             assert_eq!(fmu::fmi2SetReal(c, INPUTS.as_ptr(), 5, inputs.as_ptr()), 0);
             assert_eq!(fmu::fmi2ExitInitializationMode(c), 0);
             let mut info = std::mem::zeroed();
             assert_eq!(fmu::fmi2NewDiscreteStates(c, &mut info), 0);
             assert_eq!(fmu::fmi2EnterContinuousTimeMode(c), 0);
-            let (n, moved) = no_alloc::model_exchange_allocations(&me, c, [0.1, 0.0, 0.0, 0.0], 6);
+            let (n, moved) =
+                no_alloc::model_exchange_allocations(&MODEL_EXCHANGE, c, [0.1, 0.0, 0.0, 0.0], 6);
             assert_eq!(
                 n, 0,
                 "{n} heap allocations in 2000 evaluations (output_feedback = {output_feedback})"
@@ -167,7 +154,7 @@ fn model_exchange_evaluations_allocate_nothing() {
 /// nothing after a warm-up, as their FMI 2.0 twins do.
 #[test]
 fn fmi3_stepping_and_evaluations_allocate_nothing() {
-    use sfjrm::models::controller::INFO;
+    let outputs: [u32; 7] = no_alloc::real_outputs(&INFO);
     let token = std::ffi::CString::new(INFO.instantiation_token).unwrap();
     // SAFETY (every call): valid strings, arrays of the given lengths, a live instance; no logger.
     unsafe {
@@ -198,7 +185,7 @@ fn fmi3_stepping_and_evaluations_allocate_nothing() {
                 0
             );
             assert_eq!(
-                fmu::fmi3GetFloat64(cs, OUTPUTS.as_ptr(), 7, out.as_mut_ptr(), 7),
+                fmu::fmi3GetFloat64(cs, outputs.as_ptr(), 7, out.as_mut_ptr(), 7),
                 0
             );
             let h = if k % 5 == 2 { 2e-3 } else { 1e-3 };
