@@ -87,6 +87,46 @@ fn before_bytes<M: Model>(
         .flatten()
 }
 
+/// Methods of [`Run`], one a line: `fn name(FMI 2.0 type, FMI 3.0 type) => fmi3Get, fmi3Set |
+/// fmi2Get, fmi2Set; [get call, set call];`, each calling the getter (`get`) or the setter of one
+/// type of the instance's standard: `(status, call)`. FMI 3.0 gets `nValues` (a count other than
+/// `nValueReferences` must be refused).
+macro_rules! get_or_set {
+    ($(
+        fn $name:ident($t2:ty, $t3:ty) => $get3:ident, $set3:ident | $get2:ident, $set2:ident;
+            $calls:expr;
+    )*) => {
+        $(
+            /// # Safety
+            /// `vr` and the values (FMI 2.0: `values.0`, FMI 3.0: `values.1`) are NULL or live
+            /// arrays at least as long as the counts passed.
+            unsafe fn $name(
+                &self,
+                get: bool,
+                vr: *const u32,
+                n: usize,
+                values: (*mut $t2, *mut $t3),
+                n_values: usize,
+            ) -> (c_int, Call) {
+                let c = self.c;
+                // SAFETY: by the contract.
+                let st = unsafe {
+                    match (self.api.fmi3, get) {
+                        (true, true) => $get3::<M>(c, vr, n, values.1, n_values),
+                        (true, false) => $set3::<M>(c, vr, n, values.1, n_values),
+                        (false, true) => $get2::<M>(c, vr, n, values.0),
+                        (false, false) => $set2::<M>(c, vr, n, values.0),
+                    }
+                };
+                if self.api.fmi3 {
+                    self.expect_count(st, n, n_values);
+                }
+                (st, $calls[usize::from(!get)])
+            }
+        )*
+    };
+}
+
 /// The input as arguments; past its end every read gives 0.
 struct Reader<'a> {
     data: &'a [u8],
@@ -147,6 +187,11 @@ impl Reader<'_> {
     /// Mostly false: a NULL pointer where the standard wants one.
     fn null(&mut self) -> bool {
         self.byte() & 7 == 7
+    }
+
+    /// The address of `x`, or NULL now and then ([`null`](Self::null)).
+    fn ptr<T>(&mut self, x: &mut T) -> *mut T {
+        if self.null() { null_mut() } else { x }
     }
 
     fn u32(&mut self) -> u32 {
@@ -307,31 +352,16 @@ impl<M: Model> Run<M> {
                     Call::EnterInitializationMode,
                 ),
                 2 => {
-                    let st = if fmi3 {
-                        fmi3ExitInitializationMode::<M>(c)
-                    } else {
-                        fmi2ExitInitializationMode::<M>(c)
-                    };
+                    let st = self.api.exit_initialization_mode(c);
                     if st == OK || st == WARNING {
                         self.t = self.start.unwrap_or(self.t);
                         self.accepted = self.start;
                     }
                     (st, Call::ExitInitializationMode)
                 }
-                3 => {
-                    let st = if fmi3 {
-                        fmi3Terminate::<M>(c)
-                    } else {
-                        fmi2Terminate::<M>(c)
-                    };
-                    (st, Call::Terminate)
-                }
+                3 => (self.api.terminate(c), Call::Terminate),
                 4 => {
-                    let st = if fmi3 {
-                        fmi3Reset::<M>(c)
-                    } else {
-                        fmi2Reset::<M>(c)
-                    };
+                    let st = self.api.reset(c);
                     if st == OK {
                         (self.t, self.start, self.accepted) = (0.0, Some(0.0), Some(0.0));
                     }
@@ -352,64 +382,25 @@ impl<M: Model> Run<M> {
                             vals.as_mut_ptr()
                         },
                     );
-                    if fmi3 {
-                        let st = if code == 5 {
-                            fmi3GetFloat64::<M>(c, pv, n, px, n_values)
-                        } else {
-                            fmi3SetFloat64::<M>(c, pv, n, px, n_values)
-                        };
-                        self.expect_count(st, n, n_values);
-                        (st, [Call::GetFloat64, Call::SetFloat64][code as usize - 5])
-                    } else if code == 5 {
-                        (fmi2GetReal::<M>(c, pv, n, px), Call::GetFloat64)
-                    } else {
-                        (fmi2SetReal::<M>(c, pv, n, px), Call::SetFloat64)
-                    }
+                    self.reals(code == 5, pv, n, (px, px), n_values)
                 }
                 7 | 8 => {
                     let vr = [self.vr(r)];
                     let mut v = [r.u32() as i32];
-                    if fmi3 {
-                        let st = if code == 7 {
-                            fmi3GetInt32::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr(), 1)
-                        } else {
-                            fmi3SetInt32::<M>(c, vr.as_ptr(), 1, v.as_ptr(), 1)
-                        };
-                        (st, [Call::GetInt32, Call::SetInt32][code as usize - 7])
-                    } else if code == 7 {
-                        (
-                            fmi2GetInteger::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr()),
-                            Call::GetInt32,
-                        )
-                    } else {
-                        (
-                            fmi2SetInteger::<M>(c, vr.as_ptr(), 1, v.as_ptr()),
-                            Call::SetInt32,
-                        )
-                    }
+                    let p = v.as_mut_ptr();
+                    self.int32s(code == 7, vr.as_ptr(), 1, (p, p), 1)
                 }
                 9 | 10 => {
                     let vr = [self.vr(r)];
                     let mut v = [c_int::from(r.byte()) - 1];
-                    if fmi3 {
-                        let mut b: [Boolean3; 1] = [v[0] as u8];
-                        let st = if code == 9 {
-                            fmi3GetBoolean::<M>(c, vr.as_ptr(), 1, b.as_mut_ptr(), 1)
-                        } else {
-                            fmi3SetBoolean::<M>(c, vr.as_ptr(), 1, b.as_ptr(), 1)
-                        };
-                        (st, [Call::GetBoolean, Call::SetBoolean][code as usize - 9])
-                    } else if code == 9 {
-                        (
-                            fmi2GetBoolean::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr()),
-                            Call::GetBoolean,
-                        )
-                    } else {
-                        (
-                            fmi2SetBoolean::<M>(c, vr.as_ptr(), 1, v.as_ptr()),
-                            Call::SetBoolean,
-                        )
-                    }
+                    let mut b: [Boolean3; 1] = [v[0] as u8];
+                    self.booleans(
+                        code == 9,
+                        vr.as_ptr(),
+                        1,
+                        (v.as_mut_ptr(), b.as_mut_ptr()),
+                        1,
+                    )
                 }
                 11 => {
                     // fmi2DoStep: at the current point mostly, a step of the table mostly
@@ -468,20 +459,12 @@ impl<M: Model> Run<M> {
                     // size and serialize, with a buffer too small now and then
                     let s = self.state(r);
                     let mut size = 0usize;
-                    let st = if fmi3 {
-                        fmi3SerializedFMUStateSize::<M>(c, s, &mut size)
-                    } else {
-                        fmi2SerializedFMUstateSize::<M>(c, s, &mut size)
-                    };
+                    let st = self.api.serialized_size(c, s, &mut size);
                     status_ok("fmi2SerializedFMUstateSize", st);
                     let short = (r.byte() % 4 == 3) as usize * (1 + r.byte() as usize);
                     let n = size.saturating_sub(short);
                     let mut buf = vec![0u8; n.max(1)];
-                    let st = if fmi3 {
-                        fmi3SerializeFMUState::<M>(c, s, buf.as_mut_ptr(), n)
-                    } else {
-                        fmi2SerializeFMUstate::<M>(c, s, buf.as_mut_ptr().cast::<c_char>(), n)
-                    };
+                    let st = self.api.serialize_into(c, s, &mut buf[..n]);
                     if st == OK {
                         assert_eq!(
                             short, 0,
@@ -537,29 +520,12 @@ impl<M: Model> Run<M> {
                     };
                     (st, Call::DeserializeFmuState)
                 }
-                17 => {
-                    let st = if fmi3 {
-                        fmi3EnterEventMode::<M>(c)
-                    } else {
-                        fmi2EnterEventMode::<M>(c)
-                    };
-                    (st, Call::EnterEventMode)
-                }
+                17 => (self.api.enter_event_mode(c), Call::EnterEventMode),
                 18 if fmi3 => {
                     let mut flags: [Boolean3; 5] = [7; 5];
                     let mut next = -1.0;
-                    let p: [*mut Boolean3; 5] = std::array::from_fn(|k| {
-                        if r.null() {
-                            null_mut()
-                        } else {
-                            &mut flags[k] as *mut Boolean3
-                        }
-                    });
-                    let pt = if r.null() {
-                        null_mut()
-                    } else {
-                        &mut next as *mut f64
-                    };
+                    let p: [*mut Boolean3; 5] = std::array::from_fn(|k| r.ptr(&mut flags[k]));
+                    let pt = r.ptr(&mut next);
                     let st = fmi3UpdateDiscreteStates::<M>(c, p[0], p[1], p[2], p[3], p[4], pt);
                     if st == OK {
                         assert!(
@@ -578,33 +544,16 @@ impl<M: Model> Run<M> {
                         next_event_time_defined: 7,
                         next_event_time: -1.0,
                     };
-                    let p = if r.null() {
-                        null_mut()
-                    } else {
-                        &mut info as *mut EventInfo
-                    };
+                    let p = r.ptr(&mut info);
                     (fmi2NewDiscreteStates::<M>(c, p), Call::UpdateDiscreteStates)
                 }
-                19 => {
-                    let st = if fmi3 {
-                        fmi3EnterContinuousTimeMode::<M>(c)
-                    } else {
-                        fmi2EnterContinuousTimeMode::<M>(c)
-                    };
-                    (st, Call::EnterContinuousTimeMode)
-                }
+                19 => (
+                    self.api.enter_continuous_time_mode(c),
+                    Call::EnterContinuousTimeMode,
+                ),
                 20 if fmi3 => {
                     let (mut e, mut s): (Boolean3, Boolean3) = (7, 7);
-                    let pe = if r.null() {
-                        null_mut()
-                    } else {
-                        &mut e as *mut Boolean3
-                    };
-                    let ps = if r.null() {
-                        null_mut()
-                    } else {
-                        &mut s as *mut Boolean3
-                    };
+                    let (pe, ps) = (r.ptr(&mut e), r.ptr(&mut s));
                     let st = fmi3CompletedIntegratorStep::<M>(c, 0, pe, ps);
                     if st == OK {
                         assert!(e == 0 && s == 0, "fmi3CompletedIntegratorStep: ({e}, {s})");
@@ -612,17 +561,8 @@ impl<M: Model> Run<M> {
                     (st, Call::CompletedIntegratorStep)
                 }
                 20 => {
-                    let (mut e, mut s) = (7, 7);
-                    let pe = if r.null() {
-                        null_mut()
-                    } else {
-                        &mut e as *mut c_int
-                    };
-                    let ps = if r.null() {
-                        null_mut()
-                    } else {
-                        &mut s as *mut c_int
-                    };
+                    let (mut e, mut s): (c_int, c_int) = (7, 7);
+                    let (pe, ps) = (r.ptr(&mut e), r.ptr(&mut s));
                     let st = fmi2CompletedIntegratorStep::<M>(c, 0, pe, ps);
                     if st == OK {
                         assert!(
@@ -641,12 +581,7 @@ impl<M: Model> Run<M> {
                         _ => r.real(),
                     };
                     expect.set_time = Some(t);
-                    let st = if fmi3 {
-                        fmi3SetTime::<M>(c, t)
-                    } else {
-                        fmi2SetTime::<M>(c, t)
-                    };
-                    (st, Call::SetTime)
+                    (self.api.set_time(c, t), Call::SetTime)
                 }
                 22 => {
                     let n = self.length(r, self.api.nx());
@@ -710,11 +645,7 @@ impl<M: Model> Run<M> {
                         Call::GetNumberOfEventIndicators
                     };
                     let mut n = usize::MAX;
-                    let p = if r.null() {
-                        null_mut()
-                    } else {
-                        &mut n as *mut usize
-                    };
+                    let p = r.ptr(&mut n);
                     let (st, want) = if call == Call::GetNumberOfContinuousStates {
                         (fmi3GetNumberOfContinuousStates::<M>(c, p), self.api.nx())
                     } else {
@@ -962,32 +893,22 @@ impl<M: Model> Run<M> {
                     } else {
                         Call::SetString
                     };
-                    if self.api.fmi3 {
-                        let n_values = self.n_values(r, 1).min(1);
-                        let st = if call == Call::GetString {
-                            fmi3GetString::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr(), n_values)
-                        } else {
-                            fmi3SetString::<M>(c, vr.as_ptr(), 1, v.as_ptr(), n_values)
-                        };
-                        self.expect_count(st, 1, n_values);
-                        return self.check(
-                            call,
-                            st,
-                            before_bytes(&self.api, c, before, st),
-                            expect,
-                        );
-                    }
-                    let st = if call == Call::GetString {
-                        fmi2GetString::<M>(c, vr.as_ptr(), 1, v.as_mut_ptr())
-                    } else {
-                        fmi2SetString::<M>(c, vr.as_ptr(), 1, v.as_ptr())
-                    };
-                    (st, call)
+                    // FMI 3.0: nValues 1, or 0 now and then
+                    let n_values = self.n_values(r, 1).min(1);
+                    let p = v.as_mut_ptr();
+                    self.strings(call == Call::GetString, vr.as_ptr(), 1, (p, p), n_values)
                 }
             }
         };
         let before = before_bytes(&self.api, c, before, status);
         self.check(call, status, before, expect);
+    }
+
+    get_or_set! {
+        fn reals(f64, f64) => fmi3GetFloat64, fmi3SetFloat64 | fmi2GetReal, fmi2SetReal; [Call::GetFloat64, Call::SetFloat64];
+        fn int32s(c_int, i32) => fmi3GetInt32, fmi3SetInt32 | fmi2GetInteger, fmi2SetInteger; [Call::GetInt32, Call::SetInt32];
+        fn booleans(c_int, Boolean3) => fmi3GetBoolean, fmi3SetBoolean | fmi2GetBoolean, fmi2SetBoolean; [Call::GetBoolean, Call::SetBoolean];
+        fn strings(*const c_char, *const c_char) => fmi3GetString, fmi3SetString | fmi2GetString, fmi2SetString; [Call::GetString, Call::SetString];
     }
 
     /// FMI 3.0: `nValues` for `n` value references, now and then another.

@@ -104,6 +104,45 @@ pub fn callbacks() -> CallbackFunctions {
     }
 }
 
+/// Methods of [`Api`], one a line: `fn name(arguments) -> status => fmi3Function(its arguments) |
+/// fmi2Function(its arguments);`, each calling the function of the instance's standard.
+macro_rules! by_standard {
+    ($(
+        $(#[$doc:meta])*
+        fn $name:ident($($arg:ident: $ty:ty),*) $(-> $ret:ty)?
+            => $f3:ident($($a3:expr),*) | $f2:ident($($a2:expr),*);
+    )*) => {
+        $(
+            $(#[$doc])*
+            pub fn $name(&self, $($arg: $ty),*) $(-> $ret)? {
+                // SAFETY: the instance and the FMU states are this model's, NULL, or garbage the
+                // runtime refuses by its tag; every other pointer is a reference's or NULL.
+                unsafe {
+                    if self.fmi3 {
+                        fmi3::$f3::<M>($($a3),*)
+                    } else {
+                        fmi2::$f2::<M>($($a2),*)
+                    }
+                }
+            }
+        )*
+    };
+}
+
+/// The bytes' address, NULL when there are none.
+fn non_empty(bytes: &[u8]) -> *const u8 {
+    if bytes.is_empty() {
+        null()
+    } else {
+        bytes.as_ptr()
+    }
+}
+
+/// The slot's address, NULL when `None`.
+fn or_null<T>(slot: Option<&mut T>) -> *mut T {
+    slot.map_or(null_mut(), |s| s as *mut T)
+}
+
 /// The C signature of the vector getters (`fmi2GetDerivatives`, `fmi3GetEventIndicators`, ...).
 pub type GetVector = unsafe fn(Component, *mut f64, usize) -> c_int;
 
@@ -233,29 +272,6 @@ impl<M: Model> Api<M> {
         }
     }
 
-    pub fn free_instance(&self, c: Component) {
-        // SAFETY: an instance of this model or NULL.
-        unsafe {
-            if self.fmi3 {
-                fmi3::fmi3FreeInstance::<M>(c)
-            } else {
-                fmi2::fmi2FreeInstance::<M>(c)
-            }
-        }
-    }
-
-    /// `fmi2GetReal` or `fmi3GetFloat64` of one value.
-    pub fn get_real(&self, c: Component, vr: u32, x: &mut f64) -> c_int {
-        // SAFETY: one value reference, one value.
-        unsafe {
-            if self.fmi3 {
-                fmi3::fmi3GetFloat64::<M>(c, &vr, 1, x, 1)
-            } else {
-                fmi2::fmi2GetReal::<M>(c, &vr, 1, x)
-            }
-        }
-    }
-
     /// The serialized FMU state of `c` after a read of an output, or `None` where the instance
     /// refuses to give one (as a master sees it).
     pub fn fingerprint(&self, c: Component) -> Option<Vec<u8>> {
@@ -275,83 +291,36 @@ impl<M: Model> Api<M> {
 
     pub fn serialize(&self, c: Component, s: FmuState) -> Option<Vec<u8>> {
         let mut size = 0usize;
-        // SAFETY: a state of this instance, a writable size.
-        let st = unsafe {
-            if self.fmi3 {
-                fmi3::fmi3SerializedFMUStateSize::<M>(c, s, &mut size)
-            } else {
-                fmi2::fmi2SerializedFMUstateSize::<M>(c, s, &mut size)
-            }
-        };
-        if st != OK {
+        if self.serialized_size(c, s, &mut size) != OK {
             return None;
         }
         let mut buf = vec![0u8; size];
-        // SAFETY: `size` writable bytes.
-        let st = unsafe {
-            if self.fmi3 {
-                fmi3::fmi3SerializeFMUState::<M>(c, s, buf.as_mut_ptr(), size)
-            } else {
-                fmi2::fmi2SerializeFMUstate::<M>(c, s, buf.as_mut_ptr().cast(), size)
-            }
-        };
-        (st == OK).then_some(buf)
-    }
-
-    /// `fmi2DeSerializeFMUstate` or `fmi3DeserializeFMUState` of `bytes` (NULL when empty).
-    pub fn deserialize(&self, c: Component, bytes: &[u8], out: &mut FmuState) -> c_int {
-        let p = if bytes.is_empty() {
-            null()
-        } else {
-            bytes.as_ptr()
-        };
-        // SAFETY: `bytes.len()` readable bytes, a writable slot.
-        unsafe {
-            if self.fmi3 {
-                fmi3::fmi3DeserializeFMUState::<M>(c, p, bytes.len(), out)
-            } else {
-                fmi2::fmi2DeSerializeFMUstate::<M>(c, p.cast(), bytes.len(), out)
-            }
-        }
-    }
-
-    pub fn set_state(&self, c: Component, s: FmuState) -> c_int {
-        // SAFETY: a state got from this model (or NULL), checked by the runtime.
-        unsafe {
-            if self.fmi3 {
-                fmi3::fmi3SetFMUState::<M>(c, s)
-            } else {
-                fmi2::fmi2SetFMUstate::<M>(c, s)
-            }
-        }
+        (self.serialize_into(c, s, &mut buf) == OK).then_some(buf)
     }
 
     pub fn get_state(&self, c: Component, s: &mut FmuState) -> c_int {
         self.get_state_into(c, Some(s))
     }
 
-    /// `fmi2GetFMUstate` or `fmi3GetFMUState` into `slot` (NULL when `None`).
-    pub fn get_state_into(&self, c: Component, slot: Option<&mut FmuState>) -> c_int {
-        let slot = slot.map_or(null_mut(), |s| s as *mut FmuState);
-        // SAFETY: a writable slot or NULL.
-        unsafe {
-            if self.fmi3 {
-                fmi3::fmi3GetFMUState::<M>(c, slot)
-            } else {
-                fmi2::fmi2GetFMUstate::<M>(c, slot)
-            }
-        }
-    }
-
-    pub fn free_state(&self, c: Component, s: &mut FmuState) -> c_int {
-        // SAFETY: a writable slot holding NULL or a state of this model.
-        unsafe {
-            if self.fmi3 {
-                fmi3::fmi3FreeFMUState::<M>(c, s)
-            } else {
-                fmi2::fmi2FreeFMUstate::<M>(c, s)
-            }
-        }
+    by_standard! {
+        fn free_instance(c: Component) => fmi3FreeInstance(c) | fmi2FreeInstance(c);
+        /// `fmi2GetReal` or `fmi3GetFloat64` of one value.
+        fn get_real(c: Component, vr: u32, x: &mut f64) -> c_int => fmi3GetFloat64(c, &vr, 1, x, 1) | fmi2GetReal(c, &vr, 1, x);
+        fn serialized_size(c: Component, s: FmuState, size: &mut usize) -> c_int => fmi3SerializedFMUStateSize(c, s, size) | fmi2SerializedFMUstateSize(c, s, size);
+        /// `fmi2SerializeFMUstate` or `fmi3SerializeFMUState` into all of `buf`.
+        fn serialize_into(c: Component, s: FmuState, buf: &mut [u8]) -> c_int => fmi3SerializeFMUState(c, s, buf.as_mut_ptr(), buf.len()) | fmi2SerializeFMUstate(c, s, buf.as_mut_ptr().cast(), buf.len());
+        /// `fmi2DeSerializeFMUstate` or `fmi3DeserializeFMUState` of `bytes` (NULL when empty).
+        fn deserialize(c: Component, bytes: &[u8], out: &mut FmuState) -> c_int => fmi3DeserializeFMUState(c, non_empty(bytes), bytes.len(), out) | fmi2DeSerializeFMUstate(c, non_empty(bytes).cast(), bytes.len(), out);
+        fn set_state(c: Component, s: FmuState) -> c_int => fmi3SetFMUState(c, s) | fmi2SetFMUstate(c, s);
+        /// `fmi2GetFMUstate` or `fmi3GetFMUState` into `slot` (NULL when `None`).
+        fn get_state_into(c: Component, slot: Option<&mut FmuState>) -> c_int => fmi3GetFMUState(c, or_null(slot)) | fmi2GetFMUstate(c, or_null(slot));
+        fn free_state(c: Component, s: &mut FmuState) -> c_int => fmi3FreeFMUState(c, s) | fmi2FreeFMUstate(c, s);
+        fn exit_initialization_mode(c: Component) -> c_int => fmi3ExitInitializationMode(c) | fmi2ExitInitializationMode(c);
+        fn terminate(c: Component) -> c_int => fmi3Terminate(c) | fmi2Terminate(c);
+        fn reset(c: Component) -> c_int => fmi3Reset(c) | fmi2Reset(c);
+        fn enter_event_mode(c: Component) -> c_int => fmi3EnterEventMode(c) | fmi2EnterEventMode(c);
+        fn enter_continuous_time_mode(c: Component) -> c_int => fmi3EnterContinuousTimeMode(c) | fmi2EnterContinuousTimeMode(c);
+        fn set_time(c: Component, t: f64) -> c_int => fmi3SetTime(c, t) | fmi2SetTime(c, t);
     }
 
     /// Setup, initialization mode and its end, as a master starts an instance (FMI 3.0:
