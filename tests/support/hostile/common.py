@@ -44,8 +44,17 @@ def trace(label):
     print(f"CALL {label}", file=sys.stderr, flush=True)
 
 
-def reals(*x):
-    return (C.c_double * len(x))(*x)
+def array(ctype, *x):
+    """A C array of `ctype` holding x."""
+    return (ctype * len(x))(*x)
+
+
+def array_of(ctype):
+    """The maker of C arrays of `ctype` (reals, vrs, ...)."""
+    return lambda *x: array(ctype, *x)
+
+
+reals = array_of(C.c_double)
 
 
 def plausible_call(f, c):
@@ -68,6 +77,42 @@ def bind(dll, signatures, target):
         f = getattr(dll, name)
         f.restype, f.argtypes = res, args
         setattr(target, name, f)
+
+
+def fmu_state_names(fmi, state, deserialize):
+    """The six FMU-state functions of FMI `fmi`.0 by their neutral operations: FMI 2.0 spells them
+    fmi2GetFMUstate ... fmi2DeSerializeFMUstate, FMI 3.0 fmi3GetFMUState ... fmi3DeserializeFMUState."""
+    f = f"fmi{fmi}"
+    return {"get_fmu_state": f"{f}Get{state}", "set_fmu_state": f"{f}Set{state}",
+            "free_fmu_state": f"{f}Free{state}", "serialized_size": f"{f}Serialized{state}Size",
+            "serialize": f"{f}Serialize{state}", "deserialize": f"{f}{deserialize}{state}"}
+
+
+def fmu_state_signatures(names):
+    """The ctypes signatures of the FMU-state functions `names` (fmu_state_names()): the same in both
+    standards (the instance and the FMU state are pointers)."""
+    P, ptr = C.POINTER, C.c_void_p
+    return {names["get_fmu_state"]: (C.c_int, [ptr, P(ptr)]),
+            names["set_fmu_state"]: (C.c_int, [ptr, ptr]),
+            names["free_fmu_state"]: (C.c_int, [ptr, P(ptr)]),
+            names["serialized_size"]: (C.c_int, [ptr, ptr, P(C.c_size_t)]),
+            names["serialize"]: (C.c_int, [ptr, ptr, P(C.c_char), C.c_size_t]),
+            names["deserialize"]: (C.c_int, [ptr, P(C.c_char), C.c_size_t, P(ptr)])}
+
+
+def neutral_names(fmi, fmu_state, derivatives):
+    """Ctx.NAMES of FMI `fmi`.0 for the operations both standards have: the same name after the
+    prefix fmi2/fmi3, but the FMU-state functions (fmu_state_names()) and the derivatives of the
+    continuous states (`derivatives`)."""
+    f = f"fmi{fmi}"
+    return {"set_debug_logging": f"{f}SetDebugLogging", "exit_init": f"{f}ExitInitializationMode",
+            "terminate": f"{f}Terminate", "reset": f"{f}Reset", "free_instance": f"{f}FreeInstance",
+            **fmu_state,
+            "enter_event_mode": f"{f}EnterEventMode", "enter_continuous_time_mode": f"{f}EnterContinuousTimeMode",
+            "completed_integrator_step": f"{f}CompletedIntegratorStep", "set_time": f"{f}SetTime",
+            "set_continuous_states": f"{f}SetContinuousStates", "get_derivatives": f"{f}{derivatives}",
+            "get_event_indicators": f"{f}GetEventIndicators", "get_continuous_states": f"{f}GetContinuousStates",
+            "get_nominals": f"{f}GetNominalsOfContinuousStates"}
 
 
 LIBC = C.CDLL(None)
@@ -130,6 +175,17 @@ class Ctx:
     FMI = None
     SIGNATURES = {}
     NAMES = {}  # neutral operation -> C function, for the calls whose arguments are the same
+    VALUE_TYPES = {}  # the C type of each variable type ("Real", "Integer", "Boolean", "String")
+
+    def __init_subclass__(cls, fmi, signatures, allowed, reachable, one_interface, **kw):
+        """A standard's wrapper: FMI `fmi`.0, its ctypes `signatures`, its state tables `allowed` and
+        `reachable` ((co-simulation, model exchange) each), and `one_interface`, the functions of
+        (co-simulation only, model exchange only); its calls by name in the module calls{fmi}."""
+        super().__init_subclass__(**kw)
+        cls.FMI, cls.SIGNATURES = fmi, signatures
+        cls.CALLS, cls.INSTANTIATE = f"calls{fmi}", f"fmi{fmi}Instantiate"
+        cls.ALLOWED, cls.REACHABLE = dict(zip((CS, ME), allowed)), dict(zip((CS, ME), reachable))
+        cls.CS_ONLY, cls.ME_ONLY = one_interface
 
     def __init__(self, unzip_dir):
         self.md = Model(unzip_dir)
@@ -163,6 +219,11 @@ class Ctx:
     def has(self, op):
         """Whether the standard has the neutral operation op."""
         return op in self.NAMES or op in self.FUNCTIONS
+
+    @classmethod
+    def values(cls, ty, *x):
+        """A C array of the variable type ty holding x."""
+        return array(cls.VALUE_TYPES[ty], *x)
 
     # ---- instances and states
 
@@ -365,6 +426,18 @@ class Ctx:
 
     UNSUPPORTED = ()
     ALWAYS = ()
+    UNWORDED = ()  # refused in a co-simulation instance without words of their own
+
+    @classmethod
+    def refusal_words(cls, function, kind):
+        """What the refusal of a function in a state the table forbids says."""
+        if kind == CS and function in cls.ME_ONLY:
+            return "instantiated for co-simulation"
+        if kind == CS and function in cls.UNWORDED:
+            return ""
+        if kind == ME and function in cls.CS_ONLY:
+            return "instantiated for model exchange"
+        return "not allowed"
 
     @classmethod
     def forbidden(cls, state, kind=CS):

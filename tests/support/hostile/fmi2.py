@@ -4,8 +4,8 @@ ALLOWED[ME]) and Ctx2, the neutral calls of the cases made of fmi2* functions.""
 
 import ctypes as C
 
-from .common import (CANCELED, COMPLETE, CONT, CS, ERR, EVENT, FAILED, IN_PROGRESS, INIT, INST, ME, OK,
-                     TERMINATED, AUTO, LIBC, Ctx, bind, expect)
+from .common import (CANCELED, COMPLETE, CONT, CS, ERR, EVENT, FAILED, IN_PROGRESS, INIT, INST, OK, TERMINATED, AUTO,
+                     LIBC, Ctx, array_of, bind, expect, fmu_state_names, fmu_state_signatures, neutral_names)
 
 # fmi2Boolean is int, fmi2ValueReference unsigned int.
 c_vr = C.c_uint
@@ -30,6 +30,7 @@ class Callbacks(C.Structure):
 
 
 P = C.POINTER
+FMU_STATE = fmu_state_names(2, "FMUstate", "DeSerialize")
 _values = {"Real": C.c_double, "Integer": C.c_int, "Boolean": c_bool, "String": C.c_char_p}
 SIGNATURES = {
     "fmi2GetTypesPlatform": (C.c_char_p, []),
@@ -44,12 +45,7 @@ SIGNATURES = {
                                         "fmi2EnterContinuousTimeMode")},
     **{f"fmi2{io}{t}": (C.c_int, [c_comp, P(c_vr), C.c_size_t, P(ty)])
        for t, ty in _values.items() for io in ("Get", "Set")},
-    "fmi2GetFMUstate": (C.c_int, [c_comp, P(c_state)]),
-    "fmi2SetFMUstate": (C.c_int, [c_comp, c_state]),
-    "fmi2FreeFMUstate": (C.c_int, [c_comp, P(c_state)]),
-    "fmi2SerializedFMUstateSize": (C.c_int, [c_comp, c_state, P(C.c_size_t)]),
-    "fmi2SerializeFMUstate": (C.c_int, [c_comp, c_state, P(C.c_char), C.c_size_t]),
-    "fmi2DeSerializeFMUstate": (C.c_int, [c_comp, P(C.c_char), C.c_size_t, P(c_state)]),
+    **fmu_state_signatures(FMU_STATE),
     "fmi2GetDirectionalDerivative": (C.c_int, [c_comp, P(c_vr), C.c_size_t, P(c_vr), C.c_size_t,
                                                P(C.c_double), P(C.c_double)]),
     **{f: (C.c_int, [c_comp, P(c_vr), C.c_size_t, P(C.c_int), P(C.c_double)])
@@ -78,8 +74,6 @@ CS_FUNCTIONS = ("fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "
 
 _settled = {INST, INIT, COMPLETE, FAILED, CANCELED, TERMINATED, ERR}
 _readable = {INIT, COMPLETE, FAILED, CANCELED, TERMINATED, ERR}
-_fmu_state = ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize",
-              "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate")
 _types = ("Real", "Integer", "Boolean", "String")
 ALLOWED_CS = {
     "fmi2SetDebugLogging": _settled | {IN_PROGRESS},
@@ -91,7 +85,7 @@ ALLOWED_CS = {
     "fmi2FreeInstance": set(_settled),
     **{f"fmi2Get{t}": set(_readable) for t in _types},
     **{f"fmi2Set{t}": {INST, INIT, COMPLETE} for t in _types},
-    **{f: set(_settled) for f in _fmu_state},
+    **{f: set(_settled) for f in FMU_STATE.values()},
     "fmi2GetDirectionalDerivative": set(_readable),
     "fmi2SetRealInputDerivatives": {INST, INIT, COMPLETE},
     "fmi2GetRealOutputDerivatives": {COMPLETE, FAILED, CANCELED, TERMINATED, ERR},
@@ -120,7 +114,7 @@ ALLOWED_ME = {
     # Real: in continuous-time mode the continuous inputs only (checked per variable)
     "fmi2SetReal": {INST, INIT, EVENT, CONT},
     **{f"fmi2Set{t}": {INST, INIT, EVENT} for t in ("Integer", "Boolean", "String")},
-    **{f: set(_me_all) for f in _fmu_state},
+    **{f: set(_me_all) for f in FMU_STATE.values()},
     "fmi2GetDirectionalDerivative": set(_me_readable),
     "fmi2EnterEventMode": {EVENT, CONT},
     "fmi2NewDiscreteStates": {EVENT},
@@ -140,47 +134,17 @@ ALLOWED_ME = {
 REACHABLE_ME = (INST, INIT, EVENT, CONT, TERMINATED, ERR)
 INSTANCE_FUNCTIONS = sorted(f for f in ALLOWED_CS if f != "fmi2FreeInstance")
 
-
-def refusal_words(function, kind):
-    """What the refusal of a function in a state the table forbids says."""
-    if kind == CS and function in ME_FUNCTIONS:
-        return "instantiated for co-simulation"
-    if kind == ME and function in CS_FUNCTIONS:
-        return "instantiated for model exchange"
-    return "not allowed"
+vrs, ints = array_of(c_vr), array_of(C.c_int)
 
 
-def vrs(*v):
-    return (c_vr * len(v))(*v)
-
-
-def ints(*x):
-    return (C.c_int * len(x))(*x)
-
-
-class Ctx2(Ctx):
+class Ctx2(Ctx, fmi=2, signatures=SIGNATURES, allowed=(ALLOWED_CS, ALLOWED_ME), reachable=(REACHABLE_CS, REACHABLE_ME),
+           one_interface=(CS_FUNCTIONS, ME_FUNCTIONS)):
     """The neutral calls of the cases through the fmi2* functions."""
 
-    FMI = 2
-    SIGNATURES = SIGNATURES
-    CALLS = "calls2"  # the calls of each function the cases need by name
-    INSTANTIATE = "fmi2Instantiate"
     STEP = COMPLETE
-    ALLOWED = {CS: ALLOWED_CS, ME: ALLOWED_ME}
-    REACHABLE = {CS: REACHABLE_CS, ME: REACHABLE_ME}
-    refusal_words = staticmethod(refusal_words)
     STATE_FUNCTIONS = INSTANCE_FUNCTIONS
-    NAMES = {"set_debug_logging": "fmi2SetDebugLogging", "exit_init": "fmi2ExitInitializationMode",
-             "terminate": "fmi2Terminate", "reset": "fmi2Reset", "free_instance": "fmi2FreeInstance",
-             "get_fmu_state": "fmi2GetFMUstate", "set_fmu_state": "fmi2SetFMUstate",
-             "free_fmu_state": "fmi2FreeFMUstate", "serialized_size": "fmi2SerializedFMUstateSize",
-             "serialize": "fmi2SerializeFMUstate", "deserialize": "fmi2DeSerializeFMUstate",
-             "enter_event_mode": "fmi2EnterEventMode", "enter_continuous_time_mode": "fmi2EnterContinuousTimeMode",
-             "completed_integrator_step": "fmi2CompletedIntegratorStep", "set_time": "fmi2SetTime",
-             "set_continuous_states": "fmi2SetContinuousStates", "get_derivatives": "fmi2GetDerivatives",
-             "get_event_indicators": "fmi2GetEventIndicators", "get_continuous_states": "fmi2GetContinuousStates",
-             "get_nominals": "fmi2GetNominalsOfContinuousStates",
-             "set_input_derivatives": "fmi2SetRealInputDerivatives"}
+    NAMES = {**neutral_names(2, FMU_STATE, "GetDerivatives"), "set_input_derivatives": "fmi2SetRealInputDerivatives"}
+    VALUE_TYPES = _values
     FUNCTIONS = {"setup": "fmi2SetupExperiment", "enter_init": "fmi2EnterInitializationMode",
                  "do_step": "fmi2DoStep", "get_output_derivatives": "fmi2GetRealOutputDerivatives",
                  "update_discrete_states": "fmi2NewDiscreteStates"}
@@ -234,11 +198,6 @@ class Ctx2(Ctx):
         return getattr(self.lib, f"fmi2Set{ty}")(c, vr, n, values)
 
     vrs = staticmethod(vrs)
-
-    @staticmethod
-    def values(ty, *x):
-        return (_values[ty] * len(x))(*x)
-
     boolean = staticmethod(c_bool)
 
     def get_output_derivatives(self, c, vr, n, order, values, nvalues=None):

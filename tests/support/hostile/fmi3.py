@@ -10,7 +10,8 @@ state; fmi3InstantiateScheduledExecution returns NULL."""
 
 import ctypes as C
 
-from .common import AUTO, CONT, CS, ERR, EVENT, INIT, INST, ME, STEP_MODE as STEP, TERMINATED, Ctx, bind
+from .common import (AUTO, CONT, CS, ERR, EVENT, INIT, INST, STEP_MODE as STEP, TERMINATED, Ctx, array_of, bind,
+                     fmu_state_names, fmu_state_signatures, neutral_names)
 
 c_b3 = C.c_bool  # fmi3Boolean
 c_vr3 = C.c_uint32
@@ -19,6 +20,7 @@ c_state = C.c_void_p
 LOGGER3 = C.CFUNCTYPE(None, C.c_void_p, C.c_int, C.c_char_p, C.c_char_p)
 
 P = C.POINTER
+FMU_STATE = fmu_state_names(3, "FMUState", "Deserialize")
 _vr_array = [c_comp, P(c_vr3), C.c_size_t]
 _typed = {"Float32": C.c_float, "Float64": C.c_double, "Int8": C.c_int8, "UInt8": C.c_uint8,
           "Int16": C.c_int16, "UInt16": C.c_uint16, "Int32": C.c_int32, "UInt32": C.c_uint32,
@@ -45,12 +47,7 @@ SIGNATURES = {
     "fmi3GetNumberOfVariableDependencies": (C.c_int, [c_comp, c_vr3, P(C.c_size_t)]),
     "fmi3GetVariableDependencies": (C.c_int, [c_comp, c_vr3, P(C.c_size_t), P(c_vr3), P(C.c_size_t),
                                               P(C.c_int), C.c_size_t]),
-    "fmi3GetFMUState": (C.c_int, [c_comp, P(c_state)]),
-    "fmi3SetFMUState": (C.c_int, [c_comp, c_state]),
-    "fmi3FreeFMUState": (C.c_int, [c_comp, P(c_state)]),
-    "fmi3SerializedFMUStateSize": (C.c_int, [c_comp, c_state, P(C.c_size_t)]),
-    "fmi3SerializeFMUState": (C.c_int, [c_comp, c_state, P(C.c_char), C.c_size_t]),
-    "fmi3DeserializeFMUState": (C.c_int, [c_comp, P(C.c_char), C.c_size_t, P(c_state)]),
+    **fmu_state_signatures(FMU_STATE),
     **{f: (C.c_int, [c_comp, P(c_vr3), C.c_size_t, P(c_vr3), C.c_size_t, P(C.c_double), C.c_size_t,
                      P(C.c_double), C.c_size_t])
        for f in ("fmi3GetDirectionalDerivative", "fmi3GetAdjointDerivative")},
@@ -105,8 +102,7 @@ _common = {
     # Float64: in continuous-time mode the continuous inputs only (checked per variable)
     "fmi3SetFloat64": {INST, INIT, STEP, EVENT, CONT},
     **{f"fmi3Set{t}": {INST, INIT, STEP, EVENT} for t in ("Int32", "Boolean", "String")},
-    **{f: set(_all) for f in ("fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState",
-                              "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState", "fmi3DeserializeFMUState")},
+    **{f: set(_all) for f in FMU_STATE.values()},
     "fmi3ExitConfigurationMode": set(),  # configuration mode is never entered
     "fmi3EnterEventMode": {EVENT, CONT},  # co-simulation: only with event mode, which these FMUs lack
     "fmi3UpdateDiscreteStates": {EVENT},
@@ -142,56 +138,24 @@ REACHABLE_CS = (INST, INIT, STEP, TERMINATED, ERR)
 REACHABLE_ME = (INST, INIT, EVENT, CONT, TERMINATED, ERR)
 STATE_FUNCTIONS = sorted(ALLOWED_CS)
 
-
-def refusal_words(function, kind):
-    """What the refusal of a function in a state the table forbids says."""
-    if kind == CS and function in ME_ONLY:
-        return "instantiated for co-simulation"
-    if kind == CS and function in ("fmi3EnterEventMode", "fmi3UpdateDiscreteStates"):
-        return ""  # FMI 3.0 functions of both interfaces, without event mode refused in any words
-    if kind == ME and function in CS_ONLY:
-        return "instantiated for model exchange"
-    return "not allowed"
-
-
-def b3(*x):
-    return (c_b3 * len(x))(*x)
-
-
-def vrs3(*v):
-    return (c_vr3 * len(v))(*v)
-
-
+b3, vrs3 = array_of(c_b3), array_of(c_vr3)
 _values = {"Real": C.c_double, "Integer": C.c_int32, "Boolean": c_b3, "String": C.c_char_p}
 _fmi3_type = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "String": "String"}
 
 
-class Ctx3(Ctx):
+class Ctx3(Ctx, fmi=3, signatures=SIGNATURES, allowed=(ALLOWED_CS, ALLOWED_ME), reachable=(REACHABLE_CS, REACHABLE_ME),
+           one_interface=(CS_ONLY, ME_ONLY)):
     """The neutral calls of the cases through the fmi3* functions. The logger gets the instance name
     through instanceEnvironment (FMI 3.0 passes no instance name)."""
 
-    FMI = 3
-    SIGNATURES = SIGNATURES
-    CALLS = "calls3"  # the calls of each function the cases need by name
-    INSTANTIATE = "fmi3Instantiate"
     STEP = STEP
-    ALLOWED = {CS: ALLOWED_CS, ME: ALLOWED_ME}
-    REACHABLE = {CS: REACHABLE_CS, ME: REACHABLE_ME}
-    refusal_words = staticmethod(refusal_words)
     STATE_FUNCTIONS = STATE_FUNCTIONS
     UNSUPPORTED = UNSUPPORTED
     ALWAYS = ALWAYS
-    NAMES = {"set_debug_logging": "fmi3SetDebugLogging", "exit_init": "fmi3ExitInitializationMode",
-             "terminate": "fmi3Terminate", "reset": "fmi3Reset", "free_instance": "fmi3FreeInstance",
-             "get_fmu_state": "fmi3GetFMUState", "set_fmu_state": "fmi3SetFMUState",
-             "free_fmu_state": "fmi3FreeFMUState", "serialized_size": "fmi3SerializedFMUStateSize",
-             "serialize": "fmi3SerializeFMUState", "deserialize": "fmi3DeserializeFMUState",
-             "enter_event_mode": "fmi3EnterEventMode", "enter_continuous_time_mode": "fmi3EnterContinuousTimeMode",
-             "completed_integrator_step": "fmi3CompletedIntegratorStep", "set_time": "fmi3SetTime",
-             "set_continuous_states": "fmi3SetContinuousStates",
-             "get_derivatives": "fmi3GetContinuousStateDerivatives",
-             "get_event_indicators": "fmi3GetEventIndicators", "get_continuous_states": "fmi3GetContinuousStates",
-             "get_nominals": "fmi3GetNominalsOfContinuousStates"}
+    # FMI 3.0 functions of both interfaces, without event mode refused in any words
+    UNWORDED = ("fmi3EnterEventMode", "fmi3UpdateDiscreteStates")
+    NAMES = neutral_names(3, FMU_STATE, "GetContinuousStateDerivatives")
+    VALUE_TYPES = _values
     FUNCTIONS = {"setup": "fmi3EnterInitializationMode", "enter_init": "fmi3EnterInitializationMode",
                  "do_step": "fmi3DoStep", "get_output_derivatives": "fmi3GetOutputDerivatives",
                  "update_discrete_states": "fmi3UpdateDiscreteStates"}
@@ -248,10 +212,6 @@ class Ctx3(Ctx):
         return getattr(self.lib, self.fname("Set", ty))(c, vr, n, values, n if nvalues is None else nvalues)
 
     vrs = staticmethod(vrs3)
-
-    @staticmethod
-    def values(ty, *x):
-        return (_values[ty] * len(x))(*x)
 
     @staticmethod
     def boolean(x):
