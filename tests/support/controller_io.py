@@ -3,9 +3,7 @@ controller_md, make_controller, controller ... are in conftest.py), and the spec
 
 import math
 
-from fmpy.fmi2 import fmi2True
-
-from instances import Instance
+from instances import TypedInstance
 
 XI = ("xi1", "xi2", "xi3", "xi4")
 XI_HAT = ("xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4")
@@ -24,11 +22,8 @@ def nominal_u(xi, c=(6.0, 11.0, 6.0), beta=15.0, phi=0.05, u_max=10.0, M=1.0, L=
     return max(-u_max, min(u_max, u_smc)), u_smc, s
 
 
-class Controller(Instance):
+class Controller(TypedInstance):
     """The controller's variables have three types: each is read and set with the accessor of its type."""
-
-    def type_of(self, name):
-        return self.var[name].type
 
     def value(self, name):
         """One variable of any type, read with the getter of its type."""
@@ -38,28 +33,3 @@ class Controller(Instance):
         if kind == "Integer":
             return self.fmu.getInteger([self.vr[name]])[0]
         return self.fmu.getReal([self.vr[name]])[0]
-
-    def set(self, **values):
-        """Set variables of any type, each with the setter of its type (one call per variable)."""
-        for name, value in values.items():
-            kind = self.type_of(name)
-            if kind == "Boolean":
-                self.fmu.setBoolean([self.vr[name]], [bool(value)])
-            elif kind == "Integer":
-                self.fmu.setInteger([self.vr[name]], [int(value)])
-            else:
-                self.fmu.setReal([self.vr[name]], [float(value)])
-
-    def setup(self, start_time=0.0, **start_values):
-        """setupExperiment, start values, enterInitializationMode: the instance is left in initialization mode."""
-        self.fmu.setupExperiment(startTime=start_time)
-        self.set(**start_values)
-        self.fmu.enterInitializationMode()
-
-    def initialize(self, start_time=0.0, **start_values):
-        self.setup(start_time, **start_values)
-        self.fmu.exitInitializationMode()
-
-    def step(self, t, h):
-        """doStep; returns the status (fmi2OK or fmi2Warning; worse raises FMICallException)."""
-        return self.fmu.fmi2DoStep(self.fmu.component, t, h, fmi2True)

@@ -1,13 +1,14 @@
 """What the test wrappers of the FMUs share (plant_io.Plant, controller_io.Controller, sensor_io.Sensor): an
-instantiated FMU2Slave with access by variable name and its log messages, and the factory behind the
-make_plant / make_controller / make_sensor fixtures of conftest.py."""
+instantiated FMU2Slave with access by variable name and its log messages (Instance; TypedInstance for the
+FMUs whose variables are not all Real), and the factory behind the make_plant / make_controller /
+make_sensor fixtures of conftest.py."""
 
 import itertools
 from ctypes import c_double, c_int, c_uint
 
 import fmpy
 import numpy as np
-from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi2 import FMU2Slave, fmi2True
 
 # Each FMU by the prefix of its fixtures (plant_fmu, make_plant, ...) -> its model identifier.
 MODELS = {"plant": "FlexibleJointPlant", "controller": "SmcHgoController", "sensor": "EncoderSensor"}
@@ -42,6 +43,39 @@ class Instance:
 
     def set_input_derivatives(self, name, derivatives):
         set_input_derivatives(self.fmu, self.vr[name], derivatives)
+
+
+class TypedInstance(Instance):
+    """An Instance whose variables have several types, each set with the setter of its type; the
+    experiment set up and the steps taken through the raw calls (controller_io, sensor_io)."""
+
+    def type_of(self, name):
+        return self.var[name].type
+
+    def set(self, **values):
+        """Set variables of any type, each with the setter of its type (one call per variable)."""
+        for name, value in values.items():
+            kind = self.type_of(name)
+            if kind == "Boolean":
+                self.fmu.setBoolean([self.vr[name]], [bool(value)])
+            elif kind == "Integer":
+                self.fmu.setInteger([self.vr[name]], [int(value)])
+            else:
+                self.fmu.setReal([self.vr[name]], [float(value)])
+
+    def setup(self, start_time=0.0, **start_values):
+        """setupExperiment, start values, enterInitializationMode: the instance is left in initialization mode."""
+        self.fmu.setupExperiment(startTime=start_time)
+        self.set(**start_values)
+        self.fmu.enterInitializationMode()
+
+    def initialize(self, start_time=0.0, **start_values):
+        self.setup(start_time, **start_values)
+        self.fmu.exitInitializationMode()
+
+    def step(self, t, h):
+        """doStep; returns the status (fmi2OK or fmi2Warning; worse raises FMICallException)."""
+        return self.fmu.fmi2DoStep(self.fmu.component, t, h, fmi2True)
 
 
 def instances(md, unzip_dir, log_sink, wrap, prefix):

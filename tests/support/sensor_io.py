@@ -4,9 +4,7 @@ make_sensor, sensor ... are in conftest.py), and the sensor's reading written fr
 import math
 from fractions import Fraction
 
-from fmpy.fmi2 import fmi2True
-
-from instances import Instance
+from instances import TypedInstance
 
 OUTPUTS = ("theta_measured",)
 
@@ -25,29 +23,9 @@ def quantized(theta, counts_per_rev):
     return max(m * q for m in (n - 1, n, n + 1) if m * q <= theta)
 
 
-class Sensor(Instance):
+class Sensor(TypedInstance):
     """Integer parameters counts_per_rev and noise_seed, Real ones otherwise: each set with the setter of
     its type."""
-
-    def set(self, **values):
-        for name, value in values.items():
-            if self.var[name].type == "Integer":
-                self.fmu.setInteger([self.vr[name]], [int(value)])
-            else:
-                self.fmu.setReal([self.vr[name]], [float(value)])
-
-    def setup(self, start_time=0.0, **start_values):
-        """setupExperiment, start values, enterInitializationMode: left in initialization mode."""
-        self.fmu.setupExperiment(startTime=start_time)
-        self.set(**start_values)
-        self.fmu.enterInitializationMode()
-
-    def initialize(self, start_time=0.0, **start_values):
-        self.setup(start_time, **start_values)
-        self.fmu.exitInitializationMode()
-
-    def step(self, t, h):
-        return self.fmu.fmi2DoStep(self.fmu.component, t, h, fmi2True)
 
     def read(self, theta):
         """The master's Gauss-Seidel order at a communication point: set theta, read theta_measured."""
