@@ -3,41 +3,48 @@ the last accepted time, FMU states round-tripped and offered to the other interf
 
 import ctypes as C
 import math
+from contextlib import contextmanager
 
 from ..common import CONT, EVENT, INST, ME, OK, WARNING, expect, reals
 from ..suite import case
 
 
+@contextmanager
+def _continuous_time(ctx):
+    """A fresh model-exchange instance in continuous-time mode, (c, name); after the block, a completed
+    integrator step to 1e-3 (it is still usable), and it is freed."""
+    c, name = ctx.new(CONT, kind=ME)
+    yield c, name
+    ctx.integrator_step(c, 1e-3)
+    ctx.free(c)
+
+
 @case("me_values[nx, ni other than the model's]")
 def _(ctx):
     nx, ni = ctx.md.nx, ctx.md.ni
-    c, name = ctx.new(CONT, kind=ME)
-    room = reals(*[0.25] * (4 * nx + 8))  # any length below fits: only the count is wrong
-    for n in sorted({0, nx - 1, nx + 1, 2 * nx} - {nx, -1}):
-        for op in ("set_continuous_states", "get_derivatives", "get_continuous_states", "get_nominals"):
-            f = getattr(ctx, op)
-            ctx.me_refused(c, name, ctx.name(op), lambda: f(c, room, n), also="nx")
-    for n in sorted({0, ni - 1, ni + 1, ni + 5} - {ni, -1}):
-        ctx.me_refused(c, name, ctx.name("get_event_indicators"), lambda: ctx.get_event_indicators(c, room, n),
-                       also="ni")
-    ctx.integrator_step(c, 1e-3)
-    ctx.free(c)
+    with _continuous_time(ctx) as (c, name):
+        room = reals(*[0.25] * (4 * nx + 8))  # any length below fits: only the count is wrong
+        for n in sorted({0, nx - 1, nx + 1, 2 * nx} - {nx, -1}):
+            for op in ("set_continuous_states", "get_derivatives", "get_continuous_states", "get_nominals"):
+                f = getattr(ctx, op)
+                ctx.me_refused(c, name, ctx.name(op), lambda: f(c, room, n), also="nx")
+        for n in sorted({0, ni - 1, ni + 1, ni + 5} - {ni, -1}):
+            ctx.me_refused(c, name, ctx.name("get_event_indicators"), lambda: ctx.get_event_indicators(c, room, n),
+                           also="ni")
 
 
 @case("me_values[non-finite states]")
 def _(ctx):
     nx = ctx.md.nx
-    c, name = ctx.new(CONT, kind=ME)
-    x = reals(*[0.0] * nx)
-    expect(ctx.get_continuous_states(c, x, nx), OK, ctx.name("get_continuous_states"))
-    for i in range(nx):
-        for bad in (math.nan, math.inf, -math.inf):
-            y = reals(*x)
-            y[i] = bad
-            ctx.me_refused(c, name, ctx.name("set_continuous_states"), lambda: ctx.set_continuous_states(c, y, nx),
-                           also="not finite")
-    ctx.integrator_step(c, 1e-3)
-    ctx.free(c)
+    with _continuous_time(ctx) as (c, name):
+        x = reals(*[0.0] * nx)
+        expect(ctx.get_continuous_states(c, x, nx), OK, ctx.name("get_continuous_states"))
+        for i in range(nx):
+            for bad in (math.nan, math.inf, -math.inf):
+                y = reals(*x)
+                y[i] = bad
+                ctx.me_refused(c, name, ctx.name("set_continuous_states"),
+                               lambda: ctx.set_continuous_states(c, y, nx), also="not finite")
 
 
 @case("me_time[non-finite, backwards]")
