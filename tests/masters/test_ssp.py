@@ -67,18 +67,26 @@ OTHER = {"plant": {"theta1_start": 0.2, "K": 0.36},
 TOL = 1e-9
 
 
-@pytest.fixture(scope="module")
-def ssp_path(request):
-    path = Path(request.config.getoption("--dist-dir")).resolve() / SSP
-    if not path.is_file():
-        pytest.fail(f"{path} does not exist: run `cargo xtask dist` first", pytrace=False)
-    return path
+def ssp_fixtures(archive, path_name, root_name):
+    """The module fixtures `path_name`, dist/<archive> (failing where it was not built), and
+    `root_name`, the root of its SystemStructure.ssd."""
+
+    @pytest.fixture(scope="module", name=path_name)
+    def path(request):
+        path = Path(request.config.getoption("--dist-dir")).resolve() / archive
+        if not path.is_file():
+            pytest.fail(f"{path} does not exist: run `cargo xtask dist` first", pytrace=False)
+        return path
+
+    @pytest.fixture(scope="module", name=root_name)
+    def root(request):
+        with zipfile.ZipFile(request.getfixturevalue(path_name)) as zf:
+            return etree.fromstring(zf.read("SystemStructure.ssd"))
+
+    return path, root
 
 
-@pytest.fixture(scope="module")
-def ssd_root(ssp_path):
-    with zipfile.ZipFile(ssp_path) as zf:
-        return etree.fromstring(zf.read("SystemStructure.ssd"))
+ssp_path, ssd_root = ssp_fixtures(SSP, "ssp_path", "ssd_root")
 
 
 def typed(kind, text):
@@ -400,19 +408,7 @@ def test_fmpy_sets_the_boolean_literal_false_as_true(ssp_path, tmp_path):
 ENCODER_SSP = "SfjrmClosedLoopEncoder.ssp"
 ENCODER_COMPONENTS = {**COMPONENTS, "sensor": "EncoderSensor"}
 
-
-@pytest.fixture(scope="module")
-def encoder_ssp(request):
-    path = Path(request.config.getoption("--dist-dir")).resolve() / ENCODER_SSP
-    if not path.is_file():
-        pytest.fail(f"{path} does not exist: run `cargo xtask dist` first", pytrace=False)
-    return path
-
-
-@pytest.fixture(scope="module")
-def encoder_root(encoder_ssp):
-    with zipfile.ZipFile(encoder_ssp) as zf:
-        return etree.fromstring(zf.read("SystemStructure.ssd"))
+encoder_ssp, encoder_root = ssp_fixtures(ENCODER_SSP, "encoder_ssp", "encoder_root")
 
 
 def test_encoder_archive_holds_the_ssd_and_the_three_fmus(encoder_ssp, plant_fmu, controller_fmu, sensor_fmu):
