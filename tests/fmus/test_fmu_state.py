@@ -36,11 +36,21 @@ def bits(values):
 
 # --- the two models as a master drives them -----------------------------------------------------
 
-class PlantRun:
-    h = PLANT_H
+class Run:
+    """An instance of one FMU (made by its make_* fixture) as a master drives it: start(), then run(ks),
+    the steps ks with the inputs of each step set before it (inputs(k))."""
 
-    def __init__(self, make_plant, name=None):
-        self.x = make_plant(name=name)
+    def __init__(self, make, name=None):
+        self.x = make(name=name)
+
+    def begin(self, steps):
+        """start(), then the steps 0 .. steps - 1 (their outputs unread)."""
+        self.start()
+        self.run(range(steps))
+
+
+class PlantRun(Run):
+    h = PLANT_H
 
     def start(self):
         self.x.initialize(d_amplitude=0.05, theta1_start=0.2)
@@ -64,11 +74,8 @@ class PlantRun:
         return out
 
 
-class ControllerRun:
+class ControllerRun(Run):
     h = CONTROLLER_H
-
-    def __init__(self, make_controller, name=None):
-        self.x = make_controller(name=name)
 
     def start(self):
         self.x.initialize(eps=0.001, y=0.1)
@@ -90,14 +97,11 @@ class ControllerRun:
         return out
 
 
-class SensorRun:
+class SensorRun(Run):
     """The encoder with quantization and noise, sampled every 1 ms at steps of 0.4 ms (samples taken at
     communication points and inside steps, held over several), with input derivatives now and then."""
 
     h = 4e-4
-
-    def __init__(self, make_sensor, name=None):
-        self.x = make_sensor(name=name)
 
     def start(self):
         self.x.initialize(counts_per_rev=2048, noise_std=1e-3, noise_seed=7, sample_period=1e-3)
@@ -143,8 +147,7 @@ def test_every_fmu_declares_fmu_states(plant_md, controller_md, sensor_md):
 
 def test_roll_back_and_redo_is_bit_identical(driven):
     a = driven()
-    a.start()
-    a.run(range(5))
+    a.begin(5)
     state = a.x.fmu.getFMUstate()
     original = a.run(range(5, 15))
     for _ in range(2):  # the state stays valid after it is set
@@ -184,11 +187,8 @@ def test_a_state_from_before_initialization_brings_back_instantiated(make_plant)
 
 def test_serialized_state_continues_in_a_fresh_instance(driven):
     a = driven()
-    a.start()
-    a.run(range(5))
-    state = a.x.fmu.getFMUstate()
-    data = a.x.fmu.serializeFMUstate(state)
-    a.x.fmu.freeFMUstate(state)
+    a.begin(5)
+    data = state_of(a.x)
     original = a.run(range(5, 15))
     assert data[:8] == MAGIC
     assert a.x.fmu.guid.encode() in data[:64]
@@ -204,8 +204,7 @@ def test_serialized_state_continues_in_a_fresh_instance(driven):
 
 def test_previous_states_are_reused(driven):
     a = driven()
-    a.start()
-    a.run(range(2))
+    a.begin(2)
     state = a.x.fmu.getFMUstate()
     pointer = state.value
     early = a.x.fmu.serializeFMUstate(state)
@@ -257,8 +256,7 @@ def state_of(x):
 
 def test_damaged_bytes_are_refused_and_change_nothing(driven):
     a = driven()
-    a.start()
-    a.run(range(3))
+    a.begin(3)
     data = state_of(a.x)
     kept = a.x.fmu.getFMUstate()
     kept_bytes = a.x.fmu.serializeFMUstate(kept)
