@@ -35,6 +35,14 @@ def python_part():
             "method": ["m"]}
 
 
+def report_of(native, python_part, file="f", reason=None):
+    """The report the job writes of the native data `native` (None: none, for `reason`) and the
+    Python part."""
+    return {"date": "d", "command": "c", "machine": {"python": {}, "native": None},
+            "native": {"file": file, "data": native, "reason": reason}, "python": python_part,
+            "targets": bench_report.targets(native, python_part)}
+
+
 def verdict_of(rows, start):
     (row,) = [r for r in rows if r["target"].startswith(start)]
     return row
@@ -165,9 +173,7 @@ def test_native_entries_are_found_by_what_they_measured(native):
 def test_missing_native_file_is_reported_and_the_python_part_shown(tmp_path, python_part):
     data, reason = bench_rust_results.load(tmp_path / "absent.json")
     assert data is None and "not found" in reason
-    report = {"date": "d", "command": "c", "machine": {"python": {}, "native": None},
-              "native": {"file": None, "data": None, "reason": reason}, "python": python_part,
-              "targets": bench_report.targets(None, python_part)}
+    report = report_of(None, python_part, file=None, reason=reason)
     md_path, json_path = bench_report.write(tmp_path, report)
     md = md_path.read_text()
     assert f"No native results: {reason}" in md and "Only the Python part is shown" in md
@@ -201,9 +207,7 @@ def test_absent_python_plant_and_allocations_are_not_measured_with_the_reason(na
 
 
 def test_markdown_shows_the_python_plant_table(tmp_path, native, python_part):
-    report = {"date": "d", "command": "c", "machine": {"python": {}, "native": None},
-              "native": {"file": "f", "data": native, "reason": None}, "python": python_part,
-              "targets": bench_report.targets(native, python_part)}
+    report = report_of(native, python_part)
     md = bench_report.markdown(report)
     assert "### The PythonFMU plant through the C ABI" in md
     assert "| 0.001 | 1.3e+04 | 250 | 52 | 2e-14 | True | 60 | 30 |" in md
@@ -306,9 +310,7 @@ def test_fmi3_verdicts_flip_with_their_numbers_and_an_absent_side_is_not_measure
 
 
 def test_markdown_shows_fmi3_beside_fmi2(native, python_part):
-    report = {"date": "d", "command": "c", "machine": {"python": {}, "native": None},
-              "native": {"file": "f", "data": native, "reason": None}, "python": python_part,
-              "targets": bench_report.targets(native, python_part)}
+    report = report_of(native, python_part)
     md = bench_report.markdown(report)
     assert "### FMI 3.0 beside FMI 2.0" in md
     assert "| doStep | FlexibleJointPlant | h=1e-3 | 0.001 | 250 | 260 | 1.04 | 240 | 1.08 | True |" in md
