@@ -1,8 +1,10 @@
 """What the jobs' command lines share: start values as NAME=VALUE (`value`, `assignments`), one step
-or a list of them (`steps`), a rest-to-rest move (`move`), the options of a job's Dask cluster
-(`add_cluster_options`), and the check that the FMU archives a job needs are there (`require_archives`)."""
+or a list of them (`steps`), a rest-to-rest move (`move`), a parameter's values as NAME=... with
+positive numbers (`named`, `positive`), the options of a job's Dask cluster (`add_cluster_options`),
+and the check that the FMU archives a job needs are there (`require_archives`)."""
 
 import argparse
+import math
 
 from sfjrm_cosim import DIST_ENV
 
@@ -26,6 +28,30 @@ def assignments(pairs):
             raise SystemExit(f"expected NAME=VALUE, got {pair!r}")
         out[name.strip()] = value(text.strip())
     return out
+
+
+def named(text: str, option: str, forms: str, known, known_as: str) -> tuple[str, str]:
+    """NAME=REST of the option `option` -> (NAME stripped, REST); a ValueError where there is no "="
+    (naming the `forms` expected) or NAME is not one of `known` (listed after `known_as`)."""
+    name, sep, rest = text.partition("=")
+    name = name.strip()
+    if not sep:
+        raise ValueError(f"{option}: expected {forms}, got {text!r}")
+    if name not in known:
+        raise ValueError(f"{option}: unknown parameter {name!r}; {known_as} {', '.join(known)}")
+    return name, rest
+
+
+def positive(text: str, where: str, what: str) -> float:
+    """The number `text`, positive and finite; else a ValueError that starts with `where` and says
+    that `what` must be."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise ValueError(f"{where}: {text.strip()!r} is not a number") from None
+    if not (math.isfinite(v) and v > 0):
+        raise ValueError(f"{where}: {what} must be positive and finite, got {text.strip()}")
+    return v
 
 
 def steps(text: str):

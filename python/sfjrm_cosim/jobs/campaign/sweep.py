@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from sfjrm_cosim.jobs.args import named, positive
 from sfjrm_cosim.jobs.campaign import report, sampling
 from sfjrm_cosim.jobs.campaign.theory import REACHING_GAIN
 from sfjrm_cosim.masters.reference import CTRL_DEFAULTS, PLANT_DEFAULTS
@@ -30,21 +31,8 @@ COLUMNS = ["final_theta1", "peak_theta1", "peak_u", "settling_time", "clamp_frac
 
 def parse(text: str) -> tuple[str, list[float]]:
     """NAME=V1,V2,... -> (NAME, the values sorted); a ValueError names what is wrong."""
-    name, sep, values = text.partition("=")
-    name = name.strip()
-    if not sep:
-        raise ValueError(f"--sweep: expected NAME=V1,V2,..., got {text!r}")
-    if name not in SWEEPABLE:
-        raise ValueError(f"--sweep: unknown parameter {name!r}; it can sweep {', '.join(SWEEPABLE)}")
-    out = []
-    for part in values.split(","):
-        try:
-            v = float(part)
-        except ValueError:
-            raise ValueError(f"--sweep: {part.strip()!r} is not a number") from None
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"--sweep: the values of {name} must be positive and finite, got {part.strip()}")
-        out.append(v)
+    name, values = named(text, "--sweep", "NAME=V1,V2,...", SWEEPABLE, "it can sweep")
+    out = [positive(part, "--sweep", f"the values of {name}") for part in values.split(",")]
     return name, sorted(set(out))
 
 

@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 from sfjrm_cosim import descriptions
+from sfjrm_cosim.jobs.args import named, positive
 
 NAMES = ("eps", "disturbance_bound", "boundary_layer", "limit_factor", "surface_pole")
 UNITS = {"eps": "s", "disturbance_bound": "rad/s4", "boundary_layer": "rad/s3", "limit_factor": "",
@@ -80,12 +81,7 @@ DEFAULT_SPACE = (
 
 
 def _number(name, text):
-    try:
-        v = float(text)
-    except ValueError:
-        raise ValueError(f"--space {name}: {text.strip()!r} is not a number") from None
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"--space {name}: the values must be positive and finite, got {text.strip()}")
+    v = positive(text, f"--space {name}", "the values")
     if name == "limit_factor" and v < 1:
         raise ValueError(f"--space limit_factor: a limit below the state-feedback peaks (factor {v:g} < 1) "
                          "clips the estimates the controller needs")
@@ -99,12 +95,7 @@ def parse(texts) -> tuple[tuple[Parameter, ...], dict]:
     space = {p.name: p for p in DEFAULT_SPACE}
     fixed: dict = {}
     for text in texts or []:
-        name, sep, rest = text.partition("=")
-        name = name.strip()
-        if not sep:
-            raise ValueError(f"--space: expected NAME=LOW:HIGH, NAME=V1,V2,... or NAME=V, got {text!r}")
-        if name not in NAMES:
-            raise ValueError(f"--space: unknown parameter {name!r}; the design searches {', '.join(NAMES)}")
+        name, rest = named(text, "--space", "NAME=LOW:HIGH, NAME=V1,V2,... or NAME=V", NAMES, "the design searches")
         if rest.strip() == "paper":
             fixed[name] = PAPER[name]
             space.pop(name, None)
