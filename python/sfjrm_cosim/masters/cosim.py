@@ -145,12 +145,17 @@ class Unit:
         return write
 
     def close(self):
-        try:
-            self.slave.terminate()
-        except Exception:  # noqa: BLE001 - terminate is refused after an error; free anyway
-            pass
-        self.slave.freeInstance()
-        shutil.rmtree(self.dir, ignore_errors=True)
+        release(self.slave, self.dir)
+
+
+def release(fmu, unzip_dir: str):
+    """Terminate the instance ``fmu`` (where it is allowed), free it and remove its extracted archive."""
+    try:
+        fmu.terminate()
+    except Exception:  # noqa: BLE001 - terminate is refused after an error; free anyway
+        pass
+    fmu.freeInstance()
+    shutil.rmtree(unzip_dir, ignore_errors=True)
 
 
 def cosimulate(case: Case, logger=None) -> np.ndarray:

@@ -27,7 +27,6 @@ crossing (chattering at the solver's resolution). The master stops with an error
 
 from __future__ import annotations
 
-import shutil
 import tempfile
 import time as clock
 from ctypes import POINTER, c_double, c_uint, cast
@@ -42,7 +41,7 @@ from scipy.integrate import solve_ivp
 
 from sfjrm_cosim import DIST
 from sfjrm_cosim.masters.case import CONTROLLER_OUTPUTS, COLUMNS, PLANT_OUTPUTS, XI, fmi3_archive
-from sfjrm_cosim.masters.cosim import REFERENCE_INPUTS
+from sfjrm_cosim.masters.cosim import REFERENCE_INPUTS, release
 from sfjrm_cosim.trajectory import RestToRest
 
 DOUBLE_P = POINTER(c_double)
@@ -192,12 +191,7 @@ class MEUnit:
         return np.array(x)
 
     def close(self):
-        try:
-            self.fmu.terminate()
-        except Exception:  # noqa: BLE001 - terminate is refused after an error; free anyway
-            pass
-        self.fmu.freeInstance()
-        shutil.rmtree(self.dir, ignore_errors=True)
+        release(self.fmu, self.dir)
 
 
 class Loop:
