@@ -67,17 +67,28 @@ macro_rules! __layer_module {
 }
 
 /// The generic functions of one layer, from its table: for each C function with an instance
-/// argument `c`, `pub unsafe fn name<M: Model>(C arguments) -> type`, which converts `c` into a
-/// [`Handle`](crate::fmi::ffi::handle::Handle) that knows the function's standard and name, then
-/// calls the (safe) adapter with the table's conversions of the other arguments; for each
-/// function without one (the instantiate functions), the same without the handle.
+/// argument `c`, `pub unsafe fn name<M: Model>(C arguments) -> c_int`, which converts `c` into a
+/// [`Handle`](crate::fmi::ffi::handle::Handle) that knows the function's standard and name and
+/// runs the (safe) adapter on the instance through `Handle::with`, with the table's conversions
+/// of the other arguments; the same without the handle for the functions without one (the
+/// instantiate functions); and the function that frees an instance.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __generic_functions {
     ($standard:ident;
-        instance { $($name:ident($c:ident: Component $(, $arg:ident: $ty:ty)*) -> $ret:ty = $call:expr;)* }
+        free { $free:ident }
+        instance { $($name:ident($c:ident: Component $(, $arg:ident: $ty:ty)*) -> $ret:ty = $call:expr => $adapter:ident($($pass:expr),*);)* }
         other { $($oname:ident($($oarg:ident: $oty:ty),*) -> $oret:ty = $oadapter:ident($($opass:expr),*);)* }
     ) => {
+        #[doc = concat!("`", stringify!($free), "`: NULL, foreign and freed pointers are ignored.")]
+        ///
+        /// # Safety
+        /// The instance NULL or one this library made for `M`.
+        #[allow(non_snake_case)]
+        pub unsafe fn $free<M: $crate::fmi::model::Model>(c: Component) {
+            // SAFETY: the handle as this function's contract describes it.
+            unsafe { $crate::fmi::ffi::handle::Handle::<M>::from_raw(c, $crate::fmi::state_machine::Standard::$standard, stringify!($free)) }.free()
+        }
         $(
             #[doc = concat!("`", stringify!($name), "`.")]
             ///
@@ -86,13 +97,17 @@ macro_rules! __generic_functions {
             /// library made for `M`, each pointer NULL or valid for its length.
             #[allow(non_snake_case, clippy::too_many_arguments, clippy::multiple_unsafe_ops_per_block)]
             pub unsafe fn $name<M: $crate::fmi::model::Model>($c: Component $(, $arg: $ty)*) -> $ret {
+                let call = $call;
                 // SAFETY: the handle as this function's contract describes it.
-                let $c = unsafe { $crate::fmi::ffi::handle::Handle::<M>::from_raw($c, $crate::fmi::state_machine::Standard::$standard, stringify!($name)) };
-                // SAFETY: each conversion of the table (`array`, `array_mut`, `text`, `texts`,
-                // `out`, `fmu_state`, `fmu_state_slot`) takes the standard's contract for its one
-                // argument, which this function's contract passes on; the adapter is safe.
-                #[allow(unused_unsafe)]
-                unsafe { $call }
+                let handle = unsafe { $crate::fmi::ffi::handle::Handle::<M>::from_raw($c, $crate::fmi::state_machine::Standard::$standard, stringify!($name)) };
+                handle.with(call, |inst| {
+                    // SAFETY: each conversion of the table (`array`, `array_mut`, `text`,
+                    // `texts`, `out`, `fmu_state`, `fmu_state_slot`) takes the standard's
+                    // contract for its one argument, which this function's contract passes on;
+                    // the adapter is safe.
+                    #[allow(unused_unsafe)]
+                    unsafe { $adapter(inst, call, $($pass),*) }
+                })
             }
         )*
         $(
@@ -115,28 +130,22 @@ macro_rules! __generic_functions {
 #[macro_export]
 macro_rules! __exported_functions {
     ($layer:ident, $model:ty;
-        instance { $($name:ident($c:ident: Component $(, $arg:ident: $ty:ty)*) -> $ret:ty = $call:expr;)* }
+        free { $free:ident }
+        instance { $($name:ident($c:ident: Component $(, $arg:ident: $ty:ty)*) -> $ret:ty = $call:expr => $adapter:ident($($pass:expr),*);)* }
         other { $($oname:ident($($oarg:ident: $oty:ty),*) -> $oret:ty = $ocall:expr;)* }
     ) => {
-        $(
-            /// # Safety
-            /// The arguments as the standard describes them.
-            #[allow(unsafe_code, clippy::too_many_arguments)]
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn $name($c: Component $(, $arg: $ty)*) -> $ret {
-                // SAFETY: the master keeps the standard's contract, the generic function's.
-                unsafe { $crate::fmi::ffi::$layer::api::$name::<$model>($c $(, $arg)*) }
-            }
-        )*
-        $(
-            /// # Safety
-            /// The arguments as the standard describes them.
-            #[allow(unsafe_code, clippy::too_many_arguments)]
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn $oname($($oarg: $oty),*) -> $oret {
-                // SAFETY: the master keeps the standard's contract, the generic function's.
-                unsafe { $crate::fmi::ffi::$layer::api::$oname::<$model>($($oarg),*) }
-            }
-        )*
+        $crate::__exported_functions!(@export $layer, $model; $free(c: Component) -> ());
+        $($crate::__exported_functions!(@export $layer, $model; $name($c: Component $(, $arg: $ty)*) -> $ret);)*
+        $($crate::__exported_functions!(@export $layer, $model; $oname($($oarg: $oty),*) -> $oret);)*
+    };
+    (@export $layer:ident, $model:ty; $name:ident($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+        /// # Safety
+        /// The arguments as the standard describes them.
+        #[allow(unsafe_code, clippy::too_many_arguments)]
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+            // SAFETY: the master keeps the standard's contract, the generic function's.
+            unsafe { $crate::fmi::ffi::$layer::api::$name::<$model>($($arg),*) }
+        }
     };
 }

@@ -11,7 +11,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use super::Boolean;
 use crate::fmi::description::ValueRef;
 use crate::fmi::ffi::args::{CArray, CText, Out, Unread};
-use crate::fmi::ffi::handle::{Handle, new_component};
+use crate::fmi::ffi::handle::new_component;
 use crate::fmi::ffi::logger::MasterLogger;
 use crate::fmi::ffi::{Component, Outcome};
 use crate::fmi::instance::Instance;
@@ -21,10 +21,10 @@ use crate::fmi::state_machine::{Call, Interface};
 
 pub use super::model_exchange::new_discrete_states;
 pub use crate::fmi::ffi::adapters::{
-    completed_integrator_step, deserialize_fmu_state, free_fmu_state, free_instance, get,
-    get_boolean, get_fmu_state, get_output_derivatives, mode, serialize_fmu_state,
-    serialized_fmu_state_size, set, set_boolean, set_continuous_states, set_debug_logging,
-    set_fmu_state, set_time, simple, string_access, vector,
+    completed_integrator_step, deserialize_fmu_state, free_fmu_state, get, get_boolean,
+    get_fmu_state, get_output_derivatives, mode, serialize_fmu_state, serialized_fmu_state_size,
+    set, set_boolean, set_continuous_states, set_debug_logging, set_fmu_state, set_time, simple,
+    string_access, vector,
 };
 
 /// `fmi2ModelExchange` and `fmi2CoSimulation` of `fmi2Type`.
@@ -78,94 +78,95 @@ pub fn instantiate<M: Model>(
 
 /// `fmi2SetupExperiment`.
 pub fn setup_experiment<M: Model>(
-    c: Handle<M>,
+    inst: &mut Instance<M>,
+    call: Call,
     start: f64,
     stop_defined: Boolean,
     stop: f64,
-) -> c_int {
-    let body = |inst: &mut Instance<M>| -> Status {
-        inst.trace(Call::SetupExperiment, || {
-            format!("startTime={start}, stopTime={stop}, defined={stop_defined}")
-        });
-        inst.setup_experiment(start, (stop_defined != 0).then_some(stop))
-    };
-    c.with(Call::SetupExperiment, body)
+) -> Status {
+    inst.trace(call, || {
+        format!("startTime={start}, stopTime={stop}, defined={stop_defined}")
+    });
+    inst.setup_experiment(start, (stop_defined != 0).then_some(stop))
 }
 
 /// `fmi2SetRealInputDerivatives`.
 pub fn set_input_derivatives<M: Model>(
-    c: Handle<M>,
+    inst: &mut Instance<M>,
+    call: Call,
     vr: CArray<ValueRef>,
     order: CArray<c_int>,
     values: CArray<f64>,
-) -> c_int {
-    let call = Call::SetInputDerivatives;
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        let vrs = vr.slice(inst, call, "vr[]");
-        let orders = order.slice(inst, call, "order[]");
-        let values = values.slice(inst, call, "value[]");
-        let (vrs, orders, values) = (vrs?, orders?, values?);
-        Ok(inst.set_real_input_derivatives(vrs, orders, values))
-    };
-    c.with(call, body)
+) -> Outcome {
+    let vrs = vr.slice(inst, call, "vr[]");
+    let orders = order.slice(inst, call, "order[]");
+    let values = values.slice(inst, call, "value[]");
+    let (vrs, orders, values) = (vrs?, orders?, values?);
+    Ok(inst.set_real_input_derivatives(vrs, orders, values))
 }
 
 /// `fmi2DoStep`.
-pub fn do_step<M: Model>(c: Handle<M>, t: f64, h: f64) -> c_int {
-    let body = |inst: &mut Instance<M>| -> Status {
-        inst.trace(Call::DoStep, || {
-            format!("currentCommunicationPoint={t}, communicationStepSize={h}")
-        });
-        inst.do_step(t, h)
-    };
-    c.with(Call::DoStep, body)
+pub fn do_step<M: Model>(inst: &mut Instance<M>, call: Call, t: f64, h: f64) -> Status {
+    inst.trace(call, || {
+        format!("currentCommunicationPoint={t}, communicationStepSize={h}")
+    });
+    inst.do_step(t, h)
 }
 
 /// `fmi2GetDirectionalDerivative`: declared false in the XML, refused.
-pub fn unsupported<M: Model>(c: Handle<M>, call: Call) -> c_int {
+pub fn unsupported<M: Model>(inst: &mut Instance<M>, call: Call) -> Status {
     let why = match call {
         Call::GetDirectionalDerivative => "not provided (providesDirectionalDerivative = false)",
         _ => "not provided by this FMU",
     };
-    c.with(call, |inst| inst.unsupported(call, why))
+    inst.unsupported(call, why)
 }
 
 /// `fmi2GetRealStatus`.
-pub fn real_status<M: Model>(c: Handle<M>, kind: c_int, value: Out<f64>) -> c_int {
+pub fn real_status<M: Model>(
+    inst: &mut Instance<M>,
+    call: Call,
+    kind: c_int,
+    value: Out<f64>,
+) -> Outcome {
     let read = |inst: &Instance<M>, call| inst.status_real(call, kind);
-    status_as(c, Call::GetRealStatus, value, read)
+    status_as(inst, call, value, read)
 }
 
 /// `fmi2GetBooleanStatus`.
-pub fn boolean_status<M: Model>(c: Handle<M>, kind: c_int, value: Out<Boolean>) -> c_int {
+pub fn boolean_status<M: Model>(
+    inst: &mut Instance<M>,
+    call: Call,
+    kind: c_int,
+    value: Out<Boolean>,
+) -> Outcome {
     let read = |inst: &Instance<M>, call| inst.status_boolean(call, kind).map(Boolean::from);
-    status_as(c, Call::GetBooleanStatus, value, read)
+    status_as(inst, call, value, read)
 }
 
 /// A status call with a value: `read` of the instance written to `*value`.
 fn status_as<M: Model, C>(
-    c: Handle<M>,
+    inst: &mut Instance<M>,
     call: Call,
     value: Out<C>,
     read: impl FnOnce(&Instance<M>, Call) -> Result<C, Status>,
-) -> c_int {
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        if !value.is_writable() {
-            return Err(inst.error(call, "argument value is NULL"));
-        }
-        value.write(read(inst, call)?);
-        Ok(Status::Ok)
-    };
-    c.with(call, body)
+) -> Outcome {
+    if !value.is_writable() {
+        return Err(inst.error(call, "argument value is NULL"));
+    }
+    value.write(read(inst, call)?);
+    Ok(Status::Ok)
 }
 
 /// `fmi2GetStatus`, `fmi2GetIntegerStatus`, `fmi2GetStringStatus`.
-pub fn other_status<M: Model>(c: Handle<M>, call: Call, kind: c_int, value: Unread) -> c_int {
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        if value.is_null() {
-            return Err(inst.error(call, "argument value is NULL"));
-        }
-        Ok(inst.status_none(call, kind))
-    };
-    c.with(call, body)
+pub fn other_status<M: Model>(
+    inst: &mut Instance<M>,
+    call: Call,
+    kind: c_int,
+    value: Unread,
+) -> Outcome {
+    if value.is_null() {
+        return Err(inst.error(call, "argument value is NULL"));
+    }
+    Ok(inst.status_none(call, kind))
 }

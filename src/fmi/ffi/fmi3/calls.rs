@@ -18,7 +18,7 @@ use super::Boolean3;
 use crate::fmi::description::ValueRef;
 use crate::fmi::ffi::adapters;
 use crate::fmi::ffi::args::{CArray, CArrayMut, CText, CTexts, Counted, Out, Unread};
-use crate::fmi::ffi::handle::{Handle, new_component};
+use crate::fmi::ffi::handle::new_component;
 use crate::fmi::ffi::logger::{CLogger3, NullSink};
 use crate::fmi::ffi::{Component, Outcome};
 use crate::fmi::instance::Instance;
@@ -27,9 +27,9 @@ use crate::fmi::model::Model;
 use crate::fmi::state_machine::{Call, Interface, Standard};
 
 pub use crate::fmi::ffi::adapters::{
-    completed_integrator_step, deserialize_fmu_state, free_fmu_state, free_instance, get,
-    get_boolean, get_fmu_state, mode, serialize_fmu_state, serialized_fmu_state_size, set,
-    set_boolean, set_continuous_states, set_fmu_state, set_time, simple, vector,
+    completed_integrator_step, deserialize_fmu_state, free_fmu_state, get, get_boolean,
+    get_fmu_state, mode, serialize_fmu_state, serialized_fmu_state_size, set, set_boolean,
+    set_continuous_states, set_fmu_state, set_time, simple, vector,
 };
 
 /// `fmi3InstantiateCoSimulation` and `fmi3InstantiateModelExchange`: NULL when the strings or the
@@ -94,166 +94,148 @@ pub fn instantiate_scheduled<M: Model>(logger: Option<CLogger3>) -> Component {
 
 /// `fmi3EnterInitializationMode`: the experiment's times, then initialization mode.
 pub fn enter_initialization_mode<M: Model>(
-    c: Handle<M>,
+    inst: &mut Instance<M>,
+    call: Call,
     start: f64,
     stop_defined: Boolean3,
     stop: f64,
-) -> c_int {
-    let call = Call::EnterInitializationMode;
-    let body = |inst: &mut Instance<M>| -> Status {
-        inst.trace(call, || {
-            format!("startTime={start}, stopTimeDefined={stop_defined}, stopTime={stop}")
-        });
-        inst.enter_initialization_mode_with(start, (stop_defined != 0).then_some(stop))
-    };
-    c.with(call, body)
+) -> Status {
+    inst.trace(call, || {
+        format!("startTime={start}, stopTimeDefined={stop_defined}, stopTime={stop}")
+    });
+    inst.enter_initialization_mode_with(start, (stop_defined != 0).then_some(stop))
 }
 
-/// A refused call whose `nValues` is not `nValueReferences`.
-fn count_mismatch<M: Model>(c: Handle<M>, call: Call, n_vr: usize, n: usize) -> c_int {
-    let body = |inst: &mut Instance<M>| -> Status {
-        inst.error(
-            call,
-            format_args!(
-                "nValues = {n}, but nValueReferences = {n_vr} (the variables are scalars: one value each)"
-            ),
-        )
-    };
-    c.with(call, body)
+/// Refuses a call whose `nValues` is not `nValueReferences`.
+fn same_count<M: Model>(inst: &Instance<M>, call: Call, n_vr: usize, n: usize) -> Outcome {
+    if n == n_vr {
+        return Ok(Status::Ok);
+    }
+    Err(inst.error(
+        call,
+        format_args!(
+            "nValues = {n}, but nValueReferences = {n_vr} (the variables are scalars: one value each)"
+        ),
+    ))
 }
 
 /// `fmi3GetFloat64`, `fmi3GetInt32`, `fmi3GetBoolean` and their `Set`: `access` (the shared
 /// [`get`], [`get_boolean`], [`set`], [`set_boolean`]) of `vr[]` and `values`, when `values` has
 /// one value per reference.
 pub fn counted<M: Model, A: Counted>(
-    c: Handle<M>,
+    inst: &mut Instance<M>,
     call: Call,
-    access: impl FnOnce(Handle<M>, Call, CArray<ValueRef>, A) -> c_int,
+    access: impl FnOnce(&mut Instance<M>, Call, CArray<ValueRef>, A) -> Outcome,
     vr: CArray<ValueRef>,
     values: A,
-) -> c_int {
-    if values.count() != vr.count() {
-        return count_mismatch::<M>(c, call, vr.count(), values.count());
-    }
-    access(c, call, vr, values)
+) -> Outcome {
+    same_count(inst, call, vr.count(), values.count())?;
+    access(inst, call, vr, values)
 }
 
 /// `fmi3GetString`, `fmi3SetString`: the models have no String variables.
 pub fn string_access<M: Model>(
-    c: Handle<M>,
+    inst: &mut Instance<M>,
     call: Call,
     vr: CArray<ValueRef>,
     values: Unread,
     n: usize,
-) -> c_int {
-    if n != vr.count() {
-        return count_mismatch::<M>(c, call, vr.count(), n);
-    }
-    adapters::string_access::<M>(c, call, vr, values)
+) -> Outcome {
+    same_count(inst, call, vr.count(), n)?;
+    adapters::string_access(inst, call, vr, values)
 }
 
 /// A function for what these FMUs do not have: the state check, then a logged `Error`.
-pub fn unsupported<M: Model>(c: Handle<M>, call: Call, why: &'static str) -> c_int {
-    c.with(call, |inst| inst.unsupported(call, why))
+pub fn unsupported<M: Model>(inst: &mut Instance<M>, call: Call, why: &'static str) -> Status {
+    inst.unsupported(call, why)
 }
 
-/// `fmi3DoStep`: the step, then its outputs: no event, no termination, no early return, and the
-/// time the instance reached as `lastSuccessfulTime`.
+/// `fmi3DoStep`: the step, then its outputs: no event, no termination, no early return (`flags`:
+/// `eventHandlingNeeded`, `terminateSimulation`, `earlyReturn`), and the time the instance
+/// reached as `lastSuccessfulTime`.
 pub fn do_step<M: Model>(
-    c: Handle<M>,
+    inst: &mut Instance<M>,
+    call: Call,
     t: f64,
     h: f64,
-    event_handling_needed: Out<Boolean3>,
-    terminate_simulation: Out<Boolean3>,
-    early_return: Out<Boolean3>,
+    flags: [Out<Boolean3>; 3],
     last_successful_time: Out<f64>,
-) -> c_int {
-    let call = Call::DoStep;
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        inst.trace(call, || {
-            format!("currentCommunicationPoint={t}, communicationStepSize={h}")
-        });
-        if !(event_handling_needed.is_writable()
-            && terminate_simulation.is_writable()
-            && early_return.is_writable()
-            && last_successful_time.is_writable())
-        {
-            return Err(inst.error(
-                call,
-                "argument eventHandlingNeeded, terminateSimulation, earlyReturn or lastSuccessfulTime is NULL or misaligned",
-            ));
-        }
-        let status = inst.do_step(t, h);
-        event_handling_needed.write(0);
-        terminate_simulation.write(0);
-        early_return.write(0);
-        last_successful_time.write(inst.time());
-        Ok(status)
-    };
-    c.with(call, body)
+) -> Outcome {
+    inst.trace(call, || {
+        format!("currentCommunicationPoint={t}, communicationStepSize={h}")
+    });
+    if !(flags.iter().all(Out::is_writable) && last_successful_time.is_writable()) {
+        return Err(inst.error(
+            call,
+            "argument eventHandlingNeeded, terminateSimulation, earlyReturn or lastSuccessfulTime is NULL or misaligned",
+        ));
+    }
+    let status = inst.do_step(t, h);
+    for flag in flags {
+        flag.write(0);
+    }
+    last_successful_time.write(inst.time());
+    Ok(status)
 }
 
 /// `fmi3GetOutputDerivatives`.
 pub fn get_output_derivatives<M: Model>(
-    c: Handle<M>,
+    inst: &mut Instance<M>,
+    call: Call,
     vr: CArray<ValueRef>,
     order: CArray<i32>,
     out: CArrayMut<f64>,
-) -> c_int {
-    let call = Call::GetOutputDerivatives;
-    if out.count() != vr.count() {
-        return count_mismatch::<M>(c, call, vr.count(), out.count());
-    }
-    adapters::get_output_derivatives::<M>(c, vr, order, out)
+) -> Outcome {
+    same_count(inst, call, vr.count(), out.count())?;
+    adapters::get_output_derivatives(inst, call, vr, order, out)
 }
 
 /// `fmi3UpdateDiscreteStates`: `fmi2NewDiscreteStates` with one output per field.
 pub fn update_discrete_states<M: Model>(
-    c: Handle<M>,
+    inst: &mut Instance<M>,
+    call: Call,
     flags: [Out<Boolean3>; 5],
     next_time: Out<f64>,
-) -> c_int {
-    let call = Call::UpdateDiscreteStates;
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        inst.trace(call, String::new);
-        if !(flags.iter().all(Out::is_writable) && next_time.is_writable()) {
-            return Err(inst.error(
-                call,
-                "an output argument (discreteStatesNeedUpdate ... nextEventTime) is NULL or misaligned",
-            ));
-        }
-        let event = inst.new_discrete_states()?;
-        let values = [
-            event.new_discrete_states_needed,
-            event.terminate_simulation,
-            event.nominals_of_continuous_states_changed,
-            event.values_of_continuous_states_changed,
-            event.next_event_time.is_some(),
-        ];
-        for (p, v) in flags.into_iter().zip(values) {
-            p.write(Boolean3::from(v));
-        }
-        next_time.write(event.next_event_time.unwrap_or(0.0));
-        Ok(Status::Ok)
-    };
-    c.with(call, body)
+) -> Outcome {
+    inst.trace(call, String::new);
+    if !(flags.iter().all(Out::is_writable) && next_time.is_writable()) {
+        return Err(inst.error(
+            call,
+            "an output argument (discreteStatesNeedUpdate ... nextEventTime) is NULL or misaligned",
+        ));
+    }
+    let event = inst.new_discrete_states()?;
+    let values = [
+        event.new_discrete_states_needed,
+        event.terminate_simulation,
+        event.nominals_of_continuous_states_changed,
+        event.values_of_continuous_states_changed,
+        event.next_event_time.is_some(),
+    ];
+    for (p, v) in flags.into_iter().zip(values) {
+        p.write(Boolean3::from(v));
+    }
+    next_time.write(event.next_event_time.unwrap_or(0.0));
+    Ok(Status::Ok)
 }
 
 /// `fmi3GetNumberOfContinuousStates`, `fmi3GetNumberOfEventIndicators`.
-pub fn number_of<M: Model>(c: Handle<M>, call: Call, out: Out<usize>) -> c_int {
-    let body = |inst: &mut Instance<M>| -> Outcome {
-        inst.trace(call, String::new);
-        let n = inst.number_of(call)?;
-        if out.write(n) {
-            Ok(Status::Ok)
-        } else {
-            Err(inst.error(call, "the output argument is NULL or misaligned"))
-        }
-    };
-    c.with(call, body)
+pub fn number_of<M: Model>(inst: &mut Instance<M>, call: Call, out: Out<usize>) -> Outcome {
+    inst.trace(call, String::new);
+    let n = inst.number_of(call)?;
+    if out.write(n) {
+        Ok(Status::Ok)
+    } else {
+        Err(inst.error(call, "the output argument is NULL or misaligned"))
+    }
 }
 
 /// `fmi3SetDebugLogging`.
-pub fn set_debug_logging<M: Model>(c: Handle<M>, on: Boolean3, categories: CTexts) -> c_int {
-    adapters::set_debug_logging::<M>(c, c_int::from(on != 0), categories)
+pub fn set_debug_logging<M: Model>(
+    inst: &mut Instance<M>,
+    call: Call,
+    on: Boolean3,
+    categories: CTexts,
+) -> Outcome {
+    adapters::set_debug_logging(inst, call, c_int::from(on != 0), categories)
 }
