@@ -211,44 +211,38 @@ fn cases() -> Vec<Case> {
             config,
         })
     };
-    for h in steps {
-        add(
-            "doStep",
-            Unit::Plant,
-            format!("h={}", fmt_h(h)),
-            Op::DoStep(h),
-            default,
-        );
-    }
-    for h in steps {
-        let sfc = Config {
+    // The controller's configurations, each named as its labels start.
+    let mut controller = vec![(
+        "SFC ".to_string(),
+        Config {
             output_feedback: false,
             ..default
-        };
-        add(
-            "doStep",
-            Unit::Controller,
-            format!("SFC h={}", fmt_h(h)),
-            Op::DoStep(h),
-            sfc,
-        );
-        for eps in [0.01, 0.001] {
-            for order in 0..=3 {
-                let config = Config {
-                    eps,
-                    order,
-                    ..default
-                };
-                let label = format!("OFC eps={eps} order {order} h={}", fmt_h(h));
-                add("doStep", Unit::Controller, label, Op::DoStep(h), config);
-            }
+        },
+    )];
+    for eps in [0.01, 0.001] {
+        for order in 0..=3 {
             let config = Config {
                 eps,
-                derivatives: true,
+                order,
                 ..default
             };
-            let label = format!("OFC eps={eps} input derivatives h={}", fmt_h(h));
-            add("doStep", Unit::Controller, label, Op::DoStep(h), config);
+            controller.push((format!("OFC eps={eps} order {order} "), config));
+        }
+        let config = Config {
+            eps,
+            derivatives: true,
+            ..default
+        };
+        controller.push((format!("OFC eps={eps} input derivatives "), config));
+    }
+    // The plant's doSteps at each h, then the controller's, each h in all its configurations.
+    let plant = vec![(String::new(), default)];
+    for (unit, configurations) in [(Unit::Plant, plant), (Unit::Controller, controller)] {
+        for h in steps {
+            for (name, config) in &configurations {
+                let label = format!("{name}h={}", fmt_h(h));
+                add("doStep", unit, label, Op::DoStep(h), *config);
+            }
         }
     }
     for eps in [0.01, 0.001] {
@@ -263,76 +257,53 @@ fn cases() -> Vec<Case> {
         );
     }
     let ofc = default;
-    add(
-        "getReal",
-        Unit::Plant,
-        "1 output (theta1)".into(),
-        Op::GetReal(&PLANT_OUTPUTS[..1]),
-        ofc,
-    );
-    add(
-        "getReal",
-        Unit::Plant,
-        "all 9 outputs".into(),
-        Op::GetReal(&PLANT_OUTPUTS),
-        ofc,
-    );
-    add(
-        "getReal",
-        Unit::Controller,
-        "1 output (u)".into(),
-        Op::GetReal(&CONTROLLER_OUTPUTS[..1]),
-        ofc,
-    );
-    add(
-        "getReal",
-        Unit::Controller,
-        "all 7 outputs".into(),
-        Op::GetReal(&CONTROLLER_OUTPUTS),
-        ofc,
-    );
-    add(
-        "setReal",
-        Unit::Plant,
-        "1 input (tau)".into(),
-        Op::SetReal(&PLANT_INPUTS[..1]),
-        ofc,
-    );
-    add(
-        "setReal",
-        Unit::Plant,
-        "all 2 inputs".into(),
-        Op::SetReal(&PLANT_INPUTS),
-        ofc,
-    );
-    add(
-        "setReal",
-        Unit::Controller,
-        "1 input (y)".into(),
-        Op::SetReal(&CONTROLLER_INPUTS[..1]),
-        ofc,
-    );
-    add(
-        "setReal",
-        Unit::Controller,
-        "all 5 inputs".into(),
-        Op::SetReal(&CONTROLLER_INPUTS),
-        ofc,
-    );
-    add(
-        "getRealOutputDerivatives",
-        Unit::Plant,
-        "theta1 orders 1..3".into(),
-        Op::OutputDerivatives,
-        ofc,
-    );
-    add(
-        "setRealInputDerivatives",
-        Unit::Controller,
-        "y orders 1..3".into(),
-        Op::InputDerivatives,
-        ofc,
-    );
+    // The exchanges of one value and of all, in the output-feedback configuration.
+    type Exchange = fn(&'static [ValueRef]) -> Op;
+    let get_set: [(&str, &str, Exchange, _); 2] = [
+        (
+            "getReal",
+            "output",
+            Op::GetReal,
+            [
+                (Unit::Plant, &PLANT_OUTPUTS[..], "theta1"),
+                (Unit::Controller, &CONTROLLER_OUTPUTS[..], "u"),
+            ],
+        ),
+        (
+            "setReal",
+            "input",
+            Op::SetReal,
+            [
+                (Unit::Plant, &PLANT_INPUTS[..], "tau"),
+                (Unit::Controller, &CONTROLLER_INPUTS[..], "y"),
+            ],
+        ),
+    ];
+    for (group, noun, op, units) in get_set {
+        for (unit, vrs, first) in units {
+            let one = format!("1 {noun} ({first})");
+            add(group, unit, one, op(&vrs[..1]), ofc);
+            let all = format!("all {} {noun}s", vrs.len());
+            add(group, unit, all, op(vrs), ofc);
+        }
+    }
+    let derivatives = [
+        (
+            "getRealOutputDerivatives",
+            Unit::Plant,
+            "theta1",
+            Op::OutputDerivatives,
+        ),
+        (
+            "setRealInputDerivatives",
+            Unit::Controller,
+            "y",
+            Op::InputDerivatives,
+        ),
+    ];
+    for (group, unit, variable, op) in derivatives {
+        add(group, unit, format!("{variable} orders 1..3"), op, ofc);
+    }
     let closed = [
         ("OFC eps=0.01 order 3 h=1e-4", 1e-4, ofc),
         (
