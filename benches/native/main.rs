@@ -367,13 +367,7 @@ struct Prepared {
     ffi3: Option<Loop<Ffi3, Ffi3>>,
     inst: Loop<Inst<FlexibleJointPlant>, Inst<SmcHgoController>>,
     direct: Loop<Direct<FlexibleJointPlant>, Direct<SmcHgoController>>,
-    batch: u64,
-    samples: [Vec<f64>; 4],
-    /// Allocations are counted once the batch is calibrated and every side warmed up.
-    counting: bool,
-    /// Heap allocations and calls counted on the runtime (1) and model (2) sides.
-    allocations: [usize; 3],
-    calls: [u64; 3],
+    tally: measure::Tally,
 }
 
 impl Prepared {
@@ -404,14 +398,10 @@ impl Prepared {
             ffi3,
             inst,
             direct,
-            batch: 0,
-            samples: Default::default(),
-            counting: false,
-            allocations: [0; 3],
-            calls: [0; 3],
+            tally: Default::default(),
         };
-        p.batch = measure::calibrate(&mut p, target);
-        p.counting = true;
+        p.tally.batch = measure::calibrate(&mut p, target);
+        p.tally.counting = true;
         p
     }
 }
@@ -423,20 +413,12 @@ impl measure::Sides for Prepared {
 
     fn run(&mut self, side: usize, n: u64) {
         let (op, unit) = (self.case.op, self.case.unit);
-        match side {
+        self.tally.run(side, n, || match side {
             0 => run(op, unit, &mut self.ffi, n),
             3 => run(op, unit, self.ffi3.as_mut().expect("an FMI 3.0 side"), n),
-            1 if self.counting => {
-                self.allocations[1] += no_alloc::allocations(|| run(op, unit, &mut self.inst, n));
-                self.calls[1] += n;
-            }
             1 => run(op, unit, &mut self.inst, n),
-            _ if self.counting => {
-                self.allocations[2] += no_alloc::allocations(|| run(op, unit, &mut self.direct, n));
-                self.calls[2] += n;
-            }
             _ => run(op, unit, &mut self.direct, n),
-        }
+        });
     }
 }
 
@@ -739,16 +721,16 @@ fn main() {
     let per_pass = args.runs.div_ceil(PASSES);
     for _ in 0..PASSES {
         for p in prepared.iter_mut() {
-            let batch = p.batch;
-            let mut samples = std::mem::take(&mut p.samples);
+            let batch = p.tally.batch;
+            let mut samples = std::mem::take(&mut p.tally.samples);
             measure::sample(p, batch, per_pass, &mut samples);
-            p.samples = samples;
+            p.tally.samples = samples;
         }
         for p in me_prepared.iter_mut() {
-            let batch = p.batch;
-            let mut samples = std::mem::take(&mut p.samples);
+            let batch = p.tally.batch;
+            let mut samples = std::mem::take(&mut p.tally.samples);
             measure::sample(p, batch, per_pass, &mut samples);
-            p.samples = samples;
+            p.tally.samples = samples;
         }
         for p in py_prepared.iter_mut() {
             let batch = p.batch;
@@ -761,6 +743,13 @@ fn main() {
     let counter_works = no_alloc::allocations(|| drop(black_box(Vec::<u8>::with_capacity(8)))) == 1;
     let mut allocations = serde_json::Map::new();
     let mut allocation_calls = serde_json::Map::new();
+    // The heap allocations and calls of a case, summed per group.
+    let mut count = |group: &str, (n, calls): (usize, u64)| {
+        for (map, n) in [(&mut allocations, n as u64), (&mut allocation_calls, calls)] {
+            let slot = map.entry(group).or_insert(json!(0));
+            *slot = json!(slot.as_u64().unwrap_or(0) + n);
+        }
+    };
     for mut p in prepared {
         let outputs = [p.ffi.outputs(), p.inst.outputs(), p.direct.outputs()];
         let same = outputs.iter().all(|o| {
@@ -782,63 +771,20 @@ fn main() {
                 outputs[0]
             );
         }
-        let runs = p.samples[0].len();
-        let [ffi_ns, inst_ns, direct_ns, fmi3_ns] =
-            std::mem::take(&mut p.samples).map(measure::median_of_some);
-        let (ffi_ns, inst_ns, direct_ns) = (ffi_ns.unwrap(), inst_ns.unwrap(), direct_ns.unwrap());
-        let ratio = ffi_ns / direct_ns;
         let case = &p.case;
-        println!(
-            "{:<26} {:<19} {:<40} {:>10.1} {:>10.1} {:>10.1} {:>6.2} {:>10}{}",
-            case.group,
-            case.unit.name(),
-            case.label,
-            ffi_ns,
-            inst_ns,
-            direct_ns,
-            ratio,
-            fmi3_ns.map_or("-".into(), |ns| format!("{ns:.1}")),
-            if same { "" } else { "  (outputs differ!)" }
-        );
-        entries.push(json!({
-            "group": case.group,
-            "fmu": case.unit.name(),
-            "case": case.label,
-            "h": case.h(),
-            "ffi_ns": ffi_ns,
-            "direct_ns": direct_ns,
-            "ratio": ratio,
-            "runs": runs,
-            "instance_ns": inst_ns,
-            "batch": p.batch,
-            "same_outputs": same,
-            "allocations_runtime": p.allocations[1],
-            "allocations_model": p.allocations[2],
-            "counted_calls": p.calls[1],
-        }));
-        if let Some(fmi3_ns) = fmi3_ns {
-            let entry = entries.last_mut().expect("just pushed");
-            entry["fmi3_ns"] = json!(fmi3_ns);
-            entry["fmi3_ratio"] = json!(fmi3_ns / direct_ns);
-            entry["fmi3_same_outputs"] = json!(true);
-        }
-        for (map, n) in [
-            (&mut allocations, p.allocations[1] + p.allocations[2]),
-            (&mut allocation_calls, (p.calls[1] + p.calls[2]) as usize),
-        ] {
-            let slot = map.entry(case.group).or_insert(json!(0));
-            *slot = json!(slot.as_u64().unwrap_or(0) + n as u64);
-        }
+        let (mut entry, line) = p
+            .tally
+            .report(case.group, case.unit.name(), &case.label, same);
+        entry["h"] = json!(case.h());
+        println!("{line}");
+        entries.push(entry);
+        count(case.group, p.tally.counted());
     }
     for mut p in me_prepared {
         let (entry, line) = p.entry();
         println!("{line}");
         entries.push(entry);
-        let (n, calls) = p.counted();
-        for (map, n) in [(&mut allocations, n as u64), (&mut allocation_calls, calls)] {
-            let slot = map.entry("modelExchange").or_insert(json!(0));
-            *slot = json!(slot.as_u64().unwrap_or(0) + n);
-        }
+        count("modelExchange", p.tally.counted());
     }
     for mut p in py_prepared {
         let max_difference = p.max_difference();

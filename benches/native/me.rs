@@ -25,7 +25,7 @@ use crate::api::{Ffi, Library};
 use crate::api3::{Ffi3, Library3};
 use crate::drivers::{CONTROLLER_INPUTS, Config, Direct, Inst};
 use crate::master::{Fmu, Rhs, STATES};
-use crate::{Unit, closed_loop, measure, no_alloc};
+use crate::{Unit, closed_loop, measure};
 
 /// States along the closed loop the evaluations cycle through (a power of 2: a cheap index).
 const POINTS: usize = 16;
@@ -167,11 +167,7 @@ pub struct MePrepared {
     inst_c: Side<Inst<SmcHgoController>>,
     direct: Side<Direct<FlexibleJointPlant>>,
     direct_c: Side<Direct<SmcHgoController>>,
-    pub batch: u64,
-    pub samples: [Vec<f64>; 4],
-    counting: bool,
-    allocations: [usize; 3],
-    calls: [u64; 3],
+    pub tally: measure::Tally,
 }
 
 fn ffi_of(case: &MeCase, plant_lib: Library, ctrl_lib: Library) -> Ffi {
@@ -208,14 +204,10 @@ impl MePrepared {
             direct_c: set_up(Direct::new(), &case.as_ctrl(), &tr),
             case,
             states: tr.states,
-            batch: 0,
-            samples: Default::default(),
-            counting: false,
-            allocations: [0; 3],
-            calls: [0; 3],
+            tally: Default::default(),
         };
-        p.batch = measure::calibrate(&mut p, target);
-        p.counting = true;
+        p.tally.batch = measure::calibrate(&mut p, target);
+        p.tally.counting = true;
         p
     }
 
@@ -264,60 +256,20 @@ impl MePrepared {
                 self.ffi.k
             );
         }
-        let runs = self.samples[0].len();
-        let [ffi_ns, inst_ns, direct_ns, fmi3_ns] =
-            std::mem::take(&mut self.samples).map(measure::median_of_some);
-        let (ffi_ns, inst_ns, direct_ns) = (ffi_ns.unwrap(), inst_ns.unwrap(), direct_ns.unwrap());
-        let ratio = ffi_ns / direct_ns;
         let case = &self.case;
-        let line = format!(
-            "{:<26} {:<19} {:<40} {:>10.1} {:>10.1} {:>10.1} {:>6.2} {:>10}{}",
-            "modelExchange",
-            case.unit.name(),
-            case.label,
-            ffi_ns,
-            inst_ns,
-            direct_ns,
-            ratio,
-            fmi3_ns.map_or("-".into(), |ns| format!("{ns:.1}")),
-            if same { "" } else { "  (outputs differ!)" }
-        );
-        let mut entry = json!({
-            "group": "modelExchange",
-            "fmu": case.unit.name(),
-            "case": case.label,
-            "h": null,
-            "calls": CALLS,
-            "ffi_ns": ffi_ns,
-            "direct_ns": direct_ns,
-            "ratio": ratio,
-            "runs": runs,
-            "instance_ns": inst_ns,
-            "batch": self.batch,
-            "same_outputs": same,
-            "allocations_runtime": self.allocations[1],
-            "allocations_model": self.allocations[2],
-            "counted_calls": self.calls[1],
-        });
-        if let Some(fmi3_ns) = fmi3_ns {
+        let (mut entry, line) =
+            self.tally
+                .report("modelExchange", case.unit.name(), &case.label, same);
+        entry["h"] = Value::Null;
+        entry["calls"] = json!(CALLS);
+        if self.ffi3.is_some() {
             entry["calls_fmi3"] = json!(CALLS3);
-            entry["fmi3_ns"] = json!(fmi3_ns);
-            entry["fmi3_ratio"] = json!(fmi3_ns / direct_ns);
-            entry["fmi3_same_outputs"] = json!(true);
         }
         if !self.plant() {
             entry["output_feedback"] = json!(case.output_feedback);
             entry["eps"] = json!(case.eps);
         }
         (entry, line)
-    }
-
-    /// Heap allocations and evaluations counted on the runtime and model sides.
-    pub fn counted(&self) -> (usize, u64) {
-        (
-            self.allocations[1] + self.allocations[2],
-            self.calls[1] + self.calls[2],
-        )
     }
 }
 
@@ -355,13 +307,7 @@ impl measure::Sides for MePrepared {
             (_, true) => run(&mut self.direct, states, n),
             (_, false) => run(&mut self.direct_c, states, n),
         };
-        if (1..3).contains(&side) && self.counting {
-            let allocations = no_alloc::allocations(|| go(side));
-            self.allocations[side] += allocations;
-            self.calls[side] += n;
-        } else {
-            go(side);
-        }
+        self.tally.run(side, n, || go(side));
     }
 }
 
