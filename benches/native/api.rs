@@ -11,57 +11,34 @@ use sfjrm::fmi::ffi::fmi2::{CallbackFunctions, EventInfo, LoggerFn};
 
 use crate::master::{Fmu, Rhs, STATES};
 
-type Instantiate = unsafe extern "C" fn(
-    *const c_char,
-    c_int,
-    *const c_char,
-    *const c_char,
-    *const CallbackFunctions,
-    c_int,
-    c_int,
-) -> Component;
-type FreeInstance = unsafe extern "C" fn(Component);
-type SetupExperiment = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> c_int;
-type Simple = unsafe extern "C" fn(Component) -> c_int;
-type GetReal = unsafe extern "C" fn(Component, *const ValueRef, usize, *mut f64) -> c_int;
-type SetReal = unsafe extern "C" fn(Component, *const ValueRef, usize, *const f64) -> c_int;
-type SetInt = unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int) -> c_int;
-type Derivatives =
-    unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int, *const f64) -> c_int;
-type OutputDerivatives =
-    unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int, *mut f64) -> c_int;
-type DoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> c_int;
-type SetTime = unsafe extern "C" fn(Component, f64) -> c_int;
-type SetStates = unsafe extern "C" fn(Component, *const f64, usize) -> c_int;
-type GetVector = unsafe extern "C" fn(Component, *mut f64, usize) -> c_int;
-type NewDiscreteStates = unsafe extern "C" fn(Component, *mut EventInfo) -> c_int;
-
-/// The functions of one loaded FMU library.
-#[derive(Clone, Copy)]
-pub struct Library {
-    instantiate: Instantiate,
-    free_instance: FreeInstance,
-    setup_experiment: SetupExperiment,
-    enter_initialization_mode: Simple,
-    exit_initialization_mode: Simple,
-    get_real: GetReal,
-    set_real: SetReal,
-    set_integer: SetInt,
-    set_boolean: SetInt,
-    set_real_input_derivatives: Derivatives,
-    get_real_output_derivatives: OutputDerivatives,
-    do_step: DoStep,
-    /// The model-exchange functions, when the library has them (the PythonFMU plant has not).
-    me: Option<MeFunctions>,
+crate::dl::functions! {
+    /// The functions of one loaded FMU library.
+    pub struct Library {
+        instantiate: unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component = "fmi2Instantiate",
+        free_instance: unsafe extern "C" fn(Component) = "fmi2FreeInstance",
+        setup_experiment: unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> c_int = "fmi2SetupExperiment",
+        enter_initialization_mode: unsafe extern "C" fn(Component) -> c_int = "fmi2EnterInitializationMode",
+        exit_initialization_mode: unsafe extern "C" fn(Component) -> c_int = "fmi2ExitInitializationMode",
+        get_real: unsafe extern "C" fn(Component, *const ValueRef, usize, *mut f64) -> c_int = "fmi2GetReal",
+        set_real: unsafe extern "C" fn(Component, *const ValueRef, usize, *const f64) -> c_int = "fmi2SetReal",
+        set_integer: unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int) -> c_int = "fmi2SetInteger",
+        set_boolean: unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int) -> c_int = "fmi2SetBoolean",
+        set_real_input_derivatives: unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int, *const f64) -> c_int = "fmi2SetRealInputDerivatives",
+        get_real_output_derivatives: unsafe extern "C" fn(Component, *const ValueRef, usize, *const c_int, *mut f64) -> c_int = "fmi2GetRealOutputDerivatives",
+        do_step: unsafe extern "C" fn(Component, f64, f64, c_int) -> c_int = "fmi2DoStep",
+        /// The model-exchange functions, when the library has them (the PythonFMU plant has not).
+        me: Option<MeFunctions>,
+    }
 }
 
-#[derive(Clone, Copy)]
-struct MeFunctions {
-    new_discrete_states: NewDiscreteStates,
-    enter_continuous_time_mode: Simple,
-    set_time: SetTime,
-    set_continuous_states: SetStates,
-    get_derivatives: GetVector,
+crate::dl::functions! {
+    struct MeFunctions {
+        new_discrete_states: unsafe extern "C" fn(Component, *mut EventInfo) -> c_int = "fmi2NewDiscreteStates",
+        enter_continuous_time_mode: unsafe extern "C" fn(Component) -> c_int = "fmi2EnterContinuousTimeMode",
+        set_time: unsafe extern "C" fn(Component, f64) -> c_int = "fmi2SetTime",
+        set_continuous_states: unsafe extern "C" fn(Component, *const f64, usize) -> c_int = "fmi2SetContinuousStates",
+        get_derivatives: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int = "fmi2GetDerivatives",
+    }
 }
 
 /// The messages are not needed here; a warning is expected for large steps (see the README).
@@ -85,68 +62,11 @@ fn logger() -> LoggerFn {
 }
 
 impl Library {
-    /// # Safety
-    /// `symbol` resolves names in an FMI 2.0 library, whose functions have the signatures of
-    /// fmi2Functions.h.
-    unsafe fn model_exchange_functions(
-        symbol: &dyn Fn(&str) -> Result<*mut c_void, String>,
-    ) -> Result<MeFunctions, String> {
-        // SAFETY: each symbol is the FMI 2.0 function of that name (the contract above).
-        unsafe {
-            Ok(MeFunctions {
-                new_discrete_states: std::mem::transmute::<*mut c_void, NewDiscreteStates>(symbol(
-                    "fmi2NewDiscreteStates",
-                )?),
-                enter_continuous_time_mode: std::mem::transmute::<*mut c_void, Simple>(symbol(
-                    "fmi2EnterContinuousTimeMode",
-                )?),
-                set_time: std::mem::transmute::<*mut c_void, SetTime>(symbol("fmi2SetTime")?),
-                set_continuous_states: std::mem::transmute::<*mut c_void, SetStates>(symbol(
-                    "fmi2SetContinuousStates",
-                )?),
-                get_derivatives: std::mem::transmute::<*mut c_void, GetVector>(symbol(
-                    "fmi2GetDerivatives",
-                )?),
-            })
-        }
-    }
-
     /// `dlopen` the library at `path` and resolve the functions the benchmark calls.
     pub fn open(path: &Path) -> Result<Library, String> {
-        let symbol = crate::dl::open(path)?;
         // SAFETY: each symbol is the FMI 2.0 function of that name, whose C signature is the
-        // pointer type it is cast to (the declarations of fmi2Functions.h).
-        unsafe {
-            Ok(Library {
-                instantiate: std::mem::transmute::<*mut c_void, Instantiate>(symbol(
-                    "fmi2Instantiate",
-                )?),
-                free_instance: std::mem::transmute::<*mut c_void, FreeInstance>(symbol(
-                    "fmi2FreeInstance",
-                )?),
-                setup_experiment: std::mem::transmute::<*mut c_void, SetupExperiment>(symbol(
-                    "fmi2SetupExperiment",
-                )?),
-                enter_initialization_mode: std::mem::transmute::<*mut c_void, Simple>(symbol(
-                    "fmi2EnterInitializationMode",
-                )?),
-                exit_initialization_mode: std::mem::transmute::<*mut c_void, Simple>(symbol(
-                    "fmi2ExitInitializationMode",
-                )?),
-                get_real: std::mem::transmute::<*mut c_void, GetReal>(symbol("fmi2GetReal")?),
-                set_real: std::mem::transmute::<*mut c_void, SetReal>(symbol("fmi2SetReal")?),
-                set_integer: std::mem::transmute::<*mut c_void, SetInt>(symbol("fmi2SetInteger")?),
-                set_boolean: std::mem::transmute::<*mut c_void, SetInt>(symbol("fmi2SetBoolean")?),
-                set_real_input_derivatives: std::mem::transmute::<*mut c_void, Derivatives>(
-                    symbol("fmi2SetRealInputDerivatives")?,
-                ),
-                get_real_output_derivatives: std::mem::transmute::<*mut c_void, OutputDerivatives>(
-                    symbol("fmi2GetRealOutputDerivatives")?,
-                ),
-                do_step: std::mem::transmute::<*mut c_void, DoStep>(symbol("fmi2DoStep")?),
-                me: Library::model_exchange_functions(&symbol).ok(),
-            })
-        }
+        // pointer type of its field (the declarations of fmi2Functions.h).
+        unsafe { crate::dl::open(path) }
     }
 }
 

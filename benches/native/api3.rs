@@ -18,83 +18,26 @@ use sfjrm::fmi::ffi::fmi3::{Boolean3, LogMessage3};
 
 use crate::master::{Fmu, Rhs, STATES};
 
-type InstantiateCs = unsafe extern "C" fn(
-    *const c_char,
-    *const c_char,
-    *const c_char,
-    Boolean3,
-    Boolean3,
-    Boolean3,
-    Boolean3,
-    *const ValueRef,
-    usize,
-    *mut c_void,
-    Option<LogMessage3>,
-    *mut c_void,
-) -> Component;
-type InstantiateMe = unsafe extern "C" fn(
-    *const c_char,
-    *const c_char,
-    *const c_char,
-    Boolean3,
-    Boolean3,
-    *mut c_void,
-    Option<LogMessage3>,
-) -> Component;
-type FreeInstance = unsafe extern "C" fn(Component);
-type EnterInitializationMode =
-    unsafe extern "C" fn(Component, Boolean3, f64, f64, Boolean3, f64) -> c_int;
-type Simple = unsafe extern "C" fn(Component) -> c_int;
-type GetFloat64 = unsafe extern "C" fn(Component, *const ValueRef, usize, *mut f64, usize) -> c_int;
-type SetFloat64 =
-    unsafe extern "C" fn(Component, *const ValueRef, usize, *const f64, usize) -> c_int;
-type SetInt32 = unsafe extern "C" fn(Component, *const ValueRef, usize, *const i32, usize) -> c_int;
-type SetBoolean =
-    unsafe extern "C" fn(Component, *const ValueRef, usize, *const Boolean3, usize) -> c_int;
-type OutputDerivatives =
-    unsafe extern "C" fn(Component, *const ValueRef, usize, *const i32, *mut f64, usize) -> c_int;
-type DoStep = unsafe extern "C" fn(
-    Component,
-    f64,
-    f64,
-    Boolean3,
-    *mut Boolean3,
-    *mut Boolean3,
-    *mut Boolean3,
-    *mut f64,
-) -> c_int;
-type UpdateDiscreteStates = unsafe extern "C" fn(
-    Component,
-    *mut Boolean3,
-    *mut Boolean3,
-    *mut Boolean3,
-    *mut Boolean3,
-    *mut Boolean3,
-    *mut f64,
-) -> c_int;
-type SetTime = unsafe extern "C" fn(Component, f64) -> c_int;
-type SetStates = unsafe extern "C" fn(Component, *const f64, usize) -> c_int;
-type GetVector = unsafe extern "C" fn(Component, *mut f64, usize) -> c_int;
-
-/// The FMI 3.0 functions of one loaded FMU library.
-#[derive(Clone, Copy)]
-pub struct Library3 {
-    instantiate_co_simulation: InstantiateCs,
-    instantiate_model_exchange: InstantiateMe,
-    free_instance: FreeInstance,
-    enter_initialization_mode: EnterInitializationMode,
-    exit_initialization_mode: Simple,
-    get_float64: GetFloat64,
-    set_float64: SetFloat64,
-    set_int32: SetInt32,
-    set_boolean: SetBoolean,
-    get_output_derivatives: OutputDerivatives,
-    do_step: DoStep,
-    update_discrete_states: UpdateDiscreteStates,
-    enter_continuous_time_mode: Simple,
-    set_time: SetTime,
-    set_continuous_states: SetStates,
-    get_continuous_state_derivatives: GetVector,
+crate::dl::functions! {
+    /// The FMI 3.0 functions of one loaded FMU library.
+    pub struct Library3 {
+        instantiate_co_simulation: unsafe extern "C" fn(*const c_char, *const c_char, *const c_char, Boolean3, Boolean3, Boolean3, Boolean3, *const ValueRef, usize, *mut c_void, Option<LogMessage3>, *mut c_void) -> Component = "fmi3InstantiateCoSimulation",
+        instantiate_model_exchange: unsafe extern "C" fn(*const c_char, *const c_char, *const c_char, Boolean3, Boolean3, *mut c_void, Option<LogMessage3>) -> Component = "fmi3InstantiateModelExchange",
+        free_instance: unsafe extern "C" fn(Component) = "fmi3FreeInstance",
+        enter_initialization_mode: unsafe extern "C" fn(Component, Boolean3, f64, f64, Boolean3, f64) -> c_int = "fmi3EnterInitializationMode",
+        exit_initialization_mode: unsafe extern "C" fn(Component) -> c_int = "fmi3ExitInitializationMode",
+        get_float64: unsafe extern "C" fn(Component, *const ValueRef, usize, *mut f64, usize) -> c_int = "fmi3GetFloat64",
+        set_float64: unsafe extern "C" fn(Component, *const ValueRef, usize, *const f64, usize) -> c_int = "fmi3SetFloat64",
+        set_int32: unsafe extern "C" fn(Component, *const ValueRef, usize, *const i32, usize) -> c_int = "fmi3SetInt32",
+        set_boolean: unsafe extern "C" fn(Component, *const ValueRef, usize, *const Boolean3, usize) -> c_int = "fmi3SetBoolean",
+        get_output_derivatives: unsafe extern "C" fn(Component, *const ValueRef, usize, *const i32, *mut f64, usize) -> c_int = "fmi3GetOutputDerivatives",
+        do_step: unsafe extern "C" fn(Component, f64, f64, Boolean3, *mut Boolean3, *mut Boolean3, *mut Boolean3, *mut f64) -> c_int = "fmi3DoStep",
+        update_discrete_states: unsafe extern "C" fn(Component, *mut Boolean3, *mut Boolean3, *mut Boolean3, *mut Boolean3, *mut Boolean3, *mut f64) -> c_int = "fmi3UpdateDiscreteStates",
+        enter_continuous_time_mode: unsafe extern "C" fn(Component) -> c_int = "fmi3EnterContinuousTimeMode",
+        set_time: unsafe extern "C" fn(Component, f64) -> c_int = "fmi3SetTime",
+        set_continuous_states: unsafe extern "C" fn(Component, *const f64, usize) -> c_int = "fmi3SetContinuousStates",
+        get_continuous_state_derivatives: unsafe extern "C" fn(Component, *mut f64, usize) -> c_int = "fmi3GetContinuousStateDerivatives",
+    }
 }
 
 /// FMI 3.0's logger has no varargs: the messages are not needed here.
@@ -109,32 +52,9 @@ unsafe extern "C" fn quiet_logger(
 impl Library3 {
     /// `dlopen` the library at `path` and resolve the FMI 3.0 functions the benchmark calls.
     pub fn open(path: &Path) -> Result<Library3, String> {
-        let symbol = crate::dl::open(path)?;
-        macro_rules! f {
-            ($name:literal as $ty:ty) => {
-                // SAFETY: each symbol is the FMI 3.0 function of that name, whose C signature is
-                // the pointer type it is cast to (the declarations of fmi3Functions.h).
-                unsafe { std::mem::transmute::<*mut c_void, $ty>(symbol($name)?) }
-            };
-        }
-        Ok(Library3 {
-            instantiate_co_simulation: f!("fmi3InstantiateCoSimulation" as InstantiateCs),
-            instantiate_model_exchange: f!("fmi3InstantiateModelExchange" as InstantiateMe),
-            free_instance: f!("fmi3FreeInstance" as FreeInstance),
-            enter_initialization_mode: f!("fmi3EnterInitializationMode" as EnterInitializationMode),
-            exit_initialization_mode: f!("fmi3ExitInitializationMode" as Simple),
-            get_float64: f!("fmi3GetFloat64" as GetFloat64),
-            set_float64: f!("fmi3SetFloat64" as SetFloat64),
-            set_int32: f!("fmi3SetInt32" as SetInt32),
-            set_boolean: f!("fmi3SetBoolean" as SetBoolean),
-            get_output_derivatives: f!("fmi3GetOutputDerivatives" as OutputDerivatives),
-            do_step: f!("fmi3DoStep" as DoStep),
-            update_discrete_states: f!("fmi3UpdateDiscreteStates" as UpdateDiscreteStates),
-            enter_continuous_time_mode: f!("fmi3EnterContinuousTimeMode" as Simple),
-            set_time: f!("fmi3SetTime" as SetTime),
-            set_continuous_states: f!("fmi3SetContinuousStates" as SetStates),
-            get_continuous_state_derivatives: f!("fmi3GetContinuousStateDerivatives" as GetVector),
-        })
+        // SAFETY: each symbol is the FMI 3.0 function of that name, whose C signature is the
+        // pointer type of its field (the declarations of fmi3Functions.h).
+        unsafe { crate::dl::open(path) }
     }
 }
 
@@ -153,59 +73,72 @@ fn ok(call: &str, status: c_int) {
 impl Ffi3 {
     /// `fmi3InstantiateCoSimulation` (no event mode, no early return, no intermediate update).
     pub fn new(lib: Library3, name: &str, token: &str) -> Ffi3 {
-        let (c_name, c_token) = strings(name, token);
-        // SAFETY: valid strings; the logger is a function without state.
-        let c = unsafe {
-            (lib.instantiate_co_simulation)(
-                c_name.as_ptr(),
-                c_token.as_ptr(),
-                c"".as_ptr(),
-                0,
-                0,
-                0,
-                0,
-                std::ptr::null(),
-                0,
-                std::ptr::null_mut(),
-                Some(quiet_logger),
-                std::ptr::null_mut(),
-            )
-        };
-        assert!(
-            !c.is_null(),
-            "fmi3InstantiateCoSimulation of {name} returned NULL"
-        );
-        Ffi3 { lib, c, t: 0.0 }
+        Ffi3::instantiate(
+            lib,
+            "fmi3InstantiateCoSimulation",
+            name,
+            token,
+            |name, token| {
+                // SAFETY: valid strings; the logger is a function without state.
+                unsafe {
+                    (lib.instantiate_co_simulation)(
+                        name,
+                        token,
+                        c"".as_ptr(),
+                        0,
+                        0,
+                        0,
+                        0,
+                        std::ptr::null(),
+                        0,
+                        std::ptr::null_mut(),
+                        Some(quiet_logger),
+                        std::ptr::null_mut(),
+                    )
+                }
+            },
+        )
     }
 
     /// `fmi3InstantiateModelExchange`.
     pub fn model_exchange(lib: Library3, name: &str, token: &str) -> Ffi3 {
-        let (c_name, c_token) = strings(name, token);
-        // SAFETY: as in `new`.
-        let c = unsafe {
-            (lib.instantiate_model_exchange)(
-                c_name.as_ptr(),
-                c_token.as_ptr(),
-                c"".as_ptr(),
-                0,
-                0,
-                std::ptr::null_mut(),
-                Some(quiet_logger),
-            )
-        };
-        assert!(
-            !c.is_null(),
-            "fmi3InstantiateModelExchange of {name} returned NULL"
-        );
+        Ffi3::instantiate(
+            lib,
+            "fmi3InstantiateModelExchange",
+            name,
+            token,
+            |name, token| {
+                // SAFETY: as in `new`.
+                unsafe {
+                    (lib.instantiate_model_exchange)(
+                        name,
+                        token,
+                        c"".as_ptr(),
+                        0,
+                        0,
+                        std::ptr::null_mut(),
+                        Some(quiet_logger),
+                    )
+                }
+            },
+        )
+    }
+
+    /// The instance that `instantiate` (the C function `function`) makes from the C strings of
+    /// `name` and `token`; none is a panic.
+    fn instantiate(
+        lib: Library3,
+        function: &str,
+        name: &str,
+        token: &str,
+        instantiate: impl FnOnce(*const c_char, *const c_char) -> Component,
+    ) -> Ffi3 {
+        let c_name = CString::new(name).expect("no NUL");
+        let c_token = CString::new(token).expect("no NUL");
+        let c = instantiate(c_name.as_ptr(), c_token.as_ptr());
+        assert!(!c.is_null(), "{function} of {name} returned NULL");
         Ffi3 { lib, c, t: 0.0 }
     }
-}
-
-fn strings(name: &str, token: &str) -> (CString, CString) {
-    (
-        CString::new(name).expect("no NUL"),
-        CString::new(token).expect("no NUL"),
-    )
 }
 
 impl Drop for Ffi3 {

@@ -11,7 +11,6 @@
 //!
 //! Its value references are its own (registration order): [`Mapped`] translates ours, by name.
 
-use std::ffi::CString;
 use std::path::{Path, PathBuf};
 
 use sfjrm::fmi::ValueRef;
@@ -42,13 +41,7 @@ fn attribute<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
 impl PyPlant {
     /// Opens `libpython` (global symbols) and then the FMU extracted in `dir`.
     pub fn load(dir: &Path, libpython: &Path) -> Result<PyPlant, String> {
-        let c_path = CString::new(libpython.as_os_str().as_encoded_bytes())
-            .map_err(|_| format!("{}: NUL in the path", libpython.display()))?;
-        // SAFETY: a valid C string; the library stays loaded for the process (never closed).
-        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_GLOBAL) };
-        if handle.is_null() {
-            return Err(format!("dlopen {} failed", libpython.display()));
-        }
+        crate::dl::dlopen(libpython, libc::RTLD_NOW | libc::RTLD_GLOBAL)?;
         let description = dir.join("modelDescription.xml");
         let xml = std::fs::read_to_string(&description)
             .map_err(|e| format!("{}: {e}", description.display()))?;
