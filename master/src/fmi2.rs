@@ -1,11 +1,11 @@
 //! FMI 2.0 Co-Simulation: the functions the master calls, loaded from the binary, and an instance.
 //! Each call passes Rust slices with their lengths and turns the status into a `Result`.
 
-use std::ffi::{CString, c_char, c_int, c_void};
+use std::ffi::{c_char, c_int, c_void};
 
-use crate::api::api;
-use crate::error::{Error, checked};
-use crate::log::{Log, Sink, sfjrm_master_fmi2_logger};
+use crate::api::{Handle, api};
+use crate::error::Error;
+use crate::log::{Sink, sfjrm_master_fmi2_logger};
 
 type Component = *mut c_void;
 type Status = c_int;
@@ -49,25 +49,21 @@ api! {
     set_real_input_derivatives = "fmi2SetRealInputDerivatives": fn(Component, *const u32, usize, *const c_int, *const f64) -> Status;
 }
 
-/// One FMI 2.0 co-simulation instance. Its callbacks and log live as long as it does.
+/// One FMI 2.0 co-simulation instance. Its callbacks and log live as long as it does (the
+/// callbacks are dropped after the handle has freed the instance).
 pub(crate) struct Instance<'a> {
-    api: &'a Api,
-    component: Component,
+    handle: Handle<'a, Api>,
     _callbacks: Box<Callbacks>,
-    sink: Box<Sink>,
 }
+
+/// The signature of fmi2GetRealOutputDerivatives and fmi2SetRealInputDerivatives, with `values`
+/// `*mut f64` or `*const f64`.
+type Derivatives<V> = unsafe extern "C" fn(Component, *const u32, usize, *const c_int, V) -> Status;
 
 impl<'a> Instance<'a> {
     /// fmi2Instantiate(name, fmi2CoSimulation, guid, resources URI, callbacks, visible = false,
-    /// loggingOn = false), as fmpy's FMU2Slave.instantiate calls it.
-    pub(crate) fn new(
-        api: &'a Api,
-        name: &str,
-        guid: &str,
-        resource_uri: &str,
-        log: &Log,
-    ) -> Result<Self, Error> {
-        let sink = Sink::new(name, log);
+    /// loggingOn = false), as fmpy's FMU2Slave.instantiate calls it; `texts`: the guid and the URI.
+    pub(crate) fn new(api: &'a Api, sink: Box<Sink>, texts: [&str; 2]) -> Result<Self, Error> {
         let callbacks = Box::new(Callbacks {
             logger: sfjrm_master_fmi2_logger,
             allocate_memory: allocate,
@@ -75,96 +71,94 @@ impl<'a> Instance<'a> {
             step_finished: None,
             component_environment: (&*sink as *const Sink).cast_mut().cast(),
         });
-        let text = |s: &str| {
-            CString::new(s).map_err(|_| Error::case(format!("{s:?} contains a NUL character")))
-        };
-        let (c_name, c_guid, c_uri) = (text(name)?, text(guid)?, text(resource_uri)?);
-        // SAFETY: NUL-terminated strings and callbacks that outlive the instance (owned by it).
-        let component = unsafe {
-            (api.instantiate)(
-                c_name.as_ptr(),
-                1,
-                c_guid.as_ptr(),
-                c_uri.as_ptr(),
-                &*callbacks,
-                0,
-                0,
-            )
-        };
-        if component.is_null() {
-            return Err(Error::Call {
-                instance: name.into(),
-                function: "fmi2Instantiate",
-                status: None,
-                logged: sink.records(),
-            });
-        }
+        let handle = Handle::new(api, sink, "fmi2Instantiate", texts, |[name, guid, uri]| {
+            // SAFETY: NUL-terminated strings and callbacks that outlive the instance (owned by it).
+            unsafe { (api.instantiate)(name, 1, guid, uri, &*callbacks, 0, 0) }
+        })?;
         Ok(Instance {
-            api,
-            component,
+            handle,
             _callbacks: callbacks,
-            sink,
         })
-    }
-
-    fn check(&self, function: &'static str, status: Status) -> Result<(), Error> {
-        checked(&self.sink, function, status)
     }
 
     /// fmi2SetupExperiment without a tolerance, from `start` to `stop`.
     pub(crate) fn setup_experiment(&mut self, start: f64, stop: f64) -> Result<(), Error> {
         // SAFETY: a live instance.
-        let status = unsafe { (self.api.setup_experiment)(self.component, 0, 0.0, start, 1, stop) };
-        self.check("fmi2SetupExperiment", status)
+        self.handle.call("fmi2SetupExperiment", |api, c| unsafe {
+            (api.setup_experiment)(c, 0, 0.0, start, 1, stop)
+        })
     }
 
     pub(crate) fn enter_initialization_mode(&mut self) -> Result<(), Error> {
         // SAFETY: a live instance.
-        let status = unsafe { (self.api.enter_initialization_mode)(self.component) };
-        self.check("fmi2EnterInitializationMode", status)
+        self.handle
+            .call("fmi2EnterInitializationMode", |api, c| unsafe {
+                (api.enter_initialization_mode)(c)
+            })
     }
 
     pub(crate) fn exit_initialization_mode(&mut self) -> Result<(), Error> {
         // SAFETY: a live instance.
-        let status = unsafe { (self.api.exit_initialization_mode)(self.component) };
-        self.check("fmi2ExitInitializationMode", status)
+        self.handle
+            .call("fmi2ExitInitializationMode", |api, c| unsafe {
+                (api.exit_initialization_mode)(c)
+            })
     }
 
     pub(crate) fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Result<(), Error> {
-        assert_eq!(vr.len(), values.len());
         // SAFETY: a live instance; both arrays hold vr.len() elements.
-        let status = unsafe {
-            (self.api.get_real)(self.component, vr.as_ptr(), vr.len(), values.as_mut_ptr())
-        };
-        self.check("fmi2GetReal", status)
+        self.handle
+            .call_on("fmi2GetReal", vr, values.len(), |api, c, vr, n| unsafe {
+                (api.get_real)(c, vr, n, values.as_mut_ptr())
+            })
     }
 
     pub(crate) fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), Error> {
-        assert_eq!(vr.len(), values.len());
         // SAFETY: a live instance; both arrays hold vr.len() elements.
-        let status =
-            unsafe { (self.api.set_real)(self.component, vr.as_ptr(), vr.len(), values.as_ptr()) };
-        self.check("fmi2SetReal", status)
+        self.handle
+            .call_on("fmi2SetReal", vr, values.len(), |api, c, vr, n| unsafe {
+                (api.set_real)(c, vr, n, values.as_ptr())
+            })
     }
 
     pub(crate) fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), Error> {
         // SAFETY: a live instance; one reference, one value.
-        let status = unsafe { (self.api.set_integer)(self.component, &vr, 1, &value) };
-        self.check("fmi2SetInteger", status)
+        self.handle.call("fmi2SetInteger", |api, c| unsafe {
+            (api.set_integer)(c, &vr, 1, &value)
+        })
     }
 
     pub(crate) fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), Error> {
         let value = c_int::from(value);
         // SAFETY: a live instance; one reference, one value.
-        let status = unsafe { (self.api.set_boolean)(self.component, &vr, 1, &value) };
-        self.check("fmi2SetBoolean", status)
+        self.handle.call("fmi2SetBoolean", |api, c| unsafe {
+            (api.set_boolean)(c, &vr, 1, &value)
+        })
     }
 
     /// fmi2DoStep with noSetFMUStatePriorToCurrentPoint = true (fmpy's default).
     pub(crate) fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
         // SAFETY: a live instance.
-        let status = unsafe { (self.api.do_step)(self.component, t, h, 1) };
-        self.check("fmi2DoStep", status)
+        self.handle
+            .call("fmi2DoStep", |api, c| unsafe { (api.do_step)(c, t, h, 1) })
+    }
+
+    /// `function` (fmi2GetRealOutputDerivatives or fmi2SetRealInputDerivatives, `f`) on `vr`,
+    /// `orders` and `values`, `n` of them.
+    fn derivatives<V>(
+        &self,
+        function: &'static str,
+        f: Derivatives<V>,
+        vr: &[u32],
+        orders: &[c_int],
+        values: V,
+        n: usize,
+    ) -> Result<(), Error> {
+        assert!(vr.len() == orders.len() && vr.len() == n);
+        // SAFETY: a live instance; the three arrays hold vr.len() elements.
+        self.handle.call(function, |_, c| unsafe {
+            f(c, vr.as_ptr(), vr.len(), orders.as_ptr(), values)
+        })
     }
 
     pub(crate) fn get_real_output_derivatives(
@@ -173,18 +167,16 @@ impl<'a> Instance<'a> {
         orders: &[c_int],
         values: &mut [f64],
     ) -> Result<(), Error> {
-        assert!(vr.len() == orders.len() && vr.len() == values.len());
-        // SAFETY: a live instance; the three arrays hold vr.len() elements.
-        let status = unsafe {
-            (self.api.get_real_output_derivatives)(
-                self.component,
-                vr.as_ptr(),
-                vr.len(),
-                orders.as_ptr(),
-                values.as_mut_ptr(),
-            )
-        };
-        self.check("fmi2GetRealOutputDerivatives", status)
+        let f = self.handle.api.get_real_output_derivatives;
+        let n = values.len();
+        self.derivatives(
+            "fmi2GetRealOutputDerivatives",
+            f,
+            vr,
+            orders,
+            values.as_mut_ptr(),
+            n,
+        )
     }
 
     pub(crate) fn set_real_input_derivatives(
@@ -193,36 +185,15 @@ impl<'a> Instance<'a> {
         orders: &[c_int],
         values: &[f64],
     ) -> Result<(), Error> {
-        assert!(vr.len() == orders.len() && vr.len() == values.len());
-        // SAFETY: a live instance; the three arrays hold vr.len() elements.
-        let status = unsafe {
-            (self.api.set_real_input_derivatives)(
-                self.component,
-                vr.as_ptr(),
-                vr.len(),
-                orders.as_ptr(),
-                values.as_ptr(),
-            )
-        };
-        self.check("fmi2SetRealInputDerivatives", status)
-    }
-
-    /// fmi2Terminate (its status ignored, as after an error it is refused), then fmi2FreeInstance.
-    pub(crate) fn terminate_and_free(&mut self) {
-        if self.component.is_null() {
-            return;
-        }
-        // SAFETY: a live instance, freed once (the pointer is cleared).
-        unsafe {
-            (self.api.terminate)(self.component);
-            (self.api.free_instance)(self.component);
-        }
-        self.component = std::ptr::null_mut();
-    }
-}
-
-impl Drop for Instance<'_> {
-    fn drop(&mut self) {
-        self.terminate_and_free();
+        let f = self.handle.api.set_real_input_derivatives;
+        let n = values.len();
+        self.derivatives(
+            "fmi2SetRealInputDerivatives",
+            f,
+            vr,
+            orders,
+            values.as_ptr(),
+            n,
+        )
     }
 }

@@ -1,11 +1,11 @@
 //! FMI 3.0 Co-Simulation: the functions the master calls, loaded from the binary, and an instance.
 //! Each call passes Rust slices with their lengths and turns the status into a `Result`.
 
-use std::ffi::{CString, c_char, c_int, c_void};
+use std::ffi::{c_char, c_int, c_void};
 
-use crate::api::api;
-use crate::error::{Error, checked};
-use crate::log::{Log, Sink, fmi3_log_message};
+use crate::api::{Handle, api};
+use crate::error::Error;
+use crate::log::{Sink, fmi3_log_message};
 
 type Instance3 = *mut c_void;
 type Status = c_int;
@@ -30,118 +30,85 @@ api! {
 
 /// One FMI 3.0 co-simulation instance. Its log lives as long as it does.
 pub(crate) struct Instance<'a> {
-    api: &'a Api,
-    instance: Instance3,
-    sink: Box<Sink>,
+    handle: Handle<'a, Api>,
 }
 
 impl<'a> Instance<'a> {
     /// fmi3InstantiateCoSimulation(name, token, resource path, visible, loggingOn, eventModeUsed and
-    /// earlyReturnAllowed all false, no intermediate variables or update), as fmpy's FMU3Slave does.
-    pub(crate) fn new(
-        api: &'a Api,
-        name: &str,
-        token: &str,
-        resource_path: &str,
-        log: &Log,
-    ) -> Result<Self, Error> {
-        let sink = Sink::new(name, log);
-        let text = |s: &str| {
-            CString::new(s).map_err(|_| Error::case(format!("{s:?} contains a NUL character")))
-        };
-        let (c_name, c_token, c_path) = (text(name)?, text(token)?, text(resource_path)?);
+    /// earlyReturnAllowed all false, no intermediate variables or update), as fmpy's FMU3Slave does;
+    /// `texts`: the token and the resource path.
+    pub(crate) fn new(api: &'a Api, sink: Box<Sink>, texts: [&str; 2]) -> Result<Self, Error> {
         let environment = (&*sink as *const Sink).cast_mut().cast();
-        // SAFETY: NUL-terminated strings; the environment is the sink, owned by the instance.
-        let instance = unsafe {
-            (api.instantiate)(
-                c_name.as_ptr(),
-                c_token.as_ptr(),
-                c_path.as_ptr(),
-                false,
-                false,
-                false,
-                false,
-                std::ptr::null(),
-                0,
-                environment,
-                fmi3_log_message,
-                None,
-            )
-        };
-        if instance.is_null() {
-            return Err(Error::Call {
-                instance: name.into(),
-                function: "fmi3InstantiateCoSimulation",
-                status: None,
-                logged: sink.records(),
-            });
-        }
-        Ok(Instance {
-            api,
-            instance,
-            sink,
-        })
-    }
-
-    fn check(&self, function: &'static str, status: Status) -> Result<(), Error> {
-        checked(&self.sink, function, status)
+        let function = "fmi3InstantiateCoSimulation";
+        let handle = Handle::new(api, sink, function, texts, |[name, token, path]| {
+            // SAFETY: NUL-terminated strings; the environment is the sink, owned by the instance.
+            unsafe {
+                (api.instantiate)(
+                    name,
+                    token,
+                    path,
+                    false,
+                    false,
+                    false,
+                    false,
+                    std::ptr::null(),
+                    0,
+                    environment,
+                    fmi3_log_message,
+                    None,
+                )
+            }
+        })?;
+        Ok(Instance { handle })
     }
 
     /// fmi3EnterInitializationMode without a tolerance, from `start` to `stop`.
     pub(crate) fn enter_initialization_mode(&mut self, start: f64, stop: f64) -> Result<(), Error> {
         // SAFETY: a live instance.
-        let status = unsafe {
-            (self.api.enter_initialization_mode)(self.instance, false, 0.0, start, true, stop)
-        };
-        self.check("fmi3EnterInitializationMode", status)
+        self.handle
+            .call("fmi3EnterInitializationMode", |api, c| unsafe {
+                (api.enter_initialization_mode)(c, false, 0.0, start, true, stop)
+            })
     }
 
     pub(crate) fn exit_initialization_mode(&mut self) -> Result<(), Error> {
         // SAFETY: a live instance.
-        let status = unsafe { (self.api.exit_initialization_mode)(self.instance) };
-        self.check("fmi3ExitInitializationMode", status)
+        self.handle
+            .call("fmi3ExitInitializationMode", |api, c| unsafe {
+                (api.exit_initialization_mode)(c)
+            })
     }
 
     pub(crate) fn get_float64(&mut self, vr: &[u32], values: &mut [f64]) -> Result<(), Error> {
-        assert_eq!(vr.len(), values.len());
+        let n = values.len();
         // SAFETY: a live instance; both arrays hold vr.len() elements.
-        let status = unsafe {
-            (self.api.get_float64)(
-                self.instance,
-                vr.as_ptr(),
-                vr.len(),
-                values.as_mut_ptr(),
-                values.len(),
-            )
-        };
-        self.check("fmi3GetFloat64", status)
+        self.handle
+            .call_on("fmi3GetFloat64", vr, n, |api, c, vr, nvr| unsafe {
+                (api.get_float64)(c, vr, nvr, values.as_mut_ptr(), n)
+            })
     }
 
     pub(crate) fn set_float64(&mut self, vr: &[u32], values: &[f64]) -> Result<(), Error> {
-        assert_eq!(vr.len(), values.len());
+        let n = values.len();
         // SAFETY: a live instance; both arrays hold vr.len() elements.
-        let status = unsafe {
-            (self.api.set_float64)(
-                self.instance,
-                vr.as_ptr(),
-                vr.len(),
-                values.as_ptr(),
-                values.len(),
-            )
-        };
-        self.check("fmi3SetFloat64", status)
+        self.handle
+            .call_on("fmi3SetFloat64", vr, n, |api, c, vr, nvr| unsafe {
+                (api.set_float64)(c, vr, nvr, values.as_ptr(), n)
+            })
     }
 
     pub(crate) fn set_int32(&mut self, vr: u32, value: i32) -> Result<(), Error> {
         // SAFETY: a live instance; one reference, one value.
-        let status = unsafe { (self.api.set_int32)(self.instance, &vr, 1, &value, 1) };
-        self.check("fmi3SetInt32", status)
+        self.handle.call("fmi3SetInt32", |api, c| unsafe {
+            (api.set_int32)(c, &vr, 1, &value, 1)
+        })
     }
 
     pub(crate) fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), Error> {
         // SAFETY: a live instance; one reference, one value.
-        let status = unsafe { (self.api.set_boolean)(self.instance, &vr, 1, &value, 1) };
-        self.check("fmi3SetBoolean", status)
+        self.handle.call("fmi3SetBoolean", |api, c| unsafe {
+            (api.set_boolean)(c, &vr, 1, &value, 1)
+        })
     }
 
     /// fmi3DoStep with noSetFMUStatePriorToCurrentPoint = true (fmpy's default); an event, a request
@@ -149,9 +116,9 @@ impl<'a> Instance<'a> {
     pub(crate) fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
         // SAFETY: a live instance; the four outputs are locals.
-        let status = unsafe {
-            (self.api.do_step)(
-                self.instance,
+        self.handle.call("fmi3DoStep", |api, c| unsafe {
+            (api.do_step)(
+                c,
                 t,
                 h,
                 true,
@@ -160,34 +127,14 @@ impl<'a> Instance<'a> {
                 &mut early,
                 &mut last,
             )
-        };
-        self.check("fmi3DoStep", status)?;
+        })?;
         if event || terminate || early {
             return Err(Error::case(format!(
                 "fmi3DoStep at t = {t}: eventHandlingNeeded = {event}, terminateSimulation = {terminate}, \
                  earlyReturn = {early}, which this master does not handle [{}]",
-                self.sink.instance
+                self.handle.sink.instance
             )));
         }
         Ok(())
-    }
-
-    /// fmi3Terminate (its status ignored, as after an error it is refused), then fmi3FreeInstance.
-    pub(crate) fn terminate_and_free(&mut self) {
-        if self.instance.is_null() {
-            return;
-        }
-        // SAFETY: a live instance, freed once (the pointer is cleared).
-        unsafe {
-            (self.api.terminate)(self.instance);
-            (self.api.free_instance)(self.instance);
-        }
-        self.instance = std::ptr::null_mut();
-    }
-}
-
-impl Drop for Instance<'_> {
-    fn drop(&mut self) {
-        self.terminate_and_free();
     }
 }

@@ -8,7 +8,7 @@ use crate::archive::{Api, Archive};
 use crate::case::Start;
 use crate::description::VarType;
 use crate::error::Error;
-use crate::log::Log;
+use crate::log::{Log, Sink};
 use crate::{fmi2, fmi3};
 
 enum Instance<'a> {
@@ -51,19 +51,17 @@ impl<'a> Unit<'a> {
     /// Instantiate `archive` as `name`, its messages going to `log`.
     pub fn new(archive: &'a Archive, name: &str, log: &Log) -> Result<Self, Error> {
         let token = &archive.description.token;
+        let sink = Sink::new(name, log);
         let instance = match &archive.api {
-            Api::Fmi2(api) => Instance::Fmi2(fmi2::Instance::new(
-                api,
-                name,
-                token,
-                &file_uri(&archive.resources()),
-                log,
-            )?),
+            Api::Fmi2(api) => {
+                let uri = file_uri(&archive.resources());
+                Instance::Fmi2(fmi2::Instance::new(api, sink, [token, &uri])?)
+            }
             Api::Fmi3(api) => {
                 let mut path = archive.resources().to_string_lossy().into_owned();
                 path.push(std::path::MAIN_SEPARATOR);
                 Instance::Fmi3 {
-                    instance: fmi3::Instance::new(api, name, token, &path, log)?,
+                    instance: fmi3::Instance::new(api, sink, [token, &path])?,
                     experiment: (0.0, 0.0),
                 }
             }
