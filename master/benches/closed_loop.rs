@@ -41,8 +41,8 @@ static ALLOCATOR: Counting = Counting;
 
 struct Bench {
     name: &'static str,
+    /// The case; it runs through the encoder when it gives the sensor's start values.
     case: Case,
-    sensor: bool,
 }
 
 fn cases() -> Vec<Bench> {
@@ -50,36 +50,41 @@ fn cases() -> Vec<Bench> {
         ("eps".to_string(), Start::Real(0.01)),
         ("observer_init_from_y".to_string(), Start::Boolean(true)),
     ];
+    // The case in fixed steps `h`.
+    let fixed = |name, h, case| Bench {
+        name,
+        case: Case {
+            steps: Steps::Fixed(h),
+            ..case
+        },
+    };
     vec![
-        Bench {
-            name: "sfc h=1e-3",
-            case: Case {
-                steps: Steps::Fixed(1e-3),
+        fixed(
+            "sfc h=1e-3",
+            1e-3,
+            Case {
                 output_feedback: false,
                 ..Case::default()
             },
-            sensor: false,
-        },
-        Bench {
-            name: "ofc_remedies eps=0.01 h=5e-4",
-            case: Case {
-                steps: Steps::Fixed(5e-4),
-                ctrl: remedies.clone(),
+        ),
+        fixed(
+            "ofc_remedies eps=0.01 h=5e-4",
+            5e-4,
+            Case {
+                ctrl: remedies,
                 ..Case::default()
             },
-            sensor: false,
-        },
-        Bench {
-            name: "tracking through the encoder h=1e-3",
-            case: Case {
-                steps: Steps::Fixed(1e-3),
+        ),
+        fixed(
+            "tracking through the encoder h=1e-3",
+            1e-3,
+            Case {
                 ctrl: vec![("eps".to_string(), Start::Real(0.05))],
                 reference: Some(RestToRest::new(0.0, 1.0, 0.5, 2.0).expect("a valid move")),
                 sensor: Some(vec![("counts_per_rev".to_string(), Start::Integer(4096))]),
                 ..Case::default()
             },
-            sensor: true,
-        },
+        ),
     ]
 }
 
@@ -212,7 +217,7 @@ fn main() {
             open("EncoderSensor.fmu"),
         );
         for bench in cases() {
-            let sensor = bench.sensor.then_some(&sensor);
+            let sensor = bench.case.sensor.is_some().then_some(&sensor);
             let (mut master, mut calls, mut allocations) = (Vec::new(), Vec::new(), 0);
             let mut steps = 0;
             for _ in 0..runs {
