@@ -45,9 +45,15 @@ impl<M: Model> Inst<M> {
     }
 
     pub fn with_interface(name: &str, interface: Interface) -> Self {
-        let inst =
-            Instance::<M>::instantiate(name, M::INFO.guid, interface, false, Box::new(QuietSink))
-                .unwrap_or_else(|(_, why)| panic!("{why}"));
+        let inst = Instance::<M>::instantiate(
+            Standard::Fmi2,
+            name,
+            M::INFO.guid,
+            interface,
+            false,
+            Box::new(QuietSink),
+        )
+        .unwrap_or_else(|(_, why)| panic!("{why}"));
         let mut this = Inst { inst, t: 0.0 };
         ok(Call::SetupExperiment, this.inst.setup_experiment(0.0, None));
         this

@@ -6,7 +6,7 @@ use crate::fmi::fmu_state::{FIXED_SIZE, FORMAT_VERSION, Snapshot, encode};
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Recorder, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state_machine::{Call, Interface, State};
+use crate::fmi::state_machine::{Call, Interface, Standard, State};
 use crate::models::controller::{self, SmcHgoController};
 use crate::models::plant::{self, FlexibleJointPlant};
 
@@ -17,6 +17,7 @@ const CONTROLLER_H: f64 = 1e-3;
 fn instance<M: Model>(name: &str) -> (Instance<M>, Recorder) {
     let log = Recorder::default();
     let inst = Instance::instantiate(
+        Standard::Fmi2,
         name,
         M::INFO.guid,
         Interface::CoSimulation,

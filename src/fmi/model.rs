@@ -123,7 +123,7 @@ pub trait ModelExchange: Model {
 ///
 /// ```
 /// # use sfjrm::fmi::logging::{Sink, Status};
-/// # use sfjrm::fmi::state_machine::Interface;
+/// # use sfjrm::fmi::state_machine::{Interface, Standard};
 /// # use sfjrm::fmi::{ContinuousStates, Instance, Model, ModelExchange, ModelInfo};
 /// # use sfjrm::fmi::{Persist, Reader, Report, Writer};
 /// # use sfjrm::models::plant::{self, Variables};
@@ -157,7 +157,7 @@ pub trait ModelExchange: Model {
 ///     fn set_continuous_states(&mut self, _: &[f64]) {}
 ///     fn derivatives(&self, _: f64, dx: &mut [f64]) { dx.fill(0.0) }
 /// }
-/// let made = Instance::<Lag>::instantiate("lag", plant::GUID, Interface::ModelExchange, false, Box::new(Quiet));
+/// let made = Instance::<Lag>::instantiate(Standard::Fmi2, "lag", plant::GUID, Interface::ModelExchange, false, Box::new(Quiet));
 /// assert!(made.is_ok());
 /// ```
 ///
@@ -165,7 +165,7 @@ pub trait ModelExchange: Model {
 ///
 /// ```compile_fail,E0277
 /// # use sfjrm::fmi::logging::{Sink, Status};
-/// # use sfjrm::fmi::state_machine::Interface;
+/// # use sfjrm::fmi::state_machine::{Interface, Standard};
 /// # use sfjrm::fmi::{ContinuousStates, Instance, Model, ModelExchange, ModelInfo};
 /// # use sfjrm::fmi::{Persist, Reader, Report, Writer};
 /// # use sfjrm::models::plant::{self, Variables};
@@ -194,7 +194,7 @@ pub trait ModelExchange: Model {
 /// impl ModelExchange for Lag {
 ///     fn event_indicators(&self, _: f64, _: &mut [f64]) {}
 /// }
-/// let made = Instance::<Lag>::instantiate("lag", plant::GUID, Interface::ModelExchange, false, Box::new(Quiet));
+/// let made = Instance::<Lag>::instantiate(Standard::Fmi2, "lag", plant::GUID, Interface::ModelExchange, false, Box::new(Quiet));
 /// assert!(made.is_ok());
 /// ```
 ///
@@ -203,7 +203,7 @@ pub trait ModelExchange: Model {
 ///
 /// ```compile_fail,E0080
 /// # use sfjrm::fmi::logging::{Sink, Status};
-/// # use sfjrm::fmi::state_machine::Interface;
+/// # use sfjrm::fmi::state_machine::{Interface, Standard};
 /// # use sfjrm::fmi::{ContinuousStates, Instance, Model, ModelExchange, ModelInfo};
 /// # use sfjrm::fmi::{Persist, Reader, Report, Writer};
 /// # use sfjrm::models::plant::{self, Variables};
@@ -237,7 +237,7 @@ pub trait ModelExchange: Model {
 ///     fn set_continuous_states(&mut self, _: &[f64]) {}
 ///     fn derivatives(&self, _: f64, dx: &mut [f64]) { dx.fill(0.0) }
 /// }
-/// let made = Instance::<Lag>::instantiate("lag", plant::GUID, Interface::ModelExchange, false, Box::new(Quiet));
+/// let made = Instance::<Lag>::instantiate(Standard::Fmi2, "lag", plant::GUID, Interface::ModelExchange, false, Box::new(Quiet));
 /// assert!(made.is_ok());
 /// ```
 pub trait ContinuousStates: ModelExchange {

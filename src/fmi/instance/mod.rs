@@ -131,20 +131,9 @@ impl ToStatus for Result<Status, Status> {
 }
 
 impl<M: Model> Instance<M> {
-    /// `fmi2Instantiate` after the FFI layer has checked the pointers.
-    pub fn instantiate(
-        name: &str,
-        guid: &str,
-        interface: Interface,
-        logging_on: bool,
-        sink: Box<dyn Sink>,
-    ) -> Result<Self, (Box<dyn Sink>, String)> {
-        Self::instantiate_as(Standard::Fmi2, name, guid, interface, logging_on, sink)
-    }
-
     /// `fmi2Instantiate`, or `fmi3InstantiateCoSimulation`/`fmi3InstantiateModelExchange` with
     /// `token` the instantiation token, after the FFI layer has checked the pointers.
-    pub fn instantiate_as(
+    pub fn instantiate(
         standard: Standard,
         name: &str,
         token: &str,

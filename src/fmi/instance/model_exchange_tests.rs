@@ -8,15 +8,22 @@ use crate::fmi::fmu_state::encode;
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Recorder, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state_machine::{Call, Interface, State};
+use crate::fmi::state_machine::{Call, Interface, Standard, State};
 use crate::models::controller::{self, SmcHgoController};
 use crate::models::dynamics::Parameters;
 use crate::models::plant::{self, FlexibleJointPlant};
 
 fn instance<M: Model>(interface: Interface) -> (Instance<M>, Recorder) {
     let log = Recorder::default();
-    let inst = Instance::instantiate("me", M::INFO.guid, interface, false, Box::new(log.clone()))
-        .unwrap_or_else(|(_, why)| panic!("{why}"));
+    let inst = Instance::instantiate(
+        Standard::Fmi2,
+        "me",
+        M::INFO.guid,
+        interface,
+        false,
+        Box::new(log.clone()),
+    )
+    .unwrap_or_else(|(_, why)| panic!("{why}"));
     (inst, log)
 }
 

@@ -10,6 +10,7 @@ use crate::models::plant::{FlexibleJointPlant, GUID, vr};
 fn instance() -> (Instance<FlexibleJointPlant>, Recorder) {
     let log = Recorder::default();
     let inst = Instance::instantiate(
+        Standard::Fmi2,
         "plant",
         GUID,
         Interface::CoSimulation,
@@ -48,10 +49,37 @@ fn wrong_guid_and_empty_name_are_refused_both_interfaces_accepted() {
     let sink = || Box::new(Recorder::default()) as Box<dyn Sink>;
     let why = |r: Result<Instance<FlexibleJointPlant>, (Box<dyn Sink>, String)>| r.err().unwrap().1;
     let cs = Interface::CoSimulation;
-    assert!(why(Instance::instantiate("p", "{0}", cs, false, sink())).contains("GUID"));
-    assert!(why(Instance::instantiate("", GUID, cs, false, sink())).contains("name"));
+    assert!(
+        why(Instance::instantiate(
+            Standard::Fmi2,
+            "p",
+            "{0}",
+            cs,
+            false,
+            sink()
+        ))
+        .contains("GUID")
+    );
+    assert!(
+        why(Instance::instantiate(
+            Standard::Fmi2,
+            "",
+            GUID,
+            cs,
+            false,
+            sink()
+        ))
+        .contains("name")
+    );
     for interface in [cs, Interface::ModelExchange] {
-        let inst = Instance::<FlexibleJointPlant>::instantiate("p", GUID, interface, false, sink());
+        let inst = Instance::<FlexibleJointPlant>::instantiate(
+            Standard::Fmi2,
+            "p",
+            GUID,
+            interface,
+            false,
+            sink(),
+        );
         assert_eq!(inst.map(|i| i.interface()).ok(), Some(interface));
     }
 }
@@ -287,7 +315,7 @@ fn every_entry_point_goes_through_the_gate() {
 fn instance3(interface: Interface) -> (Instance<FlexibleJointPlant>, Recorder) {
     let log = Recorder::default();
     let token = crate::models::plant::INFO.instantiation_token;
-    let inst = Instance::instantiate_as(
+    let inst = Instance::instantiate(
         Standard::Fmi3,
         "plant3",
         token,
@@ -302,7 +330,7 @@ fn instance3(interface: Interface) -> (Instance<FlexibleJointPlant>, Recorder) {
 #[test]
 fn fmi3_takes_the_token_not_the_guid() {
     let sink = || Box::new(Recorder::default()) as Box<dyn Sink>;
-    let refused = Instance::<FlexibleJointPlant>::instantiate_as(
+    let refused = Instance::<FlexibleJointPlant>::instantiate(
         Standard::Fmi3,
         "p",
         GUID,
@@ -354,7 +382,7 @@ fn fmi3_messages_name_fmi3_functions_and_states() {
 fn fmi3_reads_time_and_event_indicators_as_variables() {
     use crate::models::controller::{INFO, SmcHgoController};
     let log = Recorder::default();
-    let mut inst = Instance::<SmcHgoController>::instantiate_as(
+    let mut inst = Instance::<SmcHgoController>::instantiate(
         Standard::Fmi3,
         "c3",
         INFO.instantiation_token,

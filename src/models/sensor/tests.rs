@@ -6,13 +6,13 @@ use super::*;
 use crate::fmi::fmu_state::{decode, encode};
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Recorder, Status};
-use crate::fmi::state_machine::{Call, Interface, State};
+use crate::fmi::state_machine::{Call, Interface, Standard, State};
 
 type Sensor = Instance<EncoderSensor>;
 
 fn instance(interface: Interface) -> (Sensor, Recorder) {
     let log = Recorder::default();
-    let inst = Instance::instantiate("enc", GUID, interface, false, Box::new(log.clone()))
+    let inst = Instance::instantiate(Standard::Fmi2, "enc", GUID, interface, false, Box::new(log.clone()))
         .unwrap_or_else(|(_, why)| panic!("{why}"));
     (inst, log)
 }

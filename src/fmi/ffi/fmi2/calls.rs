@@ -17,7 +17,7 @@ use crate::fmi::ffi::{Component, Outcome};
 use crate::fmi::instance::Instance;
 use crate::fmi::logging::{Sink, Status};
 use crate::fmi::model::Model;
-use crate::fmi::state_machine::{Call, Interface};
+use crate::fmi::state_machine::{Call, Interface, Standard};
 
 pub use super::model_exchange::new_discrete_states;
 pub use crate::fmi::ffi::adapters::{
@@ -68,7 +68,14 @@ pub fn instantiate<M: Model>(
             }
         };
         let sink = Box::new(sink);
-        match Instance::<M>::instantiate(name, guid, interface, logging_on != 0, sink) {
+        match Instance::<M>::instantiate(
+            Standard::Fmi2,
+            name,
+            guid,
+            interface,
+            logging_on != 0,
+            sink,
+        ) {
             Ok(instance) => new_component(instance),
             Err((sink, why)) => fail(&*sink, &why),
         }

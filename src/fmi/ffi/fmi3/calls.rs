@@ -67,7 +67,7 @@ pub fn instantiate<M: Model>(
             return fail(&*sink, "instantiationToken is NULL or not UTF-8");
         };
         let on = logging_on != 0;
-        match Instance::<M>::instantiate_as(Standard::Fmi3, name, token, interface, on, sink) {
+        match Instance::<M>::instantiate(Standard::Fmi3, name, token, interface, on, sink) {
             Ok(instance) => new_component(instance),
             Err((sink, why)) => {
                 sink.log(Status::Error, "logStatusError", &why);
