@@ -13,7 +13,7 @@
  *                nValueReferences, fmi3DoStep with lastSuccessfulTime NULL]
  *   cycles:      n=N
  *   me-loop:     n=STEPS h=H theta1_start=X eps=E c.ni=NI  (model exchange, output feedback, classical RK4 of
- *                fixed step H over the 8 states of both, the order of tests/fmus/test_threads.py's MeLoop)
+ *                fixed step H over the 8 states of both, the order of tests/c_master/test_threads.py's MeLoop)
  * me-loop prints "theta1 %.17g %a", "xi_hat1 %.17g %a", "refused K" and "state-restore ok".
  * closed-loop prints "theta1 %.17g %a" and "u %.17g %a" at the stop time, plus "refused K" and
  * "state-restore ok"; any unexpected status makes the driver exit with status 1.
@@ -25,39 +25,11 @@
 #include <string.h>
 #define FMI_C_PROGRAM "cosim_driver"
 #include "fmi_c.h"
-#include "rk4.h"
 
 typedef struct {
     const char *label;
     void *lib;
-    fmi2Component (*Instantiate)(const char *, int, const char *, const char *,
-                                 const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean);
-    void (*FreeInstance)(fmi2Component);
-    fmi2Status (*SetupExperiment)(fmi2Component, fmi2Boolean, double, double, fmi2Boolean, double);
-    fmi2Status (*EnterInitializationMode)(fmi2Component);
-    fmi2Status (*ExitInitializationMode)(fmi2Component);
-    fmi2Status (*Terminate)(fmi2Component);
-    fmi2Status (*GetReal)(fmi2Component, const fmi2ValueReference *, size_t, double *);
-    fmi2Status (*SetReal)(fmi2Component, const fmi2ValueReference *, size_t, const double *);
-    fmi2Status (*SetBoolean)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Boolean *);
-    fmi2Status (*DoStep)(fmi2Component, double, double, fmi2Boolean);
-    fmi2Status (*GetFMUstate)(fmi2Component, fmi2FMUstate *);
-    fmi2Status (*SetFMUstate)(fmi2Component, fmi2FMUstate);
-    fmi2Status (*FreeFMUstate)(fmi2Component, fmi2FMUstate *);
-    fmi2Status (*SerializedFMUstateSize)(fmi2Component, fmi2FMUstate, size_t *);
-    fmi2Status (*SerializeFMUstate)(fmi2Component, fmi2FMUstate, char *, size_t);
-    fmi2Status (*DeSerializeFMUstate)(fmi2Component, const char *, size_t, fmi2FMUstate *);
-    /* model exchange */
-    fmi2Status (*EnterEventMode)(fmi2Component);
-    fmi2Status (*NewDiscreteStates)(fmi2Component, fmi2EventInfo *);
-    fmi2Status (*EnterContinuousTimeMode)(fmi2Component);
-    fmi2Status (*CompletedIntegratorStep)(fmi2Component, fmi2Boolean, fmi2Boolean *, fmi2Boolean *);
-    fmi2Status (*SetTime)(fmi2Component, double);
-    fmi2Status (*SetContinuousStates)(fmi2Component, const double *, size_t);
-    fmi2Status (*GetDerivatives)(fmi2Component, double *, size_t);
-    fmi2Status (*GetEventIndicators)(fmi2Component, double *, size_t);
-    fmi2Status (*GetContinuousStates)(fmi2Component, double *, size_t);
-    fmi2Status (*GetNominalsOfContinuousStates)(fmi2Component, double *, size_t);
+    FMI2_FUNCTIONS(FMI2_MEMBER)
     const char *guid, *uri;
     struct Fmi3 *fmi3; /* api=fmi3: the FMI 3.0 functions behind the pointers above */
 } Fmu;
@@ -169,6 +141,14 @@ static void check(fmi2Status st, fmi2Status want, const char *what) {
 #define OK(call) check((call), fmi2OK, #call)
 #define REFUSED(call) (check((call), fmi2Error, #call), refused++)
 
+#define ME_API "fmi2"
+#define ME_BOOLEAN fmi2Boolean
+#define ME_DERIVATIVES GetDerivatives
+#define ME_GET_REAL(f, c, vr, v) f->GetReal(c, vr, 1, v)
+#define ME_SET_REAL(f, c, vr, v) f->SetReal(c, vr, 1, v)
+#define ME_FAIL(what) die(what)
+#include "closed_loop.h"
+
 static void logger(void *env, const char *instance, fmi2Status status, const char *category,
                    const char *message, ...) {
     (void)env;
@@ -184,42 +164,15 @@ static const fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL
 
 static void *sym(Fmu *f, const char *name) { return require_symbol(f->lib, f->label, name); }
 
+#define LOAD(name, ret, params) *(void **)&f->name = sym(f, "fmi2" #name);
+
 static void load(Fmu *f, const char *label) {
-    char key[64];
     memset(f, 0, sizeof *f);
     f->label = label;
-    snprintf(key, sizeof key, "%s.so", label);
-    f->lib = load_library(arg(key));
-    snprintf(key, sizeof key, "%s.guid", label);
-    f->guid = arg(key);
-    snprintf(key, sizeof key, "%s.uri", label);
-    f->uri = arg(key);
-    *(void **)&f->Instantiate = sym(f, "fmi2Instantiate");
-    *(void **)&f->FreeInstance = sym(f, "fmi2FreeInstance");
-    *(void **)&f->SetupExperiment = sym(f, "fmi2SetupExperiment");
-    *(void **)&f->EnterInitializationMode = sym(f, "fmi2EnterInitializationMode");
-    *(void **)&f->ExitInitializationMode = sym(f, "fmi2ExitInitializationMode");
-    *(void **)&f->Terminate = sym(f, "fmi2Terminate");
-    *(void **)&f->GetReal = sym(f, "fmi2GetReal");
-    *(void **)&f->SetReal = sym(f, "fmi2SetReal");
-    *(void **)&f->SetBoolean = sym(f, "fmi2SetBoolean");
-    *(void **)&f->DoStep = sym(f, "fmi2DoStep");
-    *(void **)&f->GetFMUstate = sym(f, "fmi2GetFMUstate");
-    *(void **)&f->SetFMUstate = sym(f, "fmi2SetFMUstate");
-    *(void **)&f->FreeFMUstate = sym(f, "fmi2FreeFMUstate");
-    *(void **)&f->SerializedFMUstateSize = sym(f, "fmi2SerializedFMUstateSize");
-    *(void **)&f->SerializeFMUstate = sym(f, "fmi2SerializeFMUstate");
-    *(void **)&f->DeSerializeFMUstate = sym(f, "fmi2DeSerializeFMUstate");
-    *(void **)&f->EnterEventMode = sym(f, "fmi2EnterEventMode");
-    *(void **)&f->NewDiscreteStates = sym(f, "fmi2NewDiscreteStates");
-    *(void **)&f->EnterContinuousTimeMode = sym(f, "fmi2EnterContinuousTimeMode");
-    *(void **)&f->CompletedIntegratorStep = sym(f, "fmi2CompletedIntegratorStep");
-    *(void **)&f->SetTime = sym(f, "fmi2SetTime");
-    *(void **)&f->SetContinuousStates = sym(f, "fmi2SetContinuousStates");
-    *(void **)&f->GetDerivatives = sym(f, "fmi2GetDerivatives");
-    *(void **)&f->GetEventIndicators = sym(f, "fmi2GetEventIndicators");
-    *(void **)&f->GetContinuousStates = sym(f, "fmi2GetContinuousStates");
-    *(void **)&f->GetNominalsOfContinuousStates = sym(f, "fmi2GetNominalsOfContinuousStates");
+    f->lib = load_library(arg_of(label, "so"));
+    f->guid = arg_of(label, "guid");
+    f->uri = arg_of(label, "uri");
+    FMI2_FUNCTIONS(LOAD)
     const char *api = opt_arg("api");
     if (api && strcmp(api, "fmi3") == 0) {
         Fmi3 *g = calloc(1, sizeof *g);
@@ -289,12 +242,6 @@ static fmi2FMUstate round_trip_state(Fmu *f, fmi2Component c) {
 }
 
 /* ---------------------------------------------------------------------------------------------- */
-
-#define NP 9
-#define NC 7
-static const char *PLANT_OUT[NP] = {"theta1", "omega1", "theta2", "omega2", "xi1", "xi2", "xi3", "xi4", "d"};
-static const char *CTRL_OUT[NC] = {"u", "u_smc", "s", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4"};
-static const char *XI[4] = {"xi1", "xi2", "xi3", "xi4"};
 
 typedef struct {
     Fmu *P, *Q;
@@ -429,7 +376,7 @@ static void one_cycle(Fmu *f, const char *prefix, long i) {
     double h = 1e-3, value;
     OK(f->SetupExperiment(c, 0, 0.0, 0.0, 1, 1.0));
     fmi2ValueReference par = vr(prefix, "param"), in = vr(prefix, "input"), out = vr(prefix, "output");
-    value = atof(arg(strcmp(prefix, "p") == 0 ? "p.param_value" : "c.param_value")) * (1.0 + 1e-3 * (double)(i % 100));
+    value = atof(arg_of(prefix, "param_value")) * (1.0 + 1e-3 * (double)(i % 100));
     OK(f->SetReal(c, &par, 1, &value));
     OK(f->EnterInitializationMode(c));
     OK(f->ExitInitializationMode(c));
@@ -469,47 +416,6 @@ static int cycles(void) {
 /* ---------------------------------------------------------------------------------------------- */
 /* Model exchange: the closed loop as one ODE over both FMUs' states, classical RK4 of fixed step. */
 
-#define NXP 4
-#define NXC 4
-#define NX (NXP + NXC)
-#define NZ_MAX 16
-
-typedef struct {
-    Fmu *P, *Q;
-    fmi2Component p, q;
-    fmi2ValueReference v_theta1, v_tau, v_y, v_u;
-} MeLoop;
-
-/* The derivatives at (t, x) (tests/fmus/test_threads.py MeLoop.rhs: states, theta1 -> y, u -> tau). */
-static void me_rhs(MeLoop *L, double t, const double *x, double *dx, double *theta1, double *u) {
-    OK(L->P->SetTime(L->p, t));
-    OK(L->P->SetContinuousStates(L->p, x, NXP));
-    OK(L->Q->SetTime(L->q, t));
-    OK(L->Q->SetContinuousStates(L->q, x + NXP, NXC));
-    OK(L->P->GetReal(L->p, &L->v_theta1, 1, theta1));
-    OK(L->Q->SetReal(L->q, &L->v_y, 1, theta1));
-    OK(L->Q->GetReal(L->q, &L->v_u, 1, u));
-    OK(L->P->SetReal(L->p, &L->v_tau, 1, u));
-    OK(L->P->GetDerivatives(L->p, dx, NXP));
-    OK(L->Q->GetDerivatives(L->q, dx + NXP, NXC));
-}
-
-static void me_derivatives(void *loop, double t, const double *x, double *dx) {
-    double th, u;
-    me_rhs((MeLoop *)loop, t, x, dx, &th, &u);
-}
-
-static void me_step(MeLoop *L, long k, double h, double *x) {
-    double k1[NX], th, u;
-    rk4_step(me_derivatives, L, (double)k * h, h, x, NX);
-    me_rhs(L, (double)(k + 1) * h, x, k1, &th, &u); /* the accepted point */
-    fmi2Boolean enter = 7, stop = 7;
-    OK(L->P->CompletedIntegratorStep(L->p, 1, &enter, &stop));
-    if (enter || stop) die("plant: fmi2CompletedIntegratorStep asked for an event or to stop");
-    OK(L->Q->CompletedIntegratorStep(L->q, 1, &enter, &stop));
-    if (enter || stop) die("controller: fmi2CompletedIntegratorStep asked for an event or to stop");
-}
-
 static fmi2Component instantiate_me(Fmu *f, const char *name) {
     fmi2Component c = f->Instantiate(name, 0 /* fmi2ModelExchange */, f->guid, f->uri, &callbacks, 0, 0);
     if (!c) die("fmi2Instantiate(fmi2ModelExchange) returned NULL");
@@ -533,7 +439,7 @@ static int me_loop(void) {
     OK(Q.SetupExperiment(L.q, 0, 0.0, 0.0, 0, 0.0));
     OK(Q.SetReal(L.q, &v_eps, 1, &eps));
     OK(Q.EnterInitializationMode(L.q));
-    double x[NX], dx[NX], z[NZ_MAX], nominal[NX], th, nan_value = NAN;
+    double x[NX], dx[NX], z[NZ_MAX], nominal[NX], th, u, nan_value = NAN;
     REFUSED(P.SetTime(L.p, 0.0));                 /* initialization mode */
     REFUSED(P.GetDerivatives(L.p, dx, NXP));      /* initialization mode */
     OK(P.ExitInitializationMode(L.p));
@@ -578,7 +484,7 @@ static int me_loop(void) {
             OK(P.EnterContinuousTimeMode(L.p));
             OK(Q.EnterContinuousTimeMode(L.q));
             for (int i = 0; i < NXP; i++) x[i] += 0.01; /* another trajectory */
-            for (long j = 0; j < 50; j++) me_step(&L, k + j, h, x);
+            for (long j = 0; j < 50; j++) me_step(&L, k + j, h, x, &th, &u);
             OK(P.SetFMUstate(L.p, sp));
             OK(Q.SetFMUstate(L.q, sq));
             OK(P.FreeFMUstate(L.p, &sp));
@@ -590,12 +496,11 @@ static int me_loop(void) {
             REFUSED(P.SetTime(L.p, t - 1e-3)); /* the accepted time came back with the state */
             printf("state-restore ok\n");
         }
-        me_step(&L, k, h, x);
+        me_step(&L, k, h, x, &th, &u);
     }
     size_t ni = (size_t)atol(arg("c.ni"));
     if (ni > NZ_MAX) die("c.ni too large");
     OK(Q.GetEventIndicators(L.q, z, ni));
-    double u;
     me_rhs(&L, (double)n * h, x, dx, &th, &u);
     printf("theta1 %.17g %a\n", th, th);
     printf("xi_hat1 %.17g %a\n", x[NXP], x[NXP]);
@@ -604,20 +509,11 @@ static int me_loop(void) {
     REFUSED(P.SetTime(L.p, 1.0)); /* terminated */
     REFUSED(Q.GetContinuousStates(L.q, NULL, NXC));
     printf("refused %d\n", refused);
-    P.FreeInstance(L.p);
-    Q.FreeInstance(L.q);
-    dlclose(P.lib);
-    dlclose(Q.lib);
+    me_close(&L);
     return 0;
 }
 
 int main(int argc, char **argv) {
-    g_argc = argc;
-    g_argv = argv;
-    const char *mode = arg("mode");
-    if (strcmp(mode, "closed-loop") == 0) return closed_loop();
-    if (strcmp(mode, "cycles") == 0) return cycles();
-    if (strcmp(mode, "me-loop") == 0) return me_loop();
-    fprintf(stderr, "cosim_driver: unknown mode %s\n", mode);
-    return 2;
+    static const Mode modes[] = {{"closed-loop", closed_loop}, {"cycles", cycles}, {"me-loop", me_loop}, {NULL, NULL}};
+    return run_mode(argc, argv, modes);
 }

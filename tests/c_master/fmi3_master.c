@@ -31,7 +31,6 @@
 #include <string.h>
 #define FMI_C_PROGRAM "fmi3_master"
 #include "fmi_c.h"
-#include "rk4.h"
 
 typedef struct {
     const char *label;
@@ -69,16 +68,22 @@ static void check(int status, const char *what) {
 }
 #define OK(call) check((call), #call)
 
+#define ME_API "fmi3"
+#define ME_BOOLEAN bool
+#define ME_DERIVATIVES GetContinuousStateDerivatives
+#define ME_GET_REAL(f, c, vr, v) f->GetFloat64(c, vr, 1, v, 1)
+#define ME_SET_REAL(f, c, vr, v) f->SetFloat64(c, vr, 1, v, 1)
+#define ME_FAIL(what) check(1, what)
+#include "closed_loop.h"
+
 static void *sym(Fmu *f, const char *name) { return require_symbol(f->lib, f->label, name); }
 
 #define LOAD(f, field) (*(void **)&(f)->field = sym((f), "fmi3" #field))
 
 static void load(Fmu *f, const char *label) {
-    char key[64];
     memset(f, 0, sizeof *f);
     f->label = label;
-    snprintf(key, sizeof key, "%s.so", label);
-    f->lib = load_library(arg(key));
+    f->lib = load_library(arg_of(label, "so"));
     LOAD(f, InstantiateCoSimulation);
     LOAD(f, InstantiateModelExchange);
     LOAD(f, FreeInstance);
@@ -101,14 +106,11 @@ static void load(Fmu *f, const char *label) {
 }
 
 static void instantiate(Fmu *f, const char *label, int model_exchange) {
-    char token[64], res[64];
-    snprintf(token, sizeof token, "%s.token", label);
-    snprintf(res, sizeof res, "%s.res", label);
+    const char *token = arg_of(label, "token"), *res = arg_of(label, "res");
     if (model_exchange)
-        f->inst = f->InstantiateModelExchange(label, arg(token), arg(res), false, false, (void *)f->label,
-                                              log_message3);
+        f->inst = f->InstantiateModelExchange(label, token, res, false, false, (void *)f->label, log_message3);
     else
-        f->inst = f->InstantiateCoSimulation(label, arg(token), arg(res), false, false, false, false, NULL, 0,
+        f->inst = f->InstantiateCoSimulation(label, token, res, false, false, false, false, NULL, 0,
                                              (void *)f->label, log_message3, NULL);
     if (!f->inst) {
         fprintf(stderr, "fmi3_master: %s: instantiation returned NULL\n", label);
@@ -151,11 +153,6 @@ static void print_row(long k, double a, double b, double c, double d) {
 
 /* ---------------------------------------------------------------------------------------------- */
 
-#define NP 9
-#define NC 7
-static const char *PLANT_OUT[NP] = {"theta1", "omega1", "theta2", "omega2", "xi1", "xi2", "xi3", "xi4", "d"};
-static const char *CTRL_OUT[NC] = {"u", "u_smc", "s", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4"};
-static const char *XI[4] = {"xi1", "xi2", "xi3", "xi4"};
 static const char *REF[5] = {"theta1_ref", "theta1_ref_d1", "theta1_ref_d2", "theta1_ref_d3", "theta1_ref_d4"};
 
 static void do_step(Fmu *f, double t, double h) {
@@ -264,45 +261,6 @@ static int co_simulation(void) {
 /* ---------------------------------------------------------------------------------------------- */
 /* Model exchange: the closed loop as one ODE over both FMUs' states, classical RK4 of fixed step. */
 
-#define NXP 4
-#define NXC 4
-#define NX (NXP + NXC)
-#define NZ_MAX 16
-
-typedef struct {
-    Fmu *P, *Q;
-    fmi3ValueReference v_theta1, v_tau, v_y, v_u;
-} MeLoop;
-
-static void me_rhs(MeLoop *L, double t, const double *x, double *dx, double *theta1, double *u) {
-    OK(L->P->SetTime(L->P->inst, t));
-    OK(L->P->SetContinuousStates(L->P->inst, x, NXP));
-    OK(L->Q->SetTime(L->Q->inst, t));
-    OK(L->Q->SetContinuousStates(L->Q->inst, x + NXP, NXC));
-    OK(L->P->GetFloat64(L->P->inst, &L->v_theta1, 1, theta1, 1));
-    OK(L->Q->SetFloat64(L->Q->inst, &L->v_y, 1, theta1, 1));
-    OK(L->Q->GetFloat64(L->Q->inst, &L->v_u, 1, u, 1));
-    OK(L->P->SetFloat64(L->P->inst, &L->v_tau, 1, u, 1));
-    OK(L->P->GetContinuousStateDerivatives(L->P->inst, dx, NXP));
-    OK(L->Q->GetContinuousStateDerivatives(L->Q->inst, dx + NXP, NXC));
-}
-
-static void me_derivatives(void *loop, double t, const double *x, double *dx) {
-    double theta1, u;
-    me_rhs((MeLoop *)loop, t, x, dx, &theta1, &u);
-}
-
-static void me_step(MeLoop *L, long k, double h, double *x, double *theta1, double *u) {
-    double dx[NX];
-    rk4_step(me_derivatives, L, (double)k * h, h, x, NX);
-    me_rhs(L, (double)(k + 1) * h, x, dx, theta1, u); /* the accepted point */
-    bool enter = true, stop = true;
-    OK(L->P->CompletedIntegratorStep(L->P->inst, true, &enter, &stop));
-    if (enter || stop) check(1, "plant: fmi3CompletedIntegratorStep asked for an event or to stop");
-    OK(L->Q->CompletedIntegratorStep(L->Q->inst, true, &enter, &stop));
-    if (enter || stop) check(1, "controller: fmi3CompletedIntegratorStep asked for an event or to stop");
-}
-
 static void initial_event(Fmu *f) {
     bool update = true, terminate = true, nominals = false, values = false, next_defined = false;
     double next = 0.0;
@@ -319,9 +277,10 @@ static int model_exchange(void) {
     double h = atof(arg("h"));
     size_t ni = (size_t)atol(arg("c.ni"));
     if (ni > NZ_MAX) check(1, "c.ni too large");
-    MeLoop L = {&P, &Q, vr("p", "theta1"), vr("p", "tau"), vr("c", "y"), vr("c", "u")};
+    MeLoop L = {&P, &Q, NULL, NULL, vr("p", "theta1"), vr("p", "tau"), vr("c", "y"), vr("c", "u")};
     instantiate(&P, "plant", 1);
     instantiate(&Q, "ctrl", 1);
+    L.p = P.inst, L.q = Q.inst;
     set_starts(&P, 'p');
     OK(P.EnterInitializationMode(P.inst, false, 0.0, 0.0, false, 0.0));
     set_starts(&Q, 'c');
@@ -343,19 +302,11 @@ static int model_exchange(void) {
     OK(Q.GetEventIndicators(Q.inst, z, ni));
     OK(P.Terminate(P.inst));
     OK(Q.Terminate(Q.inst));
-    P.FreeInstance(P.inst);
-    Q.FreeInstance(Q.inst);
-    dlclose(P.lib);
-    dlclose(Q.lib);
+    me_close(&L);
     return 0;
 }
 
 int main(int argc, char **argv) {
-    g_argc = argc;
-    g_argv = argv;
-    const char *mode = arg("mode");
-    if (strcmp(mode, "cs") == 0) return co_simulation();
-    if (strcmp(mode, "me") == 0) return model_exchange();
-    fprintf(stderr, "fmi3_master: unknown mode %s\n", mode);
-    return 2;
+    static const Mode modes[] = {{"cs", co_simulation}, {"me", model_exchange}, {NULL, NULL}};
+    return run_mode(argc, argv, modes);
 }

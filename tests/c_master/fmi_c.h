@@ -5,9 +5,12 @@
  *   GetProcAddress and FreeLibrary), open_library (dlopen RTLD_NOW | RTLD_LOCAL, NULL on failure),
  *   load_library (exits 2 naming dlerror) and require_symbol (exits 2 naming the library and the symbol).
  * - The FMI 2.0 C types the masters use (fmi2TypesPlatform.h, fmi2FunctionTypes.h) and the FMI 3.0 ones
- *   (fmi3PlatformTypes.h, fmi3FunctionTypes.h), with the standard's names.
+ *   (fmi3PlatformTypes.h, fmi3FunctionTypes.h), with the standard's names; FMI2_FUNCTIONS(X), the FMI 2.0
+ *   functions the masters call as X(Name, return type, parameters), and FMI2_MEMBER, the member
+ *   (*Name)(parameters) of a table of them.
  * - The KEY=VALUE arguments: g_argc and g_argv (set by main), opt_arg (NULL when absent), arg (exits 2
- *   when absent), vr (the value reference given as PREFIX.NAME=VR).
+ *   when absent), arg_of (the argument PREFIX.NAME), vr (the value reference given as PREFIX.NAME=VR); run_mode, a main of modes: it sets
+ *   g_argc and g_argv and runs the Mode that mode=NAME names (an unknown one exits 2).
  * - log_message3: an FMI 3.0 logger to stderr, "[ENV] STATUS CATEGORY: MESSAGE".
  *
  * A program defines FMI_C_PROGRAM, its name, before including this: it begins every message above.
@@ -83,6 +86,58 @@ typedef struct {
     void *componentEnvironment;
 } fmi2CallbackFunctions;
 
+#define FMI2_FUNCTIONS(X)                                                                                       \
+    X(Instantiate, fmi2Component,                                                                              \
+      (const char *, int, const char *, const char *, const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean)) \
+    X(FreeInstance, void, (fmi2Component))                                                                     \
+    X(SetDebugLogging, fmi2Status, (fmi2Component, fmi2Boolean, size_t, const char *const *))                  \
+    X(SetupExperiment, fmi2Status, (fmi2Component, fmi2Boolean, double, double, fmi2Boolean, double))          \
+    X(EnterInitializationMode, fmi2Status, (fmi2Component))                                                    \
+    X(ExitInitializationMode, fmi2Status, (fmi2Component))                                                     \
+    X(Terminate, fmi2Status, (fmi2Component))                                                                  \
+    X(Reset, fmi2Status, (fmi2Component))                                                                      \
+    X(GetReal, fmi2Status, (fmi2Component, const fmi2ValueReference *, size_t, double *))                      \
+    X(SetReal, fmi2Status, (fmi2Component, const fmi2ValueReference *, size_t, const double *))                \
+    X(GetInteger, fmi2Status, (fmi2Component, const fmi2ValueReference *, size_t, int *))                      \
+    X(SetInteger, fmi2Status, (fmi2Component, const fmi2ValueReference *, size_t, const int *))                \
+    X(GetBoolean, fmi2Status, (fmi2Component, const fmi2ValueReference *, size_t, fmi2Boolean *))              \
+    X(SetBoolean, fmi2Status, (fmi2Component, const fmi2ValueReference *, size_t, const fmi2Boolean *))        \
+    X(GetString, fmi2Status, (fmi2Component, const fmi2ValueReference *, size_t, const char **))               \
+    X(SetString, fmi2Status, (fmi2Component, const fmi2ValueReference *, size_t, const char *const *))         \
+    X(GetFMUstate, fmi2Status, (fmi2Component, fmi2FMUstate *))                                                \
+    X(SetFMUstate, fmi2Status, (fmi2Component, fmi2FMUstate))                                                  \
+    X(FreeFMUstate, fmi2Status, (fmi2Component, fmi2FMUstate *))                                               \
+    X(SerializedFMUstateSize, fmi2Status, (fmi2Component, fmi2FMUstate, size_t *))                             \
+    X(SerializeFMUstate, fmi2Status, (fmi2Component, fmi2FMUstate, char *, size_t))                            \
+    X(DeSerializeFMUstate, fmi2Status, (fmi2Component, const char *, size_t, fmi2FMUstate *))                  \
+    X(GetDirectionalDerivative, fmi2Status,                                                                    \
+      (fmi2Component, const fmi2ValueReference *, size_t, const fmi2ValueReference *, size_t, const double *,  \
+       double *))                                                                                              \
+    /* co-simulation */                                                                                        \
+    X(SetRealInputDerivatives, fmi2Status,                                                                     \
+      (fmi2Component, const fmi2ValueReference *, size_t, const int *, const double *))                        \
+    X(GetRealOutputDerivatives, fmi2Status, (fmi2Component, const fmi2ValueReference *, size_t, const int *,   \
+                                             double *))                                                        \
+    X(DoStep, fmi2Status, (fmi2Component, double, double, fmi2Boolean))                                        \
+    X(CancelStep, fmi2Status, (fmi2Component))                                                                 \
+    X(GetStatus, fmi2Status, (fmi2Component, int, fmi2Status *))                                               \
+    X(GetRealStatus, fmi2Status, (fmi2Component, int, double *))                                               \
+    X(GetIntegerStatus, fmi2Status, (fmi2Component, int, int *))                                               \
+    X(GetBooleanStatus, fmi2Status, (fmi2Component, int, fmi2Boolean *))                                       \
+    X(GetStringStatus, fmi2Status, (fmi2Component, int, const char **))                                        \
+    /* model exchange */                                                                                       \
+    X(EnterEventMode, fmi2Status, (fmi2Component))                                                             \
+    X(NewDiscreteStates, fmi2Status, (fmi2Component, fmi2EventInfo *))                                         \
+    X(EnterContinuousTimeMode, fmi2Status, (fmi2Component))                                                    \
+    X(CompletedIntegratorStep, fmi2Status, (fmi2Component, fmi2Boolean, fmi2Boolean *, fmi2Boolean *))         \
+    X(SetTime, fmi2Status, (fmi2Component, double))                                                            \
+    X(SetContinuousStates, fmi2Status, (fmi2Component, const double *, size_t))                                \
+    X(GetDerivatives, fmi2Status, (fmi2Component, double *, size_t))                                           \
+    X(GetEventIndicators, fmi2Status, (fmi2Component, double *, size_t))                                       \
+    X(GetContinuousStates, fmi2Status, (fmi2Component, double *, size_t))                                      \
+    X(GetNominalsOfContinuousStates, fmi2Status, (fmi2Component, double *, size_t))
+#define FMI2_MEMBER(name, ret, params) ret(*name) params;
+
 /* ---- FMI 3.0 ---- */
 typedef void *fmi3Instance;
 typedef void *fmi3FMUState;
@@ -116,10 +171,31 @@ static inline const char *arg(const char *key) {
     return v;
 }
 
-static inline unsigned int vr(const char *prefix, const char *name) {
+/* The argument PREFIX.NAME=VALUE (arg: exits 2 when absent). */
+static inline const char *arg_of(const char *prefix, const char *name) {
     char key[128];
     snprintf(key, sizeof key, "%s.%s", prefix, name);
-    return (unsigned int)strtoul(arg(key), NULL, 10);
+    return arg(key);
+}
+
+static inline unsigned int vr(const char *prefix, const char *name) {
+    return (unsigned int)strtoul(arg_of(prefix, name), NULL, 10);
+}
+
+typedef struct {
+    const char *name;
+    int (*run)(void);
+} Mode;
+
+/* modes ends with {NULL, NULL}. */
+static inline int run_mode(int argc, char **argv, const Mode *modes) {
+    g_argc = argc;
+    g_argv = argv;
+    const char *mode = arg("mode");
+    for (; modes->name; modes++)
+        if (strcmp(mode, modes->name) == 0) return modes->run();
+    fprintf(stderr, FMI_C_PROGRAM ": unknown mode %s\n", mode);
+    return 2;
 }
 
 #endif

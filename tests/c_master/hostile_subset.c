@@ -20,40 +20,7 @@
 #include "fmi_c.h"
 
 static struct {
-    fmi2Component (*Instantiate)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *, int,
-                                 int);
-    void (*FreeInstance)(fmi2Component);
-    int (*SetDebugLogging)(fmi2Component, int, size_t, const char *const *);
-    int (*SetupExperiment)(fmi2Component, int, double, double, int, double);
-    int (*EnterInitializationMode)(fmi2Component);
-    int (*ExitInitializationMode)(fmi2Component);
-    int (*Terminate)(fmi2Component);
-    int (*Reset)(fmi2Component);
-    int (*GetReal)(fmi2Component, const fmi2ValueReference *, size_t, double *);
-    int (*SetReal)(fmi2Component, const fmi2ValueReference *, size_t, const double *);
-    int (*GetInteger)(fmi2Component, const fmi2ValueReference *, size_t, int *);
-    int (*SetInteger)(fmi2Component, const fmi2ValueReference *, size_t, const int *);
-    int (*GetBoolean)(fmi2Component, const fmi2ValueReference *, size_t, int *);
-    int (*SetBoolean)(fmi2Component, const fmi2ValueReference *, size_t, const int *);
-    int (*GetString)(fmi2Component, const fmi2ValueReference *, size_t, const char **);
-    int (*SetString)(fmi2Component, const fmi2ValueReference *, size_t, const char *const *);
-    int (*GetFMUstate)(fmi2Component, fmi2FMUstate *);
-    int (*SetFMUstate)(fmi2Component, fmi2FMUstate);
-    int (*FreeFMUstate)(fmi2Component, fmi2FMUstate *);
-    int (*SerializedFMUstateSize)(fmi2Component, fmi2FMUstate, size_t *);
-    int (*SerializeFMUstate)(fmi2Component, fmi2FMUstate, char *, size_t);
-    int (*DeSerializeFMUstate)(fmi2Component, const char *, size_t, fmi2FMUstate *);
-    int (*GetDirectionalDerivative)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2ValueReference *,
-                                    size_t, const double *, double *);
-    int (*SetRealInputDerivatives)(fmi2Component, const fmi2ValueReference *, size_t, const int *, const double *);
-    int (*GetRealOutputDerivatives)(fmi2Component, const fmi2ValueReference *, size_t, const int *, double *);
-    int (*DoStep)(fmi2Component, double, double, int);
-    int (*CancelStep)(fmi2Component);
-    int (*GetStatus)(fmi2Component, int, int *);
-    int (*GetRealStatus)(fmi2Component, int, double *);
-    int (*GetIntegerStatus)(fmi2Component, int, int *);
-    int (*GetBooleanStatus)(fmi2Component, int, int *);
-    int (*GetStringStatus)(fmi2Component, int, const char **);
+    FMI2_FUNCTIONS(FMI2_MEMBER)
 } F;
 
 static void fail(const char *fmt, ...) {
@@ -83,18 +50,12 @@ static const char *guid;
 static fmi2ValueReference v_in, v_out, v_param;
 static int refused_calls;
 
-#define LOAD(name) (*(void **)&F.name = dlsym(lib, "fmi2" #name), F.name ? (void)0 : fail("no symbol fmi2" #name))
+#define LOAD(name, ret, params) \
+    (*(void **)&F.name = dlsym(lib, "fmi2" #name), F.name ? (void)0 : fail("no symbol fmi2" #name));
 static void load(void) {
     lib = open_library(arg("lib"));
     if (!lib) fail("cannot load %s", arg("lib"));
-    LOAD(Instantiate); LOAD(FreeInstance); LOAD(SetDebugLogging); LOAD(SetupExperiment);
-    LOAD(EnterInitializationMode); LOAD(ExitInitializationMode); LOAD(Terminate); LOAD(Reset);
-    LOAD(GetReal); LOAD(SetReal); LOAD(GetInteger); LOAD(SetInteger); LOAD(GetBoolean);
-    LOAD(SetBoolean); LOAD(GetString); LOAD(SetString); LOAD(GetFMUstate); LOAD(SetFMUstate);
-    LOAD(FreeFMUstate); LOAD(SerializedFMUstateSize); LOAD(SerializeFMUstate);
-    LOAD(DeSerializeFMUstate); LOAD(GetDirectionalDerivative); LOAD(SetRealInputDerivatives);
-    LOAD(GetRealOutputDerivatives); LOAD(DoStep); LOAD(CancelStep); LOAD(GetStatus);
-    LOAD(GetRealStatus); LOAD(GetIntegerStatus); LOAD(GetBooleanStatus); LOAD(GetStringStatus);
+    FMI2_FUNCTIONS(LOAD)
 }
 
 static void expect(int got, int want, const char *what) {
