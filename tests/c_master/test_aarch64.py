@@ -45,7 +45,7 @@ from sfjrm_cosim.masters.case import Case
 from sfjrm_cosim.masters.cosim import cosimulate
 from sfjrm_cosim.trajectory import RestToRest
 from exports import dynamic_symbols
-from test_win64 import CFLAGS, HOSTILE_CASES, PROBE_N, _tool, ulps
+from test_win64 import CFLAGS, HOSTILE_CASES, PROBE_N, Results, _tool, ulps
 
 TESTS = Path(__file__).resolve().parents[1]
 REPO = TESTS.parent
@@ -212,7 +212,7 @@ def test_imports_only_the_c_library_and_the_loader(model, fmus3, request):
     assert not paths, "a run path in the library"
     # The C library version the library asks for at least (reported: a target's glibc must be as new).
     newest = ".".join(map(str, glibc_versions(readelf, so)[-1]))
-    _record(request, "imports", [f"| {model} | {', '.join(sorted(needed))} | {newest} |"])
+    RESULTS.record(request, "imports", [f"| {model} | {', '.join(sorted(needed))} | {newest} |"])
 
 
 # --- closed loops ---------------------------------------------------------------------------------
@@ -326,7 +326,7 @@ def test_aarch64_under_qemu_matches_x86_64(name, x86_variant, runs, request):
     differing = sum(x86[k] != a64[k] for k in x86)
     assert all(math.isfinite(v) for k in x86 for v in (*x86[k], *a64[k]))
     end = max(x86)
-    _record(request, "closed_loop", [
+    RESULTS.record(request, "closed_loop", [
         f"| {name} | {x86_variant} | {len(x86)} | {differing} | " + " | ".join(f"{w:.3g} ({u} ulps)" for w, u in zip(worst, worst_ulps))
         + f" | {x86[end][0].hex()} | {a64[end][0].hex()} |"])
     assert worst[0] <= THETA1_BOUND and worst[1] <= U_BOUND, dict(zip(labels, worst))
@@ -357,8 +357,8 @@ def test_libm_differences(x86_variant, programs, qemu, request):
         if d > s["max"]:
             s.update(max=d, x=struct.unpack(">d", bytes.fromhex(xa))[0])
     assert set(stats) == {"sin", "cos", "sin_cos.sin", "sin_cos.cos", "exp", "powf"}
-    _record(request, "libm", [f"| {name} | {x86_variant} | {s['n']} | {s['differ']} | {s['max']} | {'-' if s['x'] is None else repr(s['x'])} |"
-                              for name, s in stats.items()])
+    RESULTS.record(request, "libm", [f"| {name} | {x86_variant} | {s['n']} | {s['differ']} | {s['max']} | {'-' if s['x'] is None else repr(s['x'])} |"
+                                     for name, s in stats.items()])
     assert all(s["max"] <= 1 for s in stats.values()), dict(stats)
 
 
@@ -387,20 +387,9 @@ def test_hostile_subset_under_qemu(model, case, fmus3, programs, qemu):
 
 # --- the results file -----------------------------------------------------------------------------
 
-def _record(request, key, lines):
-    store = request.config.stash.setdefault(_RECORD, {})
-    store.setdefault(key, []).extend(lines)
-
-
-_RECORD = pytest.StashKey[dict]()
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _write_results(request):
-    yield
-    store = request.config.stash.get(_RECORD, {})
+def _aarch64_md(store):
     if "closed_loop" not in store:
-        return
+        return None
     lines = ["# aarch64-linux under QEMU against x86_64-linux", "",
              "Written by `pytest tests/c_master/test_aarch64.py` (tests/c_master/test_aarch64.py), part of `cargo xtask test`.", "",
              "The FMI 3.0 C master (tests/c_master/fmi3_master.c) through the fmi3* functions of each platform's "
@@ -417,6 +406,8 @@ def _write_results(request):
     if "imports" in store:
         lines += ["The aarch64 libraries' imports and the newest glibc symbol version they need:", "",
                   "| library | NEEDED | newest GLIBC_ |", "|---|---|---|", *sorted(store["imports"]), ""]
-    results = REPO / "results"
-    results.mkdir(exist_ok=True)
-    (results / "aarch64.md").write_text("\n".join(lines))
+    return lines
+
+
+RESULTS = Results("aarch64.md", "module", _aarch64_md)
+_write_results = RESULTS.fixture()

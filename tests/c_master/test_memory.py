@@ -44,21 +44,24 @@ CTRL_VARS = ["u", "u_smc", "s", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4", "y",
              "xi4", "output_feedback"]
 
 
-@pytest.fixture(scope="module")
-def fmus(request, tmp_path_factory):
+def unpacked(request, tmp_path_factory, unzip, folder):
+    """unzip (fmu_binaries' unzip_both or unzip_all) of the archives in --dist-dir into a new folder;
+    an archive that is not there fails the test, saying so."""
     try:
-        return unzip_both(request.config.getoption("--dist-dir"), tmp_path_factory.mktemp("mem_fmus"))
+        return unzip(request.config.getoption("--dist-dir"), tmp_path_factory.mktemp(folder))
     except FileNotFoundError as e:
         pytest.fail(str(e), pytrace=False)
+
+
+@pytest.fixture(scope="module")
+def fmus(request, tmp_path_factory):
+    return unpacked(request, tmp_path_factory, unzip_both, "mem_fmus")
 
 
 @pytest.fixture(scope="module")
 def all_fmus(request, tmp_path_factory):
     """The plant, the controller and the encoder."""
-    try:
-        return unzip_all(request.config.getoption("--dist-dir"), tmp_path_factory.mktemp("mem_all_fmus"))
-    except FileNotFoundError as e:
-        pytest.fail(str(e), pytrace=False)
+    return unpacked(request, tmp_path_factory, unzip_all, "mem_all_fmus")
 
 
 @pytest.fixture(scope="module")
@@ -139,6 +142,22 @@ def leak_summary(stderr):
     return out
 
 
+def lost(stderr):
+    """leak_summary; where valgrind says that all heap blocks were freed (it then gives no summary),
+    0 bytes definitely and indirectly lost."""
+    leaks = leak_summary(stderr)
+    if "All heap blocks were freed -- no leaks are possible" in stderr:
+        leaks = {"definitely lost": 0, "indirectly lost": 0}
+    return leaks
+
+
+def assert_clean(vg):
+    """valgrind's run vg: no memcheck error, exit status 0, nothing definitely or indirectly lost."""
+    assert memcheck_errors(vg.stderr) == 0 and vg.returncode == 0, vg.stderr[-6000:]
+    leaks = lost(vg.stderr)
+    assert leaks.get("definitely lost") == 0 and leaks.get("indirectly lost") == 0, (leaks, vg.stderr[-3000:])
+
+
 def fmpy_final(plant, ctrl, output_feedback):
     from sfjrm_cosim.masters.cosim import Case, cosimulate
 
@@ -206,11 +225,7 @@ def test_fmi3_closed_loop_memcheck_clean_and_equal_to_fmi2(feedback, fmus, all_f
     assert final_values(native3.stdout) == want, (native3.stdout, native2.stdout)  # "%a": bit for bit
 
     vg = run([*valgrind, str(driver), *args3])
-    assert memcheck_errors(vg.stderr) == 0 and vg.returncode == 0, vg.stderr[-6000:]
-    leaks = leak_summary(vg.stderr)
-    if "All heap blocks were freed -- no leaks are possible" in vg.stderr:
-        leaks = {"definitely lost": 0, "indirectly lost": 0}
-    assert leaks.get("definitely lost") == 0 and leaks.get("indirectly lost") == 0, (leaks, vg.stderr[-3000:])
+    assert_clean(vg)
     assert final_values(vg.stdout) == want, (vg.stdout, native2.stdout)
 
 
@@ -224,9 +239,7 @@ def test_cycles_leak_nothing(fmus, driver, valgrind):
     assert f"cycles {CYCLES}" in vg.stdout, vg.stderr[-3000:]
     assert memcheck_errors(vg.stderr) == 0, vg.stderr[-6000:]
     assert vg.returncode == 0, vg.stderr[-6000:]
-    leaks = leak_summary(vg.stderr)
-    if "All heap blocks were freed -- no leaks are possible" in vg.stderr:
-        leaks = {"definitely lost": 0, "indirectly lost": 0}
+    leaks = lost(vg.stderr)
     assert leaks.get("definitely lost") == 0, (leaks, vg.stderr[-6000:])
     assert leaks.get("indirectly lost") == 0, (leaks, vg.stderr[-6000:])
     print(f"valgrind leak summary after {CYCLES} cycles of each FMU: {leaks}")
@@ -320,11 +333,7 @@ def test_model_exchange_loop_memcheck_clean_and_same_result(fmus, driver, valgri
     assert set(want) == {"theta1", "xi_hat1"}, native.stdout
 
     vg = run([*valgrind, str(driver), *args])
-    assert memcheck_errors(vg.stderr) == 0 and vg.returncode == 0, vg.stderr[-6000:]
-    leaks = leak_summary(vg.stderr)
-    if "All heap blocks were freed -- no leaks are possible" in vg.stderr:
-        leaks = {"definitely lost": 0, "indirectly lost": 0}
-    assert leaks.get("definitely lost") == 0 and leaks.get("indirectly lost") == 0, (leaks, vg.stderr[-3000:])
+    assert_clean(vg)
     assert final_values(vg.stdout) == want, (vg.stdout, native.stdout)
 
     # The same loop and integrator in Python through ctypes, without the detour: the same bits.

@@ -27,6 +27,7 @@ from concurrent.futures import ThreadPoolExecutor
 import pytest
 
 from fmu_binaries import unzip_both
+from test_memory import unpacked
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
 N_LOOPS = 64
@@ -83,34 +84,48 @@ def check(status, what, want=OK):
     assert status == want, f"{what} returned {status}, expected {want}"
 
 
-class Loop:
+class Pair:
+    """A plant and a controller instance of one output-feedback closed loop, instantiated as fmi_type
+    (1 co-simulation, 0 model exchange) under names and initialized: the experiment (stop_defined,
+    stop_time), the start values theta1_start and eps, and the plant's theta1 as the controller's y
+    before the controller leaves initialization mode. k counts the steps; hash records the run."""
+
+    def __init__(self, plant, ctrl, log, names, fmi_type, experiment, theta1_start, eps):
+        self.plant, self.ctrl, self.names = plant, ctrl, names
+        self.p, self.c = (lib.Instantiate(name.encode(), fmi_type, lib.md.guid.encode(), lib.md.uri.encode(),
+                                          C.byref(log.callbacks), 0, 0) for lib, name in zip((plant, ctrl), names))
+        assert self.p and self.c, ("fmi2Instantiate returned NULL" if fmi_type == 1
+                                   else "fmi2Instantiate(fmi2ModelExchange) returned NULL")
+        self.vr_theta1, self.vr_tau, self.vr_y = plant.vrs("theta1"), plant.vrs("tau"), ctrl.vrs("y")
+        self.k = 0
+        self.hash = hashlib.sha256()
+        for lib, inst, name, value in ((plant, self.p, "theta1_start", theta1_start), (ctrl, self.c, "eps", eps)):
+            check(lib.SetupExperiment(inst, 0, 0.0, 0.0, *experiment), "fmi2SetupExperiment")
+            check(lib.SetReal(inst, lib.vrs(name), 1, (C.c_double * 1)(value)), f"fmi2SetReal {name}")
+            check(lib.EnterInitializationMode(inst), "fmi2EnterInitializationMode")
+        theta1 = (C.c_double * 1)()
+        check(plant.ExitInitializationMode(self.p), "fmi2ExitInitializationMode")
+        check(plant.GetReal(self.p, self.vr_theta1, 1, theta1), "fmi2GetReal theta1")
+        check(ctrl.SetReal(self.c, self.vr_y, 1, theta1), "fmi2SetReal y")
+        check(ctrl.ExitInitializationMode(self.c), "fmi2ExitInitializationMode")
+
+    def close(self):
+        for lib, inst in ((self.plant, self.p), (self.ctrl, self.c)):
+            lib.Terminate(inst)
+            lib.FreeInstance(inst)
+
+
+class Loop(Pair):
     """One plant and one controller instance in output-feedback closed loop (masters/cosim.py's order)."""
 
     def __init__(self, plant, ctrl, log, index, theta1_start, eps):
-        self.plant, self.ctrl, self.log = plant, ctrl, log
-        self.names = (f"plant{index}", f"ctrl{index}")
-        self.p = plant.Instantiate(self.names[0].encode(), 1, plant.md.guid.encode(), plant.md.uri.encode(),
-                                   C.byref(log.callbacks), 0, 0)
-        self.c = ctrl.Instantiate(self.names[1].encode(), 1, ctrl.md.guid.encode(), ctrl.md.uri.encode(),
-                                  C.byref(log.callbacks), 0, 0)
-        assert self.p and self.c, "fmi2Instantiate returned NULL"
-        self.vr_theta1 = plant.vrs("theta1")
-        self.vr_tau = plant.vrs("tau")
-        self.vr_y = ctrl.vrs("y")
+        stop = N_STEPS * STEP
+        super().__init__(plant, ctrl, log, (f"plant{index}", f"ctrl{index}"), 1, (1, stop * (1 + 1e-12) + 1e-12),
+                         theta1_start, eps)
+        self.log = log
         self.vr_ctrl_out = ctrl.vrs("u", "xi_hat1", "xi_hat2", "xi_hat3", "xi_hat4")
         self.theta1 = (C.c_double * 1)()
         self.cout = (C.c_double * 5)()
-        self.k = 0
-        self.hash = hashlib.sha256()
-        stop = N_STEPS * STEP
-        for lib, inst, name, value in ((plant, self.p, "theta1_start", theta1_start), (ctrl, self.c, "eps", eps)):
-            check(lib.SetupExperiment(inst, 0, 0.0, 0.0, 1, stop * (1 + 1e-12) + 1e-12), "fmi2SetupExperiment")
-            check(lib.SetReal(inst, lib.vrs(name), 1, (C.c_double * 1)(value)), f"fmi2SetReal {name}")
-            check(lib.EnterInitializationMode(inst), "fmi2EnterInitializationMode")
-        check(plant.ExitInitializationMode(self.p), "fmi2ExitInitializationMode")
-        check(plant.GetReal(self.p, self.vr_theta1, 1, self.theta1), "fmi2GetReal")
-        check(ctrl.SetReal(self.c, self.vr_y, 1, self.theta1), "fmi2SetReal")
-        check(ctrl.ExitInitializationMode(self.c), "fmi2ExitInitializationMode")
 
     def exchange(self):
         check(self.plant.GetReal(self.p, self.vr_theta1, 1, self.theta1), "plant fmi2GetReal")
@@ -136,18 +151,10 @@ class Loop:
     def result(self):
         return self.hash.hexdigest(), self.theta1[0], self.cout[0]
 
-    def close(self):
-        for lib, inst in ((self.plant, self.p), (self.ctrl, self.c)):
-            lib.Terminate(inst)
-            lib.FreeInstance(inst)
-
 
 @pytest.fixture(scope="module")
 def libs(request, tmp_path_factory):
-    try:
-        plant, ctrl = unzip_both(request.config.getoption("--dist-dir"), tmp_path_factory.mktemp("thr_fmus"))
-    except FileNotFoundError as e:
-        pytest.fail(str(e), pytrace=False)
+    plant, ctrl = unpacked(request, tmp_path_factory, unzip_both, "thr_fmus")
     return Lib(plant), Lib(ctrl)
 
 
@@ -289,34 +296,17 @@ ME_STEPS = 500  # 0.05 s
 ME_CHUNK = 25
 
 
-class MeLoop:
+class MeLoop(Pair):
     """A plant and a controller instantiated for model exchange, in output-feedback closed loop
     (plant theta1 -> controller y, controller u -> plant tau), integrated with classical RK4 of
     fixed step over the 8 continuous states of both."""
 
     def __init__(self, plant, ctrl, log, index, theta1_start, eps):
-        self.plant, self.ctrl = plant, ctrl
-        self.names = (f"me_plant{index}", f"me_ctrl{index}")
-        self.p = plant.Instantiate(self.names[0].encode(), 0, plant.md.guid.encode(), plant.md.uri.encode(),
-                                   C.byref(log.callbacks), 0, 0)
-        self.c = ctrl.Instantiate(self.names[1].encode(), 0, ctrl.md.guid.encode(), ctrl.md.uri.encode(),
-                                  C.byref(log.callbacks), 0, 0)
-        assert self.p and self.c, "fmi2Instantiate(fmi2ModelExchange) returned NULL"
+        super().__init__(plant, ctrl, log, (f"me_plant{index}", f"me_ctrl{index}"), 0, (0, 0.0), theta1_start, eps)
         self.np, self.nc = plant.md.nx, ctrl.md.nx
-        self.vr_theta1, self.vr_tau = plant.vrs("theta1"), plant.vrs("tau")
-        self.vr_y, self.vr_u = ctrl.vrs("y"), ctrl.vrs("u")
+        self.vr_u = ctrl.vrs("u")
         self.buf = (C.c_double * max(self.np, self.nc))()
         self.one = (C.c_double * 1)()
-        self.k = 0
-        self.hash = hashlib.sha256()
-        for lib, inst, name, value in ((plant, self.p, "theta1_start", theta1_start), (ctrl, self.c, "eps", eps)):
-            check(lib.SetupExperiment(inst, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")
-            check(lib.SetReal(inst, lib.vrs(name), 1, (C.c_double * 1)(value)), f"fmi2SetReal {name}")
-            check(lib.EnterInitializationMode(inst), "fmi2EnterInitializationMode")
-        check(plant.ExitInitializationMode(self.p), "fmi2ExitInitializationMode")
-        check(plant.GetReal(self.p, self.vr_theta1, 1, self.one), "fmi2GetReal theta1")
-        check(ctrl.SetReal(self.c, self.vr_y, 1, self.one), "fmi2SetReal y")
-        check(ctrl.ExitInitializationMode(self.c), "fmi2ExitInitializationMode")
         for lib, inst in ((plant, self.p), (ctrl, self.c)):
             check(lib.EnterContinuousTimeMode(inst), "fmi2EnterContinuousTimeMode")
         self.x = self.states()
@@ -366,11 +356,6 @@ class MeLoop:
 
     def result(self):
         return self.hash.hexdigest(), self.x[0], self.x[self.np]
-
-    def close(self):
-        for lib, inst in ((self.plant, self.p), (self.ctrl, self.c)):
-            lib.Terminate(inst)
-            lib.FreeInstance(inst)
 
 
 def make_me_loops(libs, log, tag):

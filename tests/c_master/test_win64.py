@@ -34,7 +34,7 @@ import pytest
 
 from fmu_binaries import unzip_all
 from exports import EXPORTED, FUNCTION_TYPES, dynamic_symbols
-from test_memory import closed_loop_args, final_values, me_loop_args
+from test_memory import closed_loop_args, final_values, me_loop_args, unpacked
 
 TESTS = Path(__file__).resolve().parents[1]
 REPO = TESTS.parent
@@ -109,10 +109,7 @@ def win_path(path):
 
 @pytest.fixture(scope="session")
 def fmus(request, tmp_path_factory):
-    try:
-        return unzip_all(request.config.getoption("--dist-dir"), tmp_path_factory.mktemp("win64_fmus"))
-    except FileNotFoundError as e:
-        pytest.fail(str(e), pytrace=False)
+    return unpacked(request, tmp_path_factory, unzip_all, "win64_fmus")
 
 
 def dll(unzipped):
@@ -286,21 +283,27 @@ def ulps(a, b):
     return abs(ordered(a) - ordered(b))
 
 
+def _on_both_platforms(programs, wine, fmus, args, refused, what=""):
+    """The final values (linux64, win64) of the C master run with args on the .so files and, under
+    Wine, on the DLLs; each run exits 0, restores its FMU states and counts refused calls refused."""
+    native, exe = programs["cosim_driver"]
+    lin = subprocess.run([str(native), *args], capture_output=True, text=True, timeout=300)
+    win = run_wine(wine, exe, _wine_args(args, fmus))
+    for label, proc in (("linux64", lin), ("win64 under Wine", win)):
+        assert proc.returncode == 0, f"{what}{label}: {proc.stdout}{proc.stderr[-3000:]}"
+        assert "state-restore ok" in proc.stdout, (label, proc.stdout)
+        assert re.search(rf"^refused {refused}$", proc.stdout, re.M), (label, proc.stdout)
+    return final_values(lin.stdout), final_values(win.stdout)
+
+
 @pytest.fixture(scope="session")
 def closed_loop_runs(fmus, programs, wine):
     """{feedback: (linux64 values, win64 values)} from the same C master; see the test below."""
-    native, exe = programs["cosim_driver"]
     runs = {}
     for feedback in ("output", "state"):
         args = closed_loop_args(*fmus[:2], feedback)
         args = [f"stop={STOP_TIME!r}" if a.startswith("stop=") else a for a in args]
-        lin = subprocess.run([str(native), *args], capture_output=True, text=True, timeout=300)
-        win = run_wine(wine, exe, _wine_args(args, fmus))
-        for label, proc in (("linux64", lin), ("win64 under Wine", win)):
-            assert proc.returncode == 0, f"{feedback} feedback, {label}: {proc.stdout}{proc.stderr[-3000:]}"
-            assert "state-restore ok" in proc.stdout, (label, proc.stdout)
-            assert re.search(r"^refused 12$", proc.stdout, re.M), (label, proc.stdout)
-        runs[feedback] = (final_values(lin.stdout), final_values(win.stdout))
+        runs[feedback] = _on_both_platforms(programs, wine, fmus, args, 12, f"{feedback} feedback, ")
     return runs
 
 
@@ -322,7 +325,7 @@ def test_closed_loop_under_wine_matches_linux64(feedback, closed_loop_runs, requ
     u_lin, u_win = float(lin["u"][0]), float(win["u"][0])
     assert abs(theta_lin - theta_win) <= 1e-12, rows
     assert abs(u_lin - u_win) <= 1e-9, rows
-    _record(request, "closed_loop", rows)
+    RESULTS.record(request, "closed_loop", rows)
 
 
 def test_model_exchange_loop_under_wine_matches_linux64(fmus, programs, wine, request):
@@ -332,39 +335,44 @@ def test_model_exchange_loop_under_wine_matches_linux64(fmus, programs, wine, re
     loop from the paper's x(0) stays near theta1 = 0.1, where the platforms' sin and cos agree)."""
     from test_threads import ME_STEP, ME_STEPS
 
-    native, exe = programs["cosim_driver"]
     args = me_loop_args(*fmus[:2], ME_STEPS, ME_STEP, 0.1, 0.01)
-    lin = subprocess.run([str(native), *args], capture_output=True, text=True, timeout=300)
-    win = run_wine(wine, exe, _wine_args(args, fmus))
-    for label, proc in (("linux64", lin), ("win64 under Wine", win)):
-        assert proc.returncode == 0, f"{label}: {proc.stdout}{proc.stderr[-3000:]}"
-        assert "state-restore ok" in proc.stdout, (label, proc.stdout)
-        assert re.search(r"^refused 13$", proc.stdout, re.M), (label, proc.stdout)
-    a, b = final_values(lin.stdout), final_values(win.stdout)
+    a, b = _on_both_platforms(programs, wine, fmus, args, 13)
     assert set(a) == set(b) == {"theta1", "xi_hat1"}, (a, b)
     rows = []
     for name in ("theta1", "xi_hat1"):
         x, y = float(a[name][0]), float(b[name][0])
         rows.append(f"| model exchange | {name} | {a[name][1]} | {b[name][1]} | {abs(x - y):.3g} | {ulps(x, y)} |")
         assert math.isfinite(x) and abs(x - y) <= 1e-12, rows
-    _record(request, "closed_loop", rows)
+    RESULTS.record(request, "closed_loop", rows)
 
 
-def _record(request, key, rows):
-    """Rows for results/win64.md, written at the end of the session."""
-    store = request.config.stash.setdefault(_RECORD, {})
-    store.setdefault(key, []).extend(rows)
+class Results:
+    """Rows that one module's tests record, by key (record(request, key, rows)), for its file
+    results/<name>: the autouse fixture fixture() writes lines(rows by key) at the end of scope,
+    unless that gives None."""
+
+    def __init__(self, name, scope, lines):
+        self.name, self.scope, self.lines = name, scope, lines
+        self._key = pytest.StashKey[dict]()
+
+    def record(self, request, key, rows):
+        request.config.stash.setdefault(self._key, {}).setdefault(key, []).extend(rows)
+
+    def fixture(self):
+        @pytest.fixture(scope=self.scope, autouse=True)
+        def write_results(request):
+            yield
+            text = self.lines(request.config.stash.get(self._key, {}))
+            if text is not None:
+                results = REPO / "results"
+                results.mkdir(exist_ok=True)
+                (results / self.name).write_text("\n".join(text))
+        return write_results
 
 
-_RECORD = pytest.StashKey[dict]()
-
-
-@pytest.fixture(scope="session", autouse=True)
-def _write_results(request):
-    yield
-    store = request.config.stash.get(_RECORD, {})
+def _win64_md(store):
     if not store:
-        return
+        return None
     lines = ["# win64 under Wine against linux64",
              "", "Written by `pytest tests/c_master/test_win64.py` (tests/c_master/test_win64.py).", ""]
     if "closed_loop" in store:
@@ -376,9 +384,11 @@ def _write_results(request):
         lines += [f"The libm probe, {PROBE_N} arguments per function:", "",
                   "| function | arguments | differing | max ulps | at x | glibc ulps there | mingw-w64 ulps there |",
                   "|---|---|---|---|---|---|---|", *store["libm"], ""]
-    results = REPO / "results"
-    results.mkdir(exist_ok=True)
-    (results / "win64.md").write_text("\n".join(lines))
+    return lines
+
+
+RESULTS = Results("win64.md", "session", _win64_md)
+_write_results = RESULTS.fixture()
 
 
 @pytest.mark.parametrize("platform", ["linux64", "win64"])
@@ -493,4 +503,4 @@ def test_libm_differences(programs, wine, request):
                 assert lin_err <= 1 < win_err, (name, s, ref)
                 ref_cols = f"| {lin_err} | {win_err} "
         rows.append(f"| {name} | {s['n']} | {s['differ']} | {s['max']} | {s['x']!r} {ref_cols}|")
-    _record(request, "libm", rows)
+    RESULTS.record(request, "libm", rows)
