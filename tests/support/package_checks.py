@@ -43,7 +43,7 @@ def assert_zip_layout(fmu_path, model_identifier):
         assert characteristics & 0x2000, "not a DLL"
         page = z.read("documentation/index.html").decode()
         assert "<html" in page.lower()
-        assert "<!--" not in page, "a marker (<!-- GUID -->, STYLE, VARIABLES) was not filled in"
+        assert "<!--" not in page, "a marker (<!-- GUID -->, <!-- VARIABLES -->) was not filled in"
         assert "<style>" in page
         variables = z.read("modelDescription.xml").decode().count("<ScalarVariable ")
         assert page.count("<tr><td><code>") == variables > 0, "no row per variable in the variable table"
