@@ -46,40 +46,23 @@ fn set_reals(inst: &mut Instance<FlexibleJointPlant>, values: &[(u32, f64)]) -> 
 
 #[test]
 fn wrong_guid_and_empty_name_are_refused_both_interfaces_accepted() {
-    let sink = || Box::new(Recorder::default()) as Box<dyn Sink>;
-    let why = |r: Result<Instance<FlexibleJointPlant>, (Box<dyn Sink>, String)>| r.err().unwrap().1;
-    let cs = Interface::CoSimulation;
-    assert!(
-        why(Instance::instantiate(
+    let fmi2 = |name: &str, guid: &str, interface| {
+        let sink = Box::new(Recorder::default());
+        Instance::<FlexibleJointPlant>::instantiate(
             Standard::Fmi2,
-            "p",
-            "{0}",
-            cs,
-            false,
-            sink()
-        ))
-        .contains("GUID")
-    );
-    assert!(
-        why(Instance::instantiate(
-            Standard::Fmi2,
-            "",
-            GUID,
-            cs,
-            false,
-            sink()
-        ))
-        .contains("name")
-    );
-    for interface in [cs, Interface::ModelExchange] {
-        let inst = Instance::<FlexibleJointPlant>::instantiate(
-            Standard::Fmi2,
-            "p",
-            GUID,
+            name,
+            guid,
             interface,
             false,
-            sink(),
-        );
+            sink,
+        )
+    };
+    let why = |r: Result<Instance<FlexibleJointPlant>, (Box<dyn Sink>, String)>| r.err().unwrap().1;
+    let cs = Interface::CoSimulation;
+    assert!(why(fmi2("p", "{0}", cs)).contains("GUID"));
+    assert!(why(fmi2("", GUID, cs)).contains("name"));
+    for interface in [cs, Interface::ModelExchange] {
+        let inst = fmi2("p", GUID, interface);
         assert_eq!(inst.map(|i| i.interface()).ok(), Some(interface));
     }
 }
